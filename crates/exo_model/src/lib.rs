@@ -1,0 +1,66 @@
+//! Closed-form dynamics of the wearable 5-DOF upper-limb exoskeleton of Zhang, Yang, Wang and Sun
+//! (Control Theory & Applications 37(1), 2020), whose appendix is the simplified PUMA 560 model of
+//! Armstrong, Khatib and Burdick (1986) with q4 = q5 = 0 inside every trigonometric term.
+//!
+//! ```text
+//!     M(q) q̈ + C(q, q̇) q̇ + G(q) = τ − τ_d − τ_h          (paper eq. 1)
+//! ```
+//!
+//! Units: q in rad, q̇ in rad/s, torques in N·m, inertias in kg·m².
+//!
+//! Principal items:
+//! - [`PaperConstants`]: the constant set (I1..I24, Im3, g1..g5), loaded from TOML in `models/constants/`.
+//! - [`PaperArm`]: the corrected model (corrections 1-5 of `shared/design/model.md`, Christoffel C,
+//!   printed G). This is *the* paper model used everywhere else.
+//! - [`PrintedAppendixArm`]: the appendix exactly as printed (typos and an energy-creating C),
+//!   kept only so that users can see what the corrections change. Do not control with it.
+//! - [`ArmDynamics`]: the trait both implement, and that the controller and the plants consume.
+//! - [`forward_dynamics`], [`kinetic_energy`]: model-independent helpers.
+//!
+//! Everything here is allocation-free: joint quantities are stack-allocated nalgebra types.
+
+mod constants;
+mod dynamics;
+mod paper;
+mod printed;
+mod trig;
+
+pub use constants::{GravityConstants, InertiaConstants, PaperConstants};
+pub use dynamics::{forward_dynamics, kinetic_energy, ArmDynamics, DynamicsTerms};
+pub use paper::PaperArm;
+pub use printed::PrintedAppendixArm;
+
+/// Number of actuated joints.
+pub const N_JOINTS: usize = 5;
+
+/// A per-joint column vector (q, q̇, τ, ...).
+pub type JointVector = nalgebra::SVector<f64, N_JOINTS>;
+
+/// A joint-space matrix (M, C, ...).
+pub type JointMatrix = nalgebra::SMatrix<f64, N_JOINTS, N_JOINTS>;
+
+/// Everything that can go wrong in this crate.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum ModelError {
+    /// The constant file is not valid TOML or lacks a constant (the message names it).
+    #[error("constant set: {message}")]
+    Parse {
+        /// The parser's message, naming the key, line and column.
+        message: String,
+    },
+    /// A constant is NaN or infinite.
+    #[error("constant `{name}` must be finite, found {value}")]
+    NonFiniteConstant {
+        /// The constant's name as written in the TOML file (e.g. `I13`).
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// The inertia matrix lost positive definiteness (only possible with unphysical constants or a
+    /// non-finite configuration).
+    #[error("mass matrix is not positive definite at q = {q:?}")]
+    MassMatrixNotPositiveDefinite {
+        /// The configuration at which Cholesky failed (rad).
+        q: [f64; N_JOINTS],
+    },
+}
