@@ -39,6 +39,15 @@ pub type JointVector = nalgebra::SVector<f64, N_JOINTS>;
 /// A joint-space matrix (M, C, ...).
 pub type JointMatrix = nalgebra::SMatrix<f64, N_JOINTS, N_JOINTS>;
 
+/// Joint positions and velocities: the measured state of the arm.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ArmState {
+    /// Joint angles q (rad).
+    pub q: JointVector,
+    /// Joint velocities q̇ (rad/s).
+    pub qd: JointVector,
+}
+
 /// Everything that can go wrong in this crate.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum ModelError {

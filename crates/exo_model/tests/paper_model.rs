@@ -2,6 +2,8 @@
 //! `shared/design/model.md` §3/§6, finite-difference derivatives of M (not the hand-derived c's),
 //! and energy conservation.
 
+#![allow(clippy::unwrap_used)]
+
 use exo_model::{
     forward_dynamics, kinetic_energy, ArmDynamics, JointMatrix, JointVector, ModelError, PaperArm,
     PaperConstants, PrintedAppendixArm,

@@ -1,0 +1,227 @@
+//! The NTSMC fixed-time control law (eqs 19-21) fed by a disturbance observer (eqs 13-16).
+//!
+//! Model/Data split, as in Pinocchio: [`FixedTimeController`] is immutable (nominal model, gains,
+//! precomputed exponents); [`ControllerData`] holds the observer state and the last outputs, and
+//! [`FixedTimeController::step`] updates it in place without allocating.
+
+use std::f64::consts::FRAC_PI_2;
+
+use exo_model::{ArmDynamics, ArmState, JointVector};
+
+use crate::gains::NtsmcGains;
+use crate::observer::DisturbanceObserver;
+use crate::power::{sgn, OddRootPower};
+use crate::reference::ReferenceSample;
+use crate::ControlError;
+
+/// The exponents of eqs (19) and (21), each a real odd-root power.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Exponents {
+    /// e2^(m1/n1)
+    m1_n1: OddRootPower,
+    /// e1^(m2/n2), also s^(m2/n2)
+    m2_n2: OddRootPower,
+    /// e1^(m3/n3), also s^(m3/n3)
+    m3_n3: OddRootPower,
+    /// e1^(m2/n2 − 1) ≥ 0
+    m2_n2_minus_1: OddRootPower,
+    /// e1^(m3/n3 − 1) ≥ 0
+    m3_n3_minus_1: OddRootPower,
+    /// e2^(2 − m1/n1), sign-keeping
+    two_minus_m1_n1: OddRootPower,
+    /// e2^(m1/n1 − 1) ≥ 0, the argument of φ
+    m1_n1_minus_1: OddRootPower,
+    /// (a s^(m2/n2) + b s^(m3/n3))^(n1/m1), sign-keeping
+    n1_m1: OddRootPower,
+}
+
+/// The fixed-time controller: nominal model, NTSMC gains and the observer that feeds it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FixedTimeController<A> {
+    nominal: A,
+    gains: NtsmcGains,
+    observer: DisturbanceObserver,
+    exponents: Exponents,
+}
+
+/// Observer state and the last step's outputs.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ControllerData {
+    /// Observer state w (rad/s), eq (13).
+    pub w: JointVector,
+    /// Observer integral state z (z1 of eq 16, z_f of the FTO), rad/s².
+    pub z: JointVector,
+    /// Position error e1 = x1 − x_d (rad).
+    pub e1: JointVector,
+    /// Velocity error e2 = x2 − ẋ_d (rad/s).
+    pub e2: JointVector,
+    /// Sliding variable s, eq (19).
+    pub s: JointVector,
+    /// Auxiliary sliding variable s_o = e2 − w, eq (14).
+    pub s_o: JointVector,
+    /// Disturbance estimate v_o (rad/s²).
+    pub v_o: JointVector,
+    /// Control acceleration u, eq (21) (rad/s²).
+    pub u: JointVector,
+    /// Joint torque τ = M(q) u (N·m).
+    pub tau: JointVector,
+    /// Number of completed steps.
+    pub steps: u64,
+}
+
+impl ControllerData {
+    /// Fresh data with observer initial conditions w(0) and z(0).
+    pub fn new(w0: JointVector, z0: JointVector) -> Self {
+        Self {
+            w: w0,
+            z: z0,
+            ..Self::default()
+        }
+    }
+}
+
+/// φ(x)/x for x ≥ 0 (eq 20 divided by its argument), with its limit 0 at x = 0.
+///
+/// This is the product φ(e2^(m1/n1−1)) · e2^(1−m1/n1) of eq (21): computing it as one function
+/// removes the 0 · ∞ at e2 = 0 that the separate factors would produce.
+#[inline]
+pub fn phi_over_argument(x: f64, eta: f64) -> f64 {
+    if x > eta {
+        1.0 / x
+    } else if x > 0.0 {
+        (FRAC_PI_2 * (x / eta) * (x / eta)).sin() / x
+    } else {
+        0.0
+    }
+}
+
+fn check_finite(quantity: &'static str, v: &JointVector) -> Result<(), ControlError> {
+    match v.iter().position(|x| !x.is_finite()) {
+        None => Ok(()),
+        Some(joint) => Err(ControlError::NonFiniteInput {
+            quantity,
+            joint: joint + 1,
+            value: v[joint],
+        }),
+    }
+}
+
+impl<A: ArmDynamics> FixedTimeController<A> {
+    /// A controller for the nominal model `nominal`; the gains are validated.
+    pub fn new(
+        nominal: A,
+        gains: NtsmcGains,
+        observer: DisturbanceObserver,
+    ) -> Result<Self, ControlError> {
+        gains.validate()?;
+        let g = &gains;
+        let exponents = Exponents {
+            m1_n1: OddRootPower::new(g.m1, g.n1)?,
+            m2_n2: OddRootPower::new(g.m2, g.n2)?,
+            m3_n3: OddRootPower::new(g.m3, g.n3)?,
+            m2_n2_minus_1: OddRootPower::new(g.m2 - g.n2, g.n2)?,
+            m3_n3_minus_1: OddRootPower::new(g.m3 - g.n3, g.n3)?,
+            two_minus_m1_n1: OddRootPower::new(2 * g.n1 - g.m1, g.n1)?,
+            m1_n1_minus_1: OddRootPower::new(g.m1 - g.n1, g.n1)?,
+            n1_m1: OddRootPower::new(g.n1, g.m1)?,
+        };
+        Ok(Self {
+            nominal,
+            gains,
+            observer,
+            exponents,
+        })
+    }
+
+    /// The controller gains.
+    pub fn gains(&self) -> &NtsmcGains {
+        &self.gains
+    }
+
+    /// The observer.
+    pub fn observer(&self) -> &DisturbanceObserver {
+        &self.observer
+    }
+
+    /// The nominal model the controller inverts.
+    pub fn nominal(&self) -> &A {
+        &self.nominal
+    }
+
+    /// s = e2^(m1/n1) + a e1^(m2/n2) + b e1^(m3/n3), element-wise (eq 19).
+    pub fn sliding_variable(&self, e1: &JointVector, e2: &JointVector) -> JointVector {
+        let (x, g) = (&self.exponents, &self.gains);
+        JointVector::from_fn(|i, _| {
+            x.m1_n1.apply(e2[i]) + g.a * x.m2_n2.apply(e1[i]) + g.b * x.m3_n3.apply(e1[i])
+        })
+    }
+
+    /// The feedback part of eq (21), without M⁻¹(C x2 + G) + ẍ_d − v_o:
+    /// −(n1/m1)(a (m2/n2) e1^(m2/n2−1) + b (m3/n3) e1^(m3/n3−1)) e2^(2−m1/n1)
+    /// −(n1/m1) φ(e2^(m1/n1−1)) e2^(1−m1/n1) (a s^(m2/n2) + b s^(m3/n3))^(n1/m1) − k1 sgn s.
+    pub fn sliding_feedback(
+        &self,
+        e1: &JointVector,
+        e2: &JointVector,
+        s: &JointVector,
+    ) -> JointVector {
+        let (x, g) = (&self.exponents, &self.gains);
+        let n1_over_m1 = g.n1 as f64 / g.m1 as f64;
+        let (m2_n2, m3_n3) = (x.m2_n2.exponent(), x.m3_n3.exponent());
+        JointVector::from_fn(|i, _| {
+            let surface_rate = g.a * m2_n2 * x.m2_n2_minus_1.apply(e1[i])
+                + g.b * m3_n3 * x.m3_n3_minus_1.apply(e1[i]);
+            let cancel = n1_over_m1 * surface_rate * x.two_minus_m1_n1.apply(e2[i]);
+            let reach = n1_over_m1
+                * phi_over_argument(x.m1_n1_minus_1.apply(e2[i]), g.eta)
+                * x.n1_m1
+                    .apply(g.a * x.m2_n2.apply(s[i]) + g.b * x.m3_n3.apply(s[i]));
+            -cancel - reach - g.k1 * sgn(s[i])
+        })
+    }
+
+    /// One control period: computes τ from the measured state and the reference, then advances
+    /// the observer by `dt_s` (explicit Euler, at the control rate) with that τ applied.
+    pub fn step(
+        &self,
+        data: &mut ControllerData,
+        measured: &ArmState,
+        reference: &ReferenceSample,
+        dt_s: f64,
+    ) -> Result<JointVector, ControlError> {
+        check_finite("q", &measured.q)?;
+        check_finite("qd", &measured.qd)?;
+        check_finite("q_d", &reference.q)?;
+        check_finite("qd_d", &reference.qd)?;
+        check_finite("qdd_d", &reference.qdd)?;
+        if !(dt_s.is_finite() && dt_s > 0.0) {
+            return Err(ControlError::InvalidStep { dt_s });
+        }
+        let terms = self.nominal.terms(&measured.q, &measured.qd);
+        let chol = terms.mass.cholesky().ok_or(ControlError::Model(
+            exo_model::ModelError::MassMatrixNotPositiveDefinite {
+                q: measured.q.into(),
+            },
+        ))?;
+        // M⁻¹ (C x2 + G): the acceleration the nominal model predicts with τ = 0, negated.
+        let drift = chol.solve(&(terms.velocity_torque + terms.gravity));
+
+        data.e1 = measured.q - reference.q;
+        data.e2 = measured.qd - reference.qd;
+        data.s_o = data.e2 - data.w;
+        data.v_o = self.observer.estimate(&data.s_o, &data.z);
+        data.s = self.sliding_variable(&data.e1, &data.e2);
+        data.u =
+            drift + reference.qdd - data.v_o + self.sliding_feedback(&data.e1, &data.e2, &data.s);
+        data.tau = terms.mass * data.u;
+        check_finite("tau", &data.tau)?;
+
+        // Observer: ẇ = −M⁻¹(C x2 + G) + u − ẍ_d + v_o (eq 13), ż from eq (16).
+        let w_rate = data.u - drift - reference.qdd + data.v_o;
+        let z_rate = self.observer.integral_rate(&data.s_o);
+        data.w += w_rate * dt_s;
+        data.z += z_rate * dt_s;
+        data.steps += 1;
+        Ok(data.tau)
+    }
+}

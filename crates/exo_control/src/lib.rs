@@ -1,0 +1,79 @@
+//! The robust controller of Zhang, Yang, Wang and Sun (2020): a fixed-time disturbance observer
+//! (FTDO, an improved super-twisting design) feeding a non-singular terminal sliding-mode
+//! fixed-time controller (NTSMC).
+//!
+//! ```text
+//!   e1 = x1 − x_d,  e2 = x2 − ẋ_d
+//!   FTDO  ẇ = −M⁻¹(C x2 + G) + u − ẍ_d + v_o,  s_o = e2 − w,
+//!         v_o = λ1 s_o/‖s_o‖^½ + λ2 s_o ‖s_o‖^(p−1) + z1,  ż1 = g s_o/‖s_o‖          (13)-(16)
+//!   NTSMC s = e2^(m1/n1) + a e1^(m2/n2) + b e1^(m3/n3)                                  (19)
+//!         u = M⁻¹(C x2 + G) + ẍ_d − v_o − (n1/m1)(a m2/n2 e1^(m2/n2−1) + b m3/n3 e1^(m3/n3−1)) e2^(2−m1/n1)
+//!             − (n1/m1) φ(e2^(m1/n1−1)) e2^(1−m1/n1) (a s^(m2/n2) + b s^(m3/n3))^(n1/m1) − k1 sgn s  (21)
+//!         τ = M(q) u
+//! ```
+//!
+//! Powers are real odd-root powers ([`OddRootPower`]); products of vectors are element-wise.
+//!
+//! Principal items:
+//! - [`FixedTimeController`] (immutable model: nominal dynamics, gains) and [`ControllerData`]
+//!   (observer state and outputs), stepped by [`FixedTimeController::step`] without allocation;
+//! - [`DisturbanceObserver`]: the FTDO, the finite-time observer of section 4.2, or none;
+//! - [`NtsmcGains`], [`FtdoGains`], [`FtoGains`] with the paper's admissibility conditions;
+//! - [`FixedTimeBounds`]: T_o, T_r, T_s and T (eqs 18, 43, 44, 47, 48);
+//! - [`SinusoidReference`]: the paper's x_d,i = sin(t + iπ/5).
+
+mod bounds;
+mod controller;
+mod gains;
+mod observer;
+mod power;
+mod reference;
+
+pub use bounds::FixedTimeBounds;
+pub use controller::{phi_over_argument, ControllerData, FixedTimeController};
+pub use gains::{FtdoGains, FtoGains, NtsmcGains};
+pub use observer::{DisturbanceObserver, ObserverConfig, ObserverKind};
+pub use power::{sgn, OddRootPower};
+pub use reference::{ReferenceSample, SinusoidReference};
+
+/// Everything that can go wrong in this crate.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ControlError {
+    /// A gain violates one of the paper's conditions.
+    #[error("invalid gain `{field}`: {rule} (got {got})")]
+    InvalidGain {
+        /// The configuration key, e.g. `controller.m1`.
+        field: &'static str,
+        /// The rule it breaks.
+        rule: &'static str,
+        /// The offending value(s).
+        got: String,
+    },
+    /// A gain table the chosen kind needs is absent.
+    #[error("missing table `[{table}]`, required because {because}")]
+    MissingTable {
+        /// The table's name.
+        table: &'static str,
+        /// The setting that requires it.
+        because: &'static str,
+    },
+    /// A measurement, reference or computed torque is NaN or infinite.
+    #[error("non-finite {quantity}[{joint}] = {value}")]
+    NonFiniteInput {
+        /// Which quantity (`q`, `qd`, `q_d`, `tau`, ...).
+        quantity: &'static str,
+        /// 1-based joint number.
+        joint: usize,
+        /// The value.
+        value: f64,
+    },
+    /// The step size is not a finite positive number.
+    #[error("control period must be finite and > 0, got {dt_s} s")]
+    InvalidStep {
+        /// The rejected step (s).
+        dt_s: f64,
+    },
+    /// The nominal model failed.
+    #[error(transparent)]
+    Model(#[from] exo_model::ModelError),
+}

@@ -1,0 +1,118 @@
+//! Disturbance observers that share the structure of eqs (13)-(16):
+//!
+//! ```text
+//!     ẇ = −M⁻¹(C x2 + G) + u − ẍ_d + v        (13)
+//!     s_o = e2 − w                             (14), so ṡ_o = d − v  (15)
+//!     v = injection(s_o) + z,   ż = rate(s_o)  (16)
+//! ```
+//!
+//! so v converges to the lumped disturbance d. The vector norms are Euclidean over the 5 joints
+//! (Basin's multivariable super-twisting algorithm), and s/‖s‖^α is 0 at s = 0.
+
+use exo_model::JointVector;
+use serde::Deserialize;
+
+use crate::gains::{FtdoGains, FtoGains};
+use crate::ControlError;
+
+/// Which observer feeds the controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DisturbanceObserver {
+    /// The paper's fixed-time observer (FTDO):
+    /// v = λ1 s/‖s‖^½ + λ2 s‖s‖^(p−1) + z,  ż = g s/‖s‖.
+    FixedTime(FtdoGains),
+    /// The finite-time observer of section 4.2 (FTO):
+    /// v = kf1 s/‖s‖^½ + kf2 s + z,  ż = kf3 s/‖s‖ + kf4 s.
+    FiniteTime(FtoGains),
+    /// No observer: v = 0 (the controller runs without disturbance compensation).
+    None,
+}
+
+/// s/‖s‖^α, defined as 0 at s = 0.
+#[inline]
+fn scaled_by_norm_power(s: &JointVector, norm: f64, alpha: f64) -> JointVector {
+    if norm > 0.0 {
+        s / norm.powf(alpha)
+    } else {
+        JointVector::zeros()
+    }
+}
+
+impl DisturbanceObserver {
+    /// The disturbance estimate v from the auxiliary sliding variable s_o and the integral state z.
+    #[inline]
+    pub fn estimate(&self, s_o: &JointVector, z: &JointVector) -> JointVector {
+        let norm = s_o.norm();
+        match self {
+            Self::FixedTime(k) => {
+                scaled_by_norm_power(s_o, norm, 0.5) * k.lambda1
+                    + s_o * (k.lambda2 * norm.powf(k.p - 1.0))
+                    + z
+            }
+            Self::FiniteTime(k) => scaled_by_norm_power(s_o, norm, 0.5) * k.kf1 + s_o * k.kf2 + z,
+            Self::None => JointVector::zeros(),
+        }
+    }
+
+    /// The rate ż of the integral state.
+    #[inline]
+    pub fn integral_rate(&self, s_o: &JointVector) -> JointVector {
+        let norm = s_o.norm();
+        match self {
+            Self::FixedTime(k) => scaled_by_norm_power(s_o, norm, 1.0) * k.g,
+            Self::FiniteTime(k) => scaled_by_norm_power(s_o, norm, 1.0) * k.kf3 + s_o * k.kf4,
+            Self::None => JointVector::zeros(),
+        }
+    }
+}
+
+/// The observer kinds a configuration can name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObserverKind {
+    /// [`DisturbanceObserver::FixedTime`].
+    FixedTime,
+    /// [`DisturbanceObserver::FiniteTime`].
+    FiniteTime,
+    /// [`DisturbanceObserver::None`].
+    None,
+}
+
+/// The `[observer]` table of a scenario: a kind, and the gain tables it may choose from.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObserverConfig {
+    /// Which observer runs.
+    pub kind: ObserverKind,
+    /// Bound L on |ḋ| (rad/s³) used for T_o and the condition g > 4L.
+    pub disturbance_rate_bound: Option<f64>,
+    /// Gains used when `kind = "fixed_time"`.
+    pub fixed_time: Option<FtdoGains>,
+    /// Gains used when `kind = "finite_time"`.
+    pub finite_time: Option<FtoGains>,
+}
+
+impl ObserverConfig {
+    /// The validated observer the configuration selects.
+    pub fn build(&self) -> Result<DisturbanceObserver, ControlError> {
+        match self.kind {
+            ObserverKind::FixedTime => {
+                let gains = self.fixed_time.ok_or(ControlError::MissingTable {
+                    table: "observer.fixed_time",
+                    because: "observer.kind = \"fixed_time\"",
+                })?;
+                gains.validate()?;
+                Ok(DisturbanceObserver::FixedTime(gains))
+            }
+            ObserverKind::FiniteTime => {
+                let gains = self.finite_time.ok_or(ControlError::MissingTable {
+                    table: "observer.finite_time",
+                    because: "observer.kind = \"finite_time\"",
+                })?;
+                gains.validate()?;
+                Ok(DisturbanceObserver::FiniteTime(gains))
+            }
+            ObserverKind::None => Ok(DisturbanceObserver::None),
+        }
+    }
+}
