@@ -14,6 +14,7 @@
 //!   printed G). This is *the* paper model used everywhere else.
 //! - [`PrintedAppendixArm`]: the appendix exactly as printed (typos and an energy-creating C),
 //!   kept only so that users can see what the corrections change. Do not control with it.
+//! - [`ClosedFormArm`], [`ModelVariant`]: either variant, chosen at run time.
 //! - [`ArmDynamics`]: the trait both implement, and that the controller and the plants consume.
 //! - [`forward_dynamics`], [`kinetic_energy`]: model-independent helpers.
 //!
@@ -24,11 +25,13 @@ mod dynamics;
 mod paper;
 mod printed;
 mod trig;
+mod variant;
 
 pub use constants::{GravityConstants, InertiaConstants, PaperConstants};
 pub use dynamics::{forward_dynamics, kinetic_energy, ArmDynamics, DynamicsTerms};
 pub use paper::PaperArm;
 pub use printed::PrintedAppendixArm;
+pub use variant::{ClosedFormArm, ModelVariant};
 
 /// Number of actuated joints.
 pub const N_JOINTS: usize = 5;

@@ -1,0 +1,73 @@
+//! Choosing between the corrected and the as-printed closed form at run time.
+
+use serde::Deserialize;
+
+use crate::{ArmDynamics, DynamicsTerms, JointMatrix, JointVector, PaperArm, PaperConstants};
+use crate::PrintedAppendixArm;
+
+/// Which reading of the appendix to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModelVariant {
+    /// [`PaperArm`]: corrections 1-5 and the Christoffel C.
+    #[default]
+    Corrected,
+    /// [`PrintedAppendixArm`]: the appendix as printed (creates energy).
+    AsPrinted,
+}
+
+/// A closed-form model of either variant, behind one type.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ClosedFormArm {
+    /// The corrected model.
+    Corrected(PaperArm),
+    /// The printed model.
+    AsPrinted(PrintedAppendixArm),
+}
+
+impl ClosedFormArm {
+    /// The model of `variant` with `constants`.
+    pub fn new(variant: ModelVariant, constants: &PaperConstants) -> Self {
+        match variant {
+            ModelVariant::Corrected => Self::Corrected(PaperArm::new(constants)),
+            ModelVariant::AsPrinted => Self::AsPrinted(PrintedAppendixArm::new(constants)),
+        }
+    }
+}
+
+impl ArmDynamics for ClosedFormArm {
+    fn mass_matrix(&self, q: &JointVector) -> JointMatrix {
+        match self {
+            Self::Corrected(a) => a.mass_matrix(q),
+            Self::AsPrinted(a) => a.mass_matrix(q),
+        }
+    }
+
+    fn coriolis_matrix(&self, q: &JointVector, qd: &JointVector) -> JointMatrix {
+        match self {
+            Self::Corrected(a) => a.coriolis_matrix(q, qd),
+            Self::AsPrinted(a) => a.coriolis_matrix(q, qd),
+        }
+    }
+
+    fn gravity(&self, q: &JointVector) -> JointVector {
+        match self {
+            Self::Corrected(a) => a.gravity(q),
+            Self::AsPrinted(a) => a.gravity(q),
+        }
+    }
+
+    fn velocity_torque(&self, q: &JointVector, qd: &JointVector) -> JointVector {
+        match self {
+            Self::Corrected(a) => a.velocity_torque(q, qd),
+            Self::AsPrinted(a) => a.velocity_torque(q, qd),
+        }
+    }
+
+    fn terms(&self, q: &JointVector, qd: &JointVector) -> DynamicsTerms {
+        match self {
+            Self::Corrected(a) => a.terms(q, qd),
+            Self::AsPrinted(a) => a.terms(q, qd),
+        }
+    }
+}

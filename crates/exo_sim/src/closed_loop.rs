@@ -1,0 +1,140 @@
+//! The sampled-data loop: a discrete controller at a fixed period, zero-order hold on τ, and a plant
+//! integrated in between.
+
+use exo_control::{ControllerData, FixedTimeController, SinusoidReference};
+use exo_model::{forward_dynamics, ArmDynamics, ArmState, JointVector};
+
+use crate::plant::Plant;
+use crate::SimError;
+
+/// One recorded control instant t_k (all angles in rad, rates in rad/s, torques in N·m,
+/// accelerations in rad/s²).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Sample {
+    /// t_k (s).
+    pub t_s: f64,
+    /// Measured q.
+    pub q: JointVector,
+    /// Measured q̇.
+    pub qd: JointVector,
+    /// Reference x_d.
+    pub q_ref: JointVector,
+    /// Reference ẋ_d.
+    pub qd_ref: JointVector,
+    /// e1 = q − x_d.
+    pub e1: JointVector,
+    /// e2 = q̇ − ẋ_d.
+    pub e2: JointVector,
+    /// Commanded (and applied) τ, held until t_{k+1}.
+    pub tau: JointVector,
+    /// Disturbance estimate v_o.
+    pub v_o: JointVector,
+    /// True lumped disturbance d: plant acceleration minus the nominal model's prediction
+    /// (= −M⁻¹(τ_d + τ_h) when plant and nominal model agree, eq 3).
+    pub d: JointVector,
+    /// Sliding variable s.
+    pub s: JointVector,
+    /// Observer sliding variable s_o.
+    pub s_o: JointVector,
+}
+
+/// Timing and divergence limits of a closed-loop run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopSettings {
+    /// Run length (s).
+    pub duration_s: f64,
+    /// Control period = zero-order-hold interval (s).
+    pub control_period_s: f64,
+    /// A |q_i| beyond this is divergence (rad).
+    pub max_abs_q_rad: f64,
+    /// A |q̇_i| beyond this is divergence (rad/s).
+    pub max_abs_qd_rad_per_s: f64,
+}
+
+impl LoopSettings {
+    /// Number of control periods in the run.
+    pub fn steps(&self) -> usize {
+        (self.duration_s / self.control_period_s).round() as usize
+    }
+}
+
+fn check_state(state: &ArmState, time_s: f64, settings: &LoopSettings) -> Result<(), SimError> {
+    for (quantity, v, limit) in [
+        ("q", &state.q, settings.max_abs_q_rad),
+        ("qd", &state.qd, settings.max_abs_qd_rad_per_s),
+    ] {
+        if let Some(joint) = v.iter().position(|x| !(x.abs() <= limit)) {
+            return Err(SimError::Diverged {
+                time_s,
+                joint: joint + 1,
+                quantity,
+                value: v[joint],
+                limit,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Runs the loop from the plant's current state, calling `sink` at every control instant
+/// t_k = k·T for k = 0..=N. Allocation-free: the caller decides what to keep.
+pub fn run_closed_loop_with<A, P, F>(
+    controller: &FixedTimeController<A>,
+    data: &mut ControllerData,
+    plant: &mut P,
+    reference: &SinusoidReference,
+    settings: &LoopSettings,
+    mut sink: F,
+) -> Result<(), SimError>
+where
+    A: ArmDynamics,
+    P: Plant,
+    F: FnMut(&Sample),
+{
+    let dt = settings.control_period_s;
+    let steps = settings.steps();
+    check_state(&plant.state(), 0.0, settings)?;
+    for k in 0..=steps {
+        let t = k as f64 * dt;
+        let state = plant.state();
+        let desired = reference.sample(t);
+        let tau = controller
+            .step(data, &state, &desired, dt)
+            .map_err(|source| SimError::Controller { time_s: t, source })?;
+        let nominal_qdd = forward_dynamics(controller.nominal(), &state.q, &state.qd, &tau)
+            .map_err(|source| SimError::Plant { time_s: t, source })?;
+        let d = plant.acceleration(&tau)? - nominal_qdd;
+        sink(&Sample {
+            t_s: t,
+            q: state.q,
+            qd: state.qd,
+            q_ref: desired.q,
+            qd_ref: desired.qd,
+            e1: data.e1,
+            e2: data.e2,
+            tau,
+            v_o: data.v_o,
+            d,
+            s: data.s,
+            s_o: data.s_o,
+        });
+        if k < steps {
+            plant.step(&tau, dt)?;
+            check_state(&plant.state(), t + dt, settings)?;
+        }
+    }
+    Ok(())
+}
+
+/// Runs the loop and keeps every sample.
+pub fn run_closed_loop<A: ArmDynamics, P: Plant>(
+    controller: &FixedTimeController<A>,
+    data: &mut ControllerData,
+    plant: &mut P,
+    reference: &SinusoidReference,
+    settings: &LoopSettings,
+) -> Result<Vec<Sample>, SimError> {
+    let mut samples = Vec::with_capacity(settings.steps() + 1);
+    run_closed_loop_with(controller, data, plant, reference, settings, |s| samples.push(*s))?;
+    Ok(samples)
+}

@@ -1,0 +1,87 @@
+//! Closed-loop simulation of the exoskeleton under the fixed-time controller.
+//!
+//! ```text
+//!   scenario ──► controller (FTDO + NTSMC, period T) ──τ (zero-order hold)──► plant (RK4 sub-steps)
+//!                    ▲                                                          │
+//!                    └──────────────────── q, q̇ sampled at t_k = kT ◄───────────┘
+//!                                   plant side: τ_d(t) and τ_h(q, q̇, q_d)
+//! ```
+//!
+//! Principal items:
+//! - [`Plant`] and [`AnalyticPlant`] (a closed-form arm integrated with RK4);
+//! - [`PlantLoad`]: τ_d and τ_h, which the controller does not know;
+//! - [`run_closed_loop`] / [`run_closed_loop_with`] and the recorded [`Sample`];
+//! - [`RunMetrics`]: settling times, observer convergence, peak torque, RMS error, chattering;
+//! - [`Scenario`]: one run as TOML data (`models/scenarios/`).
+//!
+//! The loop allocates nothing per step (the recording is preallocated).
+
+mod closed_loop;
+mod load;
+mod metrics;
+mod plant;
+mod scenario;
+
+pub use closed_loop::{run_closed_loop, run_closed_loop_with, LoopSettings, Sample};
+pub use load::{InteractionTorque, PlantLoad, SinusoidDisturbance};
+pub use metrics::{settling_time, ObserverConvergence, RunMetrics, SettlingTimes};
+pub use plant::{AnalyticPlant, Plant};
+pub use scenario::{
+    merge_toml, ClosedLoopSetup, InitialState, MetricsConfig, ModelConfig, Scenario,
+    SimulationConfig,
+};
+
+/// Everything that can go wrong in a simulation.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// The state left its bounds or became NaN/Inf.
+    #[error("diverged at t = {time_s:.6} s: {quantity}[{joint}] = {value} (limit ±{limit})")]
+    Diverged {
+        /// When (s).
+        time_s: f64,
+        /// 1-based joint number.
+        joint: usize,
+        /// `q` or `qd`.
+        quantity: &'static str,
+        /// The offending value.
+        value: f64,
+        /// The bound it broke.
+        limit: f64,
+    },
+    /// The controller rejected its input or produced a non-finite torque.
+    #[error("controller failed at t = {time_s:.6} s: {source}")]
+    Controller {
+        /// When (s).
+        time_s: f64,
+        /// Why.
+        source: exo_control::ControlError,
+    },
+    /// The plant model failed.
+    #[error("plant failed at t = {time_s:.6} s: {source}")]
+    Plant {
+        /// When (s).
+        time_s: f64,
+        /// Why.
+        source: exo_model::ModelError,
+    },
+    /// The scenario's gains break one of the paper's conditions.
+    #[error("scenario: {source}")]
+    Config {
+        /// The violated condition.
+        source: exo_control::ControlError,
+    },
+    /// A scenario value breaks a rule.
+    #[error("scenario key `{key}`: {rule}")]
+    InvalidScenario {
+        /// The key, e.g. `simulation.control_period_s`.
+        key: String,
+        /// The rule.
+        rule: String,
+    },
+    /// The scenario is not valid TOML or has a missing or unknown key (the message names it).
+    #[error("scenario: {message}")]
+    Parse {
+        /// The parser's message with key, line and column.
+        message: String,
+    },
+}

@@ -1,0 +1,68 @@
+//! Plant-side torques that the controller does not know: the external disturbance τ_d and the
+//! human interaction torque τ_h (paper eqs 1-2).
+
+use exo_control::SinusoidReference;
+use exo_model::{JointVector, N_JOINTS};
+use serde::Deserialize;
+
+/// τ_d,i(t) = A_i sin(ω t); the paper uses A_i = 0.5 N·m, ω = 1 rad/s.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SinusoidDisturbance {
+    /// A_i per joint (N·m).
+    pub amplitude_nm: [f64; N_JOINTS],
+    /// ω (rad/s).
+    pub angular_frequency_rad_per_s: f64,
+}
+
+impl SinusoidDisturbance {
+    /// τ_d(t) (N·m).
+    #[inline]
+    pub fn torque(&self, t_s: f64) -> JointVector {
+        JointVector::from(self.amplitude_nm) * (self.angular_frequency_rad_per_s * t_s).sin()
+    }
+}
+
+/// τ_h = k_s (q − q_d) + k_d (q̇ − q̇_d) (eq 2): the human limb pulling towards its intent q_d.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InteractionTorque {
+    /// k_s (N·m/rad).
+    pub stiffness_nm_per_rad: f64,
+    /// k_d (N·m·s/rad).
+    pub damping_nm_s_per_rad: f64,
+}
+
+impl InteractionTorque {
+    /// τ_h at a state, given the human's intended q_d and q̇_d.
+    #[inline]
+    pub fn torque(
+        &self,
+        q: &JointVector,
+        qd: &JointVector,
+        q_intent: &JointVector,
+        qd_intent: &JointVector,
+    ) -> JointVector {
+        (q - q_intent) * self.stiffness_nm_per_rad + (qd - qd_intent) * self.damping_nm_s_per_rad
+    }
+}
+
+/// Everything that loads the plant besides the commanded torque.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlantLoad {
+    /// τ_d.
+    pub disturbance: SinusoidDisturbance,
+    /// τ_h.
+    pub interaction: InteractionTorque,
+    /// The human's intended trajectory (the paper uses the controller's reference).
+    pub human_intent: SinusoidReference,
+}
+
+impl PlantLoad {
+    /// τ_d + τ_h at time t and state (q, q̇) (N·m); it enters eq (1) on the left-hand side.
+    #[inline]
+    pub fn torque(&self, t_s: f64, q: &JointVector, qd: &JointVector) -> JointVector {
+        let intent = self.human_intent.sample(t_s);
+        self.disturbance.torque(t_s) + self.interaction.torque(q, qd, &intent.q, &intent.qd)
+    }
+}

@@ -1,0 +1,166 @@
+//! Figures of merit computed from a recorded run.
+
+use exo_model::{JointVector, N_JOINTS};
+use serde::Serialize;
+
+use crate::closed_loop::Sample;
+
+/// The first time after which |x(t)| stays below `tolerance`; `None` if it is above at the end.
+pub fn settling_time(times: &[f64], values: impl Iterator<Item = f64>, tolerance: f64) -> Option<f64> {
+    let mut last_above: Option<usize> = None;
+    let mut n = 0;
+    for (k, v) in values.enumerate() {
+        if !(v.abs() < tolerance) {
+            last_above = Some(k);
+        }
+        n = k + 1;
+    }
+    match last_above {
+        None => times.first().copied(),
+        Some(k) if k + 1 >= n => None,
+        Some(k) => times.get(k + 1).copied(),
+    }
+}
+
+/// Settling times of one signal, per joint, at one tolerance.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SettlingTimes {
+    /// The band |x| < tolerance.
+    pub tolerance: f64,
+    /// Per joint (s); `None`: not settled by the end of the run.
+    pub per_joint_s: [Option<f64>; N_JOINTS],
+}
+
+impl SettlingTimes {
+    /// The slowest joint, or `None` if any joint did not settle.
+    pub fn worst_s(&self) -> Option<f64> {
+        self.per_joint_s
+            .iter()
+            .try_fold(0.0_f64, |acc, t| t.map(|t| acc.max(t)))
+    }
+}
+
+/// How the observer error δ = d − v_o converged, per joint.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ObserverConvergence {
+    /// The band |δ| < tolerance (rad/s²).
+    pub tolerance: f64,
+    /// First entry into the band (s).
+    pub first_entry_s: [Option<f64>; N_JOINTS],
+    /// Settling into the band for good (s).
+    pub settle_s: [Option<f64>; N_JOINTS],
+    /// Largest |δ| after the first entry (rad/s²): above the tolerance means the error left the band
+    /// again.
+    pub max_after_entry: [f64; N_JOINTS],
+    /// Largest |δ| of the opposite sign to δ(0), as a fraction of |δ(0)| (overshoot).
+    pub overshoot_fraction: [f64; N_JOINTS],
+}
+
+/// The metrics of one run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunMetrics {
+    /// Settling of |e1| for each requested tolerance (rad).
+    pub tracking: Vec<SettlingTimes>,
+    /// Convergence of |d − v_o|.
+    pub observer: ObserverConvergence,
+    /// max |τ_i| (N·m).
+    pub peak_abs_tau_nm: [f64; N_JOINTS],
+    /// When the peak happened (s).
+    pub peak_tau_time_s: [f64; N_JOINTS],
+    /// RMS of e1 after the joint settled at the first tracking tolerance (rad).
+    pub rms_e1_after_settling_rad: [Option<f64>; N_JOINTS],
+    /// Total variation of τ per second over the second half of the run (N·m/s).
+    pub chattering_nm_per_s: [f64; N_JOINTS],
+}
+
+fn joint<'a>(
+    samples: &'a [Sample],
+    f: impl Fn(&Sample) -> JointVector + 'a,
+    i: usize,
+) -> impl Iterator<Item = f64> + 'a {
+    samples.iter().map(move |s| f(s)[i])
+}
+
+impl RunMetrics {
+    /// Computes every metric from the samples of one run.
+    pub fn compute(samples: &[Sample], tracking_tolerances_rad: &[f64], observer_tolerance: f64) -> Self {
+        let times: Vec<f64> = samples.iter().map(|s| s.t_s).collect();
+        let tracking: Vec<SettlingTimes> = tracking_tolerances_rad
+            .iter()
+            .map(|&tol| SettlingTimes {
+                tolerance: tol,
+                per_joint_s: std::array::from_fn(|i| settling_time(&times, joint(samples, |s| s.e1, i), tol)),
+            })
+            .collect();
+
+        let delta = |s: &Sample| s.d - s.v_o;
+        let mut observer = ObserverConvergence {
+            tolerance: observer_tolerance,
+            first_entry_s: [None; N_JOINTS],
+            settle_s: [None; N_JOINTS],
+            max_after_entry: [0.0; N_JOINTS],
+            overshoot_fraction: [0.0; N_JOINTS],
+        };
+        for i in 0..N_JOINTS {
+            observer.settle_s[i] = settling_time(&times, joint(samples, delta, i), observer_tolerance);
+            let entry = samples.iter().position(|s| delta(s)[i].abs() < observer_tolerance);
+            observer.first_entry_s[i] = entry.map(|k| times[k]);
+            if let Some(k) = entry {
+                observer.max_after_entry[i] =
+                    samples[k..].iter().map(|s| delta(s)[i].abs()).fold(0.0, f64::max);
+            }
+            if let Some(first) = samples.first() {
+                let d0 = delta(first)[i];
+                if d0 != 0.0 {
+                    let opposite = samples
+                        .iter()
+                        .map(|s| -delta(s)[i] * d0.signum())
+                        .fold(0.0, f64::max);
+                    observer.overshoot_fraction[i] = opposite / d0.abs();
+                }
+            }
+        }
+
+        let mut peak_abs_tau_nm = [0.0; N_JOINTS];
+        let mut peak_tau_time_s = [0.0; N_JOINTS];
+        for s in samples {
+            for i in 0..N_JOINTS {
+                if s.tau[i].abs() > peak_abs_tau_nm[i] {
+                    peak_abs_tau_nm[i] = s.tau[i].abs();
+                    peak_tau_time_s[i] = s.t_s;
+                }
+            }
+        }
+
+        let rms_e1_after_settling_rad = std::array::from_fn(|i| {
+            let start = tracking.first()?.per_joint_s[i]?;
+            let (sum, n) = samples
+                .iter()
+                .filter(|s| s.t_s >= start)
+                .fold((0.0, 0usize), |(sum, n), s| (sum + s.e1[i] * s.e1[i], n + 1));
+            (n > 0).then(|| (sum / n as f64).sqrt())
+        });
+
+        let mut chattering_nm_per_s = [0.0; N_JOINTS];
+        if let (Some(first), Some(last)) = (samples.first(), samples.last()) {
+            let half = 0.5 * (first.t_s + last.t_s);
+            let second_half: Vec<&Sample> = samples.iter().filter(|s| s.t_s >= half).collect();
+            let span = last.t_s - half;
+            if span > 0.0 {
+                for i in 0..N_JOINTS {
+                    let tv: f64 = second_half.windows(2).map(|w| (w[1].tau[i] - w[0].tau[i]).abs()).sum();
+                    chattering_nm_per_s[i] = tv / span;
+                }
+            }
+        }
+
+        Self {
+            tracking,
+            observer,
+            peak_abs_tau_nm,
+            peak_tau_time_s,
+            rms_e1_after_settling_rad,
+            chattering_nm_per_s,
+        }
+    }
+}

@@ -1,0 +1,289 @@
+//! Scenario files (`models/scenarios/*.toml`): everything one closed-loop run needs, as data.
+//!
+//! File access stays with the caller: a scenario names its constant files by path, and
+//! [`Scenario::build`] takes the parsed constant sets.
+
+use exo_control::{
+    ControllerData, FixedTimeBounds, FixedTimeController, NtsmcGains, ObserverConfig,
+    ObserverKind, SinusoidReference,
+};
+use exo_model::{ArmState, ClosedFormArm, JointVector, ModelVariant, PaperConstants, N_JOINTS};
+use serde::Deserialize;
+
+use crate::closed_loop::{run_closed_loop, LoopSettings, Sample};
+use crate::load::{InteractionTorque, PlantLoad, SinusoidDisturbance};
+use crate::plant::AnalyticPlant;
+use crate::SimError;
+
+/// Which models the plant and the controller use.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelConfig {
+    /// Constant file of the simulated arm, relative to the scenario file.
+    pub plant_constants: String,
+    /// Variant of the simulated arm.
+    #[serde(default)]
+    pub plant_variant: ModelVariant,
+    /// Constant file of the controller's nominal model.
+    pub nominal_constants: String,
+    /// Variant of the nominal model.
+    #[serde(default)]
+    pub nominal_variant: ModelVariant,
+}
+
+/// Initial conditions of the arm and the observer.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialState {
+    /// x1(0) (rad).
+    pub q_rad: [f64; N_JOINTS],
+    /// x2(0) (rad/s).
+    pub qd_rad_per_s: [f64; N_JOINTS],
+    /// Observer state w(0) (rad/s).
+    pub observer_w: [f64; N_JOINTS],
+    /// Observer integral state z(0) (rad/s²).
+    pub observer_z: [f64; N_JOINTS],
+}
+
+fn default_max_abs_q() -> f64 {
+    100.0
+}
+
+fn default_max_abs_qd() -> f64 {
+    1e4
+}
+
+/// Discretisation and divergence limits.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationConfig {
+    /// Control period T (s): zero-order hold on τ, observer integrated at this rate.
+    pub control_period_s: f64,
+    /// RK4 plant sub-steps per control period.
+    pub plant_substeps: u32,
+    /// |q_i| beyond this is divergence (rad).
+    #[serde(default = "default_max_abs_q")]
+    pub max_abs_q_rad: f64,
+    /// |q̇_i| beyond this is divergence (rad/s).
+    #[serde(default = "default_max_abs_qd")]
+    pub max_abs_qd_rad_per_s: f64,
+}
+
+/// Tolerances of the settling metrics.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MetricsConfig {
+    /// Bands for the settling time of |e1| (rad); the first is also used for the RMS window.
+    pub tracking_tolerances_rad: Vec<f64>,
+    /// Band for the settling time of |d − v_o| (rad/s²).
+    pub observer_tolerance: f64,
+}
+
+/// One closed-loop run.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short identifier, e.g. `4.1` (the paper's section).
+    pub id: String,
+    /// One-line title.
+    pub title: String,
+    /// What the run shows, and the choices made where the paper is silent.
+    #[serde(default)]
+    pub description: String,
+    /// A scenario file this one overrides (resolved by the loader before parsing).
+    #[serde(default)]
+    pub base: Option<String>,
+    /// Run length (s).
+    pub duration_s: f64,
+    /// Plant and nominal models.
+    pub model: ModelConfig,
+    /// Initial conditions.
+    pub initial_state: InitialState,
+    /// Desired trajectory (also the human's intent in τ_h).
+    pub reference: SinusoidReference,
+    /// τ_d.
+    pub disturbance: SinusoidDisturbance,
+    /// τ_h gains.
+    pub interaction: InteractionTorque,
+    /// NTSMC gains.
+    pub controller: NtsmcGains,
+    /// Observer choice and gains.
+    pub observer: ObserverConfig,
+    /// Discretisation.
+    pub simulation: SimulationConfig,
+    /// Metric tolerances.
+    pub metrics: MetricsConfig,
+}
+
+/// A scenario turned into objects, ready to run.
+#[derive(Debug, Clone)]
+pub struct ClosedLoopSetup {
+    /// The controller with its nominal model.
+    pub controller: FixedTimeController<ClosedFormArm>,
+    /// Observer initial state.
+    pub data: ControllerData,
+    /// The plant at its initial state.
+    pub plant: AnalyticPlant<ClosedFormArm>,
+    /// Desired trajectory.
+    pub reference: SinusoidReference,
+    /// Loop timing.
+    pub settings: LoopSettings,
+    /// The paper's fixed-time bounds, when the observer is the FTDO and L is given.
+    pub bounds: Option<FixedTimeBounds>,
+}
+
+impl ClosedLoopSetup {
+    /// Runs the loop to the end and returns every sample.
+    pub fn run(&mut self) -> Result<Vec<Sample>, SimError> {
+        run_closed_loop(&self.controller, &mut self.data, &mut self.plant, &self.reference, &self.settings)
+    }
+}
+
+fn invalid(key: &str, rule: &str) -> SimError {
+    SimError::InvalidScenario {
+        key: key.to_owned(),
+        rule: rule.to_owned(),
+    }
+}
+
+fn check_finite_array(key: &str, values: &[f64]) -> Result<(), SimError> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(invalid(&format!("{key}[{i}]"), "must be finite")),
+    }
+}
+
+fn check_positive(key: &str, v: f64) -> Result<(), SimError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(key, &format!("must be finite and > 0 (got {v})")))
+    }
+}
+
+/// Overlays `overlay` on `base`: tables merge key by key, every other value replaces.
+pub fn merge_toml(base: &mut toml::Table, overlay: toml::Table) {
+    for (key, value) in overlay {
+        match (base.get_mut(&key), value) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge_toml(b, o),
+            (_, v) => {
+                base.insert(key, v);
+            }
+        }
+    }
+}
+
+impl Scenario {
+    /// Parses a scenario from TOML text and checks every rule that does not need the constants.
+    pub fn from_toml_str(text: &str) -> Result<Self, SimError> {
+        let table: toml::Table = toml::from_str(text).map_err(|e| SimError::Parse { message: e.to_string() })?;
+        Self::from_table(table)
+    }
+
+    /// Parses an already merged TOML table.
+    pub fn from_table(table: toml::Table) -> Result<Self, SimError> {
+        let scenario: Self = table
+            .try_into()
+            .map_err(|e: toml::de::Error| SimError::Parse { message: e.to_string() })?;
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// Checks ranges and consistency (gains are checked by [`Scenario::build`]).
+    pub fn validate(&self) -> Result<(), SimError> {
+        check_positive("duration_s", self.duration_s)?;
+        let sim = &self.simulation;
+        check_positive("simulation.control_period_s", sim.control_period_s)?;
+        let periods = self.duration_s / sim.control_period_s;
+        if (periods - periods.round()).abs() > 1e-6 * periods.max(1.0) {
+            return Err(invalid(
+                "simulation.control_period_s",
+                &format!("must divide duration_s = {} into whole periods", self.duration_s),
+            ));
+        }
+        if sim.plant_substeps == 0 {
+            return Err(invalid("simulation.plant_substeps", "must be ≥ 1"));
+        }
+        check_positive("simulation.max_abs_q_rad", sim.max_abs_q_rad)?;
+        check_positive("simulation.max_abs_qd_rad_per_s", sim.max_abs_qd_rad_per_s)?;
+        let init = &self.initial_state;
+        check_finite_array("initial_state.q_rad", &init.q_rad)?;
+        check_finite_array("initial_state.qd_rad_per_s", &init.qd_rad_per_s)?;
+        check_finite_array("initial_state.observer_w", &init.observer_w)?;
+        check_finite_array("initial_state.observer_z", &init.observer_z)?;
+        let r = &self.reference;
+        check_finite_array(
+            "reference",
+            &[r.amplitude_rad, r.angular_frequency_rad_per_s, r.phase_step_rad, r.offset_rad],
+        )?;
+        check_finite_array("disturbance.amplitude_nm", &self.disturbance.amplitude_nm)?;
+        check_finite_array(
+            "disturbance.angular_frequency_rad_per_s",
+            &[self.disturbance.angular_frequency_rad_per_s],
+        )?;
+        check_finite_array(
+            "interaction",
+            &[self.interaction.stiffness_nm_per_rad, self.interaction.damping_nm_s_per_rad],
+        )?;
+        if self.metrics.tracking_tolerances_rad.is_empty() {
+            return Err(invalid("metrics.tracking_tolerances_rad", "needs at least one tolerance"));
+        }
+        for (i, &tol) in self.metrics.tracking_tolerances_rad.iter().enumerate() {
+            check_positive(&format!("metrics.tracking_tolerances_rad[{i}]"), tol)?;
+        }
+        check_positive("metrics.observer_tolerance", self.metrics.observer_tolerance)
+    }
+
+    /// The fixed-time bounds, if the observer is the FTDO and `observer.disturbance_rate_bound` is set.
+    pub fn bounds(&self) -> Result<Option<FixedTimeBounds>, SimError> {
+        match (self.observer.kind, self.observer.fixed_time, self.observer.disturbance_rate_bound) {
+            (ObserverKind::FixedTime, Some(gains), Some(l)) => Ok(Some(
+                FixedTimeBounds::compute(&self.controller, &gains, l, N_JOINTS)
+                    .map_err(|source| SimError::Config { source })?,
+            )),
+            _ => Ok(None),
+        }
+    }
+
+    /// Builds the controller, plant and loop settings.
+    pub fn build(
+        &self,
+        plant_constants: &PaperConstants,
+        nominal_constants: &PaperConstants,
+    ) -> Result<ClosedLoopSetup, SimError> {
+        let config = |source| SimError::Config { source };
+        let observer = self.observer.build().map_err(config)?;
+        let nominal = ClosedFormArm::new(self.model.nominal_variant, nominal_constants);
+        let controller = FixedTimeController::new(nominal, self.controller, observer).map_err(config)?;
+        let bounds = self.bounds()?;
+        let init = &self.initial_state;
+        let data = ControllerData::new(JointVector::from(init.observer_w), JointVector::from(init.observer_z));
+        let load = PlantLoad {
+            disturbance: self.disturbance,
+            interaction: self.interaction,
+            human_intent: self.reference,
+        };
+        let plant = AnalyticPlant::new(
+            ClosedFormArm::new(self.model.plant_variant, plant_constants),
+            load,
+            self.simulation.plant_substeps,
+            ArmState {
+                q: JointVector::from(init.q_rad),
+                qd: JointVector::from(init.qd_rad_per_s),
+            },
+        );
+        Ok(ClosedLoopSetup {
+            controller,
+            data,
+            plant,
+            reference: self.reference,
+            settings: LoopSettings {
+                duration_s: self.duration_s,
+                control_period_s: self.simulation.control_period_s,
+                max_abs_q_rad: self.simulation.max_abs_q_rad,
+                max_abs_qd_rad_per_s: self.simulation.max_abs_qd_rad_per_s,
+            },
+            bounds,
+        })
+    }
+}
