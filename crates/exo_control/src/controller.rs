@@ -9,7 +9,7 @@ use std::f64::consts::FRAC_PI_2;
 use exo_model::{ArmDynamics, ArmState, JointVector};
 
 use crate::gains::NtsmcGains;
-use crate::observer::DisturbanceObserver;
+use crate::observer::{DisturbanceObserver, ObserverState};
 use crate::power::{sgn, OddRootPower};
 use crate::reference::ReferenceSample;
 use crate::ControlError;
@@ -47,10 +47,8 @@ pub struct FixedTimeController<A> {
 /// Observer state and the last step's outputs.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ControllerData {
-    /// Observer state w (rad/s), eq (13).
-    pub w: JointVector,
-    /// Observer integral state z (z1 of eq 16, z_f of the FTO), rad/s².
-    pub z: JointVector,
+    /// Observer state (w, z).
+    pub observer: ObserverState,
     /// Position error e1 = x1 − x_d (rad).
     pub e1: JointVector,
     /// Velocity error e2 = x2 − ẋ_d (rad/s).
@@ -65,6 +63,9 @@ pub struct ControllerData {
     pub u: JointVector,
     /// Joint torque τ = M(q) u (N·m).
     pub tau: JointVector,
+    /// u − M⁻¹(C x2 + G) − ẍ_d: the rate of e2 the nominal model predicts without disturbance
+    /// (rad/s²). Passive observers advance with it.
+    pub e2_rate_model: JointVector,
     /// Number of completed steps.
     pub steps: u64,
 }
@@ -73,8 +74,7 @@ impl ControllerData {
     /// Fresh data with observer initial conditions w(0) and z(0).
     pub fn new(w0: JointVector, z0: JointVector) -> Self {
         Self {
-            w: w0,
-            z: z0,
+            observer: ObserverState { w: w0, z: z0 },
             ..Self::default()
         }
     }
@@ -208,19 +208,16 @@ impl<A: ArmDynamics> FixedTimeController<A> {
 
         data.e1 = measured.q - reference.q;
         data.e2 = measured.qd - reference.qd;
-        data.s_o = data.e2 - data.w;
-        data.v_o = self.observer.estimate(&data.s_o, &data.z);
+        (data.s_o, data.v_o) = self.observer.output(&data.observer, &data.e2);
         data.s = self.sliding_variable(&data.e1, &data.e2);
         data.u =
             drift + reference.qdd - data.v_o + self.sliding_feedback(&data.e1, &data.e2, &data.s);
         data.tau = terms.mass * data.u;
         check_finite("tau", &data.tau)?;
 
-        // Observer: ẇ = −M⁻¹(C x2 + G) + u − ẍ_d + v_o (eq 13), ż from eq (16).
-        let w_rate = data.u - drift - reference.qdd + data.v_o;
-        let z_rate = self.observer.integral_rate(&data.s_o);
-        data.w += w_rate * dt_s;
-        data.z += z_rate * dt_s;
+        data.e2_rate_model = data.u - drift - reference.qdd;
+        self.observer
+            .advance(&mut data.observer, &data.s_o, &data.v_o, &data.e2_rate_model, dt_s);
         data.steps += 1;
         Ok(data.tau)
     }

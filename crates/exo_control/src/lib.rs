@@ -32,7 +32,7 @@ mod reference;
 pub use bounds::FixedTimeBounds;
 pub use controller::{phi_over_argument, ControllerData, FixedTimeController};
 pub use gains::{FtdoGains, FtoGains, NtsmcGains};
-pub use observer::{DisturbanceObserver, ObserverConfig, ObserverKind};
+pub use observer::{DisturbanceObserver, ObserverConfig, ObserverKind, ObserverState};
 pub use power::{sgn, OddRootPower};
 pub use reference::{ReferenceSample, SinusoidReference};
 

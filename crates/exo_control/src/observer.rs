@@ -38,7 +38,40 @@ fn scaled_by_norm_power(s: &JointVector, norm: f64, alpha: f64) -> JointVector {
     }
 }
 
+/// The observer's state: w of eq (13) (rad/s) and the integral state z (rad/s²).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ObserverState {
+    /// w (rad/s).
+    pub w: JointVector,
+    /// z1 of eq (16), or z_f of the FTO (rad/s²).
+    pub z: JointVector,
+}
+
 impl DisturbanceObserver {
+    /// s_o = e2 − w and the estimate v_o at the current sample.
+    #[inline]
+    pub fn output(&self, state: &ObserverState, e2: &JointVector) -> (JointVector, JointVector) {
+        let s_o = e2 - state.w;
+        let v_o = self.estimate(&s_o, &state.z);
+        (s_o, v_o)
+    }
+
+    /// Advances the state by `dt_s` (explicit Euler) with ẇ = ė2_model + v_o (eq 13), where
+    /// `e2_rate_model` = u − M⁻¹(C x2 + G) − ẍ_d is the velocity-error rate the nominal model
+    /// predicts without disturbance.
+    #[inline]
+    pub fn advance(
+        &self,
+        state: &mut ObserverState,
+        s_o: &JointVector,
+        v_o: &JointVector,
+        e2_rate_model: &JointVector,
+        dt_s: f64,
+    ) {
+        state.w += (e2_rate_model + v_o) * dt_s;
+        state.z += self.integral_rate(s_o) * dt_s;
+    }
+
     /// The disturbance estimate v from the auxiliary sliding variable s_o and the integral state z.
     #[inline]
     pub fn estimate(&self, s_o: &JointVector, z: &JointVector) -> JointVector {

@@ -1,7 +1,9 @@
 //! The sampled-data loop: a discrete controller at a fixed period, zero-order hold on τ, and a plant
 //! integrated in between.
 
-use exo_control::{ControllerData, FixedTimeController, SinusoidReference};
+use exo_control::{
+    ControllerData, DisturbanceObserver, FixedTimeController, ObserverState, SinusoidReference,
+};
 use exo_model::{forward_dynamics, ArmDynamics, ArmState, JointVector};
 
 use crate::plant::Plant;
@@ -36,6 +38,53 @@ pub struct Sample {
     pub s: JointVector,
     /// Observer sliding variable s_o.
     pub s_o: JointVector,
+}
+
+/// An observer that estimates d from the loop's signals (e2, u, the nominal model) without acting
+/// on the loop: several observers can be compared on one and the same trajectory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PassiveObserver {
+    /// Name used in plots and tables.
+    pub label: String,
+    /// The observer law.
+    pub observer: DisturbanceObserver,
+    /// Its state (w, z).
+    pub state: ObserverState,
+    /// s_o at the current sample.
+    pub s_o: JointVector,
+    /// v_o at the current sample.
+    pub v_o: JointVector,
+}
+
+impl PassiveObserver {
+    /// A passive observer starting at `state`.
+    pub fn new(label: impl Into<String>, observer: DisturbanceObserver, state: ObserverState) -> Self {
+        Self {
+            label: label.into(),
+            observer,
+            state,
+            s_o: JointVector::zeros(),
+            v_o: JointVector::zeros(),
+        }
+    }
+}
+
+/// Every sample of a run, plus the estimates of the passive observers.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Recording {
+    /// One sample per control instant.
+    pub samples: Vec<Sample>,
+    /// One trace per passive observer, aligned with `samples`.
+    pub passive: Vec<PassiveTrace>,
+}
+
+/// The estimates of one passive observer.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PassiveTrace {
+    /// The observer's label.
+    pub label: String,
+    /// v_o at each sample.
+    pub v_o: Vec<JointVector>,
 }
 
 /// Timing and divergence limits of a closed-loop run.
@@ -83,13 +132,14 @@ pub fn run_closed_loop_with<A, P, F>(
     data: &mut ControllerData,
     plant: &mut P,
     reference: &SinusoidReference,
+    passive: &mut [PassiveObserver],
     settings: &LoopSettings,
     mut sink: F,
 ) -> Result<(), SimError>
 where
     A: ArmDynamics,
     P: Plant,
-    F: FnMut(&Sample),
+    F: FnMut(&Sample, &[PassiveObserver]),
 {
     let dt = settings.control_period_s;
     let steps = settings.steps();
@@ -104,7 +154,11 @@ where
         let nominal_qdd = forward_dynamics(controller.nominal(), &state.q, &state.qd, &tau)
             .map_err(|source| SimError::Plant { time_s: t, source })?;
         let d = plant.acceleration(&tau)? - nominal_qdd;
-        sink(&Sample {
+        for p in passive.iter_mut() {
+            (p.s_o, p.v_o) = p.observer.output(&p.state, &data.e2);
+        }
+        sink(
+            &Sample {
             t_s: t,
             q: state.q,
             qd: state.qd,
@@ -117,7 +171,12 @@ where
             d,
             s: data.s,
             s_o: data.s_o,
-        });
+            },
+            passive,
+        );
+        for p in passive.iter_mut() {
+            p.observer.advance(&mut p.state, &p.s_o, &p.v_o, &data.e2_rate_model, dt);
+        }
         if k < steps {
             plant.step(&tau, dt)?;
             check_state(&plant.state(), t + dt, settings)?;
@@ -126,15 +185,31 @@ where
     Ok(())
 }
 
-/// Runs the loop and keeps every sample.
+/// Runs the loop and keeps every sample and every passive estimate.
 pub fn run_closed_loop<A: ArmDynamics, P: Plant>(
     controller: &FixedTimeController<A>,
     data: &mut ControllerData,
     plant: &mut P,
     reference: &SinusoidReference,
+    passive: &mut [PassiveObserver],
     settings: &LoopSettings,
-) -> Result<Vec<Sample>, SimError> {
-    let mut samples = Vec::with_capacity(settings.steps() + 1);
-    run_closed_loop_with(controller, data, plant, reference, settings, |s| samples.push(*s))?;
-    Ok(samples)
+) -> Result<Recording, SimError> {
+    let n = settings.steps() + 1;
+    let mut recording = Recording {
+        samples: Vec::with_capacity(n),
+        passive: passive
+            .iter()
+            .map(|p| PassiveTrace {
+                label: p.label.clone(),
+                v_o: Vec::with_capacity(n),
+            })
+            .collect(),
+    };
+    run_closed_loop_with(controller, data, plant, reference, passive, settings, |s, ps| {
+        recording.samples.push(*s);
+        for (trace, p) in recording.passive.iter_mut().zip(ps) {
+            trace.v_o.push(p.v_o);
+        }
+    })?;
+    Ok(recording)
 }

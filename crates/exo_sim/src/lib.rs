@@ -22,13 +22,18 @@ mod metrics;
 mod plant;
 mod scenario;
 
-pub use closed_loop::{run_closed_loop, run_closed_loop_with, LoopSettings, Sample};
+pub use closed_loop::{
+    run_closed_loop, run_closed_loop_with, LoopSettings, PassiveObserver, PassiveTrace, Recording,
+    Sample,
+};
 pub use load::{InteractionTorque, PlantLoad, SinusoidDisturbance};
-pub use metrics::{settling_time, ObserverConvergence, RunMetrics, SettlingTimes};
+pub use metrics::{
+    ideal_torque_variation, settling_time, ObserverConvergence, RunMetrics, SettlingTimes,
+};
 pub use plant::{AnalyticPlant, Plant};
 pub use scenario::{
-    merge_toml, ClosedLoopSetup, InitialState, MetricsConfig, ModelConfig, Scenario,
-    SimulationConfig,
+    merge_toml, ClosedLoopSetup, InitialState, MetricsConfig, ModelConfig,
+    PassiveObserverConfig, Scenario, SimulationConfig,
 };
 
 /// Everything that can go wrong in a simulation.

@@ -1,6 +1,9 @@
 //! Figures of merit computed from a recorded run.
 
-use exo_model::{JointVector, N_JOINTS};
+use exo_control::SinusoidReference;
+use exo_model::{ArmDynamics, JointVector, N_JOINTS};
+
+use crate::load::SinusoidDisturbance;
 use serde::Serialize;
 
 use crate::closed_loop::Sample;
@@ -52,8 +55,74 @@ pub struct ObserverConvergence {
     /// Largest |δ| after the first entry (rad/s²): above the tolerance means the error left the band
     /// again.
     pub max_after_entry: [f64; N_JOINTS],
+    /// |δ(0)| (rad/s²).
+    pub initial_abs: [f64; N_JOINTS],
+    /// First time δ changes sign relative to δ(0) (s): the estimate crosses the true value.
+    pub first_crossing_s: [Option<f64>; N_JOINTS],
     /// Largest |δ| of the opposite sign to δ(0), as a fraction of |δ(0)| (overshoot).
     pub overshoot_fraction: [f64; N_JOINTS],
+    /// Largest |δ| of the opposite sign to δ(0) (rad/s²).
+    pub overshoot_abs: [f64; N_JOINTS],
+}
+
+impl ObserverConvergence {
+    /// Convergence of δ_k = `delta(k)` sampled at `times`.
+    pub fn compute(times: &[f64], delta: impl Fn(usize) -> JointVector, tolerance: f64) -> Self {
+        let n = times.len();
+        let mut out = Self {
+            tolerance,
+            first_entry_s: [None; N_JOINTS],
+            settle_s: [None; N_JOINTS],
+            max_after_entry: [0.0; N_JOINTS],
+            initial_abs: [0.0; N_JOINTS],
+            first_crossing_s: [None; N_JOINTS],
+            overshoot_fraction: [0.0; N_JOINTS],
+            overshoot_abs: [0.0; N_JOINTS],
+        };
+        for i in 0..N_JOINTS {
+            let series = || (0..n).map(|k| delta(k)[i]);
+            out.settle_s[i] = settling_time(times, series(), tolerance);
+            let entry = series().position(|x| x.abs() < tolerance);
+            out.first_entry_s[i] = entry.map(|k| times[k]);
+            if let Some(k) = entry {
+                out.max_after_entry[i] = series().skip(k).map(f64::abs).fold(0.0, f64::max);
+            }
+            out.initial_abs[i] = series().next().map_or(0.0, f64::abs);
+            if let Some(d0) = series().next().filter(|d0| *d0 != 0.0) {
+                let opposite = series().map(|x| -x * d0.signum()).fold(0.0, f64::max);
+                out.overshoot_abs[i] = opposite;
+                out.overshoot_fraction[i] = opposite / d0.abs();
+                out.first_crossing_s[i] = series().position(|x| x * d0.signum() < 0.0).map(|k| times[k]);
+            }
+        }
+        out
+    }
+}
+
+/// Total variation per second of τ*(t) = M(x_d) ẍ_d + C(x_d, ẋ_d) ẋ_d + G(x_d) + τ_d(t) over
+/// [t0, t1], sampled every `dt_s`: the torque a perfectly tracking smooth controller applies (τ_h = 0
+/// on the reference). A yardstick for the chattering index.
+pub fn ideal_torque_variation<A: ArmDynamics>(
+    arm: &A,
+    reference: &SinusoidReference,
+    disturbance: &SinusoidDisturbance,
+    (t0, t1): (f64, f64),
+    dt_s: f64,
+) -> [f64; N_JOINTS] {
+    let torque = |t: f64| {
+        let r = reference.sample(t);
+        let terms = arm.terms(&r.q, &r.qd);
+        terms.mass * r.qdd + terms.velocity_torque + terms.gravity + disturbance.torque(t)
+    };
+    let steps = ((t1 - t0) / dt_s).round().max(1.0) as usize;
+    let mut tv = JointVector::zeros();
+    let mut previous = torque(t0);
+    for k in 1..=steps {
+        let now = torque(t0 + k as f64 * dt_s);
+        tv += (now - previous).abs();
+        previous = now;
+    }
+    (tv / (t1 - t0)).into()
 }
 
 /// The metrics of one run.
@@ -93,33 +162,7 @@ impl RunMetrics {
             })
             .collect();
 
-        let delta = |s: &Sample| s.d - s.v_o;
-        let mut observer = ObserverConvergence {
-            tolerance: observer_tolerance,
-            first_entry_s: [None; N_JOINTS],
-            settle_s: [None; N_JOINTS],
-            max_after_entry: [0.0; N_JOINTS],
-            overshoot_fraction: [0.0; N_JOINTS],
-        };
-        for i in 0..N_JOINTS {
-            observer.settle_s[i] = settling_time(&times, joint(samples, delta, i), observer_tolerance);
-            let entry = samples.iter().position(|s| delta(s)[i].abs() < observer_tolerance);
-            observer.first_entry_s[i] = entry.map(|k| times[k]);
-            if let Some(k) = entry {
-                observer.max_after_entry[i] =
-                    samples[k..].iter().map(|s| delta(s)[i].abs()).fold(0.0, f64::max);
-            }
-            if let Some(first) = samples.first() {
-                let d0 = delta(first)[i];
-                if d0 != 0.0 {
-                    let opposite = samples
-                        .iter()
-                        .map(|s| -delta(s)[i] * d0.signum())
-                        .fold(0.0, f64::max);
-                    observer.overshoot_fraction[i] = opposite / d0.abs();
-                }
-            }
-        }
+        let observer = ObserverConvergence::compute(&times, |k| samples[k].d - samples[k].v_o, observer_tolerance);
 
         let mut peak_abs_tau_nm = [0.0; N_JOINTS];
         let mut peak_tau_time_s = [0.0; N_JOINTS];

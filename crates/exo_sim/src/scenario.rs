@@ -4,13 +4,13 @@
 //! [`Scenario::build`] takes the parsed constant sets.
 
 use exo_control::{
-    ControllerData, FixedTimeBounds, FixedTimeController, NtsmcGains, ObserverConfig,
-    ObserverKind, SinusoidReference,
+    ControllerData, FixedTimeBounds, FixedTimeController, FtdoGains, FtoGains, NtsmcGains,
+    ObserverConfig, ObserverKind, ObserverState, SinusoidReference,
 };
 use exo_model::{ArmState, ClosedFormArm, JointVector, ModelVariant, PaperConstants, N_JOINTS};
 use serde::Deserialize;
 
-use crate::closed_loop::{run_closed_loop, LoopSettings, Sample};
+use crate::closed_loop::{run_closed_loop, LoopSettings, PassiveObserver, Recording};
 use crate::load::{InteractionTorque, PlantLoad, SinusoidDisturbance};
 use crate::plant::AnalyticPlant;
 use crate::SimError;
@@ -79,6 +79,24 @@ pub struct MetricsConfig {
     pub observer_tolerance: f64,
 }
 
+/// An observer run alongside the loop without acting on it (`[[passive_observers]]`).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PassiveObserverConfig {
+    /// Name used in plots and tables.
+    pub label: String,
+    /// Which observer.
+    pub kind: ObserverKind,
+    /// w(0) (rad/s).
+    pub initial_w: [f64; N_JOINTS],
+    /// z(0) (rad/s²).
+    pub initial_z: [f64; N_JOINTS],
+    /// Gains when `kind = "fixed_time"`.
+    pub fixed_time: Option<FtdoGains>,
+    /// Gains when `kind = "finite_time"`.
+    pub finite_time: Option<FtoGains>,
+}
+
 /// One closed-loop run.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -109,6 +127,9 @@ pub struct Scenario {
     pub controller: NtsmcGains,
     /// Observer choice and gains.
     pub observer: ObserverConfig,
+    /// Observers that only watch the loop.
+    #[serde(default)]
+    pub passive_observers: Vec<PassiveObserverConfig>,
     /// Discretisation.
     pub simulation: SimulationConfig,
     /// Metric tolerances.
@@ -126,6 +147,8 @@ pub struct ClosedLoopSetup {
     pub plant: AnalyticPlant<ClosedFormArm>,
     /// Desired trajectory.
     pub reference: SinusoidReference,
+    /// Observers that only watch the loop.
+    pub passive: Vec<PassiveObserver>,
     /// Loop timing.
     pub settings: LoopSettings,
     /// The paper's fixed-time bounds, when the observer is the FTDO and L is given.
@@ -134,8 +157,15 @@ pub struct ClosedLoopSetup {
 
 impl ClosedLoopSetup {
     /// Runs the loop to the end and returns every sample.
-    pub fn run(&mut self) -> Result<Vec<Sample>, SimError> {
-        run_closed_loop(&self.controller, &mut self.data, &mut self.plant, &self.reference, &self.settings)
+    pub fn run(&mut self) -> Result<Recording, SimError> {
+        run_closed_loop(
+            &self.controller,
+            &mut self.data,
+            &mut self.plant,
+            &self.reference,
+            &mut self.passive,
+            &self.settings,
+        )
     }
 }
 
@@ -231,7 +261,12 @@ impl Scenario {
         for (i, &tol) in self.metrics.tracking_tolerances_rad.iter().enumerate() {
             check_positive(&format!("metrics.tracking_tolerances_rad[{i}]"), tol)?;
         }
-        check_positive("metrics.observer_tolerance", self.metrics.observer_tolerance)
+        check_positive("metrics.observer_tolerance", self.metrics.observer_tolerance)?;
+        for (i, p) in self.passive_observers.iter().enumerate() {
+            check_finite_array(&format!("passive_observers[{i}].initial_w"), &p.initial_w)?;
+            check_finite_array(&format!("passive_observers[{i}].initial_z"), &p.initial_z)?;
+        }
+        Ok(())
     }
 
     /// The fixed-time bounds, if the observer is the FTDO and `observer.disturbance_rate_bound` is set.
@@ -272,11 +307,31 @@ impl Scenario {
                 qd: JointVector::from(init.qd_rad_per_s),
             },
         );
+        let passive = self
+            .passive_observers
+            .iter()
+            .map(|p| {
+                let observer = ObserverConfig {
+                    kind: p.kind,
+                    disturbance_rate_bound: None,
+                    fixed_time: p.fixed_time,
+                    finite_time: p.finite_time,
+                }
+                .build()
+                .map_err(config)?;
+                let state = ObserverState {
+                    w: JointVector::from(p.initial_w),
+                    z: JointVector::from(p.initial_z),
+                };
+                Ok(PassiveObserver::new(p.label.clone(), observer, state))
+            })
+            .collect::<Result<Vec<_>, SimError>>()?;
         Ok(ClosedLoopSetup {
             controller,
             data,
             plant,
             reference: self.reference,
+            passive,
             settings: LoopSettings {
                 duration_s: self.duration_s,
                 control_period_s: self.simulation.control_period_s,

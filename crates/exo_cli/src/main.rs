@@ -1,0 +1,183 @@
+//! `exofmu`: reproduces the simulations of section 4 of Zhang et al. (2020) and runs scenarios.
+//!
+//! `exofmu reproduce` runs every scenario in `models/scenarios/`, and writes per scenario a CSV time
+//! series, PNG figures equivalent to the paper's Figs 4-12 and the metrics, then a summary that
+//! puts each claim of the paper beside the measured value, and a step-size convergence study.
+
+mod convergence;
+mod csv_out;
+mod figures;
+mod load;
+mod plots;
+mod run;
+mod summary;
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
+use serde_json::json;
+
+#[derive(Parser)]
+#[command(name = "exofmu", version, about = "Fixed-time exoskeleton control: reproduce the paper, run scenarios")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run the paper's scenarios: CSV, figures, metrics, claims summary and convergence study.
+    Reproduce {
+        /// Folder of scenario files (every *.toml in it is run).
+        #[arg(long, default_value = "models/scenarios")]
+        scenarios: PathBuf,
+        /// Run only these scenario files instead of the folder (repeatable).
+        #[arg(long = "scenario")]
+        scenario_files: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Time between CSV rows (s); 0 writes every control period.
+        #[arg(long, default_value_t = 1e-3)]
+        csv_period_s: f64,
+        /// Skip the step-size convergence study.
+        #[arg(long)]
+        skip_convergence: bool,
+    },
+    /// Only the step-size convergence study of one scenario.
+    Convergence {
+        /// The scenario file.
+        #[arg(long)]
+        scenario: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
+}
+
+fn write_text(path: &Path, text: &str) -> Result<()> {
+    std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))
+}
+
+fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
+    let text = serde_json::to_string_pretty(value).context("serialising JSON")?;
+    write_text(path, &text)
+}
+
+fn convergence_outputs(loaded: &load::LoadedScenario, out: &Path) -> Result<convergence::ConvergenceStudy> {
+    let study = convergence::study(loaded)?;
+    write_text(&out.join("convergence.md"), &convergence::markdown(&study))?;
+    write_json(&out.join("convergence.json"), &json!(study))?;
+    Ok(study)
+}
+
+fn reproduce(files: &[PathBuf], out: &Path, csv_period_s: f64, skip_convergence: bool) -> Result<()> {
+    if !(csv_period_s.is_finite() && csv_period_s >= 0.0) {
+        anyhow::bail!("--csv-period-s must be a finite number ≥ 0, got {csv_period_s}");
+    }
+    // Load everything first, so that a bad file fails before any output is written.
+    let loaded: Vec<load::LoadedScenario> = files.iter().map(|f| load::load_scenario(f)).collect::<Result<_>>()?;
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let mut outcomes = Vec::new();
+    let mut runs_json = Vec::new();
+    for l in loaded {
+        let sc = l.scenario.clone();
+        let outcome = run::run(l)?;
+        let dir = out.join(&sc.id);
+        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        let stride = ((csv_period_s / sc.simulation.control_period_s).round() as usize).max(1);
+        csv_out::write(&dir.join("timeseries.csv"), &outcome.recording, stride)?;
+        let figures = figures::write_all(&dir, &outcome)?;
+        let real_time_factor = sc.duration_s / outcome.loop_wall_time_s;
+        let run_json = json!({
+            "id": sc.id,
+            "title": sc.title,
+            "file": outcome.loaded.path,
+            "control_period_s": sc.simulation.control_period_s,
+            "plant_substeps": sc.simulation.plant_substeps,
+            "duration_s": sc.duration_s,
+            "loop_wall_time_s": outcome.loop_wall_time_s,
+            "real_time_factor": real_time_factor,
+            "metrics": outcome.metrics,
+            "passive_observers": outcome.passive,
+            "ideal_tau_variation_nm_per_s": outcome.ideal_tau_variation_nm_per_s,
+            "bounds": outcome.bounds.map(|b| json!({
+                "epsilon": b.epsilon, "t_observer_s": b.t_observer, "t_reach_outer_s": b.t_reach_outer,
+                "t_reach_inner_s": b.t_reach_inner, "t_reach_s": b.t_reach, "t_sliding_s": b.t_sliding,
+                "t_total_eq48_s": b.t_total_eq48, "t_total_paper_s": b.t_total_paper,
+            })),
+        });
+        write_json(&dir.join("metrics.json"), &run_json)?;
+        println!(
+            "scenario {:<4} {:>7} steps in {:.3} s ({:.0}x real time) -> {} ({} figures)",
+            sc.id,
+            outcome.recording.samples.len() - 1,
+            outcome.loop_wall_time_s,
+            real_time_factor,
+            dir.display(),
+            figures.len()
+        );
+        runs_json.push(run_json);
+        outcomes.push(outcome);
+    }
+
+    let claims = summary::claims(&outcomes);
+    let convergence = match outcomes.iter().find(|o| o.loaded.scenario.id == "4.1") {
+        Some(o) if !skip_convergence => Some(convergence_outputs(&o.loaded, out)?),
+        _ => None,
+    };
+    let mut md = String::from(
+        "# Reproduction of Zhang et al. (2020), section 4\n\nEach claim of the paper beside the value measured \
+         by `exofmu reproduce`. Per-scenario CSV, figures and metrics are in the folders named after the \
+         scenario ids.\n\n## Claims\n\n",
+    );
+    md.push_str(&summary::markdown_table(&claims));
+    md.push_str("\n## Runs\n\n| scenario | title | T (s) | sub-steps | loop wall time (s) | real-time factor |\n|---|---|---|---|---|---|\n");
+    for r in &runs_json {
+        md.push_str(&format!(
+            "| {} | {} | {} | {} | {:.3} | {:.0} |\n",
+            r["id"].as_str().unwrap_or("?"),
+            r["title"].as_str().unwrap_or("?"),
+            r["control_period_s"],
+            r["plant_substeps"],
+            r["loop_wall_time_s"].as_f64().unwrap_or(f64::NAN),
+            r["real_time_factor"].as_f64().unwrap_or(f64::NAN)
+        ));
+    }
+    if let Some(c) = &convergence {
+        md.push_str(&format!(
+            "\nStep-size study: see `convergence.md` (largest converged control period: {}).\n",
+            c.largest_converged_period_s.map_or_else(|| "none".to_owned(), |t| format!("{t:e} s"))
+        ));
+    }
+    write_text(&out.join("summary.md"), &md)?;
+    write_json(&out.join("summary.json"), &json!({ "claims": claims, "runs": runs_json, "convergence": convergence }))?;
+    println!("summary -> {}", out.join("summary.md").display());
+    for c in &claims {
+        println!("  [{:?}] {} — {}", c.verdict, c.claim, c.measured);
+    }
+    Ok(())
+}
+
+fn main() -> Result<()> {
+    match Cli::parse().command {
+        Command::Reproduce {
+            scenarios,
+            scenario_files,
+            out,
+            csv_period_s,
+            skip_convergence,
+        } => {
+            let files = if scenario_files.is_empty() { load::scenario_files(&scenarios)? } else { scenario_files };
+            reproduce(&files, &out, csv_period_s, skip_convergence)
+        }
+        Command::Convergence { scenario, out } => {
+            let loaded = load::load_scenario(&scenario)?;
+            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+            let study = convergence_outputs(&loaded, &out)?;
+            print!("{}", convergence::markdown(&study));
+            Ok(())
+        }
+    }
+}
