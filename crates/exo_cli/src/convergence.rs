@@ -23,6 +23,10 @@ pub struct ConvergenceRow {
     pub peak_abs_tau_nm: f64,
     /// Largest chattering index (N·m/s).
     pub chattering_nm_per_s: f64,
+    /// Passive observers: (label, slowest joint's settling time of |d − v|).
+    pub passive_settle_s: Vec<(String, Option<f64>)>,
+    /// Passive observers: max |d − v| at t = 0.1 s.
+    pub passive_error_at_0_1s: Vec<f64>,
     /// Loop wall-clock time (s).
     pub wall_time_s: f64,
     /// Why the run failed, if it did.
@@ -50,6 +54,12 @@ fn row(loaded: &LoadedScenario, period: f64, substeps: u32) -> ConvergenceRow {
                 .try_fold(0.0_f64, |acc, v| v.map(|v| acc.max(v))),
             peak_abs_tau_nm: o.metrics.peak_abs_tau_nm.iter().copied().fold(0.0, f64::max),
             chattering_nm_per_s: o.metrics.chattering_nm_per_s.iter().copied().fold(0.0, f64::max),
+            passive_settle_s: o
+                .passive
+                .iter()
+                .map(|p| (p.label.clone(), worst(&p.convergence.settle_s)))
+                .collect(),
+            passive_error_at_0_1s: o.passive.iter().map(|p| p.error_at_0_1s_max).collect(),
             wall_time_s: o.loop_wall_time_s,
             error: None,
         },
@@ -61,6 +71,8 @@ fn row(loaded: &LoadedScenario, period: f64, substeps: u32) -> ConvergenceRow {
             rms_e1_rad: None,
             peak_abs_tau_nm: f64::NAN,
             chattering_nm_per_s: f64::NAN,
+            passive_settle_s: vec![],
+            passive_error_at_0_1s: vec![],
             wall_time_s: f64::NAN,
             error: Some(format!("{e:#}")),
         },
@@ -78,7 +90,8 @@ pub struct ConvergenceStudy {
     pub period_rows: Vec<ConvergenceRow>,
     /// Sub-steps 1, 2, 4 at the default period.
     pub substep_rows: Vec<ConvergenceRow>,
-    /// Largest period whose settling times are within 2 ms and RMS within 2 % of the finest run.
+    /// Largest period from which every finer run agrees with the finest: settling times within 2 ms,
+    /// RMS and passive-observer errors at 0.1 s within 2 %.
     pub largest_converged_period_s: Option<f64>,
 }
 
@@ -95,6 +108,12 @@ fn agrees(a: &ConvergenceRow, finest: &ConvergenceRow) -> bool {
             (Some(x), Some(y)) => (x - y).abs() <= 0.02 * y,
             _ => false,
         }
+        && a.passive_settle_s.len() == finest.passive_settle_s.len()
+        && a.passive_settle_s.iter().zip(&finest.passive_settle_s).all(|(x, y)| time_ok(x.1, y.1))
+        && a.passive_error_at_0_1s
+            .iter()
+            .zip(&finest.passive_error_at_0_1s)
+            .all(|(x, y)| (x - y).abs() <= 0.02 * y.abs())
 }
 
 /// Runs the study around the scenario's own period.
@@ -140,15 +159,21 @@ pub fn markdown(s: &ConvergenceStudy) -> String {
     );
     let table = |rows: &[ConvergenceRow]| {
         let mut t = String::from(
-            "| T (s) | sub-steps | settle, coarse tol (s) | settle, fine tol (s) | observer settle (s) | RMS e1 (rad) | peak abs τ (N·m) | chattering (N·m/s) | wall (s) |\n|---|---|---|---|---|---|---|---|---|\n",
+            "| T (s) | sub-steps | settle, coarse tol (s) | settle, fine tol (s) | observer settle (s) | RMS e1 (rad) | peak abs τ (N·m) | chattering (N·m/s) | passive observers: settle, max abs δ at 0.1 s | wall (s) |\n|---|---|---|---|---|---|---|---|---|---|\n",
         );
         for r in rows {
             if let Some(e) = &r.error {
-                t.push_str(&format!("| {:e} | {} | failed: {e} |||||||\n", r.control_period_s, r.plant_substeps));
+                t.push_str(&format!("| {:e} | {} | failed: {e} ||||||||\n", r.control_period_s, r.plant_substeps));
                 continue;
             }
+            let passive: Vec<String> = r
+                .passive_settle_s
+                .iter()
+                .zip(&r.passive_error_at_0_1s)
+                .map(|((label, t), e)| format!("{label}: {} s, {e:.3}", opt(*t, 4)))
+                .collect();
             t.push_str(&format!(
-                "| {:e} | {} | {} | {} | {} | {} | {:.1} | {:.0} | {:.3} |\n",
+                "| {:e} | {} | {} | {} | {} | {} | {:.1} | {:.0} | {} | {:.3} |\n",
                 r.control_period_s,
                 r.plant_substeps,
                 opt(r.tracking_settle_s.first().copied().flatten(), 4),
@@ -157,6 +182,7 @@ pub fn markdown(s: &ConvergenceStudy) -> String {
                 opt(r.rms_e1_rad, 6),
                 r.peak_abs_tau_nm,
                 r.chattering_nm_per_s,
+                if passive.is_empty() { "—".to_owned() } else { passive.join("; ") },
                 r.wall_time_s
             ));
         }

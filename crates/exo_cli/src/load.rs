@@ -74,6 +74,10 @@ pub fn load_scenario(path: &Path) -> Result<LoadedScenario> {
         Scenario::from_table(table).with_context(|| format!("scenario file {}", path.display()))?;
     let plant_constants = load_constants(&scenario.model.plant_constants, "plant_constants", path)?;
     let nominal_constants = load_constants(&scenario.model.nominal_constants, "nominal_constants", path)?;
+    // Build once to check the gains and observer tables, so that a bad file fails before any run.
+    scenario
+        .build(&plant_constants, &nominal_constants)
+        .with_context(|| format!("scenario file {}", path.display()))?;
     Ok(LoadedScenario {
         path: path.to_owned(),
         scenario,

@@ -123,10 +123,19 @@ fn reproduce(files: &[PathBuf], out: &Path, csv_period_s: f64, skip_convergence:
     }
 
     let claims = summary::claims(&outcomes);
-    let convergence = match outcomes.iter().find(|o| o.loaded.scenario.id == "4.1") {
-        Some(o) if !skip_convergence => Some(convergence_outputs(&o.loaded, out)?),
-        _ => None,
-    };
+    let mut convergence = Vec::new();
+    if !skip_convergence {
+        for o in &outcomes {
+            let study = convergence_outputs(&o.loaded, &out.join(&o.loaded.scenario.id))?;
+            println!(
+                "convergence {:<4} default T = {:e} s, largest converged T = {}",
+                study.scenario,
+                study.default_period_s,
+                study.largest_converged_period_s.map_or_else(|| "none".to_owned(), |t| format!("{t:e} s"))
+            );
+            convergence.push(study);
+        }
+    }
     let mut md = String::from(
         "# Reproduction of Zhang et al. (2020), section 4\n\nEach claim of the paper beside the value measured \
          by `exofmu reproduce`. Per-scenario CSV, figures and metrics are in the folders named after the \
@@ -145,11 +154,17 @@ fn reproduce(files: &[PathBuf], out: &Path, csv_period_s: f64, skip_convergence:
             r["real_time_factor"].as_f64().unwrap_or(f64::NAN)
         ));
     }
-    if let Some(c) = &convergence {
-        md.push_str(&format!(
-            "\nStep-size study: see `convergence.md` (largest converged control period: {}).\n",
-            c.largest_converged_period_s.map_or_else(|| "none".to_owned(), |t| format!("{t:e} s"))
-        ));
+    if !convergence.is_empty() {
+        md.push_str("\n## Step-size convergence\n\n| scenario | default T (s) | largest converged T (s) | details |\n|---|---|---|---|\n");
+        for c in &convergence {
+            md.push_str(&format!(
+                "| {} | {:e} | {} | `{}/convergence.md` |\n",
+                c.scenario,
+                c.default_period_s,
+                c.largest_converged_period_s.map_or_else(|| "none".to_owned(), |t| format!("{t:e}")),
+                c.scenario
+            ));
+        }
     }
     write_text(&out.join("summary.md"), &md)?;
     write_json(&out.join("summary.json"), &json!({ "claims": claims, "runs": runs_json, "convergence": convergence }))?;

@@ -1,0 +1,118 @@
+//! The main job end to end: `exofmu reproduce` on the repository's scenarios, and its error
+//! messages for bad input.
+
+#![allow(clippy::unwrap_used)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn exofmu(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_exofmu"))
+        .args(args)
+        .current_dir(repo())
+        .output()
+        .unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn reproduce_writes_csv_figures_and_a_summary_of_every_claim() {
+    let out = tempfile::tempdir().unwrap();
+    let o = exofmu(&["reproduce", "--out", out.path().to_str().unwrap()]);
+    assert!(o.status.success(), "reproduce failed: {}", stderr(&o));
+
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.path().join("summary.json")).unwrap()).unwrap();
+    let claims = summary["claims"].as_array().unwrap();
+    assert_eq!(claims.len(), 11, "6 claims of section 4.1 and 5 of section 4.2");
+    for c in claims {
+        let v = c["verdict"].as_str().unwrap();
+        assert!(["holds", "partly", "does_not_hold"].contains(&v), "{c}");
+        assert!(!c["measured"].as_str().unwrap().is_empty());
+    }
+    let bounds = claims.iter().find(|c| c["claim"].as_str().unwrap().starts_with("ε = 0.998")).unwrap();
+    assert_eq!(bounds["verdict"], "holds");
+    let md = std::fs::read_to_string(out.path().join("summary.md")).unwrap();
+    assert!(md.contains("| scenario | source | claim |") && md.contains("4.2"));
+
+    // CSV: t_s + 11 quantities × 5 joints, one row per millisecond over 10 s.
+    let csv = std::fs::read_to_string(out.path().join("4.1/timeseries.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header.len(), 1 + 11 * 5);
+    assert_eq!(header[0], "t_s");
+    assert!(header.contains(&"tau_nm_3") && header.contains(&"d_rad_per_s2_5"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 10_001);
+    assert!((rows.last().unwrap()[0] - 10.0).abs() < 1e-9);
+    assert!(rows.iter().all(|r| r.len() == header.len() && r.iter().all(|x| x.is_finite())));
+    // The CSV carries the same initial state as the scenario file.
+    assert_eq!(&rows[0][1..6], &[0.1, 0.2, 0.3, 0.4, 0.5]);
+
+    let csv42 = std::fs::read_to_string(out.path().join("4.2/timeseries.csv")).unwrap();
+    let header42 = csv42.lines().next().unwrap();
+    assert!(header42.contains("v_ftdo_rad_per_s2_1") && header42.contains("v_fto_rad_per_s2_5"));
+
+    for png in [
+        "4.1/fig04_joint1_tracking.png",
+        "4.1/fig08_joint5_tracking.png",
+        "4.1/fig09_control_torque.png",
+        "4.1/fig10_observer_error.png",
+        "4.1/fig11_tracking_error.png",
+        "4.2/fig12_observer_comparison.png",
+    ] {
+        let bytes = std::fs::read(out.path().join(png)).unwrap();
+        assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n") && bytes.len() > 10_000, "{png}");
+    }
+
+    let convergence: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.path().join("4.1/convergence.json")).unwrap()).unwrap();
+    assert_eq!(convergence["period_rows"].as_array().unwrap().len(), 6);
+    let converged = convergence["largest_converged_period_s"].as_f64().unwrap();
+    let default = convergence["default_period_s"].as_f64().unwrap();
+    assert!(converged >= default, "the default period {default} s must be one the study accepts ({converged} s)");
+}
+
+#[test]
+fn a_missing_scenario_file_is_named() {
+    let o = exofmu(&["reproduce", "--scenario", "models/scenarios/nope.toml", "--out", "/tmp/never"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("models/scenarios/nope.toml"), "{}", stderr(&o));
+}
+
+fn write_scenario(dir: &Path, body: &str) -> PathBuf {
+    let path = dir.join("bad.toml");
+    let base = repo().join("models/scenarios/4.1-fixed-time-tracking.toml");
+    std::fs::write(&path, format!("base = \"{}\"\n{body}", base.display())).unwrap();
+    path
+}
+
+#[test]
+fn a_bad_scenario_names_the_file_the_key_and_the_problem() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let cases = [
+        ("[controller]\nkone = 1.0\n", "kone"),
+        ("[simulation]\nplant_substeps = 0\n", "simulation.plant_substeps"),
+        ("[controller]\nn2 = 4\n", "controller.n2"),
+        ("[model]\nplant_constants = \"missing.toml\"\n", "model.plant_constants"),
+        ("duration_s = \"ten\"\n", "duration_s"),
+    ];
+    for (body, key) in cases {
+        let file = write_scenario(dir.path(), body);
+        let o = exofmu(&["reproduce", "--scenario", file.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        let err = stderr(&o);
+        assert!(!o.status.success(), "{body} was accepted");
+        assert!(err.contains("bad.toml") && err.contains(key), "for {body:?}: {err}");
+        assert!(!out.exists(), "nothing is written when an input is bad");
+    }
+}
