@@ -34,7 +34,9 @@ pub struct ConvergenceRow {
 }
 
 fn worst(values: &[Option<f64>]) -> Option<f64> {
-    values.iter().try_fold(0.0_f64, |acc, v| v.map(|v| acc.max(v)))
+    values
+        .iter()
+        .try_fold(0.0_f64, |acc, v| v.map(|v| acc.max(v)))
 }
 
 fn row(loaded: &LoadedScenario, period: f64, substeps: u32) -> ConvergenceRow {
@@ -52,8 +54,18 @@ fn row(loaded: &LoadedScenario, period: f64, substeps: u32) -> ConvergenceRow {
                 .rms_e1_after_settling_rad
                 .iter()
                 .try_fold(0.0_f64, |acc, v| v.map(|v| acc.max(v))),
-            peak_abs_tau_nm: o.metrics.peak_abs_tau_nm.iter().copied().fold(0.0, f64::max),
-            chattering_nm_per_s: o.metrics.chattering_nm_per_s.iter().copied().fold(0.0, f64::max),
+            peak_abs_tau_nm: o
+                .metrics
+                .peak_abs_tau_nm
+                .iter()
+                .copied()
+                .fold(0.0, f64::max),
+            chattering_nm_per_s: o
+                .metrics
+                .chattering_nm_per_s
+                .iter()
+                .copied()
+                .fold(0.0, f64::max),
             passive_settle_s: o
                 .passive
                 .iter()
@@ -102,14 +114,20 @@ fn agrees(a: &ConvergenceRow, finest: &ConvergenceRow) -> bool {
     };
     a.error.is_none()
         && a.tracking_settle_s.len() == finest.tracking_settle_s.len()
-        && a.tracking_settle_s.iter().zip(&finest.tracking_settle_s).all(|(x, y)| time_ok(*x, *y))
+        && a.tracking_settle_s
+            .iter()
+            .zip(&finest.tracking_settle_s)
+            .all(|(x, y)| time_ok(*x, *y))
         && time_ok(a.observer_settle_s, finest.observer_settle_s)
         && match (a.rms_e1_rad, finest.rms_e1_rad) {
             (Some(x), Some(y)) => (x - y).abs() <= 0.02 * y,
             _ => false,
         }
         && a.passive_settle_s.len() == finest.passive_settle_s.len()
-        && a.passive_settle_s.iter().zip(&finest.passive_settle_s).all(|(x, y)| time_ok(x.1, y.1))
+        && a.passive_settle_s
+            .iter()
+            .zip(&finest.passive_settle_s)
+            .all(|(x, y)| time_ok(x.1, y.1))
         && a.passive_error_at_0_1s
             .iter()
             .zip(&finest.passive_error_at_0_1s)
@@ -163,7 +181,10 @@ pub fn markdown(s: &ConvergenceStudy) -> String {
         );
         for r in rows {
             if let Some(e) = &r.error {
-                t.push_str(&format!("| {:e} | {} | failed: {e} ||||||||\n", r.control_period_s, r.plant_substeps));
+                t.push_str(&format!(
+                    "| {:e} | {} | failed: {e} ||||||||\n",
+                    r.control_period_s, r.plant_substeps
+                ));
                 continue;
             }
             let passive: Vec<String> = r
@@ -182,7 +203,11 @@ pub fn markdown(s: &ConvergenceStudy) -> String {
                 opt(r.rms_e1_rad, 6),
                 r.peak_abs_tau_nm,
                 r.chattering_nm_per_s,
-                if passive.is_empty() { "—".to_owned() } else { passive.join("; ") },
+                if passive.is_empty() {
+                    "—".to_owned()
+                } else {
+                    passive.join("; ")
+                },
                 r.wall_time_s
             ));
         }

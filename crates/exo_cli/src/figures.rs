@@ -27,9 +27,18 @@ fn series(
     }
 }
 
-fn per_joint(samples: &[Sample], t_max: f64, name: &str, f: impl Fn(usize, &Sample) -> JointVector) -> Vec<Series> {
+fn per_joint(
+    samples: &[Sample],
+    t_max: f64,
+    name: &str,
+    f: impl Fn(usize, &Sample) -> JointVector,
+) -> Vec<Series> {
     (0..N_JOINTS)
-        .map(|i| series(format!("{name}{}", i + 1), samples, t_max, |k, s| f(k, s)[i]))
+        .map(|i| {
+            series(format!("{name}{}", i + 1), samples, t_max, |k, s| {
+                f(k, s)[i]
+            })
+        })
         .collect()
 }
 
@@ -60,11 +69,20 @@ pub fn write_all(dir: &Path, outcome: &RunOutcome) -> Result<Vec<PathBuf>> {
         for i in 0..N_JOINTS {
             let mut reference = series(format!("x_d{}", i + 1), samples, t_end, |_, s| s.q_ref[i]);
             reference.dashed = true;
-            let measured = series(format!("x1{} = q{}", i + 1, i + 1), samples, t_end, |_, s| s.q[i]);
+            let measured = series(
+                format!("x1{} = q{}", i + 1, i + 1),
+                samples,
+                t_end,
+                |_, s| s.q[i],
+            );
             save(
                 &format!("fig{:02}_joint{}_tracking.png", 4 + i, i + 1),
                 vec![panel(
-                    format!("[{id}] Joint {} position tracking (paper Fig {})", i + 1, 4 + i),
+                    format!(
+                        "[{id}] Joint {} position tracking (paper Fig {})",
+                        i + 1,
+                        4 + i
+                    ),
                     "angle (rad)",
                     vec![measured, reference],
                 )],
@@ -116,7 +134,10 @@ pub fn write_all(dir: &Path, outcome: &RunOutcome) -> Result<Vec<PathBuf>> {
             .iter()
             .map(|trace| {
                 panel(
-                    format!("[{id}] {} estimate error d − v, first {window} s (paper Fig 12)", trace.label),
+                    format!(
+                        "[{id}] {} estimate error d − v, first {window} s (paper Fig 12)",
+                        trace.label
+                    ),
                     "d − v (rad/s²)",
                     per_joint(samples, window, "δ", |k, s| s.d - trace.v_o[k]),
                 )
@@ -129,7 +150,10 @@ pub fn write_all(dir: &Path, outcome: &RunOutcome) -> Result<Vec<PathBuf>> {
             .iter()
             .map(|trace| {
                 let mut p = panel(
-                    format!("[{id}] {} estimate error, |d − v| ≤ 10 rad/s² shown", trace.label),
+                    format!(
+                        "[{id}] {} estimate error, |d − v| ≤ 10 rad/s² shown",
+                        trace.label
+                    ),
                     "d − v (rad/s²)",
                     per_joint(samples, 1.0_f64.min(t_end), "δ", |k, s| {
                         (s.d - trace.v_o[k]).map(|x| x.clamp(-10.0, 10.0))

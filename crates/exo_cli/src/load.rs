@@ -35,12 +35,15 @@ fn anchor_paths(table: &mut toml::Table, dir: &Path) {
 
 fn load_table(path: &Path, depth: usize) -> Result<toml::Table> {
     if depth > MAX_BASE_DEPTH {
-        bail!("{}: `base` chain deeper than {MAX_BASE_DEPTH} files (a cycle?)", path.display());
+        bail!(
+            "{}: `base` chain deeper than {MAX_BASE_DEPTH} files (a cycle?)",
+            path.display()
+        );
     }
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read scenario file {}", path.display()))?;
-    let mut table: toml::Table =
-        toml::from_str(&text).with_context(|| format!("scenario file {}: invalid TOML", path.display()))?;
+    let mut table: toml::Table = toml::from_str(&text)
+        .with_context(|| format!("scenario file {}: invalid TOML", path.display()))?;
     let dir = path.parent().unwrap_or(Path::new("."));
     anchor_paths(&mut table, dir);
     match table.get("base") {
@@ -62,7 +65,10 @@ fn load_table(path: &Path, depth: usize) -> Result<toml::Table> {
 
 fn load_constants(path: &str, key: &str, scenario: &Path) -> Result<PaperConstants> {
     let text = std::fs::read_to_string(path).with_context(|| {
-        format!("scenario file {}: key `model.{key}`: cannot read {path}", scenario.display())
+        format!(
+            "scenario file {}: key `model.{key}`: cannot read {path}",
+            scenario.display()
+        )
     })?;
     PaperConstants::from_toml_str(&text).with_context(|| format!("constant file {path}"))
 }
@@ -73,7 +79,8 @@ pub fn load_scenario(path: &Path) -> Result<LoadedScenario> {
     let scenario =
         Scenario::from_table(table).with_context(|| format!("scenario file {}", path.display()))?;
     let plant_constants = load_constants(&scenario.model.plant_constants, "plant_constants", path)?;
-    let nominal_constants = load_constants(&scenario.model.nominal_constants, "nominal_constants", path)?;
+    let nominal_constants =
+        load_constants(&scenario.model.nominal_constants, "nominal_constants", path)?;
     // Build once to check the gains and observer tables, so that a bad file fails before any run.
     scenario
         .build(&plant_constants, &nominal_constants)

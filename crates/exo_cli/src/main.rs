@@ -19,7 +19,11 @@ use clap::{Parser, Subcommand};
 use serde_json::json;
 
 #[derive(Parser)]
-#[command(name = "exofmu", version, about = "Fixed-time exoskeleton control: reproduce the paper, run scenarios")]
+#[command(
+    name = "exofmu",
+    version,
+    about = "Fixed-time exoskeleton control: reproduce the paper, run scenarios"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -65,19 +69,30 @@ fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
     write_text(path, &text)
 }
 
-fn convergence_outputs(loaded: &load::LoadedScenario, out: &Path) -> Result<convergence::ConvergenceStudy> {
+fn convergence_outputs(
+    loaded: &load::LoadedScenario,
+    out: &Path,
+) -> Result<convergence::ConvergenceStudy> {
     let study = convergence::study(loaded)?;
     write_text(&out.join("convergence.md"), &convergence::markdown(&study))?;
     write_json(&out.join("convergence.json"), &json!(study))?;
     Ok(study)
 }
 
-fn reproduce(files: &[PathBuf], out: &Path, csv_period_s: f64, skip_convergence: bool) -> Result<()> {
+fn reproduce(
+    files: &[PathBuf],
+    out: &Path,
+    csv_period_s: f64,
+    skip_convergence: bool,
+) -> Result<()> {
     if !(csv_period_s.is_finite() && csv_period_s >= 0.0) {
         anyhow::bail!("--csv-period-s must be a finite number ≥ 0, got {csv_period_s}");
     }
     // Load everything first, so that a bad file fails before any output is written.
-    let loaded: Vec<load::LoadedScenario> = files.iter().map(|f| load::load_scenario(f)).collect::<Result<_>>()?;
+    let loaded: Vec<load::LoadedScenario> = files
+        .iter()
+        .map(|f| load::load_scenario(f))
+        .collect::<Result<_>>()?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let mut outcomes = Vec::new();
     let mut runs_json = Vec::new();
@@ -131,7 +146,9 @@ fn reproduce(files: &[PathBuf], out: &Path, csv_period_s: f64, skip_convergence:
                 "convergence {:<4} default T = {:e} s, largest converged T = {}",
                 study.scenario,
                 study.default_period_s,
-                study.largest_converged_period_s.map_or_else(|| "none".to_owned(), |t| format!("{t:e} s"))
+                study
+                    .largest_converged_period_s
+                    .map_or_else(|| "none".to_owned(), |t| format!("{t:e} s"))
             );
             convergence.push(study);
         }
@@ -161,13 +178,17 @@ fn reproduce(files: &[PathBuf], out: &Path, csv_period_s: f64, skip_convergence:
                 "| {} | {:e} | {} | `{}/convergence.md` |\n",
                 c.scenario,
                 c.default_period_s,
-                c.largest_converged_period_s.map_or_else(|| "none".to_owned(), |t| format!("{t:e}")),
+                c.largest_converged_period_s
+                    .map_or_else(|| "none".to_owned(), |t| format!("{t:e}")),
                 c.scenario
             ));
         }
     }
     write_text(&out.join("summary.md"), &md)?;
-    write_json(&out.join("summary.json"), &json!({ "claims": claims, "runs": runs_json, "convergence": convergence }))?;
+    write_json(
+        &out.join("summary.json"),
+        &json!({ "claims": claims, "runs": runs_json, "convergence": convergence }),
+    )?;
     println!("summary -> {}", out.join("summary.md").display());
     for c in &claims {
         println!("  [{:?}] {} — {}", c.verdict, c.claim, c.measured);
@@ -175,8 +196,18 @@ fn reproduce(files: &[PathBuf], out: &Path, csv_period_s: f64, skip_convergence:
     Ok(())
 }
 
-fn main() -> Result<()> {
-    match Cli::parse().command {
+fn main() -> std::process::ExitCode {
+    match run_command(Cli::parse().command) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run_command(command: Command) -> Result<()> {
+    match command {
         Command::Reproduce {
             scenarios,
             scenario_files,
@@ -184,7 +215,11 @@ fn main() -> Result<()> {
             csv_period_s,
             skip_convergence,
         } => {
-            let files = if scenario_files.is_empty() { load::scenario_files(&scenarios)? } else { scenario_files };
+            let files = if scenario_files.is_empty() {
+                load::scenario_files(&scenarios)?
+            } else {
+                scenario_files
+            };
             reproduce(&files, &out, csv_period_s, skip_convergence)
         }
         Command::Convergence { scenario, out } => {

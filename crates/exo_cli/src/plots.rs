@@ -46,8 +46,14 @@ fn decimate(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
     let stride = points.len().div_ceil(MAX_POINTS / 2);
     let mut out = Vec::with_capacity(MAX_POINTS + 2);
     for chunk in points.chunks(stride) {
-        let lo = chunk.iter().copied().fold(chunk[0], |a, b| if b.1 < a.1 { b } else { a });
-        let hi = chunk.iter().copied().fold(chunk[0], |a, b| if b.1 > a.1 { b } else { a });
+        let lo = chunk
+            .iter()
+            .copied()
+            .fold(chunk[0], |a, b| if b.1 < a.1 { b } else { a });
+        let hi = chunk
+            .iter()
+            .copied()
+            .fold(chunk[0], |a, b| if b.1 > a.1 { b } else { a });
         if lo.0 <= hi.0 {
             out.extend([lo, hi]);
         } else {
@@ -60,7 +66,9 @@ fn decimate(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
     if !lo.is_finite() {
         return (-1.0, 1.0);
     }
@@ -76,8 +84,11 @@ pub fn draw(path: &Path, panels: &[Panel]) -> Result<()> {
     root.fill(&WHITE).map_err(|e| fail(&e))?;
     let areas = root.split_evenly((panels.len(), 1));
     for (area, panel) in areas.iter().zip(panels) {
-        let series: Vec<(&Series, Vec<(f64, f64)>)> =
-            panel.series.iter().map(|s| (s, decimate(&s.points))).collect();
+        let series: Vec<(&Series, Vec<(f64, f64)>)> = panel
+            .series
+            .iter()
+            .map(|s| (s, decimate(&s.points)))
+            .collect();
         let (x0, x1) = range(series.iter().flat_map(|(_, p)| p.iter().map(|q| q.0)));
         let (y0, y1) = range(series.iter().flat_map(|(_, p)| p.iter().map(|q| q.1)));
         let mut chart = ChartBuilder::on(area)
@@ -104,9 +115,9 @@ pub fn draw(path: &Path, panels: &[Panel]) -> Result<()> {
                 chart.draw_series(LineSeries::new(points.iter().copied(), style))
             }
             .map_err(|e| fail(&e))?;
-            drawn
-                .label(&s.label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+            drawn.label(&s.label).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
         }
         chart
             .configure_series_labels()

@@ -61,7 +61,9 @@ pub fn run(loaded: LoadedScenario) -> Result<RunOutcome> {
     );
     let times: Vec<f64> = recording.samples.iter().map(|s| s.t_s).collect();
     let error_at = |trace: &exo_sim::PassiveTrace, t: f64| {
-        let k = times.partition_point(|&x| x < t - 1e-12).min(times.len() - 1);
+        let k = times
+            .partition_point(|&x| x < t - 1e-12)
+            .min(times.len() - 1);
         (recording.samples[k].d - trace.v_o[k]).amax()
     };
     let passive = recording

@@ -46,7 +46,9 @@ pub struct Claim {
 }
 
 fn worst(values: &[Option<f64>]) -> Option<f64> {
-    values.iter().try_fold(0.0_f64, |acc, v| v.map(|v| acc.max(v)))
+    values
+        .iter()
+        .try_fold(0.0_f64, |acc, v| v.map(|v| acc.max(v)))
 }
 
 fn fmt_time(t: Option<f64>) -> String {
@@ -57,7 +59,13 @@ fn argmax(values: &[f64]) -> usize {
     values
         .iter()
         .enumerate()
-        .fold((0, f64::NEG_INFINITY), |(bi, bv), (i, &v)| if v > bv { (i, v) } else { (bi, bv) })
+        .fold((0, f64::NEG_INFINITY), |(bi, bv), (i, &v)| {
+            if v > bv {
+                (i, v)
+            } else {
+                (bi, bv)
+            }
+        })
         .0
 }
 
@@ -183,15 +191,25 @@ fn claims_41(run: &RunOutcome, out: &mut Vec<Claim>) {
                 b.t_total_paper, b.t_total_eq48
             ),
             Verdict::Partly,
-            "the paper's 6.216 s is T_r + T_s: it leaves out the T_o that its own eq (48) adds".into(),
+            "the paper's 6.216 s is T_r + T_s: it leaves out the T_o that its own eq (48) adds"
+                .into(),
         ));
         out.push(claim(
             "§3, Theorem 1",
             "e1 reaches 0 within the fixed time T",
             format!("T = {:.3} s", b.t_total_eq48),
-            format!("slowest joint below {:e} rad from {}", tol(1), fmt_time(fine)),
-            if fine.is_some_and(|f| f <= b.t_total_eq48) { Verdict::Holds } else { Verdict::DoesNotHold },
-            "one initial condition only; a bound is only tested by a sweep over initial conditions".into(),
+            format!(
+                "slowest joint below {:e} rad from {}",
+                tol(1),
+                fmt_time(fine)
+            ),
+            if fine.is_some_and(|f| f <= b.t_total_eq48) {
+                Verdict::Holds
+            } else {
+                Verdict::DoesNotHold
+            },
+            "one initial condition only; a bound is only tested by a sweep over initial conditions"
+                .into(),
         ));
     }
 }
@@ -227,23 +245,44 @@ fn claims_42(run: &RunOutcome, out: &mut Vec<Claim>) {
         "the FTDO estimates the disturbance in less than 0.1 s",
         "< 0.1 s",
         describe(ftdo),
-        if ftdo_settle.is_some_and(|t| t < 0.1) { Verdict::Holds } else { Verdict::DoesNotHold },
+        if ftdo_settle.is_some_and(|t| t < 0.1) {
+            Verdict::Holds
+        } else {
+            Verdict::DoesNotHold
+        },
         "δ = d − v; from w(0) = ±200 the initial estimate error is of order 1e4 rad/s²".into(),
     ));
-    let over = ftdo.convergence.overshoot_fraction.iter().copied().fold(0.0, f64::max);
+    let over = ftdo
+        .convergence
+        .overshoot_fraction
+        .iter()
+        .copied()
+        .fold(0.0, f64::max);
     out.push(claim(
         "§4.2, Fig 12",
         "the FTDO does not over-estimate",
         "no overshoot",
-        format!("largest opposite-sign excursion = {:.2} % of |δ(0)|", 100.0 * over),
-        if over < 0.01 { Verdict::Holds } else { Verdict::DoesNotHold },
+        format!(
+            "largest opposite-sign excursion = {:.2} % of |δ(0)|",
+            100.0 * over
+        ),
+        if over < 0.01 {
+            Verdict::Holds
+        } else {
+            Verdict::DoesNotHold
+        },
         "overshoot = max of −sign(δ(0))·δ over the run, relative to |δ(0)|, per joint".into(),
     ));
     let crossings = &fto.convergence.first_crossing_s;
     // The joint with the largest initial error speaks for the figure's large-error curves.
     let lead = argmax(&fto.convergence.initial_abs);
     let per_joint: Vec<String> = crossings.iter().map(|t| fmt_time(*t)).collect();
-    let over_abs = fto.convergence.overshoot_abs.iter().copied().fold(0.0, f64::max);
+    let over_abs = fto
+        .convergence
+        .overshoot_abs
+        .iter()
+        .copied()
+        .fold(0.0, f64::max);
     let crosses = crossings.iter().any(Option::is_some) && over_abs > fto.convergence.tolerance;
     let lead_crossing = crossings[lead];
     out.push(claim(
@@ -273,7 +312,11 @@ fn claims_42(run: &RunOutcome, out: &mut Vec<Claim>) {
         "the FTO takes about 0.2 s in total",
         "≈ 0.2 s",
         describe(fto),
-        if fto_settle.is_some_and(|t| t <= 0.3) { Verdict::Holds } else { Verdict::DoesNotHold },
+        if fto_settle.is_some_and(|t| t <= 0.3) {
+            Verdict::Holds
+        } else {
+            Verdict::DoesNotHold
+        },
         "after its overshoot the FTO error decays slowly through the linear kf4 term".into(),
     ));
     out.push(claim(
@@ -284,7 +327,11 @@ fn claims_42(run: &RunOutcome, out: &mut Vec<Claim>) {
             "max|δ| at 0.1 s: FTDO {:.3}, FTO {:.3} rad/s²",
             ftdo.error_at_0_1s_max, fto.error_at_0_1s_max
         ),
-        if ftdo.error_at_0_1s_max < fto.error_at_0_1s_max { Verdict::Holds } else { Verdict::DoesNotHold },
+        if ftdo.error_at_0_1s_max < fto.error_at_0_1s_max {
+            Verdict::Holds
+        } else {
+            Verdict::DoesNotHold
+        },
         "from larger initial errors for the FTDO (its λ2 s‖s‖^(p−1) term makes v(0) larger)".into(),
     ));
 }

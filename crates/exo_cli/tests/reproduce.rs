@@ -29,15 +29,23 @@ fn reproduce_writes_csv_figures_and_a_summary_of_every_claim() {
     assert!(o.status.success(), "reproduce failed: {}", stderr(&o));
 
     let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.path().join("summary.json")).unwrap()).unwrap();
+        serde_json::from_str(&std::fs::read_to_string(out.path().join("summary.json")).unwrap())
+            .unwrap();
     let claims = summary["claims"].as_array().unwrap();
-    assert_eq!(claims.len(), 11, "6 claims of section 4.1 and 5 of section 4.2");
+    assert_eq!(
+        claims.len(),
+        11,
+        "6 claims of section 4.1 and 5 of section 4.2"
+    );
     for c in claims {
         let v = c["verdict"].as_str().unwrap();
         assert!(["holds", "partly", "does_not_hold"].contains(&v), "{c}");
         assert!(!c["measured"].as_str().unwrap().is_empty());
     }
-    let bounds = claims.iter().find(|c| c["claim"].as_str().unwrap().starts_with("ε = 0.998")).unwrap();
+    let bounds = claims
+        .iter()
+        .find(|c| c["claim"].as_str().unwrap().starts_with("ε = 0.998"))
+        .unwrap();
     assert_eq!(bounds["verdict"], "holds");
     let md = std::fs::read_to_string(out.path().join("summary.md")).unwrap();
     assert!(md.contains("| scenario | source | claim |") && md.contains("4.2"));
@@ -54,7 +62,9 @@ fn reproduce_writes_csv_figures_and_a_summary_of_every_claim() {
         .collect();
     assert_eq!(rows.len(), 10_001);
     assert!((rows.last().unwrap()[0] - 10.0).abs() < 1e-9);
-    assert!(rows.iter().all(|r| r.len() == header.len() && r.iter().all(|x| x.is_finite())));
+    assert!(rows
+        .iter()
+        .all(|r| r.len() == header.len() && r.iter().all(|x| x.is_finite())));
     // The CSV carries the same initial state as the scenario file.
     assert_eq!(&rows[0][1..6], &[0.1, 0.2, 0.3, 0.4, 0.5]);
 
@@ -71,22 +81,40 @@ fn reproduce_writes_csv_figures_and_a_summary_of_every_claim() {
         "4.2/fig12_observer_comparison.png",
     ] {
         let bytes = std::fs::read(out.path().join(png)).unwrap();
-        assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n") && bytes.len() > 10_000, "{png}");
+        assert!(
+            bytes.starts_with(b"\x89PNG\r\n\x1a\n") && bytes.len() > 10_000,
+            "{png}"
+        );
     }
 
-    let convergence: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.path().join("4.1/convergence.json")).unwrap()).unwrap();
+    let convergence: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.path().join("4.1/convergence.json")).unwrap(),
+    )
+    .unwrap();
     assert_eq!(convergence["period_rows"].as_array().unwrap().len(), 6);
     let converged = convergence["largest_converged_period_s"].as_f64().unwrap();
     let default = convergence["default_period_s"].as_f64().unwrap();
-    assert!(converged >= default, "the default period {default} s must be one the study accepts ({converged} s)");
+    assert!(
+        converged >= default,
+        "the default period {default} s must be one the study accepts ({converged} s)"
+    );
 }
 
 #[test]
 fn a_missing_scenario_file_is_named() {
-    let o = exofmu(&["reproduce", "--scenario", "models/scenarios/nope.toml", "--out", "/tmp/never"]);
+    let o = exofmu(&[
+        "reproduce",
+        "--scenario",
+        "models/scenarios/nope.toml",
+        "--out",
+        "/tmp/never",
+    ]);
     assert!(!o.status.success());
-    assert!(stderr(&o).contains("models/scenarios/nope.toml"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("models/scenarios/nope.toml"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 fn write_scenario(dir: &Path, body: &str) -> PathBuf {
@@ -102,17 +130,32 @@ fn a_bad_scenario_names_the_file_the_key_and_the_problem() {
     let out = dir.path().join("out");
     let cases = [
         ("[controller]\nkone = 1.0\n", "kone"),
-        ("[simulation]\nplant_substeps = 0\n", "simulation.plant_substeps"),
+        (
+            "[simulation]\nplant_substeps = 0\n",
+            "simulation.plant_substeps",
+        ),
         ("[controller]\nn2 = 4\n", "controller.n2"),
-        ("[model]\nplant_constants = \"missing.toml\"\n", "model.plant_constants"),
+        (
+            "[model]\nplant_constants = \"missing.toml\"\n",
+            "model.plant_constants",
+        ),
         ("duration_s = \"ten\"\n", "duration_s"),
     ];
     for (body, key) in cases {
         let file = write_scenario(dir.path(), body);
-        let o = exofmu(&["reproduce", "--scenario", file.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        let o = exofmu(&[
+            "reproduce",
+            "--scenario",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
         let err = stderr(&o);
         assert!(!o.status.success(), "{body} was accepted");
-        assert!(err.contains("bad.toml") && err.contains(key), "for {body:?}: {err}");
+        assert!(
+            err.contains("bad.toml") && err.contains(key),
+            "for {body:?}: {err}"
+        );
         assert!(!out.exists(), "nothing is written when an input is bad");
     }
 }

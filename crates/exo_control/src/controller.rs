@@ -10,29 +10,30 @@ use exo_model::{ArmDynamics, ArmState, JointVector};
 
 use crate::gains::NtsmcGains;
 use crate::observer::{DisturbanceObserver, ObserverState};
-use crate::power::{sgn, OddRootPower};
+use crate::power::{sgn, OddRoot};
 use crate::reference::ReferenceSample;
 use crate::ControlError;
 
-/// The exponents of eqs (19) and (21), each a real odd-root power.
+/// The roots behind every power of eqs (19) and (21), and the constant ratios.
+///
+/// Each base (e1, e2, s and the bracket (a s^(m2/n2) + b s^(m3/n3))) needs one root of degree n1,
+/// n2, n3 or m1; every exponent is then an integer power of that root.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Exponents {
-    /// e2^(m1/n1)
-    m1_n1: OddRootPower,
-    /// e1^(m2/n2), also s^(m2/n2)
-    m2_n2: OddRootPower,
-    /// e1^(m3/n3), also s^(m3/n3)
-    m3_n3: OddRootPower,
-    /// e1^(m2/n2 − 1) ≥ 0
-    m2_n2_minus_1: OddRootPower,
-    /// e1^(m3/n3 − 1) ≥ 0
-    m3_n3_minus_1: OddRootPower,
-    /// e2^(2 − m1/n1), sign-keeping
-    two_minus_m1_n1: OddRootPower,
-    /// e2^(m1/n1 − 1) ≥ 0, the argument of φ
-    m1_n1_minus_1: OddRootPower,
-    /// (a s^(m2/n2) + b s^(m3/n3))^(n1/m1), sign-keeping
-    n1_m1: OddRootPower,
+struct Roots {
+    /// Degree n1: powers of e2.
+    n1: OddRoot,
+    /// Degree n2: powers m2/n2 of e1 and s.
+    n2: OddRoot,
+    /// Degree n3: powers m3/n3 of e1 and s.
+    n3: OddRoot,
+    /// Degree m1: the outer power n1/m1.
+    m1: OddRoot,
+    /// n1/m1.
+    n1_over_m1: f64,
+    /// m2/n2.
+    m2_over_n2: f64,
+    /// m3/n3.
+    m3_over_n3: f64,
 }
 
 /// The fixed-time controller: nominal model, NTSMC gains and the observer that feeds it.
@@ -41,7 +42,7 @@ pub struct FixedTimeController<A> {
     nominal: A,
     gains: NtsmcGains,
     observer: DisturbanceObserver,
-    exponents: Exponents,
+    roots: Roots,
 }
 
 /// Observer state and the last step's outputs.
@@ -115,21 +116,20 @@ impl<A: ArmDynamics> FixedTimeController<A> {
     ) -> Result<Self, ControlError> {
         gains.validate()?;
         let g = &gains;
-        let exponents = Exponents {
-            m1_n1: OddRootPower::new(g.m1, g.n1)?,
-            m2_n2: OddRootPower::new(g.m2, g.n2)?,
-            m3_n3: OddRootPower::new(g.m3, g.n3)?,
-            m2_n2_minus_1: OddRootPower::new(g.m2 - g.n2, g.n2)?,
-            m3_n3_minus_1: OddRootPower::new(g.m3 - g.n3, g.n3)?,
-            two_minus_m1_n1: OddRootPower::new(2 * g.n1 - g.m1, g.n1)?,
-            m1_n1_minus_1: OddRootPower::new(g.m1 - g.n1, g.n1)?,
-            n1_m1: OddRootPower::new(g.n1, g.m1)?,
+        let roots = Roots {
+            n1: OddRoot::new(g.n1)?,
+            n2: OddRoot::new(g.n2)?,
+            n3: OddRoot::new(g.n3)?,
+            m1: OddRoot::new(g.m1)?,
+            n1_over_m1: g.n1 as f64 / g.m1 as f64,
+            m2_over_n2: g.m2 as f64 / g.n2 as f64,
+            m3_over_n3: g.m3 as f64 / g.n3 as f64,
         };
         Ok(Self {
             nominal,
             gains,
             observer,
-            exponents,
+            roots,
         })
     }
 
@@ -150,34 +150,46 @@ impl<A: ArmDynamics> FixedTimeController<A> {
 
     /// s = e2^(m1/n1) + a e1^(m2/n2) + b e1^(m3/n3), element-wise (eq 19).
     pub fn sliding_variable(&self, e1: &JointVector, e2: &JointVector) -> JointVector {
-        let (x, g) = (&self.exponents, &self.gains);
-        JointVector::from_fn(|i, _| {
-            x.m1_n1.apply(e2[i]) + g.a * x.m2_n2.apply(e1[i]) + g.b * x.m3_n3.apply(e1[i])
-        })
+        self.sliding_law(e1, e2).0
     }
 
-    /// The feedback part of eq (21), without M⁻¹(C x2 + G) + ẍ_d − v_o:
+    /// The sliding variable s (eq 19) and the feedback part of eq (21), i.e. u without
+    /// M⁻¹(C x2 + G) + ẍ_d − v_o:
     /// −(n1/m1)(a (m2/n2) e1^(m2/n2−1) + b (m3/n3) e1^(m3/n3−1)) e2^(2−m1/n1)
     /// −(n1/m1) φ(e2^(m1/n1−1)) e2^(1−m1/n1) (a s^(m2/n2) + b s^(m3/n3))^(n1/m1) − k1 sgn s.
-    pub fn sliding_feedback(
-        &self,
-        e1: &JointVector,
-        e2: &JointVector,
-        s: &JointVector,
-    ) -> JointVector {
-        let (x, g) = (&self.exponents, &self.gains);
-        let n1_over_m1 = g.n1 as f64 / g.m1 as f64;
-        let (m2_n2, m3_n3) = (x.m2_n2.exponent(), x.m3_n3.exponent());
-        JointVector::from_fn(|i, _| {
-            let surface_rate = g.a * m2_n2 * x.m2_n2_minus_1.apply(e1[i])
-                + g.b * m3_n3 * x.m3_n3_minus_1.apply(e1[i]);
-            let cancel = n1_over_m1 * surface_rate * x.two_minus_m1_n1.apply(e2[i]);
-            let reach = n1_over_m1
-                * phi_over_argument(x.m1_n1_minus_1.apply(e2[i]), g.eta)
-                * x.n1_m1
-                    .apply(g.a * x.m2_n2.apply(s[i]) + g.b * x.m3_n3.apply(s[i]));
-            -cancel - reach - g.k1 * sgn(s[i])
-        })
+    pub fn sliding_law(&self, e1: &JointVector, e2: &JointVector) -> (JointVector, JointVector) {
+        let mut s = JointVector::zeros();
+        let mut feedback = JointVector::zeros();
+        for i in 0..e1.len() {
+            (s[i], feedback[i]) = self.joint_law(e1[i], e2[i]);
+        }
+        (s, feedback)
+    }
+
+    #[inline]
+    fn joint_law(&self, e1: f64, e2: f64) -> (f64, f64) {
+        let (g, r) = (&self.gains, &self.roots);
+        let pow = OddRoot::power;
+        let root_e2 = r.n1.root(e2);
+        let root2_e1 = r.n2.root(e1);
+        let root3_e1 = if g.n3 == g.n2 {
+            root2_e1
+        } else {
+            r.n3.root(e1)
+        };
+        let s =
+            pow(e2, root_e2, g.m1) + g.a * pow(e1, root2_e1, g.m2) + g.b * pow(e1, root3_e1, g.m3);
+
+        let surface_rate = g.a * r.m2_over_n2 * pow(e1, root2_e1, g.m2 - g.n2)
+            + g.b * r.m3_over_n3 * pow(e1, root3_e1, g.m3 - g.n3);
+        let cancel = r.n1_over_m1 * surface_rate * pow(e2, root_e2, 2 * g.n1 - g.m1);
+
+        let root2_s = r.n2.root(s);
+        let root3_s = if g.n3 == g.n2 { root2_s } else { r.n3.root(s) };
+        let bracket = g.a * pow(s, root2_s, g.m2) + g.b * pow(s, root3_s, g.m3);
+        let outer = pow(bracket, r.m1.root(bracket), g.n1);
+        let reach = r.n1_over_m1 * phi_over_argument(pow(e2, root_e2, g.m1 - g.n1), g.eta) * outer;
+        (s, -cancel - reach - g.k1 * sgn(s))
     }
 
     /// One control period: computes τ from the measured state and the reference, then advances
@@ -209,15 +221,20 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         data.e1 = measured.q - reference.q;
         data.e2 = measured.qd - reference.qd;
         (data.s_o, data.v_o) = self.observer.output(&data.observer, &data.e2);
-        data.s = self.sliding_variable(&data.e1, &data.e2);
-        data.u =
-            drift + reference.qdd - data.v_o + self.sliding_feedback(&data.e1, &data.e2, &data.s);
+        let (s, feedback) = self.sliding_law(&data.e1, &data.e2);
+        data.s = s;
+        data.u = drift + reference.qdd - data.v_o + feedback;
         data.tau = terms.mass * data.u;
         check_finite("tau", &data.tau)?;
 
         data.e2_rate_model = data.u - drift - reference.qdd;
-        self.observer
-            .advance(&mut data.observer, &data.s_o, &data.v_o, &data.e2_rate_model, dt_s);
+        self.observer.advance(
+            &mut data.observer,
+            &data.s_o,
+            &data.v_o,
+            &data.e2_rate_model,
+            dt_s,
+        );
         data.steps += 1;
         Ok(data.tau)
     }

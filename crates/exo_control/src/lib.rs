@@ -33,7 +33,7 @@ pub use bounds::FixedTimeBounds;
 pub use controller::{phi_over_argument, ControllerData, FixedTimeController};
 pub use gains::{FtdoGains, FtoGains, NtsmcGains};
 pub use observer::{DisturbanceObserver, ObserverConfig, ObserverKind, ObserverState};
-pub use power::{sgn, OddRootPower};
+pub use power::{sgn, OddRoot, OddRootPower};
 pub use reference::{ReferenceSample, SinusoidReference};
 
 /// Everything that can go wrong in this crate.

@@ -44,9 +44,12 @@ impl SinusoidReference {
     /// The reference and its first two derivatives at time `t` (s).
     pub fn sample(&self, t: f64) -> ReferenceSample {
         let (a, w) = (self.amplitude_rad, self.angular_frequency_rad_per_s);
+        // Two sin_cos calls: the joint angles ωt + iφ follow by rotating through φ, joint by joint.
+        let (mut s, mut c) = (w * t).sin_cos();
+        let (sp, cp) = self.phase_step_rad.sin_cos();
         let mut out = ReferenceSample::default();
         for i in 0..N_JOINTS {
-            let (s, c) = (w * t + (i + 1) as f64 * self.phase_step_rad).sin_cos();
+            (s, c) = (s * cp + c * sp, c * cp - s * sp);
             out.q[i] = self.offset_rad + a * s;
             out.qd[i] = a * w * c;
             out.qdd[i] = -a * w * w * s;

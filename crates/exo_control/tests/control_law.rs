@@ -87,8 +87,7 @@ fn phi_factor_has_no_singularity_at_zero_velocity_error() {
     for e2 in [0.0, 1e-300, -1e-300] {
         let e1 = JointVector::new(0.3, -0.2, 1e-3, -1e-6, 0.0);
         let e2v = JointVector::repeat(e2);
-        let s = controller.sliding_variable(&e1, &e2v);
-        let fb = controller.sliding_feedback(&e1, &e2v, &s);
+        let (_, fb) = controller.sliding_law(&e1, &e2v);
         assert!(
             fb.iter().all(|v| v.is_finite()),
             "feedback {fb} at e2 = {e2:e}"
@@ -127,8 +126,8 @@ fn control_law_produces_the_reaching_law_of_eq_24() {
         let mag = 10f64.powf(rng.random_range(-4.0..1.0));
         let e1 = JointVector::from_fn(|_, _| rng.random_range(-1.0..1.0) * mag);
         let e2 = JointVector::from_fn(|_, _| rng.random_range(-1.0..1.0) * mag);
-        let s = c.sliding_variable(&e1, &e2);
-        let e2_dot = c.sliding_feedback(&e1, &e2, &s);
+        let (s, e2_dot) = c.sliding_law(&e1, &e2);
+        assert_eq!(s, c.sliding_variable(&e1, &e2));
         for i in 0..5 {
             // eq (23)
             let s_dot = 5.0 / 3.0 * pw(2, 3).apply(e2[i]) * e2_dot[i]
@@ -373,4 +372,39 @@ fn torque_is_mass_matrix_times_control_acceleration() {
         (tau - (t.velocity_torque + t.gravity)).amax() < 1e-10,
         "τ = {tau}"
     );
+}
+
+#[test]
+fn reference_matches_its_closed_form() {
+    let r = exo_control::SinusoidReference::paper();
+    for t in [0.0, 0.3, 7.9, 123.4] {
+        let x = r.sample(t);
+        for i in 0..5 {
+            let phase = t + (i + 1) as f64 * std::f64::consts::PI / 5.0;
+            assert!((x.q[i] - phase.sin()).abs() < 1e-12);
+            assert!((x.qd[i] - phase.cos()).abs() < 1e-12);
+            assert!((x.qdd[i] + phase.sin()).abs() < 1e-12);
+        }
+    }
+}
+
+#[test]
+fn shared_roots_give_the_same_powers_as_the_direct_form() {
+    let mut rng = Pcg64::seed_from_u64(13);
+    for den in [1, 3, 5, 7, 9] {
+        let root = exo_control::OddRoot::new(den).unwrap();
+        for _ in 0..1000 {
+            let x = rng.random_range(-1.0..1.0) * 10f64.powf(rng.random_range(-12.0..4.0));
+            let r = root.root(x);
+            for k in 0..=10 {
+                let direct = OddRootPower::new(k, den).unwrap().apply(x);
+                let shared = exo_control::OddRoot::power(x, r, k);
+                assert!(
+                    (direct - shared).abs() <= 1e-13 * direct.abs().max(1e-300),
+                    "x = {x:e}, {k}/{den}: {direct:e} vs {shared:e}"
+                );
+            }
+        }
+        assert_eq!(root.root(0.0), 0.0);
+    }
 }

@@ -2,8 +2,8 @@
 
 use serde::Deserialize;
 
-use crate::{ArmDynamics, DynamicsTerms, JointMatrix, JointVector, PaperArm, PaperConstants};
 use crate::PrintedAppendixArm;
+use crate::{ArmDynamics, DynamicsTerms, JointMatrix, JointVector, PaperArm, PaperConstants};
 
 /// Which reading of the appendix to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]

@@ -4,7 +4,7 @@
 use exo_control::{
     ControllerData, DisturbanceObserver, FixedTimeController, ObserverState, SinusoidReference,
 };
-use exo_model::{forward_dynamics, ArmDynamics, ArmState, JointVector};
+use exo_model::{ArmDynamics, ArmState, JointVector};
 
 use crate::plant::Plant;
 use crate::SimError;
@@ -58,7 +58,11 @@ pub struct PassiveObserver {
 
 impl PassiveObserver {
     /// A passive observer starting at `state`.
-    pub fn new(label: impl Into<String>, observer: DisturbanceObserver, state: ObserverState) -> Self {
+    pub fn new(
+        label: impl Into<String>,
+        observer: DisturbanceObserver,
+        state: ObserverState,
+    ) -> Self {
         Self {
             label: label.into(),
             observer,
@@ -112,7 +116,7 @@ fn check_state(state: &ArmState, time_s: f64, settings: &LoopSettings) -> Result
         ("q", &state.q, settings.max_abs_q_rad),
         ("qd", &state.qd, settings.max_abs_qd_rad_per_s),
     ] {
-        if let Some(joint) = v.iter().position(|x| !(x.abs() <= limit)) {
+        if let Some(joint) = v.iter().position(|x| x.is_nan() || x.abs() > limit) {
             return Err(SimError::Diverged {
                 time_s,
                 joint: joint + 1,
@@ -150,32 +154,33 @@ where
         let desired = reference.sample(t);
         let tau = controller
             .step(data, &state, &desired, dt)
-            .map_err(|source| SimError::Controller { time_s: t, source })?;
-        let nominal_qdd = forward_dynamics(controller.nominal(), &state.q, &state.qd, &tau)
-            .map_err(|source| SimError::Plant { time_s: t, source })?;
+            .map_err(|reason| SimError::Controller { time_s: t, reason })?;
+        // The nominal model's acceleration under τ = M̂ u is u − M̂⁻¹(Ĉ q̇ + Ĝ) = ė2_model + ẍ_d.
+        let nominal_qdd = data.e2_rate_model + desired.qdd;
         let d = plant.acceleration(&tau)? - nominal_qdd;
         for p in passive.iter_mut() {
             (p.s_o, p.v_o) = p.observer.output(&p.state, &data.e2);
         }
         sink(
             &Sample {
-            t_s: t,
-            q: state.q,
-            qd: state.qd,
-            q_ref: desired.q,
-            qd_ref: desired.qd,
-            e1: data.e1,
-            e2: data.e2,
-            tau,
-            v_o: data.v_o,
-            d,
-            s: data.s,
-            s_o: data.s_o,
+                t_s: t,
+                q: state.q,
+                qd: state.qd,
+                q_ref: desired.q,
+                qd_ref: desired.qd,
+                e1: data.e1,
+                e2: data.e2,
+                tau,
+                v_o: data.v_o,
+                d,
+                s: data.s,
+                s_o: data.s_o,
             },
             passive,
         );
         for p in passive.iter_mut() {
-            p.observer.advance(&mut p.state, &p.s_o, &p.v_o, &data.e2_rate_model, dt);
+            p.observer
+                .advance(&mut p.state, &p.s_o, &p.v_o, &data.e2_rate_model, dt);
         }
         if k < steps {
             plant.step(&tau, dt)?;
@@ -205,11 +210,19 @@ pub fn run_closed_loop<A: ArmDynamics, P: Plant>(
             })
             .collect(),
     };
-    run_closed_loop_with(controller, data, plant, reference, passive, settings, |s, ps| {
-        recording.samples.push(*s);
-        for (trace, p) in recording.passive.iter_mut().zip(ps) {
-            trace.v_o.push(p.v_o);
-        }
-    })?;
+    run_closed_loop_with(
+        controller,
+        data,
+        plant,
+        reference,
+        passive,
+        settings,
+        |s, ps| {
+            recording.samples.push(*s);
+            for (trace, p) in recording.passive.iter_mut().zip(ps) {
+                trace.v_o.push(p.v_o);
+            }
+        },
+    )?;
     Ok(recording)
 }

@@ -32,8 +32,8 @@ pub use metrics::{
 };
 pub use plant::{AnalyticPlant, Plant};
 pub use scenario::{
-    merge_toml, ClosedLoopSetup, InitialState, MetricsConfig, ModelConfig,
-    PassiveObserverConfig, Scenario, SimulationConfig,
+    merge_toml, ClosedLoopSetup, InitialState, MetricsConfig, ModelConfig, PassiveObserverConfig,
+    Scenario, SimulationConfig,
 };
 
 /// Everything that can go wrong in a simulation.
@@ -54,26 +54,26 @@ pub enum SimError {
         limit: f64,
     },
     /// The controller rejected its input or produced a non-finite torque.
-    #[error("controller failed at t = {time_s:.6} s: {source}")]
+    #[error("controller failed at t = {time_s:.6} s: {reason}")]
     Controller {
         /// When (s).
         time_s: f64,
         /// Why.
-        source: exo_control::ControlError,
+        reason: exo_control::ControlError,
     },
     /// The plant model failed.
-    #[error("plant failed at t = {time_s:.6} s: {source}")]
+    #[error("plant failed at t = {time_s:.6} s: {reason}")]
     Plant {
         /// When (s).
         time_s: f64,
         /// Why.
-        source: exo_model::ModelError,
+        reason: exo_model::ModelError,
     },
     /// The scenario's gains break one of the paper's conditions.
-    #[error("scenario: {source}")]
+    #[error("scenario: {reason}")]
     Config {
         /// The violated condition.
-        source: exo_control::ControlError,
+        reason: exo_control::ControlError,
     },
     /// A scenario value breaks a rule.
     #[error("scenario key `{key}`: {rule}")]

@@ -9,11 +9,15 @@ use serde::Serialize;
 use crate::closed_loop::Sample;
 
 /// The first time after which |x(t)| stays below `tolerance`; `None` if it is above at the end.
-pub fn settling_time(times: &[f64], values: impl Iterator<Item = f64>, tolerance: f64) -> Option<f64> {
+pub fn settling_time(
+    times: &[f64],
+    values: impl Iterator<Item = f64>,
+    tolerance: f64,
+) -> Option<f64> {
     let mut last_above: Option<usize> = None;
     let mut n = 0;
     for (k, v) in values.enumerate() {
-        if !(v.abs() < tolerance) {
+        if v.is_nan() || v.abs() >= tolerance {
             last_above = Some(k);
         }
         n = k + 1;
@@ -92,7 +96,9 @@ impl ObserverConvergence {
                 let opposite = series().map(|x| -x * d0.signum()).fold(0.0, f64::max);
                 out.overshoot_abs[i] = opposite;
                 out.overshoot_fraction[i] = opposite / d0.abs();
-                out.first_crossing_s[i] = series().position(|x| x * d0.signum() < 0.0).map(|k| times[k]);
+                out.first_crossing_s[i] = series()
+                    .position(|x| x * d0.signum() < 0.0)
+                    .map(|k| times[k]);
             }
         }
         out
@@ -152,17 +158,27 @@ fn joint<'a>(
 
 impl RunMetrics {
     /// Computes every metric from the samples of one run.
-    pub fn compute(samples: &[Sample], tracking_tolerances_rad: &[f64], observer_tolerance: f64) -> Self {
+    pub fn compute(
+        samples: &[Sample],
+        tracking_tolerances_rad: &[f64],
+        observer_tolerance: f64,
+    ) -> Self {
         let times: Vec<f64> = samples.iter().map(|s| s.t_s).collect();
         let tracking: Vec<SettlingTimes> = tracking_tolerances_rad
             .iter()
             .map(|&tol| SettlingTimes {
                 tolerance: tol,
-                per_joint_s: std::array::from_fn(|i| settling_time(&times, joint(samples, |s| s.e1, i), tol)),
+                per_joint_s: std::array::from_fn(|i| {
+                    settling_time(&times, joint(samples, |s| s.e1, i), tol)
+                }),
             })
             .collect();
 
-        let observer = ObserverConvergence::compute(&times, |k| samples[k].d - samples[k].v_o, observer_tolerance);
+        let observer = ObserverConvergence::compute(
+            &times,
+            |k| samples[k].d - samples[k].v_o,
+            observer_tolerance,
+        );
 
         let mut peak_abs_tau_nm = [0.0; N_JOINTS];
         let mut peak_tau_time_s = [0.0; N_JOINTS];
@@ -180,7 +196,9 @@ impl RunMetrics {
             let (sum, n) = samples
                 .iter()
                 .filter(|s| s.t_s >= start)
-                .fold((0.0, 0usize), |(sum, n), s| (sum + s.e1[i] * s.e1[i], n + 1));
+                .fold((0.0, 0usize), |(sum, n), s| {
+                    (sum + s.e1[i] * s.e1[i], n + 1)
+                });
             (n > 0).then(|| (sum / n as f64).sqrt())
         });
 
@@ -190,10 +208,11 @@ impl RunMetrics {
             let second_half: Vec<&Sample> = samples.iter().filter(|s| s.t_s >= half).collect();
             let span = last.t_s - half;
             if span > 0.0 {
-                for i in 0..N_JOINTS {
-                    let tv: f64 = second_half.windows(2).map(|w| (w[1].tau[i] - w[0].tau[i]).abs()).sum();
-                    chattering_nm_per_s[i] = tv / span;
-                }
+                let tv: JointVector = second_half
+                    .windows(2)
+                    .map(|w| (w[1].tau - w[0].tau).abs())
+                    .sum();
+                chattering_nm_per_s = (tv / span).into();
             }
         }
 

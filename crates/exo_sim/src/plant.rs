@@ -51,9 +51,16 @@ impl<A: ArmDynamics> AnalyticPlant<A> {
     }
 
     #[inline]
-    fn qdd(&self, t: f64, q: &JointVector, qd: &JointVector, tau: &JointVector) -> Result<JointVector, SimError> {
+    fn qdd(
+        &self,
+        t: f64,
+        q: &JointVector,
+        qd: &JointVector,
+        tau: &JointVector,
+    ) -> Result<JointVector, SimError> {
         let net = tau - self.load.torque(t, q, qd);
-        forward_dynamics(&self.arm, q, qd, &net).map_err(|source| SimError::Plant { time_s: t, source })
+        forward_dynamics(&self.arm, q, qd, &net)
+            .map_err(|reason| SimError::Plant { time_s: t, reason })
     }
 }
 

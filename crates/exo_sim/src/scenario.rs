@@ -206,7 +206,9 @@ pub fn merge_toml(base: &mut toml::Table, overlay: toml::Table) {
 impl Scenario {
     /// Parses a scenario from TOML text and checks every rule that does not need the constants.
     pub fn from_toml_str(text: &str) -> Result<Self, SimError> {
-        let table: toml::Table = toml::from_str(text).map_err(|e| SimError::Parse { message: e.to_string() })?;
+        let table: toml::Table = toml::from_str(text).map_err(|e| SimError::Parse {
+            message: e.to_string(),
+        })?;
         Self::from_table(table)
     }
 
@@ -214,7 +216,9 @@ impl Scenario {
     pub fn from_table(table: toml::Table) -> Result<Self, SimError> {
         let scenario: Self = table
             .try_into()
-            .map_err(|e: toml::de::Error| SimError::Parse { message: e.to_string() })?;
+            .map_err(|e: toml::de::Error| SimError::Parse {
+                message: e.to_string(),
+            })?;
         scenario.validate()?;
         Ok(scenario)
     }
@@ -228,7 +232,10 @@ impl Scenario {
         if (periods - periods.round()).abs() > 1e-6 * periods.max(1.0) {
             return Err(invalid(
                 "simulation.control_period_s",
-                &format!("must divide duration_s = {} into whole periods", self.duration_s),
+                &format!(
+                    "must divide duration_s = {} into whole periods",
+                    self.duration_s
+                ),
             ));
         }
         if sim.plant_substeps == 0 {
@@ -244,7 +251,12 @@ impl Scenario {
         let r = &self.reference;
         check_finite_array(
             "reference",
-            &[r.amplitude_rad, r.angular_frequency_rad_per_s, r.phase_step_rad, r.offset_rad],
+            &[
+                r.amplitude_rad,
+                r.angular_frequency_rad_per_s,
+                r.phase_step_rad,
+                r.offset_rad,
+            ],
         )?;
         check_finite_array("disturbance.amplitude_nm", &self.disturbance.amplitude_nm)?;
         check_finite_array(
@@ -253,15 +265,24 @@ impl Scenario {
         )?;
         check_finite_array(
             "interaction",
-            &[self.interaction.stiffness_nm_per_rad, self.interaction.damping_nm_s_per_rad],
+            &[
+                self.interaction.stiffness_nm_per_rad,
+                self.interaction.damping_nm_s_per_rad,
+            ],
         )?;
         if self.metrics.tracking_tolerances_rad.is_empty() {
-            return Err(invalid("metrics.tracking_tolerances_rad", "needs at least one tolerance"));
+            return Err(invalid(
+                "metrics.tracking_tolerances_rad",
+                "needs at least one tolerance",
+            ));
         }
         for (i, &tol) in self.metrics.tracking_tolerances_rad.iter().enumerate() {
             check_positive(&format!("metrics.tracking_tolerances_rad[{i}]"), tol)?;
         }
-        check_positive("metrics.observer_tolerance", self.metrics.observer_tolerance)?;
+        check_positive(
+            "metrics.observer_tolerance",
+            self.metrics.observer_tolerance,
+        )?;
         for (i, p) in self.passive_observers.iter().enumerate() {
             check_finite_array(&format!("passive_observers[{i}].initial_w"), &p.initial_w)?;
             check_finite_array(&format!("passive_observers[{i}].initial_z"), &p.initial_z)?;
@@ -271,10 +292,14 @@ impl Scenario {
 
     /// The fixed-time bounds, if the observer is the FTDO and `observer.disturbance_rate_bound` is set.
     pub fn bounds(&self) -> Result<Option<FixedTimeBounds>, SimError> {
-        match (self.observer.kind, self.observer.fixed_time, self.observer.disturbance_rate_bound) {
+        match (
+            self.observer.kind,
+            self.observer.fixed_time,
+            self.observer.disturbance_rate_bound,
+        ) {
             (ObserverKind::FixedTime, Some(gains), Some(l)) => Ok(Some(
                 FixedTimeBounds::compute(&self.controller, &gains, l, N_JOINTS)
-                    .map_err(|source| SimError::Config { source })?,
+                    .map_err(|reason| SimError::Config { reason })?,
             )),
             _ => Ok(None),
         }
@@ -286,13 +311,17 @@ impl Scenario {
         plant_constants: &PaperConstants,
         nominal_constants: &PaperConstants,
     ) -> Result<ClosedLoopSetup, SimError> {
-        let config = |source| SimError::Config { source };
+        let config = |reason| SimError::Config { reason };
         let observer = self.observer.build().map_err(config)?;
         let nominal = ClosedFormArm::new(self.model.nominal_variant, nominal_constants);
-        let controller = FixedTimeController::new(nominal, self.controller, observer).map_err(config)?;
+        let controller =
+            FixedTimeController::new(nominal, self.controller, observer).map_err(config)?;
         let bounds = self.bounds()?;
         let init = &self.initial_state;
-        let data = ControllerData::new(JointVector::from(init.observer_w), JointVector::from(init.observer_z));
+        let data = ControllerData::new(
+            JointVector::from(init.observer_w),
+            JointVector::from(init.observer_z),
+        );
         let load = PlantLoad {
             disturbance: self.disturbance,
             interaction: self.interaction,

@@ -36,7 +36,12 @@ fn start() -> ArmState {
 }
 
 fn integrate(dt: f64, substeps: u32, duration: f64) -> ArmState {
-    let mut plant = AnalyticPlant::new(PaperArm::new(&paper_constants()), paper_load(), substeps, start());
+    let mut plant = AnalyticPlant::new(
+        PaperArm::new(&paper_constants()),
+        paper_load(),
+        substeps,
+        start(),
+    );
     let tau = JointVector::new(3.0, -20.0, -2.0, 0.1, 0.0);
     for _ in 0..(duration / dt).round() as usize {
         plant.step(&tau, dt).unwrap();
@@ -55,7 +60,10 @@ fn plant_integrator_converges_at_fourth_order() {
     let (e1, e2, e3) = (err(2e-2), err(1e-2), err(5e-3));
     let (r1, r2) = (e1 / e2, e2 / e3);
     eprintln!("RK4 errors {e1:e}, {e2:e}, {e3:e}; ratios {r1:.2}, {r2:.2}");
-    assert!((12.0..20.0).contains(&r1) && (12.0..20.0).contains(&r2), "ratios {r1}, {r2}");
+    assert!(
+        (12.0..20.0).contains(&r1) && (12.0..20.0).contains(&r2),
+        "ratios {r1}, {r2}"
+    );
     // Sub-steps are the same integrator at a finer step.
     let a = integrate(1e-2, 4, 1.0);
     let b = integrate(2.5e-3, 1, 1.0);
@@ -74,8 +82,17 @@ fn recorded_disturbance_is_eq_3() {
     let load = paper_load();
     for s in recording.samples.iter().step_by(97) {
         let m = arm.mass_matrix(&s.q);
-        let d = -m.cholesky().unwrap().solve(&load.torque(s.t_s, &s.q, &s.qd));
-        assert!((d - s.d).amax() < 1e-9 * (1.0 + d.amax()), "t = {}: {} vs {}", s.t_s, d, s.d);
+        let d = -m
+            .cholesky()
+            .unwrap()
+            .solve(&load.torque(s.t_s, &s.q, &s.qd));
+        assert!(
+            (d - s.d).amax() < 1e-9 * (1.0 + d.amax()),
+            "t = {}: {} vs {}",
+            s.t_s,
+            d,
+            s.d
+        );
     }
 }
 
@@ -115,8 +132,11 @@ fn settling_time_of_an_exponential_is_its_closed_form() {
     assert!((t - 100f64.ln()).abs() <= dt, "settling {t} vs ln 100");
     // Never inside, or leaving the band at the end: not settled.
     assert_eq!(settling_time(&times, times.iter().map(|_| 1.0), 0.5), None);
-    assert_eq!(settling_time(&times, times.iter().map(|t| *t), 5.0), None);
-    assert_eq!(settling_time(&times, times.iter().map(|_| 0.0), 0.5), Some(0.0));
+    assert_eq!(settling_time(&times, times.iter().copied(), 5.0), None);
+    assert_eq!(
+        settling_time(&times, times.iter().map(|_| 0.0), 0.5),
+        Some(0.0)
+    );
 }
 
 #[test]
@@ -130,13 +150,23 @@ fn observer_convergence_detects_overshoot_and_reentry() {
         0.1,
     );
     let crossing = c.first_crossing_s[0].unwrap();
-    assert!((crossing - std::f64::consts::PI / 40.0).abs() <= dt, "{crossing}");
+    assert!(
+        (crossing - std::f64::consts::PI / 40.0).abs() <= dt,
+        "{crossing}"
+    );
     // Largest opposite excursion at the first minimum of the damped cosine, t ≈ (π − atan(1/2))/20.
     let t_min = (std::f64::consts::PI - 0.5_f64.atan()) / 20.0;
     let expected = 10.0 * (-10.0 * t_min).exp() * (20.0 * t_min).cos().abs();
-    assert!((c.overshoot_abs[0] - expected).abs() < 1e-3, "{} vs {expected}", c.overshoot_abs[0]);
+    assert!(
+        (c.overshoot_abs[0] - expected).abs() < 1e-3,
+        "{} vs {expected}",
+        c.overshoot_abs[0]
+    );
     assert!((c.overshoot_fraction[0] - expected / 10.0).abs() < 1e-4);
-    assert!(c.first_entry_s[0].unwrap() < c.settle_s[0].unwrap(), "it re-enters the band later");
+    assert!(
+        c.first_entry_s[0].unwrap() < c.settle_s[0].unwrap(),
+        "it re-enters the band later"
+    );
     assert!(c.max_after_entry[0] > 0.1);
 }
 
@@ -151,7 +181,11 @@ fn ideal_torque_variation_of_a_sinusoid_is_four_amplitudes_per_period() {
             .map(|n| format!("{n} = 0.0\n"))
             .collect::<String>()
     };
-    let text = format!("name = \"zero\"\n[inertia_kg_m2]\n{}[gravity_nm]\n{}", zeros('I'), zeros('g'));
+    let text = format!(
+        "name = \"zero\"\n[inertia_kg_m2]\n{}[gravity_nm]\n{}",
+        zeros('I'),
+        zeros('g')
+    );
     let zero = exo_model::PaperConstants::from_toml_str(&text).unwrap();
     let arm = PaperArm::new(&zero);
     let disturbance = SinusoidDisturbance {
@@ -159,9 +193,20 @@ fn ideal_torque_variation_of_a_sinusoid_is_four_amplitudes_per_period() {
         angular_frequency_rad_per_s: 1.0,
     };
     let period = 2.0 * std::f64::consts::PI;
-    let tv = ideal_torque_variation(&arm, &SinusoidReference::paper(), &disturbance, (0.0, period), 1e-4);
+    let tv = ideal_torque_variation(
+        &arm,
+        &SinusoidReference::paper(),
+        &disturbance,
+        (0.0, period),
+        1e-4,
+    );
     for (i, a) in disturbance.amplitude_nm.iter().enumerate() {
-        assert!((tv[i] - 4.0 * a / period).abs() < 1e-5 * (1.0 + a), "joint {i}: {} vs {}", tv[i], 4.0 * a / period);
+        assert!(
+            (tv[i] - 4.0 * a / period).abs() < 1e-5 * (1.0 + a),
+            "joint {i}: {} vs {}",
+            tv[i],
+            4.0 * a / period
+        );
     }
 }
 
@@ -178,7 +223,11 @@ fn scenario_41_tracks_within_one_second() {
     let fine = m.tracking[1].worst_s().unwrap();
     assert!(fine < 1.0 && fine < bound, "settling {fine} s");
     let last = recording.samples.last().unwrap();
-    assert!(last.e1.amax() < 1e-6, "steady-state error {}", last.e1.amax());
+    assert!(
+        last.e1.amax() < 1e-6,
+        "steady-state error {}",
+        last.e1.amax()
+    );
 }
 
 #[test]
@@ -187,7 +236,13 @@ fn divergence_is_an_error_naming_time_joint_and_value() {
     let k = paper_constants();
     let err = scenario.build(&k, &k).unwrap().run().unwrap_err();
     match &err {
-        SimError::Diverged { time_s, joint, quantity, value, limit } => {
+        SimError::Diverged {
+            time_s,
+            joint,
+            quantity,
+            value,
+            limit,
+        } => {
             assert!(*time_s > 0.0 && *time_s < 1.0);
             assert_eq!(*quantity, "qd");
             assert!((1..=5).contains(joint) && value.abs() > *limit);
@@ -195,13 +250,19 @@ fn divergence_is_an_error_naming_time_joint_and_value() {
         other => panic!("expected divergence, got {other}"),
     }
     let text = err.to_string();
-    assert!(text.contains("diverged at t =") && text.contains("qd["), "{text}");
+    assert!(
+        text.contains("diverged at t =") && text.contains("qd["),
+        "{text}"
+    );
 }
 
 #[test]
 fn scenario_errors_name_the_key_and_the_rule() {
     let err = scenario_41_with("[simulation]\ncontrol_period_s = -1.0").unwrap_err();
-    assert!(err.to_string().contains("simulation.control_period_s"), "{err}");
+    assert!(
+        err.to_string().contains("simulation.control_period_s"),
+        "{err}"
+    );
     let err = scenario_41_with("[simulation]\ncontrol_period_s = 3e-4").unwrap_err();
     assert!(err.to_string().contains("whole periods"), "{err}");
     let err = scenario_41_with("[initial_state]\nq_rad = [0.1, 0.2, nan, 0.4, 0.5]").unwrap_err();
@@ -214,7 +275,10 @@ fn scenario_errors_name_the_key_and_the_rule() {
     let s = scenario_41_with("[controller]\nm1 = 6").unwrap();
     let k = paper_constants();
     let err = s.build(&k, &k).unwrap_err();
-    assert!(err.to_string().contains("controller.m1") && err.to_string().contains("odd"), "{err}");
+    assert!(
+        err.to_string().contains("controller.m1") && err.to_string().contains("odd"),
+        "{err}"
+    );
     let s = scenario_41_with("[observer]\ndisturbance_rate_bound = 6.0").unwrap();
     let err = s.build(&k, &k).unwrap_err();
     assert!(err.to_string().contains("g > 4 L"), "{err}");

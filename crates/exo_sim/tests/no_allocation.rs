@@ -31,7 +31,12 @@ fn hot_paths_do_not_allocate() {
     let mut data = setup.data;
     let controller = allocation_counter::measure(|| {
         for _ in 0..100 {
-            std::hint::black_box(setup.controller.step(&mut data, &measured, &reference, 1e-4).unwrap());
+            std::hint::black_box(
+                setup
+                    .controller
+                    .step(&mut data, &measured, &reference, 1e-4)
+                    .unwrap(),
+            );
         }
     });
     assert_eq!(controller.count_total, 0, "controller step allocated");

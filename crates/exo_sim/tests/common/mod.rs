@@ -10,13 +10,16 @@ pub fn repo(path: &str) -> String {
 }
 
 pub fn paper_constants() -> PaperConstants {
-    PaperConstants::from_toml_str(&std::fs::read_to_string(repo("models/constants/paper.toml")).unwrap())
-        .unwrap()
+    PaperConstants::from_toml_str(
+        &std::fs::read_to_string(repo("models/constants/paper.toml")).unwrap(),
+    )
+    .unwrap()
 }
 
 /// The 4.1 scenario as a TOML table, with `overrides` (TOML text) merged on top.
 pub fn scenario_41_with(overrides: &str) -> Result<Scenario, exo_sim::SimError> {
-    let text = std::fs::read_to_string(repo("models/scenarios/4.1-fixed-time-tracking.toml")).unwrap();
+    let text =
+        std::fs::read_to_string(repo("models/scenarios/4.1-fixed-time-tracking.toml")).unwrap();
     let mut table: toml::Table = toml::from_str(&text).unwrap();
     merge_toml(&mut table, toml::from_str(overrides).unwrap());
     Scenario::from_table(table)
