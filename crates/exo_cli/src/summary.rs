@@ -127,9 +127,11 @@ fn claims_41(run: &RunOutcome, out: &mut Vec<Claim>) {
             j + 1
         ),
         verdict,
-        "the error re-grows while the tracking transient makes d change fast (|ḋ| far above L = 3); \
-         the explicit-Euler observer also leaves an O(T) floor in v_o"
-            .into(),
+        format!(
+            "the error re-grows while the tracking transient makes d change fast: max |ḋ| = {:.0} rad/s³ \
+             against the L = 3 behind T_o; the explicit-Euler observer also leaves an O(T) floor in v_o",
+            m.max_abs_d_rate.iter().copied().fold(0.0, f64::max)
+        ),
     ));
 
     let peak_j = argmax(&m.peak_abs_tau_nm);
@@ -317,7 +319,7 @@ fn claims_42(run: &RunOutcome, out: &mut Vec<Claim>) {
         } else {
             Verdict::DoesNotHold
         },
-        "after its overshoot the FTO error decays slowly through the linear kf4 term".into(),
+        "after its overshoot the FTO error decays slowly (see fig12b)".into(),
     ));
     out.push(claim(
         "§4.2, Fig 12",
@@ -352,16 +354,18 @@ pub fn claims(runs: &[RunOutcome]) -> Vec<Claim> {
 /// The claims as a Markdown table.
 pub fn markdown_table(claims: &[Claim]) -> String {
     let mut md = String::from("| scenario | source | claim | paper | measured | verdict | note |\n|---|---|---|---|---|---|---|\n");
+    // A `|` inside a cell would end it.
+    let cell = |text: &str| text.replace('|', "\\|");
     for c in claims {
         md.push_str(&format!(
             "| {} | {} | {} | {} | {} | **{}** | {} |\n",
-            c.scenario,
-            c.source,
-            c.claim,
-            c.paper,
-            c.measured,
+            cell(&c.scenario),
+            cell(c.source),
+            cell(c.claim),
+            cell(&c.paper),
+            cell(&c.measured),
             c.verdict.text(),
-            c.note
+            cell(&c.note)
         ));
     }
     md

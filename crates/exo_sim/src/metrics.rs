@@ -146,6 +146,9 @@ pub struct RunMetrics {
     pub rms_e1_after_settling_rad: [Option<f64>; N_JOINTS],
     /// Total variation of τ per second over the second half of the run (N·m/s).
     pub chattering_nm_per_s: [f64; N_JOINTS],
+    /// max |ḋ| by finite differences of the recorded d (rad/s³): compare with the bound L the
+    /// observer's T_o assumes.
+    pub max_abs_d_rate: [f64; N_JOINTS],
 }
 
 fn joint<'a>(
@@ -216,6 +219,14 @@ impl RunMetrics {
             }
         }
 
+        let mut max_abs_d_rate = [0.0; N_JOINTS];
+        for w in samples.windows(2) {
+            let rate = (w[1].d - w[0].d).abs() / (w[1].t_s - w[0].t_s);
+            for (m, r) in max_abs_d_rate.iter_mut().zip(rate.iter()) {
+                *m = f64::max(*m, *r);
+            }
+        }
+
         Self {
             tracking,
             observer,
@@ -223,6 +234,7 @@ impl RunMetrics {
             peak_tau_time_s,
             rms_e1_after_settling_rad,
             chattering_nm_per_s,
+            max_abs_d_rate,
         }
     }
 }
