@@ -142,6 +142,8 @@ pub struct RunMetrics {
     pub peak_abs_tau_nm: [f64; N_JOINTS],
     /// When the peak happened (s).
     pub peak_tau_time_s: [f64; N_JOINTS],
+    /// max |e1_i| over the run (rad).
+    pub peak_abs_e1_rad: [f64; N_JOINTS],
     /// RMS of e1 after the joint settled at the first tracking tolerance (rad).
     pub rms_e1_after_settling_rad: [Option<f64>; N_JOINTS],
     /// Total variation of τ per second over the second half of the run (N·m/s).
@@ -185,8 +187,10 @@ impl RunMetrics {
 
         let mut peak_abs_tau_nm = [0.0; N_JOINTS];
         let mut peak_tau_time_s = [0.0; N_JOINTS];
+        let mut peak_abs_e1_rad = [0.0_f64; N_JOINTS];
         for s in samples {
             for i in 0..N_JOINTS {
+                peak_abs_e1_rad[i] = peak_abs_e1_rad[i].max(s.e1[i].abs());
                 if s.tau[i].abs() > peak_abs_tau_nm[i] {
                     peak_abs_tau_nm[i] = s.tau[i].abs();
                     peak_tau_time_s[i] = s.t_s;
@@ -232,6 +236,7 @@ impl RunMetrics {
             observer,
             peak_abs_tau_nm,
             peak_tau_time_s,
+            peak_abs_e1_rad,
             rms_e1_after_settling_rad,
             chattering_nm_per_s,
             max_abs_d_rate,
