@@ -69,6 +69,8 @@ pub struct ControllerData {
     pub e2_rate_model: JointVector,
     /// Number of completed steps.
     pub steps: u64,
+    /// Whether the outputs belong to the current sample (set by `evaluate`, cleared by `advance`).
+    pub evaluated: bool,
 }
 
 impl ControllerData {
@@ -192,8 +194,7 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         (s, -cancel - reach - g.k1 * sgn(s))
     }
 
-    /// One control period: computes τ from the measured state and the reference, then advances
-    /// the observer by `dt_s` (explicit Euler, at the control rate) with that τ applied.
+    /// One control period: [`Self::evaluate`] then [`Self::advance`] by `dt_s`.
     pub fn step(
         &self,
         data: &mut ControllerData,
@@ -201,14 +202,28 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         reference: &ReferenceSample,
         dt_s: f64,
     ) -> Result<JointVector, ControlError> {
+        if !(dt_s.is_finite() && dt_s > 0.0) {
+            return Err(ControlError::InvalidStep { dt_s });
+        }
+        let tau = self.evaluate(data, measured, reference)?;
+        self.advance(data, dt_s)?;
+        Ok(tau)
+    }
+
+    /// Computes e1, e2, s, s_o, v_o, u and τ at the current sample from the measured state and the
+    /// reference, without advancing the observer. Calling it again with other inputs replaces the
+    /// outputs (an FMU host may set its inputs several times before stepping).
+    pub fn evaluate(
+        &self,
+        data: &mut ControllerData,
+        measured: &ArmState,
+        reference: &ReferenceSample,
+    ) -> Result<JointVector, ControlError> {
         check_finite("q", &measured.q)?;
         check_finite("qd", &measured.qd)?;
         check_finite("q_d", &reference.q)?;
         check_finite("qd_d", &reference.qd)?;
         check_finite("qdd_d", &reference.qdd)?;
-        if !(dt_s.is_finite() && dt_s > 0.0) {
-            return Err(ControlError::InvalidStep { dt_s });
-        }
         let terms = self.nominal.terms(&measured.q, &measured.qd);
         let chol = terms.mass.cholesky().ok_or(ControlError::Model(
             exo_model::ModelError::MassMatrixNotPositiveDefinite {
@@ -218,16 +233,34 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         // M⁻¹ (C x2 + G): the acceleration the nominal model predicts with τ = 0, negated.
         let drift = chol.solve(&(terms.velocity_torque + terms.gravity));
 
-        data.e1 = measured.q - reference.q;
-        data.e2 = measured.qd - reference.qd;
-        (data.s_o, data.v_o) = self.observer.output(&data.observer, &data.e2);
-        let (s, feedback) = self.sliding_law(&data.e1, &data.e2);
+        let e1 = measured.q - reference.q;
+        let e2 = measured.qd - reference.qd;
+        let (s_o, v_o) = self.observer.output(&data.observer, &e2);
+        let (s, feedback) = self.sliding_law(&e1, &e2);
+        let u = drift + reference.qdd - v_o + feedback;
+        let tau = terms.mass * u;
+        check_finite("tau", &tau)?;
+        data.e1 = e1;
+        data.e2 = e2;
+        data.s_o = s_o;
+        data.v_o = v_o;
         data.s = s;
-        data.u = drift + reference.qdd - data.v_o + feedback;
-        data.tau = terms.mass * data.u;
-        check_finite("tau", &data.tau)?;
+        data.u = u;
+        data.tau = tau;
+        data.e2_rate_model = u - drift - reference.qdd;
+        data.evaluated = true;
+        Ok(tau)
+    }
 
-        data.e2_rate_model = data.u - drift - reference.qdd;
+    /// Advances the observer by `dt_s` with the outputs of the last [`Self::evaluate`]
+    /// (explicit Euler at the control rate, eq 13 and eq 16).
+    pub fn advance(&self, data: &mut ControllerData, dt_s: f64) -> Result<(), ControlError> {
+        if !(dt_s.is_finite() && dt_s > 0.0) {
+            return Err(ControlError::InvalidStep { dt_s });
+        }
+        if !data.evaluated {
+            return Err(ControlError::NotEvaluated);
+        }
         self.observer.advance(
             &mut data.observer,
             &data.s_o,
@@ -235,7 +268,8 @@ impl<A: ArmDynamics> FixedTimeController<A> {
             &data.e2_rate_model,
             dt_s,
         );
+        data.evaluated = false;
         data.steps += 1;
-        Ok(data.tau)
+        Ok(())
     }
 }

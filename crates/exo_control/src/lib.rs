@@ -73,6 +73,9 @@ pub enum ControlError {
         /// The rejected step (s).
         dt_s: f64,
     },
+    /// `advance` was called without an `evaluate` for the current sample.
+    #[error("the observer cannot advance before the controller output of this sample is evaluated")]
+    NotEvaluated,
     /// The nominal model failed.
     #[error(transparent)]
     Model(#[from] exo_model::ModelError),
