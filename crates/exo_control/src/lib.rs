@@ -74,7 +74,9 @@ pub enum ControlError {
         dt_s: f64,
     },
     /// `advance` was called without an `evaluate` for the current sample.
-    #[error("the observer cannot advance before the controller output of this sample is evaluated")]
+    #[error(
+        "the observer cannot advance before the controller output of this sample is evaluated"
+    )]
     NotEvaluated,
     /// The nominal model failed.
     #[error(transparent)]

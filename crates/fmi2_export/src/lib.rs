@@ -1,0 +1,481 @@
+//! A safe layer for exporting FMI 2.0 Co-Simulation FMUs from Rust.
+//!
+//! An FMU implements [`CoSimulationModel`] (its physics and variable access) and invokes
+//! [`export_fmi2!`], which emits the 44 `fmi2*` C functions and nothing else. The layer below them
+//! ([`entry`]) does what every FMU needs and is easy to get wrong:
+//! - the state machine as data ([`ModelState`], [`mask`]), after Reference-FMUs: an illegal call
+//!   sequence is `fmi2Error` plus a log line;
+//! - status escalation: `fmi2Error` → Terminated, `fmi2Fatal` → unusable;
+//! - `catch_unwind` around every entry point: a panic is `fmi2Error` and a log line, never an abort
+//!   of the host;
+//! - NULL checks on every pointer, copies of every incoming string;
+//! - the logger called with the format `"%s"` ([`Logger`]);
+//! - FMU states: Get/Set/Free, and an explicit, versioned, little-endian serialization
+//!   ([`StateWriter`], [`StateReader`]) that restores in another process;
+//! - the resource URI parsed tolerantly ([`resource_folder`]);
+//! - deterministic `.fmu` packaging ([`package`]).
+//!
+//! There are no globals and no thread-locals: all state lives in the instance.
+
+pub mod entry;
+mod logger;
+mod model;
+pub mod package;
+mod serial;
+mod state;
+mod uri;
+
+pub use fmi2_ffi as ffi;
+pub use logger::{Logger, LOG_CATEGORIES};
+pub use model::{CoSimulationModel, FmuError, InstantiationContext};
+pub use serial::{StateReader, StateWriter};
+pub use state::{mask, ModelState};
+pub use uri::resource_folder;
+
+/// The names of the 44 functions [`export_fmi2!`] exports (common, Co-Simulation and Model
+/// Exchange; the Model Exchange ones log and return `fmi2Error`).
+pub const EXPORTED_FUNCTIONS: [&str; 44] = [
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
+    "fmi2GetNominalsOfContinuousStates",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
+];
+
+/// Emits the 44 `fmi2*` functions of an FMI 2.0 FMU for a [`CoSimulationModel`].
+///
+/// Invoke it once, in a module with `#![allow(unsafe_code)]` (the symbols are `#[no_mangle]`).
+/// Every body is one call into [`entry`]; the pointers' validity is the host's side of the FMI
+/// contract.
+#[macro_export]
+macro_rules! export_fmi2 {
+    ($model:ty) => {
+        use ::std::ffi::{c_char, c_void};
+        use $crate::entry as e;
+        use $crate::ffi::{
+            fmi2Boolean as Bool, fmi2Byte as Byte, fmi2CallbackFunctions as Callbacks,
+            fmi2Component as Comp, fmi2FMUstate as State, fmi2Integer as Int, fmi2Real as Real,
+            fmi2Status as Status, fmi2StatusKind as Kind, fmi2String as Str, fmi2Type as Type,
+            fmi2ValueReference as Vr,
+        };
+
+        #[no_mangle]
+        pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+            e::get_types_platform()
+        }
+        #[no_mangle]
+        pub extern "C" fn fmi2GetVersion() -> *const c_char {
+            e::get_version()
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetDebugLogging(
+            c: Comp,
+            on: Bool,
+            n: usize,
+            cats: *const Str,
+        ) -> Status {
+            unsafe { e::set_debug_logging::<$model>(c, on, n, cats) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2Instantiate(
+            name: Str,
+            kind: Type,
+            guid: Str,
+            resources: Str,
+            functions: *const Callbacks,
+            visible: Bool,
+            logging_on: Bool,
+        ) -> Comp {
+            unsafe {
+                e::instantiate::<$model>(
+                    name, kind, guid, resources, functions, visible, logging_on,
+                )
+            }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2FreeInstance(c: Comp) {
+            unsafe { e::free_instance::<$model>(c) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetupExperiment(
+            c: Comp,
+            tol_defined: Bool,
+            tol: Real,
+            start: Real,
+            stop_defined: Bool,
+            stop: Real,
+        ) -> Status {
+            unsafe { e::setup_experiment::<$model>(c, tol_defined, tol, start, stop_defined, stop) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Comp) -> Status {
+            unsafe { e::enter_initialization_mode::<$model>(c) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Comp) -> Status {
+            unsafe { e::exit_initialization_mode::<$model>(c) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2Terminate(c: Comp) -> Status {
+            unsafe { e::terminate::<$model>(c) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2Reset(c: Comp) -> Status {
+            unsafe { e::reset::<$model>(c) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetReal(
+            c: Comp,
+            vr: *const Vr,
+            n: usize,
+            v: *mut Real,
+        ) -> Status {
+            unsafe { e::get_real::<$model>(c, vr, n, v) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetInteger(
+            c: Comp,
+            vr: *const Vr,
+            n: usize,
+            v: *mut Int,
+        ) -> Status {
+            unsafe { e::get_integer::<$model>(c, vr, n, v) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetBoolean(
+            c: Comp,
+            vr: *const Vr,
+            n: usize,
+            v: *mut Bool,
+        ) -> Status {
+            unsafe { e::get_boolean::<$model>(c, vr, n, v) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetString(
+            c: Comp,
+            vr: *const Vr,
+            n: usize,
+            v: *mut Str,
+        ) -> Status {
+            unsafe { e::get_string::<$model>(c, vr, n, v) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetReal(
+            c: Comp,
+            vr: *const Vr,
+            n: usize,
+            v: *const Real,
+        ) -> Status {
+            unsafe { e::set_real::<$model>(c, vr, n, v) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetInteger(
+            c: Comp,
+            vr: *const Vr,
+            n: usize,
+            v: *const Int,
+        ) -> Status {
+            unsafe { e::set_integer::<$model>(c, vr, n, v) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetBoolean(
+            c: Comp,
+            vr: *const Vr,
+            n: usize,
+            v: *const Bool,
+        ) -> Status {
+            unsafe { e::set_boolean::<$model>(c, vr, n, v) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetString(
+            c: Comp,
+            vr: *const Vr,
+            n: usize,
+            v: *const Str,
+        ) -> Status {
+            unsafe { e::set_string::<$model>(c, vr, n, v) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetFMUstate(c: Comp, s: *mut State) -> Status {
+            unsafe { e::get_fmu_state::<$model>(c, s) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetFMUstate(c: Comp, s: State) -> Status {
+            unsafe { e::set_fmu_state::<$model>(c, s) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2FreeFMUstate(c: Comp, s: *mut State) -> Status {
+            unsafe { e::free_fmu_state::<$model>(c, s) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+            c: Comp,
+            s: State,
+            size: *mut usize,
+        ) -> Status {
+            unsafe { e::serialized_fmu_state_size::<$model>(c, s, size) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SerializeFMUstate(
+            c: Comp,
+            s: State,
+            bytes: *mut Byte,
+            size: usize,
+        ) -> Status {
+            unsafe { e::serialize_fmu_state::<$model>(c, s, bytes, size) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+            c: Comp,
+            bytes: *const Byte,
+            size: usize,
+            s: *mut State,
+        ) -> Status {
+            unsafe { e::deserialize_fmu_state::<$model>(c, bytes, size, s) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+            c: Comp,
+            _u: *const Vr,
+            _nu: usize,
+            _k: *const Vr,
+            _nk: usize,
+            _dk: *const Real,
+            _du: *mut Real,
+        ) -> Status {
+            unsafe { e::unsupported::<$model>(c, "fmi2GetDirectionalDerivative") }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2EnterEventMode(c: Comp) -> Status {
+            unsafe { e::unsupported::<$model>(c, "fmi2EnterEventMode") }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Comp, _info: *mut c_void) -> Status {
+            unsafe { e::unsupported::<$model>(c, "fmi2NewDiscreteStates") }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Comp) -> Status {
+            unsafe { e::unsupported::<$model>(c, "fmi2EnterContinuousTimeMode") }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+            c: Comp,
+            _no_set: Bool,
+            _event: *mut Bool,
+            _stop: *mut Bool,
+        ) -> Status {
+            unsafe { e::unsupported::<$model>(c, "fmi2CompletedIntegratorStep") }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetTime(c: Comp, _t: Real) -> Status {
+            unsafe { e::unsupported::<$model>(c, "fmi2SetTime") }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetContinuousStates(
+            c: Comp,
+            _x: *const Real,
+            _n: usize,
+        ) -> Status {
+            unsafe { e::unsupported::<$model>(c, "fmi2SetContinuousStates") }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetDerivatives(c: Comp, _dx: *mut Real, _n: usize) -> Status {
+            unsafe { e::unsupported::<$model>(c, "fmi2GetDerivatives") }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetEventIndicators(
+            c: Comp,
+            _z: *mut Real,
+            _n: usize,
+        ) -> Status {
+            unsafe { e::unsupported::<$model>(c, "fmi2GetEventIndicators") }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetContinuousStates(
+            c: Comp,
+            _x: *mut Real,
+            _n: usize,
+        ) -> Status {
+            unsafe { e::unsupported::<$model>(c, "fmi2GetContinuousStates") }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+            c: Comp,
+            _x: *mut Real,
+            _n: usize,
+        ) -> Status {
+            unsafe { e::unsupported::<$model>(c, "fmi2GetNominalsOfContinuousStates") }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+            c: Comp,
+            _vr: *const Vr,
+            _n: usize,
+            _o: *const Int,
+            _v: *const Real,
+        ) -> Status {
+            unsafe { e::unsupported::<$model>(c, "fmi2SetRealInputDerivatives") }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+            c: Comp,
+            _vr: *const Vr,
+            _n: usize,
+            _o: *const Int,
+            _v: *mut Real,
+        ) -> Status {
+            unsafe { e::unsupported::<$model>(c, "fmi2GetRealOutputDerivatives") }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2DoStep(c: Comp, t: Real, h: Real, no_set: Bool) -> Status {
+            unsafe { e::do_step::<$model>(c, t, h, no_set) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2CancelStep(c: Comp) -> Status {
+            unsafe { e::cancel_step::<$model>(c) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetStatus(c: Comp, k: Kind, _v: *mut Status) -> Status {
+            unsafe { e::status_not_available::<$model>(c, "fmi2GetStatus", k) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetRealStatus(c: Comp, k: Kind, v: *mut Real) -> Status {
+            unsafe { e::get_real_status::<$model>(c, k, v) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Comp, k: Kind, _v: *mut Int) -> Status {
+            unsafe { e::status_not_available::<$model>(c, "fmi2GetIntegerStatus", k) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Comp, k: Kind, v: *mut Bool) -> Status {
+            unsafe { e::get_boolean_status::<$model>(c, k, v) }
+        }
+        /// # Safety
+        /// The host keeps the FMI 2.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetStringStatus(c: Comp, k: Kind, _v: *mut Str) -> Status {
+            unsafe { e::status_not_available::<$model>(c, "fmi2GetStringStatus", k) }
+        }
+    };
+}

@@ -1,0 +1,108 @@
+//! What an FMU implements: its physics and its variable access, nothing of the C ABI.
+
+use std::path::PathBuf;
+
+use fmi2_ffi::fmi2Status;
+
+use crate::serial::{StateReader, StateWriter};
+use crate::state::ModelState;
+
+/// A failed call: the status to return and the message to log.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{message}")]
+pub struct FmuError {
+    /// `fmi2Discard`, `fmi2Error` or `fmi2Fatal`.
+    pub status: fmi2Status,
+    /// Logged through the host's logger.
+    pub message: String,
+}
+
+impl FmuError {
+    /// An `fmi2Error` with a message.
+    pub fn error(message: impl Into<String>) -> Self {
+        Self {
+            status: fmi2Status::Error,
+            message: message.into(),
+        }
+    }
+
+    /// An `fmi2Discard` with a message.
+    pub fn discard(message: impl Into<String>) -> Self {
+        Self {
+            status: fmi2Status::Discard,
+            message: message.into(),
+        }
+    }
+
+    /// The error for a value reference the model does not have (or not of this type).
+    pub fn unknown_variable(kind: &str, vr: u32) -> Self {
+        Self::error(format!("unknown {kind} value reference {vr}"))
+    }
+}
+
+/// What `fmi2Instantiate` passes, already copied and checked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InstantiationContext {
+    /// The host's name for the instance.
+    pub instance_name: String,
+    /// The resources folder, when the URI named a local folder.
+    pub resource_folder: Option<PathBuf>,
+}
+
+/// A Co-Simulation model. The export layer (`export_fmi2!`) turns it into the 44 `fmi2*` functions:
+/// it checks pointers and the call sequence, catches panics, logs errors and escalates statuses, so
+/// the model only implements its behaviour.
+pub trait CoSimulationModel: Sized + Clone + 'static {
+    /// The `modelIdentifier` (and the shared library's name).
+    const MODEL_IDENTIFIER: &'static str;
+
+    /// The instantiation token (`guid`) this binary accepts.
+    fn guid() -> String;
+
+    /// A new instance with its start values.
+    fn instantiate(context: &InstantiationContext) -> Result<Self, FmuError>;
+
+    /// `fmi2SetupExperiment`.
+    fn setup_experiment(
+        &mut self,
+        start_time_s: f64,
+        stop_time_s: Option<f64>,
+        tolerance: Option<f64>,
+    ) -> Result<(), FmuError>;
+
+    /// `fmi2ExitInitializationMode`: validate the parameters and get ready to step.
+    fn exit_initialization_mode(&mut self) -> Result<(), FmuError>;
+
+    /// The value of a Real variable (outputs are computed from the current inputs).
+    fn get_real(&mut self, vr: u32) -> Result<f64, FmuError>;
+
+    /// Sets a Real variable; `state` tells which variables may change now.
+    fn set_real(&mut self, state: ModelState, vr: u32, value: f64) -> Result<(), FmuError>;
+
+    /// The value of an Integer variable.
+    fn get_integer(&mut self, vr: u32) -> Result<i32, FmuError>;
+
+    /// Sets an Integer variable.
+    fn set_integer(&mut self, state: ModelState, vr: u32, value: i32) -> Result<(), FmuError>;
+
+    /// The value of a Boolean variable.
+    fn get_boolean(&mut self, vr: u32) -> Result<bool, FmuError>;
+
+    /// Sets a Boolean variable.
+    fn set_boolean(&mut self, state: ModelState, vr: u32, value: bool) -> Result<(), FmuError>;
+
+    /// `fmi2DoStep` from `current_time_s` over `step_s` (> 0, checked by the caller).
+    fn do_step(&mut self, current_time_s: f64, step_s: f64) -> Result<(), FmuError>;
+
+    /// The model time (s), for `fmi2GetRealStatus(fmi2LastSuccessfulTime)`.
+    fn time_s(&self) -> f64;
+
+    /// `fmi2Reset`: back to the start values.
+    fn reset(&mut self) -> Result<(), FmuError>;
+
+    /// Writes every internal state (parameters, inputs, observer states, time, counters).
+    fn serialize(&self, out: &mut StateWriter);
+
+    /// Reads what [`Self::serialize`] wrote, into this instance.
+    fn deserialize(&mut self, input: &mut StateReader<'_>) -> Result<(), String>;
+}

@@ -1,0 +1,27 @@
+//! The FTDO + NTSMC fixed-time controller of Zhang et al. (2020) as an FMI 2.0 Co-Simulation FMU.
+//!
+//! - [`variables`]: the variable table; it generates the modelDescription and drives get/set;
+//! - [`description`]: `modelDescription.xml` (GUID = hash of its content) and the HTML documentation;
+//! - [`ControllerFmu`]: the model behind the FMI functions (`exo_control` does the control);
+//! - the `fmi2*` symbols come from `fmi2_export::export_fmi2!`.
+//!
+//! Timing: the host sets `q`, `qd` (and the reference) at a communication point and reads `tau`
+//! (direct feedthrough); `fmi2DoStep(t, h)` advances the observer by one explicit Euler step of the
+//! host's `h`. There is no internal period: the communication step is the control period.
+//!
+//! Build the `.fmu` with `bash fmu/exo_controller/build.sh` (writes `target/fmu/exo_controller.fmu`).
+
+pub mod description;
+mod model;
+pub mod variables;
+
+pub use model::ControllerFmu;
+
+/// The FMU's `modelIdentifier` and binary name.
+pub const MODEL_IDENTIFIER: &str = "exo_controller";
+
+/// The 44 `fmi2*` functions (public so that tests can drive the C ABI in-process).
+#[allow(unsafe_code, missing_docs)]
+pub mod exports {
+    fmi2_export::export_fmi2!(crate::ControllerFmu);
+}

@@ -1,0 +1,275 @@
+//! The one variable table: it generates `modelDescription.xml` and drives get/set dispatch.
+//!
+//! Value references are positions in the table (vr = index − 1), so lookup is an array access.
+
+use exo_model::N_JOINTS;
+
+/// FMI base type.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Type {
+    /// fmi2Real.
+    Real,
+    /// fmi2Integer.
+    Integer,
+    /// fmi2Boolean.
+    Boolean,
+}
+
+/// What the variable is to the host.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// `causality="input"`, continuous.
+    Input,
+    /// `causality="output"`, continuous, `initial="calculated"`.
+    Output,
+    /// `causality="parameter"`, `variability="fixed"`: set before `fmi2ExitInitializationMode`.
+    Parameter,
+}
+
+/// Where a variable's value lives in the model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Slot {
+    /// Measured q.
+    Q,
+    /// Measured q̇.
+    Qd,
+    /// Reference x_d.
+    QRef,
+    /// Reference ẋ_d.
+    QdRef,
+    /// Reference ẍ_d.
+    QddRef,
+    /// τ.
+    Tau,
+    /// v_o.
+    VO,
+    /// s.
+    S,
+    /// s_o.
+    SO,
+    /// e1.
+    E1,
+    /// e2.
+    E2,
+    /// Switch to the internal sin(t + iπ/5) reference.
+    UseInternalReference,
+    /// 0 none, 1 FTDO, 2 FTO.
+    ObserverKind,
+    /// 1 paper constants, 2 Armstrong constants.
+    ConstantSet,
+    /// An NTSMC exponent integer: m1, n1, m2, n2, m3, n3 (index 0..6).
+    Exponent(u8),
+    /// An NTSMC real gain: a, b, eta, k1 (index 0..4).
+    NtsmcGain(u8),
+    /// An observer gain: lambda1, lambda2, p, g, kf1, kf2, kf3, kf4 (index 0..8).
+    ObserverGain(u8),
+    /// L, the bound on |ḋ| used to check g > 4L.
+    DisturbanceRateBound,
+    /// w(0).
+    W0,
+    /// z(0).
+    Z0,
+}
+
+/// A group of variables: one scalar, or one per joint (`name[1]`..`name[5]`).
+#[derive(Debug, Clone, Copy)]
+pub struct Group {
+    /// Name, or base of the structured name.
+    pub name: &'static str,
+    /// Whether there is one per joint.
+    pub per_joint: bool,
+    /// Base type.
+    pub ty: Type,
+    /// Causality.
+    pub role: Role,
+    /// Unit (declared in UnitDefinitions).
+    pub unit: Option<&'static str>,
+    /// Start value per joint (1-based joint number; 0 for scalars); `None` for outputs.
+    pub start: Option<fn(usize) -> f64>,
+    /// Where the value lives.
+    pub slot: Slot,
+    /// Description in the modelDescription.
+    pub description: &'static str,
+}
+
+const fn scalar(
+    name: &'static str,
+    ty: Type,
+    unit: Option<&'static str>,
+    start: fn(usize) -> f64,
+    slot: Slot,
+    description: &'static str,
+) -> Group {
+    Group {
+        name,
+        per_joint: false,
+        ty,
+        role: Role::Parameter,
+        unit,
+        start: Some(start),
+        slot,
+        description,
+    }
+}
+
+const fn joints(
+    name: &'static str,
+    role: Role,
+    unit: &'static str,
+    start: Option<fn(usize) -> f64>,
+    slot: Slot,
+    description: &'static str,
+) -> Group {
+    Group {
+        name,
+        per_joint: true,
+        ty: Type::Real,
+        role,
+        unit: Some(unit),
+        start,
+        slot,
+        description,
+    }
+}
+
+fn zero(_: usize) -> f64 {
+    0.0
+}
+
+/// w(0) = e2(0) of section 4.1 with the arm at rest: −cos(iπ/5), so s_o(0) = 0.
+fn w0_start(joint: usize) -> f64 {
+    -(joint as f64 * std::f64::consts::PI / 5.0).cos()
+}
+
+macro_rules! constant {
+    ($v:expr) => {{
+        fn f(_: usize) -> f64 {
+            $v
+        }
+        f as fn(usize) -> f64
+    }};
+}
+
+/// Every variable of the FMU, in value-reference order.
+pub const GROUPS: [Group; 35] = [
+    joints("q", Role::Input, "rad", Some(zero), Slot::Q, "Measured joint angle"),
+    joints("qd", Role::Input, "rad/s", Some(zero), Slot::Qd, "Measured joint velocity"),
+    joints("q_ref", Role::Input, "rad", Some(zero), Slot::QRef, "Reference angle x_d (ignored with use_internal_reference)"),
+    joints("qd_ref", Role::Input, "rad/s", Some(zero), Slot::QdRef, "Reference velocity (ignored with use_internal_reference)"),
+    joints("qdd_ref", Role::Input, "rad/s2", Some(zero), Slot::QddRef, "Reference acceleration (ignored with use_internal_reference)"),
+    joints("tau", Role::Output, "N.m", None, Slot::Tau, "Joint torque tau = M(q) u"),
+    joints("v_o", Role::Output, "rad/s2", None, Slot::VO, "Disturbance estimate v_o"),
+    joints("s", Role::Output, "rad/s", None, Slot::S, "Sliding variable s = e2^(m1/n1) + a e1^(m2/n2) + b e1^(m3/n3)"),
+    joints("s_o", Role::Output, "rad/s", None, Slot::SO, "Observer sliding variable s_o = e2 - w"),
+    joints("e1", Role::Output, "rad", None, Slot::E1, "Position error q - x_d"),
+    joints("e2", Role::Output, "rad/s", None, Slot::E2, "Velocity error qd - xd_d"),
+    scalar("use_internal_reference", Type::Boolean, None, constant!(0.0), Slot::UseInternalReference,
+        "Use the internal reference x_d,i = sin(t + i pi/5) instead of the q_ref, qd_ref, qdd_ref inputs"),
+    scalar("observer_kind", Type::Integer, None, constant!(1.0), Slot::ObserverKind,
+        "Disturbance observer: 0 none, 1 fixed-time (FTDO, eq 16), 2 finite-time (FTO, section 4.2)"),
+    scalar("constant_set", Type::Integer, None, constant!(1.0), Slot::ConstantSet,
+        "Nominal model constants: 1 paper (Tables A1/A2 + Im3), 2 Armstrong"),
+    scalar("m1", Type::Integer, None, constant!(5.0), Slot::Exponent(0), "NTSMC exponent m1 (positive odd)"),
+    scalar("n1", Type::Integer, None, constant!(3.0), Slot::Exponent(1), "NTSMC exponent n1 (positive odd)"),
+    scalar("m2", Type::Integer, None, constant!(7.0), Slot::Exponent(2), "NTSMC exponent m2 (positive odd)"),
+    scalar("n2", Type::Integer, None, constant!(5.0), Slot::Exponent(3), "NTSMC exponent n2 (positive odd)"),
+    scalar("m3", Type::Integer, None, constant!(9.0), Slot::Exponent(4), "NTSMC exponent m3 (positive odd)"),
+    scalar("n3", Type::Integer, None, constant!(5.0), Slot::Exponent(5), "NTSMC exponent n3 (positive odd)"),
+    scalar("a", Type::Real, None, constant!(20.0), Slot::NtsmcGain(0), "Sliding-surface coefficient a (> 0)"),
+    scalar("b", Type::Real, None, constant!(20.0), Slot::NtsmcGain(1), "Sliding-surface coefficient b (> 0)"),
+    scalar("eta", Type::Real, None, constant!(0.01), Slot::NtsmcGain(2), "Width of the singularity-avoiding phi (> 0)"),
+    scalar("k1", Type::Real, Some("rad/s2"), constant!(1.0), Slot::NtsmcGain(3), "Switching gain k1 (> 0)"),
+    scalar("lambda1", Type::Real, None, constant!(20.0), Slot::ObserverGain(0), "FTDO gain lambda1 (> sqrt(2 g))"),
+    scalar("lambda2", Type::Real, None, constant!(30.0), Slot::ObserverGain(1), "FTDO gain lambda2 (> 0)"),
+    scalar("p", Type::Real, None, constant!(1.5), Slot::ObserverGain(2), "FTDO exponent p (> 1)"),
+    scalar("g", Type::Real, None, constant!(20.0), Slot::ObserverGain(3), "FTDO integral gain g (> 4 L)"),
+    scalar("kf1", Type::Real, None, constant!(60.0), Slot::ObserverGain(4), "FTO gain kf1 (> 0)"),
+    scalar("kf2", Type::Real, None, constant!(30.0), Slot::ObserverGain(5), "FTO gain kf2 (> 0)"),
+    scalar("kf3", Type::Real, None, constant!(40.0), Slot::ObserverGain(6), "FTO gain kf3 (> 0)"),
+    scalar("kf4", Type::Real, None, constant!(40.0), Slot::ObserverGain(7), "FTO gain kf4 (> 0)"),
+    scalar("disturbance_rate_bound", Type::Real, Some("rad/s3"), constant!(3.0), Slot::DisturbanceRateBound,
+        "Bound L on |d'| of the lumped disturbance; the FTDO needs g > 4 L"),
+    Group { name: "w0", per_joint: true, ty: Type::Real, role: Role::Parameter, unit: Some("rad/s"), start: Some(w0_start), slot: Slot::W0,
+        description: "Initial observer state w(0) (default: e2(0) of section 4.1, so s_o(0) = 0)" },
+    Group { name: "z0", per_joint: true, ty: Type::Real, role: Role::Parameter, unit: Some("rad/s2"), start: Some(zero), slot: Slot::Z0,
+        description: "Initial observer integral state z(0)" },
+];
+
+/// One scalar variable: its group and joint (0-based; 0 for scalars).
+#[derive(Debug, Clone, Copy)]
+pub struct Variable {
+    /// Its group.
+    pub group: &'static Group,
+    /// 0-based joint index (0 for scalars).
+    pub joint: usize,
+    /// Value reference.
+    pub vr: u32,
+}
+
+impl Variable {
+    /// The structured name, e.g. `q[3]`.
+    pub fn name(&self) -> String {
+        if self.group.per_joint {
+            format!("{}[{}]", self.group.name, self.joint + 1)
+        } else {
+            self.group.name.to_owned()
+        }
+    }
+
+    /// The start value, if the variable has one.
+    pub fn start(&self) -> Option<f64> {
+        self.group.start.map(|f| {
+            f(if self.group.per_joint {
+                self.joint + 1
+            } else {
+                0
+            })
+        })
+    }
+}
+
+const fn count() -> usize {
+    let mut n = 0;
+    let mut i = 0;
+    while i < GROUPS.len() {
+        n += if GROUPS[i].per_joint { N_JOINTS } else { 1 };
+        i += 1;
+    }
+    n
+}
+
+/// Number of scalar variables.
+pub const N_VARIABLES: usize = count();
+
+/// (group index, joint) for every value reference.
+const LOOKUP: [(u8, u8); N_VARIABLES] = {
+    let mut table = [(0u8, 0u8); N_VARIABLES];
+    let (mut g, mut k) = (0, 0);
+    while g < GROUPS.len() {
+        let n = if GROUPS[g].per_joint { N_JOINTS } else { 1 };
+        let mut j = 0;
+        while j < n {
+            table[k] = (g as u8, j as u8);
+            k += 1;
+            j += 1;
+        }
+        g += 1;
+    }
+    table
+};
+
+/// The variable with value reference `vr`.
+#[inline]
+pub fn variable(vr: u32) -> Option<Variable> {
+    let (g, j) = *LOOKUP.get(vr as usize)?;
+    Some(Variable {
+        group: &GROUPS[g as usize],
+        joint: j as usize,
+        vr,
+    })
+}
+
+/// Every variable in value-reference order.
+pub fn all() -> impl Iterator<Item = Variable> {
+    (0..N_VARIABLES as u32).filter_map(variable)
+}
