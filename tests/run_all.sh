@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Every check of the project: formatting, lints, docs, and all tests. CI runs exactly this.
+# Every check of the project: formatting, lints, docs, all Rust tests, then the controller FMU
+# built and driven by fmpy. CI runs exactly this.
 # Tests run in release mode: the energy and closed-loop tests take 10^5 steps, and the build is
 # shared with the main job (`cargo run --release -p exo_cli -- reproduce`).
 set -euo pipefail
@@ -13,3 +14,7 @@ echo "== cargo doc (warnings are errors)"
 RUSTDOCFLAGS="-D warnings" cargo doc --release --no-deps --workspace --locked --quiet
 echo "== cargo test"
 cargo test --release --workspace --locked
+echo "== controller FMU: build target/fmu/exo_controller.fmu"
+bash fmu/exo_controller/build.sh
+echo "== controller FMU in fmpy (pinned venv in target/py-venv)"
+bash tests/python/run.sh
