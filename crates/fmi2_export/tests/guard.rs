@@ -1,0 +1,313 @@
+//! The export layer with a tiny model that misbehaves on purpose: a panic inside the model must come
+//! out as fmi2Error (never an abort), the state must escalate, and packaging must be deterministic.
+
+#![allow(unsafe_code, clippy::unwrap_used)]
+
+use std::ffi::CString;
+use std::ptr::null_mut;
+
+use fmi2_export::entry;
+use fmi2_export::ffi::{
+    fmi2CallbackFunctions, fmi2Component, fmi2False, fmi2Status, fmi2True, fmi2Type,
+};
+use fmi2_export::package::{write_fmu, Entry};
+use fmi2_export::{
+    CoSimulationModel, FmuError, InstantiationContext, ModelState, StateReader, StateWriter,
+};
+
+/// x' = 1; `do_step` panics once x > 1 (a stand-in for a bug in a model).
+#[derive(Clone)]
+struct Fragile {
+    x: f64,
+    t: f64,
+}
+
+impl CoSimulationModel for Fragile {
+    const MODEL_IDENTIFIER: &'static str = "fragile";
+    fn guid() -> String {
+        "{fragile}".into()
+    }
+    fn instantiate(_: &InstantiationContext) -> Result<Self, FmuError> {
+        Ok(Self { x: 0.0, t: 0.0 })
+    }
+    fn setup_experiment(
+        &mut self,
+        start: f64,
+        _: Option<f64>,
+        _: Option<f64>,
+    ) -> Result<(), FmuError> {
+        self.t = start;
+        Ok(())
+    }
+    fn exit_initialization_mode(&mut self) -> Result<(), FmuError> {
+        Ok(())
+    }
+    fn get_real(&mut self, vr: u32) -> Result<f64, FmuError> {
+        if vr == 0 {
+            Ok(self.x)
+        } else {
+            Err(FmuError::unknown_variable("Real", vr))
+        }
+    }
+    fn set_real(&mut self, _: ModelState, vr: u32, v: f64) -> Result<(), FmuError> {
+        if vr == 0 {
+            self.x = v;
+            Ok(())
+        } else {
+            Err(FmuError::unknown_variable("Real", vr))
+        }
+    }
+    fn get_integer(&mut self, vr: u32) -> Result<i32, FmuError> {
+        Err(FmuError::unknown_variable("Integer", vr))
+    }
+    fn set_integer(&mut self, _: ModelState, vr: u32, _: i32) -> Result<(), FmuError> {
+        Err(FmuError::unknown_variable("Integer", vr))
+    }
+    fn get_boolean(&mut self, vr: u32) -> Result<bool, FmuError> {
+        Err(FmuError::unknown_variable("Boolean", vr))
+    }
+    fn set_boolean(&mut self, _: ModelState, vr: u32, _: bool) -> Result<(), FmuError> {
+        Err(FmuError::unknown_variable("Boolean", vr))
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), FmuError> {
+        assert!(self.x <= 1.0, "x = {} is out of the model's range", self.x);
+        self.x += h;
+        self.t = t + h;
+        Ok(())
+    }
+    fn time_s(&self) -> f64 {
+        self.t
+    }
+    fn reset(&mut self) -> Result<(), FmuError> {
+        *self = Self { x: 0.0, t: 0.0 };
+        Ok(())
+    }
+    fn serialize(&self, w: &mut StateWriter) {
+        w.f64(self.x);
+        w.f64(self.t);
+    }
+    fn deserialize(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
+        self.x = r.f64()?;
+        self.t = r.f64()?;
+        Ok(())
+    }
+}
+
+fn instance() -> fmi2Component {
+    let callbacks = fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: null_mut(),
+    };
+    let (name, guid) = (
+        CString::new("f").unwrap(),
+        CString::new("{fragile}").unwrap(),
+    );
+    // SAFETY: valid strings and callbacks for the duration of the call.
+    let c = unsafe {
+        entry::instantiate::<Fragile>(
+            name.as_ptr(),
+            fmi2Type::CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &callbacks,
+            fmi2False,
+            fmi2True,
+        )
+    };
+    assert!(!c.is_null());
+    c
+}
+
+#[test]
+fn a_panic_in_the_model_is_an_error_status_and_terminates_the_instance() {
+    let c = instance();
+    // SAFETY: `c` is a live Fragile instance used by this thread only; arrays outlive the calls.
+    unsafe {
+        assert_eq!(
+            entry::enter_initialization_mode::<Fragile>(c),
+            fmi2Status::OK
+        );
+        assert_eq!(
+            entry::exit_initialization_mode::<Fragile>(c),
+            fmi2Status::OK
+        );
+        assert_eq!(
+            entry::do_step::<Fragile>(c, 0.0, 0.5, fmi2True),
+            fmi2Status::OK
+        );
+        assert_eq!(
+            entry::set_real::<Fragile>(c, [0].as_ptr(), 1, [5.0].as_ptr()),
+            fmi2Status::OK
+        );
+        // The model panics inside: the host sees fmi2Error and keeps running.
+        assert_eq!(
+            entry::do_step::<Fragile>(c, 0.5, 0.5, fmi2True),
+            fmi2Status::Error
+        );
+        // Escalated to Terminated: stepping is illegal, reading and resetting are allowed.
+        assert_eq!(
+            entry::do_step::<Fragile>(c, 0.5, 0.5, fmi2True),
+            fmi2Status::Error
+        );
+        let mut x = [0.0];
+        assert_eq!(
+            entry::get_real::<Fragile>(c, [0].as_ptr(), 1, x.as_mut_ptr()),
+            fmi2Status::OK
+        );
+        assert_eq!(
+            entry::terminate::<Fragile>(c),
+            fmi2Status::Error,
+            "Terminate after an error is refused, not a crash"
+        );
+        assert_eq!(entry::reset::<Fragile>(c), fmi2Status::OK);
+        assert_eq!(
+            entry::enter_initialization_mode::<Fragile>(c),
+            fmi2Status::OK
+        );
+        entry::free_instance::<Fragile>(c);
+    }
+}
+
+#[test]
+fn calls_out_of_sequence_are_refused() {
+    let c = instance();
+    // SAFETY: as above.
+    unsafe {
+        assert_eq!(
+            entry::exit_initialization_mode::<Fragile>(c),
+            fmi2Status::Error,
+            "exit before enter"
+        );
+        assert_eq!(
+            entry::do_step::<Fragile>(c, 0.0, 0.1, fmi2True),
+            fmi2Status::Error,
+            "step while Instantiated"
+        );
+        let mut x = [0.0];
+        assert_eq!(
+            entry::get_real::<Fragile>(c, [0].as_ptr(), 1, x.as_mut_ptr()),
+            fmi2Status::Error,
+            "get while Instantiated"
+        );
+        assert_eq!(entry::terminate::<Fragile>(c), fmi2Status::Error);
+        assert_eq!(
+            entry::enter_initialization_mode::<Fragile>(c),
+            fmi2Status::OK
+        );
+        assert_eq!(
+            entry::setup_experiment::<Fragile>(c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
+            fmi2Status::Error,
+            "setup in init mode"
+        );
+        assert_eq!(
+            entry::exit_initialization_mode::<Fragile>(c),
+            fmi2Status::OK
+        );
+        assert_eq!(
+            entry::do_step::<Fragile>(c, 0.0, f64::NAN, fmi2True),
+            fmi2Status::Error,
+            "NaN step"
+        );
+        assert_eq!(
+            entry::cancel_step::<Fragile>(c),
+            fmi2Status::Error,
+            "nothing to cancel"
+        );
+        assert_eq!(
+            entry::unsupported::<Fragile>(c, "fmi2GetDerivatives"),
+            fmi2Status::Error
+        );
+        entry::free_instance::<Fragile>(c);
+    }
+    // Wrong type and wrong GUID give NULL.
+    let callbacks = fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: null_mut(),
+    };
+    let (name, guid, bad) = (
+        CString::new("f").unwrap(),
+        CString::new("{fragile}").unwrap(),
+        CString::new("{other}").unwrap(),
+    );
+    // SAFETY: valid strings and callbacks.
+    unsafe {
+        assert!(entry::instantiate::<Fragile>(
+            name.as_ptr(),
+            fmi2Type::ModelExchange,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &callbacks,
+            0,
+            0
+        )
+        .is_null());
+        assert!(entry::instantiate::<Fragile>(
+            name.as_ptr(),
+            fmi2Type::CoSimulation,
+            bad.as_ptr(),
+            std::ptr::null(),
+            &callbacks,
+            0,
+            0
+        )
+        .is_null());
+        assert!(entry::instantiate::<Fragile>(
+            std::ptr::null(),
+            fmi2Type::CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &callbacks,
+            0,
+            0
+        )
+        .is_null());
+        // No callbacks at all is legal (nothing can be logged).
+        let c = entry::instantiate::<Fragile>(
+            name.as_ptr(),
+            fmi2Type::CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            std::ptr::null(),
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        entry::free_instance::<Fragile>(c);
+    }
+}
+
+#[test]
+fn packaging_is_deterministic() {
+    let dir = tempfile::tempdir().unwrap();
+    let entries = || {
+        vec![
+            Entry {
+                path: "modelDescription.xml".into(),
+                bytes: b"<x/>".to_vec(),
+                mode: 0o644,
+            },
+            Entry {
+                path: "binaries/linux64/m.so".into(),
+                bytes: vec![7; 1000],
+                mode: 0o755,
+            },
+        ]
+    };
+    let (a, b) = (dir.path().join("a.fmu"), dir.path().join("b.fmu"));
+    write_fmu(&a, entries()).unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1100));
+    let mut reversed = entries();
+    reversed.reverse();
+    write_fmu(&b, reversed).unwrap();
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    let bytes = std::fs::read(&a).unwrap();
+    let first = bytes.windows(4).position(|w| w == b"bina").unwrap();
+    let second = bytes.windows(4).position(|w| w == b"mode").unwrap();
+    assert!(first < second, "entries are sorted by path");
+}
