@@ -49,6 +49,16 @@ pub struct ControllerFmu {
     data: ControllerData,
     start_time_s: f64,
     time_s: f64,
+    /// A run of equal steps: time = anchor + count · step, as a fixed-step host computes its grid
+    /// (k · h), instead of the running sum t + h, which rounds differently every few steps.
+    grid: Grid,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Grid {
+    anchor_s: f64,
+    step_s: f64,
+    count: u64,
 }
 
 fn start_values() -> (Parameters, Inputs) {
@@ -115,6 +125,7 @@ impl ControllerFmu {
             data,
             start_time_s: 0.0,
             time_s: 0.0,
+            grid: Grid::default(),
         }
     }
 
@@ -335,6 +346,7 @@ impl CoSimulationModel for ControllerFmu {
     ) -> Result<(), FmuError> {
         self.start_time_s = start_time_s;
         self.time_s = start_time_s;
+        self.grid = Grid::default();
         self.data.evaluated = false;
         Ok(())
     }
@@ -377,8 +389,19 @@ impl CoSimulationModel for ControllerFmu {
         controller
             .advance(&mut self.data, step_s)
             .map_err(|e| FmuError::error(e.to_string()))?;
-        // The host's time, not an accumulated sum (fmi.md §d.9).
-        self.time_s = current_time_s + step_s;
+        // The host's time (fmi.md §d.9): while the host repeats one step size from our own time, the
+        // grid point anchor + count·h, bit-identical to a fixed-step host's k·h; otherwise t + h.
+        let g = &mut self.grid;
+        if g.count > 0 && g.step_s.to_bits() == step_s.to_bits() && current_time_s == self.time_s {
+            g.count += 1;
+        } else {
+            *g = Grid {
+                anchor_s: current_time_s,
+                step_s,
+                count: 1,
+            };
+        }
+        self.time_s = g.anchor_s + g.count as f64 * g.step_s;
         Ok(())
     }
 
@@ -428,6 +451,9 @@ impl CoSimulationModel for ControllerFmu {
         w.bool(self.controller.is_some());
         w.f64(self.start_time_s);
         w.f64(self.time_s);
+        w.f64(self.grid.anchor_s);
+        w.f64(self.grid.step_s);
+        w.u64(self.grid.count);
     }
 
     fn deserialize(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
@@ -477,6 +503,11 @@ impl CoSimulationModel for ControllerFmu {
         let built = r.bool()?;
         let start = r.f64()?;
         let time = r.f64()?;
+        let grid = Grid {
+            anchor_s: r.f64()?,
+            step_s: r.f64()?,
+            count: r.u64()?,
+        };
         let controller = if built {
             Some(Self::build(&p).map_err(|e| e.message)?)
         } else {
@@ -489,6 +520,7 @@ impl CoSimulationModel for ControllerFmu {
             data: d,
             start_time_s: start,
             time_s: time,
+            grid,
         };
         Ok(())
     }

@@ -159,7 +159,7 @@ fn exports_exactly_the_44_fmi2_functions() {
 /// Drives the FMU with the recorded q, q̇ and returns the largest relative difference of τ, v_o
 /// and e1 from the native run. With `reference_inputs` the reference comes in through q_ref,
 /// qd_ref, qdd_ref (ẍ_d = −x_d for sin(t + iπ/5)); without, the FMU's internal generator runs at
-/// the FMU's time t_(k−1) + h, which can differ from the native k·T by an ulp.
+/// the FMU's own time, which must be the same grid k·T.
 fn largest_difference(recording: &exo_sim::Recording, reference_inputs: bool) -> f64 {
     let c = ready();
     if reference_inputs {
