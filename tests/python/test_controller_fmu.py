@@ -137,6 +137,32 @@ def test_validate_fmu_reports_no_problems(fmu):
     assert problems == [], "fmpy.validation.validate_fmu found:\n" + "\n".join(problems)
 
 
+# The FMI 2.0 API: 10 common + 8 get/set + 6 FMU state + directional derivative, 10 Model
+# Exchange and 9 Co-Simulation functions (fmi2Functions.h).
+FMI2_FUNCTIONS = sorted("""
+fmi2GetTypesPlatform fmi2GetVersion fmi2SetDebugLogging fmi2Instantiate fmi2FreeInstance
+fmi2SetupExperiment fmi2EnterInitializationMode fmi2ExitInitializationMode fmi2Terminate fmi2Reset
+fmi2GetReal fmi2GetInteger fmi2GetBoolean fmi2GetString fmi2SetReal fmi2SetInteger fmi2SetBoolean
+fmi2SetString fmi2GetFMUstate fmi2SetFMUstate fmi2FreeFMUstate fmi2SerializedFMUstateSize
+fmi2SerializeFMUstate fmi2DeSerializeFMUstate fmi2GetDirectionalDerivative fmi2EnterEventMode
+fmi2NewDiscreteStates fmi2EnterContinuousTimeMode fmi2CompletedIntegratorStep fmi2SetTime
+fmi2SetContinuousStates fmi2GetDerivatives fmi2GetEventIndicators fmi2GetContinuousStates
+fmi2GetNominalsOfContinuousStates fmi2SetRealInputDerivatives fmi2GetRealOutputDerivatives
+fmi2DoStep fmi2CancelStep fmi2GetStatus fmi2GetRealStatus fmi2GetIntegerStatus
+fmi2GetBooleanStatus fmi2GetStringStatus
+""".split())
+
+
+def test_binary_exports_exactly_the_44_fmi2_functions(fmu):
+    fmu.require()
+    assert len(FMI2_FUNCTIONS) == 44
+    binary = Path(fmu.unzipdir) / "binaries" / "linux64" / f"{fmu.md.coSimulation.modelIdentifier}.so"
+    nm = subprocess.run(["nm", "-D", "--defined-only", str(binary)], capture_output=True, text=True)
+    assert nm.returncode == 0, nm.stderr
+    symbols = sorted(line.split()[-1] for line in nm.stdout.splitlines() if line.strip())
+    assert symbols == FMI2_FUNCTIONS
+
+
 # ---------------------------------------------------------------------------------------------
 # (b) simulate_fmu with no inputs connected
 

@@ -1,14 +1,15 @@
 //! The FMU through its C ABI, in-process: the same `fmi2*` functions a host calls.
-//! Cross-tool checks (fmpy validate/simulate, logs, another process) are in `tests/python/`.
+//! Cross-tool checks (fmpy validate/simulate, exported symbols, logs, another process) are in
+//! `tests/python/`, on the packaged `.fmu`.
 
 #![allow(unsafe_code, clippy::unwrap_used)]
 
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
+use exo_controller::description;
 use exo_controller::exports::*;
 use exo_controller::variables::all;
-use exo_controller::{description, MODEL_IDENTIFIER};
 use fmi2_export::ffi::{
     fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2False, fmi2Status, fmi2True, fmi2Type,
 };
@@ -130,30 +131,6 @@ fn model_description_matches_the_golden_file() {
         "modelDescription.xml differs from the generated one; rerun with BLESS=1 and review the diff"
     );
     assert!(generated.contains(&format!("guid=\"{}\"", description::guid())));
-}
-
-#[test]
-fn exports_exactly_the_44_fmi2_functions() {
-    let exe = std::env::current_exe().unwrap();
-    let profile_dir = exe.parent().and_then(|d| d.parent()).unwrap();
-    let library = profile_dir.join(format!("lib{MODEL_IDENTIFIER}.so"));
-    let out = std::process::Command::new("nm")
-        .args(["-D", "--defined-only"])
-        .arg(&library)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "nm failed on {}", library.display());
-    let mut symbols: Vec<String> = String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .filter_map(|l| l.split_whitespace().nth(2).map(str::to_owned))
-        .collect();
-    symbols.sort();
-    let mut expected: Vec<String> = fmi2_export::EXPORTED_FUNCTIONS
-        .iter()
-        .map(|s| (*s).to_owned())
-        .collect();
-    expected.sort();
-    assert_eq!(symbols, expected);
 }
 
 /// Drives the FMU with the recorded q, q̇ and returns the largest relative difference of τ, v_o
