@@ -12,9 +12,9 @@ echo "== cargo clippy (warnings are errors)"
 cargo clippy --release --workspace --all-targets --locked -- -D warnings
 echo "== cargo doc (warnings are errors)"
 RUSTDOCFLAGS="-D warnings" cargo doc --release --no-deps --workspace --locked --quiet
+echo "== controller FMU: build target/fmu/exo_controller.fmu (the importer's tests load it)"
+bash fmu/exo_controller/build.sh
 echo "== cargo test"
 cargo test --release --workspace --locked
-echo "== controller FMU: build target/fmu/exo_controller.fmu"
-bash fmu/exo_controller/build.sh
 echo "== controller FMU in fmpy (pinned venv in target/py-venv)"
 bash tests/python/run.sh

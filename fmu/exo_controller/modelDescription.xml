@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="exo_controller" guid="{675129b4-c676-ddd6-5751-c45fb8ab84e9}" description="Fixed-time disturbance observer (FTDO) and non-singular terminal sliding-mode fixed-time controller (NTSMC) for a 5-DOF upper-limb exoskeleton (Zhang et al. 2020)" author="exofmu" version="0.1.0" generationTool="exofmu fmi2_export" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="exo_controller" guid="{77f77794-78e8-3597-5cb1-68797e45ac34}" description="Fixed-time disturbance observer (FTDO) and non-singular terminal sliding-mode fixed-time controller (NTSMC) for a 5-DOF upper-limb exoskeleton (Zhang et al. 2020)" author="exofmu" version="0.1.0" generationTool="exofmu fmi2_export" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="exo_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad"><BaseUnit rad="1"/></Unit>
@@ -208,40 +208,40 @@
     <!-- 64 --><ScalarVariable name="n3" valueReference="63" causality="parameter" variability="fixed" initial="exact" description="NTSMC exponent n3 (positive odd)">
       <Integer start="5"/>
     </ScalarVariable>
-    <!-- 65 --><ScalarVariable name="a" valueReference="64" causality="parameter" variability="fixed" initial="exact" description="Sliding-surface coefficient a (&gt; 0)">
+    <!-- 65 --><ScalarVariable name="a" valueReference="64" causality="parameter" variability="tunable" initial="exact" description="Sliding-surface coefficient a (&gt; 0)">
       <Real start="20.0"/>
     </ScalarVariable>
-    <!-- 66 --><ScalarVariable name="b" valueReference="65" causality="parameter" variability="fixed" initial="exact" description="Sliding-surface coefficient b (&gt; 0)">
+    <!-- 66 --><ScalarVariable name="b" valueReference="65" causality="parameter" variability="tunable" initial="exact" description="Sliding-surface coefficient b (&gt; 0)">
       <Real start="20.0"/>
     </ScalarVariable>
-    <!-- 67 --><ScalarVariable name="eta" valueReference="66" causality="parameter" variability="fixed" initial="exact" description="Width of the singularity-avoiding phi (&gt; 0)">
+    <!-- 67 --><ScalarVariable name="eta" valueReference="66" causality="parameter" variability="tunable" initial="exact" description="Width of the singularity-avoiding phi (&gt; 0)">
       <Real start="0.01"/>
     </ScalarVariable>
-    <!-- 68 --><ScalarVariable name="k1" valueReference="67" causality="parameter" variability="fixed" initial="exact" description="Switching gain k1 (&gt; 0)">
+    <!-- 68 --><ScalarVariable name="k1" valueReference="67" causality="parameter" variability="tunable" initial="exact" description="Switching gain k1 (&gt; 0)">
       <Real unit="rad/s2" start="1.0"/>
     </ScalarVariable>
-    <!-- 69 --><ScalarVariable name="lambda1" valueReference="68" causality="parameter" variability="fixed" initial="exact" description="FTDO gain lambda1 (&gt; sqrt(2 g))">
+    <!-- 69 --><ScalarVariable name="lambda1" valueReference="68" causality="parameter" variability="tunable" initial="exact" description="FTDO gain lambda1 (&gt; sqrt(2 g))">
       <Real start="20.0"/>
     </ScalarVariable>
-    <!-- 70 --><ScalarVariable name="lambda2" valueReference="69" causality="parameter" variability="fixed" initial="exact" description="FTDO gain lambda2 (&gt; 0)">
+    <!-- 70 --><ScalarVariable name="lambda2" valueReference="69" causality="parameter" variability="tunable" initial="exact" description="FTDO gain lambda2 (&gt; 0)">
       <Real start="30.0"/>
     </ScalarVariable>
-    <!-- 71 --><ScalarVariable name="p" valueReference="70" causality="parameter" variability="fixed" initial="exact" description="FTDO exponent p (&gt; 1)">
+    <!-- 71 --><ScalarVariable name="p" valueReference="70" causality="parameter" variability="tunable" initial="exact" description="FTDO exponent p (&gt; 1)">
       <Real start="1.5"/>
     </ScalarVariable>
-    <!-- 72 --><ScalarVariable name="g" valueReference="71" causality="parameter" variability="fixed" initial="exact" description="FTDO integral gain g (&gt; 4 L)">
+    <!-- 72 --><ScalarVariable name="g" valueReference="71" causality="parameter" variability="tunable" initial="exact" description="FTDO integral gain g (&gt; 4 L)">
       <Real start="20.0"/>
     </ScalarVariable>
-    <!-- 73 --><ScalarVariable name="kf1" valueReference="72" causality="parameter" variability="fixed" initial="exact" description="FTO gain kf1 (&gt; 0)">
+    <!-- 73 --><ScalarVariable name="kf1" valueReference="72" causality="parameter" variability="tunable" initial="exact" description="FTO gain kf1 (&gt; 0)">
       <Real start="60.0"/>
     </ScalarVariable>
-    <!-- 74 --><ScalarVariable name="kf2" valueReference="73" causality="parameter" variability="fixed" initial="exact" description="FTO gain kf2 (&gt; 0)">
+    <!-- 74 --><ScalarVariable name="kf2" valueReference="73" causality="parameter" variability="tunable" initial="exact" description="FTO gain kf2 (&gt; 0)">
       <Real start="30.0"/>
     </ScalarVariable>
-    <!-- 75 --><ScalarVariable name="kf3" valueReference="74" causality="parameter" variability="fixed" initial="exact" description="FTO gain kf3 (&gt; 0)">
+    <!-- 75 --><ScalarVariable name="kf3" valueReference="74" causality="parameter" variability="tunable" initial="exact" description="FTO gain kf3 (&gt; 0)">
       <Real start="40.0"/>
     </ScalarVariable>
-    <!-- 76 --><ScalarVariable name="kf4" valueReference="75" causality="parameter" variability="fixed" initial="exact" description="FTO gain kf4 (&gt; 0)">
+    <!-- 76 --><ScalarVariable name="kf4" valueReference="75" causality="parameter" variability="tunable" initial="exact" description="FTO gain kf4 (&gt; 0)">
       <Real start="40.0"/>
     </ScalarVariable>
     <!-- 77 --><ScalarVariable name="disturbance_rate_bound" valueReference="76" causality="parameter" variability="fixed" initial="exact" description="Bound L on |d'| of the lumped disturbance; the FTDO needs g &gt; 4 L">

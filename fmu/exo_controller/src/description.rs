@@ -112,6 +112,7 @@ fn write_description(guid: &str) -> String {
             Role::Input => ("input", "continuous", ""),
             Role::Output => ("output", "continuous", r#" initial="calculated""#),
             Role::Parameter => ("parameter", "fixed", r#" initial="exact""#),
+            Role::Tunable => ("parameter", "tunable", r#" initial="exact""#),
         };
         let variability = if g.ty == Type::Real {
             variability
@@ -190,7 +191,8 @@ pub fn documentation() -> String {
         let role = match g.role {
             Role::Input => "input",
             Role::Output => "output",
-            Role::Parameter => "parameter",
+            Role::Parameter => "parameter (fixed)",
+            Role::Tunable => "parameter (tunable)",
         };
         let start = v.start().map(|s| start_text(&v, s)).unwrap_or_default();
         let _ = writeln!(
@@ -222,7 +224,9 @@ period (zero-order hold on tau). The default step is {DEFAULT_STEP_S} s.</p>
 <h2>Errors</h2>
 <p>Gains are checked with the paper's conditions at <code>fmi2ExitInitializationMode</code>; a
 violation is fmi2Error with a message naming the parameter. NaN or infinite inputs are fmi2Error with a
-message; a torque is never NaN. Parameters are fixed: set them before leaving initialization.</p>
+message; a torque is never NaN. The real gains are tunable: a new value between steps is validated
+first and refused with fmi2Error if it breaks a condition; the observer state is kept. The exponents,
+the observer kind, the constant set and the initial observer state are fixed.</p>
 <h2>Example (fmpy)</h2>
 <pre>from fmpy import simulate_fmu
 res = simulate_fmu("{MODEL_IDENTIFIER}.fmu", stop_time=1.0, output_interval={DEFAULT_STEP_S},

@@ -292,27 +292,54 @@ impl ControllerFmu {
                     v.name()
                 )))
             }
-            Role::Parameter => {
-                // Takes effect when the controller is next built; the observer restarts from w0, z0.
-                self.controller = None;
+            Role::Tunable if state == ModelState::STEP_COMPLETE => {
+                // Validate the new gain before it takes effect; the observer keeps its state.
+                let mut candidate = self.parameters.clone();
+                write_slot(
+                    &mut candidate,
+                    &mut self.inputs,
+                    v.group.slot,
+                    v.joint,
+                    value,
+                )
+                .map_err(|()| FmuError::error(format!("`{}` cannot be set", v.name())))?;
+                let controller = Self::build(&candidate).map_err(|e| {
+                    FmuError::error(format!("`{}` = {value} refused: {}", v.name(), e.message))
+                })?;
+                self.parameters = candidate;
+                self.controller = Some(controller);
+                self.data.evaluated = false;
+                return Ok(());
             }
-            Role::Input => {}
+            Role::Parameter | Role::Tunable => {
+                // Before stepping: takes effect when the controller is built; the observer restarts
+                // from w0, z0.
+                self.controller = None;
+                write_slot(
+                    &mut self.parameters,
+                    &mut self.inputs,
+                    v.group.slot,
+                    v.joint,
+                    value,
+                )
+                .map_err(|()| FmuError::error(format!("`{}` cannot be set", v.name())))?;
+                self.data = ControllerData::new(
+                    JointVector::from(self.parameters.w0),
+                    JointVector::from(self.parameters.z0),
+                );
+            }
+            Role::Input => {
+                write_slot(
+                    &mut self.parameters,
+                    &mut self.inputs,
+                    v.group.slot,
+                    v.joint,
+                    value,
+                )
+                .map_err(|()| FmuError::error(format!("`{}` cannot be set", v.name())))?;
+                self.data.evaluated = false;
+            }
         }
-        write_slot(
-            &mut self.parameters,
-            &mut self.inputs,
-            v.group.slot,
-            v.joint,
-            value,
-        )
-        .map_err(|()| FmuError::error(format!("`{}` cannot be set", v.name())))?;
-        if v.group.role == Role::Parameter {
-            self.data = ControllerData::new(
-                JointVector::from(self.parameters.w0),
-                JointVector::from(self.parameters.z0),
-            );
-        }
-        self.data.evaluated = false;
         Ok(())
     }
 }

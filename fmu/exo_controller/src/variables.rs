@@ -24,6 +24,9 @@ pub enum Role {
     Output,
     /// `causality="parameter"`, `variability="fixed"`: set before `fmi2ExitInitializationMode`.
     Parameter,
+    /// `causality="parameter"`, `variability="tunable"`: may also change between steps; a new value
+    /// is validated with the paper's rules before it takes effect (observer state kept).
+    Tunable,
 }
 
 /// Where a variable's value lives in the model.
@@ -112,6 +115,26 @@ const fn scalar(
     }
 }
 
+/// A tunable Real gain.
+const fn gain(
+    name: &'static str,
+    unit: Option<&'static str>,
+    start: fn(usize) -> f64,
+    slot: Slot,
+    description: &'static str,
+) -> Group {
+    Group {
+        name,
+        per_joint: false,
+        ty: Type::Real,
+        role: Role::Tunable,
+        unit,
+        start: Some(start),
+        slot,
+        description,
+    }
+}
+
 const fn joints(
     name: &'static str,
     role: Role,
@@ -175,18 +198,30 @@ pub const GROUPS: [Group; 35] = [
     scalar("n2", Type::Integer, None, constant!(5.0), Slot::Exponent(3), "NTSMC exponent n2 (positive odd)"),
     scalar("m3", Type::Integer, None, constant!(9.0), Slot::Exponent(4), "NTSMC exponent m3 (positive odd)"),
     scalar("n3", Type::Integer, None, constant!(5.0), Slot::Exponent(5), "NTSMC exponent n3 (positive odd)"),
-    scalar("a", Type::Real, None, constant!(20.0), Slot::NtsmcGain(0), "Sliding-surface coefficient a (> 0)"),
-    scalar("b", Type::Real, None, constant!(20.0), Slot::NtsmcGain(1), "Sliding-surface coefficient b (> 0)"),
-    scalar("eta", Type::Real, None, constant!(0.01), Slot::NtsmcGain(2), "Width of the singularity-avoiding phi (> 0)"),
-    scalar("k1", Type::Real, Some("rad/s2"), constant!(1.0), Slot::NtsmcGain(3), "Switching gain k1 (> 0)"),
-    scalar("lambda1", Type::Real, None, constant!(20.0), Slot::ObserverGain(0), "FTDO gain lambda1 (> sqrt(2 g))"),
-    scalar("lambda2", Type::Real, None, constant!(30.0), Slot::ObserverGain(1), "FTDO gain lambda2 (> 0)"),
-    scalar("p", Type::Real, None, constant!(1.5), Slot::ObserverGain(2), "FTDO exponent p (> 1)"),
-    scalar("g", Type::Real, None, constant!(20.0), Slot::ObserverGain(3), "FTDO integral gain g (> 4 L)"),
-    scalar("kf1", Type::Real, None, constant!(60.0), Slot::ObserverGain(4), "FTO gain kf1 (> 0)"),
-    scalar("kf2", Type::Real, None, constant!(30.0), Slot::ObserverGain(5), "FTO gain kf2 (> 0)"),
-    scalar("kf3", Type::Real, None, constant!(40.0), Slot::ObserverGain(6), "FTO gain kf3 (> 0)"),
-    scalar("kf4", Type::Real, None, constant!(40.0), Slot::ObserverGain(7), "FTO gain kf4 (> 0)"),
+    gain(
+        "a", None, constant!(20.0), Slot::NtsmcGain(0), "Sliding-surface coefficient a (> 0)"),
+    gain(
+        "b", None, constant!(20.0), Slot::NtsmcGain(1), "Sliding-surface coefficient b (> 0)"),
+    gain(
+        "eta", None, constant!(0.01), Slot::NtsmcGain(2), "Width of the singularity-avoiding phi (> 0)"),
+    gain(
+        "k1", Some("rad/s2"), constant!(1.0), Slot::NtsmcGain(3), "Switching gain k1 (> 0)"),
+    gain(
+        "lambda1", None, constant!(20.0), Slot::ObserverGain(0), "FTDO gain lambda1 (> sqrt(2 g))"),
+    gain(
+        "lambda2", None, constant!(30.0), Slot::ObserverGain(1), "FTDO gain lambda2 (> 0)"),
+    gain(
+        "p", None, constant!(1.5), Slot::ObserverGain(2), "FTDO exponent p (> 1)"),
+    gain(
+        "g", None, constant!(20.0), Slot::ObserverGain(3), "FTDO integral gain g (> 4 L)"),
+    gain(
+        "kf1", None, constant!(60.0), Slot::ObserverGain(4), "FTO gain kf1 (> 0)"),
+    gain(
+        "kf2", None, constant!(30.0), Slot::ObserverGain(5), "FTO gain kf2 (> 0)"),
+    gain(
+        "kf3", None, constant!(40.0), Slot::ObserverGain(6), "FTO gain kf3 (> 0)"),
+    gain(
+        "kf4", None, constant!(40.0), Slot::ObserverGain(7), "FTO gain kf4 (> 0)"),
     scalar("disturbance_rate_bound", Type::Real, Some("rad/s3"), constant!(3.0), Slot::DisturbanceRateBound,
         "Bound L on |d'| of the lumped disturbance; the FTDO needs g > 4 L"),
     Group { name: "w0", per_joint: true, ty: Type::Real, role: Role::Parameter, unit: Some("rad/s"), start: Some(w0_start), slot: Slot::W0,

@@ -272,6 +272,30 @@ fn two_instances_are_independent_and_states_restore_exactly() {
     }
 }
 
+/// A tunable gain changes the law between steps and keeps the observer state.
+#[test]
+fn tunable_gains_change_between_steps() {
+    let (a, b) = (ready(), ready());
+    let (q, tau, w_like) = (joints("q"), joints("tau"), joints("s_o"));
+    for c in [a, b] {
+        set(c, &q, &[0.2, 0.1, 0.0, -0.1, 0.3]);
+        let _ = get(c, &tau).unwrap();
+        assert_eq!(step(c, 0.0), fmi2Status::OK);
+    }
+    assert_eq!(set(a, &[vr("k1")], &[3.0]), fmi2Status::OK);
+    let (ta, tb) = (get(a, &tau).unwrap(), get(b, &tau).unwrap());
+    assert_ne!(ta, tb, "k1 = 3 changes the torque");
+    assert_eq!(
+        get(a, &w_like).unwrap(),
+        get(b, &w_like).unwrap(),
+        "the observer state is kept"
+    );
+    let k1 = get(a, &[vr("k1")]).unwrap();
+    assert_eq!(k1, vec![3.0]);
+    free(a);
+    free(b);
+}
+
 #[test]
 fn bad_calls_are_errors_not_crashes() {
     assert!(
@@ -312,10 +336,19 @@ fn bad_calls_are_errors_not_crashes() {
         assert_eq!(fmi2GetReal(c, null(), 3, null_mut()), fmi2Status::Error);
     }
     let c = ready();
+    let m1 = [vr("m1")];
+    // SAFETY: live instance, one-element arrays.
+    let status = unsafe { fmi2SetInteger(c, m1.as_ptr(), 1, [7].as_ptr()) };
     assert_eq!(
-        set(c, &[vr("a")], &[5.0]),
+        status,
         fmi2Status::Error,
         "fixed parameter after initialization"
+    );
+    let c = ready();
+    assert_eq!(
+        set(c, &[vr("k1")], &[-1.0]),
+        fmi2Status::Error,
+        "tunable gain breaking k1 > 0"
     );
     let c = ready();
     assert_eq!(
