@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="exo_controller" guid="{77f77794-78e8-3597-5cb1-68797e45ac34}" description="Fixed-time disturbance observer (FTDO) and non-singular terminal sliding-mode fixed-time controller (NTSMC) for a 5-DOF upper-limb exoskeleton (Zhang et al. 2020)" author="exofmu" version="0.1.0" generationTool="exofmu fmi2_export" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="exo_controller" guid="{4ed46894-2a6a-6359-bcfc-4426a435c413}" description="Fixed-time disturbance observer (FTDO) and non-singular terminal sliding-mode fixed-time controller (NTSMC) for a 5-DOF upper-limb exoskeleton (Zhang et al. 2020)" author="exofmu" version="0.1.0" generationTool="exofmu fmi2_export" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="exo_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad"><BaseUnit rad="1"/></Unit>
@@ -276,6 +276,24 @@
     </ScalarVariable>
     <!-- 87 --><ScalarVariable name="z0[5]" valueReference="86" causality="parameter" variability="fixed" initial="exact" description="Initial observer integral state z(0)">
       <Real unit="rad/s2" start="0.0"/>
+    </ScalarVariable>
+    <!-- 88 --><ScalarVariable name="torque_limited" valueReference="87" causality="parameter" variability="fixed" initial="exact" description="Clip tau to +-tau_max; the observer is then fed the applied (clipped) torque">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- 89 --><ScalarVariable name="tau_max[1]" valueReference="88" causality="parameter" variability="fixed" initial="exact" description="Torque limit of the joint (&gt; 0; used when torque_limited)">
+      <Real unit="N.m" start="97.6"/>
+    </ScalarVariable>
+    <!-- 90 --><ScalarVariable name="tau_max[2]" valueReference="89" causality="parameter" variability="fixed" initial="exact" description="Torque limit of the joint (&gt; 0; used when torque_limited)">
+      <Real unit="N.m" start="186.4"/>
+    </ScalarVariable>
+    <!-- 91 --><ScalarVariable name="tau_max[3]" valueReference="90" causality="parameter" variability="fixed" initial="exact" description="Torque limit of the joint (&gt; 0; used when torque_limited)">
+      <Real unit="N.m" start="89.4"/>
+    </ScalarVariable>
+    <!-- 92 --><ScalarVariable name="tau_max[4]" valueReference="91" causality="parameter" variability="fixed" initial="exact" description="Torque limit of the joint (&gt; 0; used when torque_limited)">
+      <Real unit="N.m" start="24.2"/>
+    </ScalarVariable>
+    <!-- 93 --><ScalarVariable name="tau_max[5]" valueReference="92" causality="parameter" variability="fixed" initial="exact" description="Torque limit of the joint (&gt; 0; used when torque_limited)">
+      <Real unit="N.m" start="20.1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -43,6 +43,7 @@ pub struct FixedTimeController<A> {
     gains: NtsmcGains,
     observer: DisturbanceObserver,
     roots: Roots,
+    torque_limits: Option<JointVector>,
 }
 
 /// Observer state and the last step's outputs.
@@ -60,10 +61,13 @@ pub struct ControllerData {
     pub s_o: JointVector,
     /// Disturbance estimate v_o (rad/s²).
     pub v_o: JointVector,
-    /// Control acceleration u, eq (21) (rad/s²).
+    /// Control acceleration u, eq (21) (rad/s²); with torque limits, the acceleration M⁻¹ τ of the
+    /// applied torque.
     pub u: JointVector,
-    /// Joint torque τ = M(q) u (N·m).
+    /// Joint torque applied: τ = M(q) u, clipped to the torque limits if any (N·m).
     pub tau: JointVector,
+    /// Joint torque the law asks for, before the limits (N·m).
+    pub tau_commanded: JointVector,
     /// u − M⁻¹(C x2 + G) − ẍ_d: the rate of e2 the nominal model predicts without disturbance
     /// (rad/s²). Passive observers advance with it.
     pub e2_rate_model: JointVector,
@@ -132,7 +136,27 @@ impl<A: ArmDynamics> FixedTimeController<A> {
             gains,
             observer,
             roots,
+            torque_limits: None,
         })
+    }
+
+    /// Limits |τ_i| ≤ `limits_nm[i]` (N·m, each finite and > 0). The applied torque is clipped and
+    /// the observer is fed the applied torque.
+    pub fn with_torque_limits(mut self, limits_nm: JointVector) -> Result<Self, ControlError> {
+        if let Some(j) = limits_nm.iter().position(|l| !(l.is_finite() && *l > 0.0)) {
+            return Err(ControlError::InvalidGain {
+                field: "torque_limits_nm",
+                rule: "each limit must be finite and > 0",
+                got: format!("joint {}: {}", j + 1, limits_nm[j]),
+            });
+        }
+        self.torque_limits = Some(limits_nm);
+        Ok(self)
+    }
+
+    /// The torque limits, if any (N·m).
+    pub fn torque_limits(&self) -> Option<&JointVector> {
+        self.torque_limits.as_ref()
     }
 
     /// The controller gains.
@@ -238,16 +262,31 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         let (s_o, v_o) = self.observer.output(&data.observer, &e2);
         let (s, feedback) = self.sliding_law(&e1, &e2);
         let u = drift + reference.qdd - v_o + feedback;
-        let tau = terms.mass * u;
-        check_finite("tau", &tau)?;
+        let tau_commanded = terms.mass * u;
+        check_finite("tau", &tau_commanded)?;
+        // Actuator limits: the observer must see the torque actually applied, or it would read the
+        // clipped part as disturbance. With τ = M u the applied acceleration is M⁻¹ τ_applied.
+        let (tau, u_applied) = match &self.torque_limits {
+            Some(limit)
+                if tau_commanded
+                    .iter()
+                    .zip(limit.iter())
+                    .any(|(t, l)| t.abs() > *l) =>
+            {
+                let clipped = tau_commanded.zip_map(limit, |t, l| t.clamp(-l, l));
+                (clipped, chol.solve(&clipped))
+            }
+            _ => (tau_commanded, u),
+        };
         data.e1 = e1;
         data.e2 = e2;
         data.s_o = s_o;
         data.v_o = v_o;
         data.s = s;
-        data.u = u;
+        data.u = u_applied;
         data.tau = tau;
-        data.e2_rate_model = u - drift - reference.qdd;
+        data.tau_commanded = tau_commanded;
+        data.e2_rate_model = u_applied - drift - reference.qdd;
         data.evaluated = true;
         Ok(tau)
     }

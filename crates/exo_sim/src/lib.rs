@@ -32,8 +32,8 @@ pub use metrics::{
 };
 pub use plant::{AnalyticPlant, Plant};
 pub use scenario::{
-    merge_toml, ClosedLoopSetup, InitialState, MetricsConfig, ModelConfig, PassiveObserverConfig,
-    Scenario, SimulationConfig,
+    merge_toml, ActuatorConfig, ClosedLoopSetup, InitialState, MetricsConfig, ModelConfig,
+    PassiveObserverConfig, Scenario, SimulationConfig,
 };
 
 /// Everything that can go wrong in a simulation.

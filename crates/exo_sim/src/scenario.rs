@@ -79,6 +79,14 @@ pub struct MetricsConfig {
     pub observer_tolerance: f64,
 }
 
+/// Actuator limits (`[actuator]`).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorConfig {
+    /// |τ_i| ≤ limit_i (N·m); the observer is fed the clipped torque.
+    pub torque_limits_nm: [f64; N_JOINTS],
+}
+
 /// An observer run alongside the loop without acting on it (`[[passive_observers]]`).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -125,6 +133,9 @@ pub struct Scenario {
     pub interaction: InteractionTorque,
     /// NTSMC gains.
     pub controller: NtsmcGains,
+    /// Optional actuator limits.
+    #[serde(default)]
+    pub actuator: Option<ActuatorConfig>,
     /// Observer choice and gains.
     pub observer: ObserverConfig,
     /// Observers that only watch the loop.
@@ -314,8 +325,13 @@ impl Scenario {
         let config = |reason| SimError::Config { reason };
         let observer = self.observer.build().map_err(config)?;
         let nominal = ClosedFormArm::new(self.model.nominal_variant, nominal_constants);
-        let controller =
+        let mut controller =
             FixedTimeController::new(nominal, self.controller, observer).map_err(config)?;
+        if let Some(actuator) = &self.actuator {
+            controller = controller
+                .with_torque_limits(JointVector::from(actuator.torque_limits_nm))
+                .map_err(config)?;
+        }
         let bounds = self.bounds()?;
         let init = &self.initial_state;
         let data = ControllerData::new(

@@ -283,3 +283,50 @@ fn scenario_errors_name_the_key_and_the_rule() {
     let err = s.build(&k, &k).unwrap_err();
     assert!(err.to_string().contains("g > 4 L"), "{err}");
 }
+
+/// With the PUMA-class limits of issue 10 the applied torque never exceeds them, the limits are hit,
+/// and the observer, fed the applied torque, still estimates d: saturation is not read as
+/// disturbance.
+#[test]
+fn torque_limits_bound_the_torque_and_keep_the_observer_honest() {
+    let limits = [97.6, 186.4, 89.4, 24.2, 20.1];
+    let scenario = scenario_41_with(&format!(
+        "duration_s = 4.0\n[actuator]\ntorque_limits_nm = {limits:?}"
+    ))
+    .unwrap();
+    let k = paper_constants();
+    let recording = scenario.build(&k, &k).unwrap().run().unwrap();
+    let mut clipped = 0;
+    for s in &recording.samples {
+        for i in 0..5 {
+            assert!(
+                s.tau[i].abs() <= limits[i],
+                "t = {}: τ{} = {}",
+                s.t_s,
+                i + 1,
+                s.tau[i]
+            );
+            if s.tau[i].abs() == limits[i] {
+                clipped += 1;
+            }
+        }
+    }
+    assert!(clipped > 0, "the limits are reached in this scenario");
+    let m = RunMetrics::compute(&recording.samples, &[1e-2, 1e-3], 0.1);
+    let settle = m
+        .observer
+        .settle_s
+        .iter()
+        .map(|t| t.unwrap())
+        .fold(0.0, f64::max);
+    eprintln!("with torque limits: {clipped} clipped samples, observer settles at {settle:.3} s, tracking {:?}", m.tracking[1].per_joint_s);
+    assert!(
+        settle < 2.0,
+        "observer error |d − v_o| < 0.1 only from {settle} s"
+    );
+    let err = scenario_41_with("[actuator]\ntorque_limits_nm = [1.0, 0.0, 1.0, 1.0, 1.0]")
+        .unwrap()
+        .build(&k, &k)
+        .unwrap_err();
+    assert!(err.to_string().contains("torque_limits_nm"), "{err}");
+}

@@ -27,6 +27,8 @@ struct Parameters {
     disturbance_rate_bound: f64,
     w0: [f64; N_JOINTS],
     z0: [f64; N_JOINTS],
+    torque_limited: bool,
+    tau_max: [f64; N_JOINTS],
 }
 
 /// Input values.
@@ -72,6 +74,8 @@ fn start_values() -> (Parameters, Inputs) {
         disturbance_rate_bound: 0.0,
         w0: [0.0; N_JOINTS],
         z0: [0.0; N_JOINTS],
+        torque_limited: false,
+        tau_max: [0.0; N_JOINTS],
     };
     let mut inputs = Inputs::default();
     for v in all() {
@@ -106,6 +110,8 @@ fn write_slot(
         Slot::DisturbanceRateBound => p.disturbance_rate_bound = value,
         Slot::W0 => p.w0[joint] = value,
         Slot::Z0 => p.z0[joint] = value,
+        Slot::TorqueLimited => p.torque_limited = value != 0.0,
+        Slot::TauMax => p.tau_max[joint] = value,
         Slot::Tau | Slot::VO | Slot::S | Slot::SO | Slot::E1 | Slot::E2 => return Err(()),
     }
     Ok(())
@@ -198,7 +204,13 @@ impl ControllerFmu {
             }
         }
         let nominal = ClosedFormArm::new(ModelVariant::Corrected, &constants);
-        FixedTimeController::new(nominal, gains, observer).map_err(invalid)
+        let controller = FixedTimeController::new(nominal, gains, observer).map_err(invalid)?;
+        if p.torque_limited {
+            return controller
+                .with_torque_limits(JointVector::from(p.tau_max))
+                .map_err(|e| FmuError::error(format!("parameter `tau_max`: {e}")));
+        }
+        Ok(controller)
     }
 
     fn controller(&mut self) -> Result<&FixedTimeController<ClosedFormArm>, FmuError> {
@@ -272,6 +284,8 @@ impl ControllerFmu {
             Slot::DisturbanceRateBound => p.disturbance_rate_bound,
             Slot::W0 => p.w0[j],
             Slot::Z0 => p.z0[j],
+            Slot::TorqueLimited => f64::from(u8::from(p.torque_limited)),
+            Slot::TauMax => p.tau_max[j],
         })
     }
 
@@ -454,6 +468,8 @@ impl CoSimulationModel for ControllerFmu {
         w.f64(p.disturbance_rate_bound);
         w.f64s(&p.w0);
         w.f64s(&p.z0);
+        w.bool(p.torque_limited);
+        w.f64s(&p.tau_max);
         let i = &self.inputs;
         for v in [&i.q, &i.qd, &i.q_ref, &i.qd_ref, &i.qdd_ref] {
             put_vector(w, v);
@@ -500,6 +516,8 @@ impl CoSimulationModel for ControllerFmu {
         p.disturbance_rate_bound = r.f64()?;
         r.f64s(&mut p.w0)?;
         r.f64s(&mut p.z0)?;
+        p.torque_limited = r.bool()?;
+        r.f64s(&mut p.tau_max)?;
         let mut i = Inputs::default();
         for v in [
             &mut i.q,

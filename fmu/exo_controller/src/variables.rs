@@ -72,6 +72,10 @@ pub enum Slot {
     W0,
     /// z(0).
     Z0,
+    /// Whether the torque limits apply.
+    TorqueLimited,
+    /// |τ_i| ≤ tau_max[i].
+    TauMax,
 }
 
 /// A group of variables: one scalar, or one per joint (`name[1]`..`name[5]`).
@@ -159,6 +163,11 @@ fn zero(_: usize) -> f64 {
     0.0
 }
 
+/// PUMA 560-class actuator limits (N·m), the numbers the project uses for a real arm.
+fn puma_torque_limit(joint: usize) -> f64 {
+    [97.6, 186.4, 89.4, 24.2, 20.1][joint.clamp(1, 5) - 1]
+}
+
 /// w(0) = e2(0) of section 4.1 with the arm at rest: −cos(iπ/5), so s_o(0) = 0.
 fn w0_start(joint: usize) -> f64 {
     -(joint as f64 * std::f64::consts::PI / 5.0).cos()
@@ -174,7 +183,7 @@ macro_rules! constant {
 }
 
 /// Every variable of the FMU, in value-reference order.
-pub const GROUPS: [Group; 35] = [
+pub const GROUPS: [Group; 37] = [
     joints("q", Role::Input, "rad", Some(zero), Slot::Q, "Measured joint angle"),
     joints("qd", Role::Input, "rad/s", Some(zero), Slot::Qd, "Measured joint velocity"),
     joints("q_ref", Role::Input, "rad", Some(zero), Slot::QRef, "Reference angle x_d (ignored with use_internal_reference)"),
@@ -228,6 +237,10 @@ pub const GROUPS: [Group; 35] = [
         description: "Initial observer state w(0) (default: e2(0) of section 4.1, so s_o(0) = 0)" },
     Group { name: "z0", per_joint: true, ty: Type::Real, role: Role::Parameter, unit: Some("rad/s2"), start: Some(zero), slot: Slot::Z0,
         description: "Initial observer integral state z(0)" },
+    scalar("torque_limited", Type::Boolean, None, constant!(0.0), Slot::TorqueLimited,
+        "Clip tau to +-tau_max; the observer is then fed the applied (clipped) torque"),
+    Group { name: "tau_max", per_joint: true, ty: Type::Real, role: Role::Parameter, unit: Some("N.m"), start: Some(puma_torque_limit), slot: Slot::TauMax,
+        description: "Torque limit of the joint (> 0; used when torque_limited)" },
 ];
 
 /// One scalar variable: its group and joint (0-based; 0 for scalars).

@@ -378,3 +378,37 @@ fn bad_calls_are_errors_not_crashes() {
         fmi2FreeInstance(null_mut());
     }
 }
+
+/// With `torque_limited` the torque stays within `tau_max`; without, the same step exceeds it.
+#[test]
+fn torque_limits_clip_the_output() {
+    let (q, tau) = (joints("q"), joints("tau"));
+    let far = [1.0, 1.0, 1.0, 1.0, 1.0];
+    let free_run = ready();
+    set(free_run, &q, &far);
+    let unclipped = get(free_run, &tau).unwrap();
+    let limits = [97.6, 186.4, 89.4, 24.2, 20.1];
+    assert!(
+        unclipped.iter().zip(limits).any(|(t, l)| t.abs() > l),
+        "{unclipped:?}"
+    );
+
+    let c = instantiate_with(&description::guid());
+    let (internal, limited) = ([vr("use_internal_reference")], [vr("torque_limited")]);
+    // SAFETY: live instance; one-element arrays.
+    unsafe {
+        fmi2SetBoolean(c, internal.as_ptr(), 1, [fmi2True].as_ptr());
+        fmi2SetBoolean(c, limited.as_ptr(), 1, [fmi2True].as_ptr());
+        fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0);
+        fmi2EnterInitializationMode(c);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2Status::OK);
+    }
+    set(c, &q, &far);
+    let clipped = get(c, &tau).unwrap();
+    for ((t, l), u) in clipped.iter().zip(limits).zip(&unclipped) {
+        assert!(t.abs() <= l, "{t} beyond {l}");
+        assert_eq!(*t, u.clamp(-l, l));
+    }
+    free(free_run);
+    free(c);
+}
