@@ -298,15 +298,9 @@ fn torque_limits_bound_the_torque_and_keep_the_observer_honest() {
     let recording = scenario.build(&k, &k).unwrap().run().unwrap();
     let mut clipped = 0;
     for s in &recording.samples {
-        for i in 0..5 {
-            assert!(
-                s.tau[i].abs() <= limits[i],
-                "t = {}: τ{} = {}",
-                s.t_s,
-                i + 1,
-                s.tau[i]
-            );
-            if s.tau[i].abs() == limits[i] {
+        for (i, (tau, limit)) in s.tau.iter().zip(limits).enumerate() {
+            assert!(tau.abs() <= limit, "t = {}: τ{} = {tau}", s.t_s, i + 1);
+            if tau.abs() == limit {
                 clipped += 1;
             }
         }
