@@ -111,7 +111,11 @@ impl LoopSettings {
     }
 }
 
-fn check_state(state: &ArmState, time_s: f64, settings: &LoopSettings) -> Result<(), SimError> {
+pub(crate) fn check_state(
+    state: &ArmState,
+    time_s: f64,
+    settings: &LoopSettings,
+) -> Result<(), SimError> {
     for (quantity, v, limit) in [
         ("q", &state.q, settings.max_abs_q_rad),
         ("qd", &state.qd, settings.max_abs_qd_rad_per_s),

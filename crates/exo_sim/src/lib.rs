@@ -11,6 +11,7 @@
 //! - [`Plant`] and [`AnalyticPlant`] (a closed-form arm integrated with RK4);
 //! - [`PlantLoad`]: τ_d and τ_h, which the controller does not know;
 //! - [`run_closed_loop`] / [`run_closed_loop_with`] and the recorded [`Sample`];
+//! - [`run_sampled_loop`] with any [`SampledController`] (an FMU through an importer);
 //! - [`RunMetrics`]: settling times, observer convergence, peak torque, RMS error, chattering;
 //! - [`Scenario`]: one run as TOML data (`models/scenarios/`).
 //!
@@ -20,6 +21,7 @@ mod closed_loop;
 mod load;
 mod metrics;
 mod plant;
+mod sampled;
 mod scenario;
 
 pub use closed_loop::{
@@ -31,6 +33,7 @@ pub use metrics::{
     ideal_torque_variation, settling_time, ObserverConvergence, RunMetrics, SettlingTimes,
 };
 pub use plant::{AnalyticPlant, Plant};
+pub use sampled::{run_sampled_loop, ControllerOutput, NativeController, SampledController};
 pub use scenario::{
     merge_toml, ActuatorConfig, ClosedLoopSetup, InitialState, MetricsConfig, ModelConfig,
     PassiveObserverConfig, Scenario, SimulationConfig,

@@ -324,3 +324,41 @@ fn torque_limits_bound_the_torque_and_keep_the_observer_honest() {
         .unwrap_err();
     assert!(err.to_string().contains("torque_limits_nm"), "{err}");
 }
+
+/// The generic loop with the native controller behind `SampledController` gives the same trajectory
+/// and torques as the native loop, bit for bit (the FMU-in-the-loop run relies on this).
+#[test]
+fn sampled_loop_equals_the_native_loop() {
+    let scenario = scenario_41_with("duration_s = 1.0").unwrap();
+    let k = paper_constants();
+    let native = scenario.build(&k, &k).unwrap().run().unwrap();
+    let mut setup = scenario.build(&k, &k).unwrap();
+    let nominal = *setup.controller.nominal();
+    let mut adapter = exo_sim::NativeController {
+        controller: &setup.controller,
+        data: &mut setup.data,
+        reference: setup.reference,
+    };
+    let generic = exo_sim::run_sampled_loop(
+        &mut adapter,
+        &nominal,
+        &mut setup.plant,
+        &setup.reference,
+        &setup.settings,
+    )
+    .unwrap();
+    assert_eq!(native.samples.len(), generic.samples.len());
+    for (a, b) in native.samples.iter().zip(&generic.samples) {
+        assert_eq!(
+            (a.q, a.qd, a.tau, a.v_o),
+            (b.q, b.qd, b.tau, b.v_o),
+            "t = {}",
+            a.t_s
+        );
+        assert!(
+            (a.d - b.d).amax() < 1e-9 * (1.0 + a.d.amax()),
+            "d differs at t = {}",
+            a.t_s
+        );
+    }
+}
