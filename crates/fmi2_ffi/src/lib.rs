@@ -122,3 +122,238 @@ pub struct fmi2CallbackFunctions {
     /// Passed back as the first argument of `logger` and `stepFinished`.
     pub componentEnvironment: fmi2ComponentEnvironment,
 }
+
+// ---------------------------------------------------------------------------------------------
+// Function-pointer types of `fmi2FunctionTypes.h` (`fmi2<Name>TYPE`), used by importers that bind
+// the functions at run time. All are `unsafe extern "C"`: the callee trusts its pointer arguments.
+// ---------------------------------------------------------------------------------------------
+
+/// `fmi2EventInfo` (Model Exchange), written by `fmi2NewDiscreteStates`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct fmi2EventInfo {
+    /// Another event iteration is needed.
+    pub newDiscreteStatesNeeded: fmi2Boolean,
+    /// The FMU asks to end the simulation.
+    pub terminateSimulation: fmi2Boolean,
+    /// The nominal values of the continuous states changed.
+    pub nominalsOfContinuousStatesChanged: fmi2Boolean,
+    /// The values of the continuous states changed.
+    pub valuesOfContinuousStatesChanged: fmi2Boolean,
+    /// `nextEventTime` is valid.
+    pub nextEventTimeDefined: fmi2Boolean,
+    /// The time of the next time event.
+    pub nextEventTime: fmi2Real,
+}
+
+/// `fmi2GetTypesPlatformTYPE`.
+pub type fmi2GetTypesPlatformTYPE = unsafe extern "C" fn() -> fmi2String;
+/// `fmi2GetVersionTYPE`.
+pub type fmi2GetVersionTYPE = unsafe extern "C" fn() -> fmi2String;
+/// `fmi2SetDebugLoggingTYPE`.
+pub type fmi2SetDebugLoggingTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    loggingOn: fmi2Boolean,
+    nCategories: usize,
+    categories: *const fmi2String,
+) -> fmi2Status;
+/// `fmi2InstantiateTYPE`: NULL on failure.
+pub type fmi2InstantiateTYPE = unsafe extern "C" fn(
+    instanceName: fmi2String,
+    fmuType: fmi2Type,
+    fmuGUID: fmi2String,
+    fmuResourceLocation: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    visible: fmi2Boolean,
+    loggingOn: fmi2Boolean,
+) -> fmi2Component;
+/// `fmi2FreeInstanceTYPE`.
+pub type fmi2FreeInstanceTYPE = unsafe extern "C" fn(c: fmi2Component);
+/// `fmi2SetupExperimentTYPE`.
+pub type fmi2SetupExperimentTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    toleranceDefined: fmi2Boolean,
+    tolerance: fmi2Real,
+    startTime: fmi2Real,
+    stopTimeDefined: fmi2Boolean,
+    stopTime: fmi2Real,
+) -> fmi2Status;
+/// `fmi2EnterInitializationModeTYPE`.
+pub type fmi2EnterInitializationModeTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
+/// `fmi2ExitInitializationModeTYPE`.
+pub type fmi2ExitInitializationModeTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
+/// `fmi2TerminateTYPE`.
+pub type fmi2TerminateTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
+/// `fmi2ResetTYPE`.
+pub type fmi2ResetTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
+/// `fmi2GetRealTYPE`.
+pub type fmi2GetRealTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status;
+/// `fmi2GetIntegerTYPE`.
+pub type fmi2GetIntegerTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status;
+/// `fmi2GetBooleanTYPE`.
+pub type fmi2GetBooleanTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status;
+/// `fmi2GetStringTYPE`: the strings stay valid only until the next call on the instance.
+pub type fmi2GetStringTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status;
+/// `fmi2SetRealTYPE`.
+pub type fmi2SetRealTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status;
+/// `fmi2SetIntegerTYPE`.
+pub type fmi2SetIntegerTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status;
+/// `fmi2SetBooleanTYPE`.
+pub type fmi2SetBooleanTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status;
+/// `fmi2SetStringTYPE`.
+pub type fmi2SetStringTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status;
+/// `fmi2GetFMUstateTYPE`: allocates when `*FMUstate` is NULL, overwrites it otherwise.
+pub type fmi2GetFMUstateTYPE =
+    unsafe extern "C" fn(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status;
+/// `fmi2SetFMUstateTYPE`.
+pub type fmi2SetFMUstateTYPE =
+    unsafe extern "C" fn(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status;
+/// `fmi2FreeFMUstateTYPE`: sets `*FMUstate` to NULL.
+pub type fmi2FreeFMUstateTYPE =
+    unsafe extern "C" fn(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status;
+/// `fmi2SerializedFMUstateSizeTYPE`.
+pub type fmi2SerializedFMUstateSizeTYPE =
+    unsafe extern "C" fn(c: fmi2Component, FMUstate: fmi2FMUstate, size: *mut usize) -> fmi2Status;
+/// `fmi2SerializeFMUstateTYPE`.
+pub type fmi2SerializeFMUstateTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    serializedState: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status;
+/// `fmi2DeSerializeFMUstateTYPE`: allocates when `*FMUstate` is NULL.
+pub type fmi2DeSerializeFMUstateTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    serializedState: *const fmi2Byte,
+    size: usize,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status;
+/// `fmi2GetDirectionalDerivativeTYPE`.
+pub type fmi2GetDirectionalDerivativeTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vUnknown_ref: *const fmi2ValueReference,
+    nUnknown: usize,
+    vKnown_ref: *const fmi2ValueReference,
+    nKnown: usize,
+    dvKnown: *const fmi2Real,
+    dvUnknown: *mut fmi2Real,
+) -> fmi2Status;
+
+/// `fmi2EnterEventModeTYPE` (Model Exchange).
+pub type fmi2EnterEventModeTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
+/// `fmi2NewDiscreteStatesTYPE` (Model Exchange).
+pub type fmi2NewDiscreteStatesTYPE =
+    unsafe extern "C" fn(c: fmi2Component, fmi2eventInfo: *mut fmi2EventInfo) -> fmi2Status;
+/// `fmi2EnterContinuousTimeModeTYPE` (Model Exchange).
+pub type fmi2EnterContinuousTimeModeTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
+/// `fmi2CompletedIntegratorStepTYPE` (Model Exchange).
+pub type fmi2CompletedIntegratorStepTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+    enterEventMode: *mut fmi2Boolean,
+    terminateSimulation: *mut fmi2Boolean,
+) -> fmi2Status;
+/// `fmi2SetTimeTYPE` (Model Exchange).
+pub type fmi2SetTimeTYPE = unsafe extern "C" fn(c: fmi2Component, time: fmi2Real) -> fmi2Status;
+/// `fmi2SetContinuousStatesTYPE` (Model Exchange).
+pub type fmi2SetContinuousStatesTYPE =
+    unsafe extern "C" fn(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status;
+/// `fmi2GetDerivativesTYPE` (Model Exchange).
+pub type fmi2GetDerivativesTYPE =
+    unsafe extern "C" fn(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status;
+/// `fmi2GetEventIndicatorsTYPE` (Model Exchange).
+pub type fmi2GetEventIndicatorsTYPE =
+    unsafe extern "C" fn(c: fmi2Component, eventIndicators: *mut fmi2Real, ni: usize) -> fmi2Status;
+/// `fmi2GetContinuousStatesTYPE` (Model Exchange).
+pub type fmi2GetContinuousStatesTYPE =
+    unsafe extern "C" fn(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status;
+/// `fmi2GetNominalsOfContinuousStatesTYPE` (Model Exchange).
+pub type fmi2GetNominalsOfContinuousStatesTYPE =
+    unsafe extern "C" fn(c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status;
+
+/// `fmi2SetRealInputDerivativesTYPE` (Co-Simulation).
+pub type fmi2SetRealInputDerivativesTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
+) -> fmi2Status;
+/// `fmi2GetRealOutputDerivativesTYPE` (Co-Simulation).
+pub type fmi2GetRealOutputDerivativesTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *mut fmi2Real,
+) -> fmi2Status;
+/// `fmi2DoStepTYPE` (Co-Simulation).
+pub type fmi2DoStepTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    currentCommunicationPoint: fmi2Real,
+    communicationStepSize: fmi2Real,
+    noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+) -> fmi2Status;
+/// `fmi2CancelStepTYPE` (Co-Simulation).
+pub type fmi2CancelStepTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
+/// `fmi2GetStatusTYPE` (Co-Simulation).
+pub type fmi2GetStatusTYPE =
+    unsafe extern "C" fn(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status;
+/// `fmi2GetRealStatusTYPE` (Co-Simulation).
+pub type fmi2GetRealStatusTYPE =
+    unsafe extern "C" fn(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status;
+/// `fmi2GetIntegerStatusTYPE` (Co-Simulation).
+pub type fmi2GetIntegerStatusTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Integer,
+) -> fmi2Status;
+/// `fmi2GetBooleanStatusTYPE` (Co-Simulation).
+pub type fmi2GetBooleanStatusTYPE = unsafe extern "C" fn(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status;
+/// `fmi2GetStringStatusTYPE` (Co-Simulation): the string is owned by the FMU.
+pub type fmi2GetStringStatusTYPE =
+    unsafe extern "C" fn(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status;

@@ -74,7 +74,7 @@ pub enum Slot {
     Z0,
     /// Whether the torque limits apply.
     TorqueLimited,
-    /// |τ_i| ≤ tau_max[i].
+    /// |τ_i| ≤ `tau_max[i]`.
     TauMax,
 }
 

@@ -1,0 +1,157 @@
+//! [`Fmu`]: an unpacked, parsed and loaded FMU, the factory of instances.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
+use std::sync::Arc;
+
+use crate::archive::{file_uri, platform_binary, unpack, Limits};
+use crate::binding::{InstantiateArgs, Library, RawInstance};
+use crate::description::ModelDescription;
+use crate::error::{Fmi2Error, Result};
+use crate::instance::{Instance, Instantiated};
+
+/// Options of `fmi2Instantiate`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct InstanceOptions {
+    /// `visible`: the FMU may show a window (default false).
+    pub visible: bool,
+    /// `loggingOn`: debug logging from the start (default false; errors are logged anyway).
+    pub logging_on: bool,
+}
+
+/// An FMU ready to instantiate: unpacked into a private temporary folder, its
+/// `modelDescription.xml` parsed and checked, its binary loaded with all 34 functions bound.
+///
+/// Instances share the loaded library through an `Arc`, so the library (and the folder, deleted
+/// after the library is unloaded) outlive every instance, even if the `Fmu` is dropped first.
+#[derive(Debug)]
+pub struct Fmu {
+    description: Arc<ModelDescription>,
+    library: Arc<Library>,
+    folder: PathBuf,
+    resource_uri: String,
+}
+
+impl Fmu {
+    /// Unpacks, parses and loads the `.fmu` at `path` with the default [`Limits`].
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self> {
+        Self::from_file_with_limits(path, &Limits::default())
+    }
+
+    /// As [`Fmu::from_file`], with explicit unpacking limits.
+    pub fn from_file_with_limits(path: impl AsRef<Path>, limits: &Limits) -> Result<Self> {
+        let unpacked = unpack(path.as_ref(), limits)?;
+        let folder = unpacked.dir.path().to_owned();
+        let description = ModelDescription::from_file(&folder.join("modelDescription.xml"))
+            .map_err(|e| match e {
+                // Name the file inside the archive, not in the temporary folder.
+                Fmi2Error::MalformedXml { source, .. } => Fmi2Error::MalformedXml {
+                    file: path.as_ref().join("modelDescription.xml"),
+                    source,
+                },
+                other => other,
+            })?;
+        let (platform, extension) = platform_binary()?;
+        let relative = format!(
+            "binaries/{platform}/{}.{extension}",
+            description.co_simulation.model_identifier
+        );
+        let binary = folder.join(&relative);
+        if !binary.is_file() {
+            return Err(Fmi2Error::MissingBinary { expected: relative });
+        }
+        let library = Library::load(&binary, Some(unpacked.dir))?;
+        for (function, found, expected) in [
+            ("fmi2GetVersion", library.version(), "2.0"),
+            ("fmi2GetTypesPlatform", library.types_platform(), "default"),
+        ] {
+            if found.as_deref() != Some(expected) {
+                return Err(Fmi2Error::BinaryMismatch {
+                    function,
+                    found: found.unwrap_or_else(|| "NULL".to_owned()),
+                    expected,
+                });
+            }
+        }
+        Ok(Self {
+            resource_uri: file_uri(&folder.join("resources")),
+            description: Arc::new(description),
+            library: Arc::new(library),
+            folder,
+        })
+    }
+
+    /// The parsed model description.
+    pub fn description(&self) -> &ModelDescription {
+        &self.description
+    }
+
+    /// The value reference of the variable `name`.
+    pub fn vr_by_name(&self, name: &str) -> Result<u32> {
+        self.description.value_reference(name)
+    }
+
+    /// The folder the archive was unpacked to (deleted when the last instance and the `Fmu` are gone).
+    pub fn unpacked_folder(&self) -> &Path {
+        &self.folder
+    }
+
+    /// The shared library that was loaded.
+    pub fn binary_path(&self) -> &Path {
+        self.library.path()
+    }
+
+    /// The `file://` URI of the `resources` folder passed to `fmi2Instantiate`.
+    pub fn resource_uri(&self) -> &str {
+        &self.resource_uri
+    }
+
+    /// `fmi2Instantiate` as Co-Simulation, invisible, without debug logging.
+    pub fn instantiate(&self, instance_name: &str) -> Result<Instance<Instantiated>> {
+        self.instantiate_with(instance_name, InstanceOptions::default())
+    }
+
+    /// `fmi2Instantiate` as Co-Simulation with the GUID of the model description.
+    ///
+    /// Refused with [`Fmi2Error::InstantiatedOnlyOnce`] while another instance of this `Fmu`
+    /// exists if the model declares `canBeInstantiatedOnlyOncePerProcess`.
+    pub fn instantiate_with(
+        &self,
+        instance_name: &str,
+        options: InstanceOptions,
+    ) -> Result<Instance<Instantiated>> {
+        if self.library.is_fatal() {
+            return Err(Fmi2Error::FmuCorrupted {
+                function: "fmi2Instantiate",
+            });
+        }
+        let once = self
+            .description
+            .co_simulation
+            .can_be_instantiated_only_once_per_process;
+        if once && self.library.instantiated.swap(true, Ordering::AcqRel) {
+            return Err(Fmi2Error::InstantiatedOnlyOnce {
+                model_identifier: self.description.co_simulation.model_identifier.clone(),
+            });
+        }
+        let raw = RawInstance::instantiate(
+            &self.library,
+            &InstantiateArgs {
+                name: instance_name,
+                guid: &self.description.guid,
+                resource_uri: &self.resource_uri,
+                visible: options.visible,
+                logging_on: options.logging_on,
+            },
+        );
+        match raw {
+            Ok(raw) => Ok(Instance::new(raw, Arc::clone(&self.description))),
+            Err(e) => {
+                if once {
+                    self.library.instantiated.store(false, Ordering::Release);
+                }
+                Err(e)
+            }
+        }
+    }
+}
