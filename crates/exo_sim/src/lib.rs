@@ -72,6 +72,14 @@ pub enum SimError {
         /// Why.
         reason: exo_model::ModelError,
     },
+    /// A controller outside this process (an FMU) failed; the message is its own.
+    #[error("external controller failed at t = {time_s:.6} s: {message}")]
+    External {
+        /// When (s).
+        time_s: f64,
+        /// The controller's error, with the FMU's last log message.
+        message: String,
+    },
     /// The scenario's gains break one of the paper's conditions.
     #[error("scenario: {reason}")]
     Config {

@@ -1,0 +1,104 @@
+//! Section 4.1 with the controller FMU in the loop, through the importer, against the native
+//! closed loop: the same discrete scheme, so the same numbers, bit for bit.
+
+#![allow(clippy::unwrap_used)]
+
+use cosim_master::FmuController;
+use exo_model::PaperConstants;
+use exo_sim::{run_sampled_loop, Plant, Scenario};
+
+fn root() -> String {
+    format!("{}/../..", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn scenario(overrides: &str) -> (Scenario, PaperConstants) {
+    let text = std::fs::read_to_string(format!(
+        "{}/models/scenarios/4.1-fixed-time-tracking.toml",
+        root()
+    ))
+    .unwrap();
+    let mut table: toml::Table = toml::from_str(&text).unwrap();
+    exo_sim::merge_toml(&mut table, toml::from_str(overrides).unwrap());
+    let k = PaperConstants::from_toml_str(
+        &std::fs::read_to_string(format!("{}/models/constants/paper.toml", root())).unwrap(),
+    )
+    .unwrap();
+    (Scenario::from_table(table).unwrap(), k)
+}
+
+fn controller_fmu() -> fmi2_import::Fmu {
+    let path = format!("{}/target/fmu/exo_controller.fmu", root());
+    assert!(
+        std::path::Path::new(&path).is_file(),
+        "{path} is missing: build it with `bash fmu/exo_controller/build.sh` (the test command does)"
+    );
+    fmi2_import::Fmu::from_file(&path).unwrap()
+}
+
+fn compare(overrides: &str) {
+    let (sc, k) = scenario(overrides);
+    let native = sc.build(&k, &k).unwrap().run().unwrap();
+    let fmu = controller_fmu();
+    let mut controller = FmuController::for_scenario(&fmu, &sc, &k.name).unwrap();
+    let mut setup = sc.build(&k, &k).unwrap();
+    let nominal = *setup.controller.nominal();
+    let cosim = run_sampled_loop(
+        &mut controller,
+        &nominal,
+        &mut setup.plant,
+        &setup.reference,
+        &setup.settings,
+    )
+    .unwrap();
+    assert_eq!(native.samples.len(), cosim.samples.len());
+    for (a, b) in native.samples.iter().zip(&cosim.samples) {
+        assert_eq!(
+            (a.q, a.qd, a.tau, a.v_o, a.s, a.s_o),
+            (b.q, b.qd, b.tau, b.v_o, b.s, b.s_o),
+            "t = {}",
+            a.t_s
+        );
+    }
+}
+
+#[test]
+fn scenario_41_with_the_fmu_in_the_loop_equals_the_native_loop_bit_for_bit() {
+    compare("duration_s = 1.0");
+}
+
+#[test]
+fn the_fto_and_torque_limits_also_match() {
+    compare("duration_s = 0.5\n[observer]\nkind = \"finite_time\"\n[actuator]\ntorque_limits_nm = [97.6, 186.4, 89.4, 24.2, 20.1]");
+}
+
+#[test]
+fn an_fmu_error_stops_the_run_with_the_fmu_message() {
+    let (sc, k) = scenario("duration_s = 0.1");
+    let fmu = controller_fmu();
+    let mut controller = FmuController::for_scenario(&fmu, &sc, &k.name).unwrap();
+    let mut setup = sc.build(&k, &k).unwrap();
+    let nominal = *setup.controller.nominal();
+    // A NaN measurement: the plant starts with a NaN velocity.
+    setup.settings.max_abs_qd_rad_per_s = f64::INFINITY;
+    let mut state = setup.plant.state();
+    state.qd[2] = f64::NAN;
+    let mut plant = exo_sim::AnalyticPlant::new(*setup.plant.arm(), scenario_load(&sc), 1, state);
+    let err = run_sampled_loop(
+        &mut controller,
+        &nominal,
+        &mut plant,
+        &setup.reference,
+        &setup.settings,
+    )
+    .unwrap_err();
+    let text = err.to_string();
+    assert!(text.contains("non-finite qd[3]"), "{text}");
+}
+
+fn scenario_load(sc: &Scenario) -> exo_sim::PlantLoad {
+    exo_sim::PlantLoad {
+        disturbance: sc.disturbance,
+        interaction: sc.interaction,
+        human_intent: sc.reference,
+    }
+}
