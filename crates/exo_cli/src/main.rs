@@ -7,6 +7,7 @@
 mod convergence;
 mod csv_out;
 mod figures;
+mod fmu_loop;
 mod load;
 mod plots;
 mod run;
@@ -48,6 +49,10 @@ enum Command {
         /// Skip the step-size convergence study.
         #[arg(long)]
         skip_convergence: bool,
+        /// Controller FMU for the FMU-in-the-loop run of scenario 4.1 [default:
+        /// target/fmu/exo_controller.fmu when it exists; build it with `bash fmu/exo_controller/build.sh`].
+        #[arg(long)]
+        controller_fmu: Option<PathBuf>,
     },
     /// Only the step-size convergence study of one scenario.
     Convergence {
@@ -84,6 +89,7 @@ fn reproduce(
     out: &Path,
     csv_period_s: f64,
     skip_convergence: bool,
+    controller_fmu: Option<PathBuf>,
 ) -> Result<()> {
     if !(csv_period_s.is_finite() && csv_period_s >= 0.0) {
         anyhow::bail!("--csv-period-s must be a finite number ≥ 0, got {csv_period_s}");
@@ -138,6 +144,30 @@ fn reproduce(
     }
 
     let claims = summary::claims(&outcomes);
+    let fmu_path = controller_fmu.or_else(|| {
+        let default = PathBuf::from(fmu_loop::DEFAULT_FMU);
+        default.is_file().then_some(default)
+    });
+    let fmu_comparison = match (
+        outcomes.iter().find(|o| o.loaded.scenario.id == "4.1"),
+        fmu_path,
+    ) {
+        (Some(native), Some(path)) => {
+            let c = fmu_loop::compare(native, &path)?;
+            println!(
+                "scenario 4.1 with the controller FMU in the loop: {} ({:.3} s, {:.0}x real time)",
+                if c.bit_identical {
+                    "bit-identical to the native run".to_owned()
+                } else {
+                    format!("max |Δτ| = {:e} N·m", c.max_abs_tau_diff_nm)
+                },
+                c.loop_wall_time_s,
+                c.real_time_factor
+            );
+            Some(c)
+        }
+        _ => None,
+    };
     let mut convergence = Vec::new();
     if !skip_convergence {
         for o in &outcomes {
@@ -184,10 +214,16 @@ fn reproduce(
             ));
         }
     }
+    md.push_str(&fmu_loop::markdown(fmu_comparison.as_ref()));
     write_text(&out.join("summary.md"), &md)?;
     write_json(
         &out.join("summary.json"),
-        &json!({ "claims": claims, "runs": runs_json, "convergence": convergence }),
+        &json!({
+            "claims": claims,
+            "runs": runs_json,
+            "convergence": convergence,
+            "fmu_in_the_loop": fmu_comparison,
+        }),
     )?;
     println!("summary -> {}", out.join("summary.md").display());
     for c in &claims {
@@ -214,13 +250,14 @@ fn run_command(command: Command) -> Result<()> {
             out,
             csv_period_s,
             skip_convergence,
+            controller_fmu,
         } => {
             let files = if scenario_files.is_empty() {
                 load::scenario_files(&scenarios)?
             } else {
                 scenario_files
             };
-            reproduce(&files, &out, csv_period_s, skip_convergence)
+            reproduce(&files, &out, csv_period_s, skip_convergence, controller_fmu)
         }
         Command::Convergence { scenario, out } => {
             let loaded = load::load_scenario(&scenario)?;

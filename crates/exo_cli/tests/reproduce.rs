@@ -87,6 +87,16 @@ fn reproduce_writes_csv_figures_and_a_summary_of_every_claim() {
         );
     }
 
+    // The test command builds the controller FMU first, so the FMU-in-the-loop run must be there.
+    let fmu = &summary["fmu_in_the_loop"];
+    assert!(
+        fmu.is_object(),
+        "no FMU-in-the-loop run: build target/fmu/exo_controller.fmu with `bash fmu/exo_controller/build.sh`"
+    );
+    assert_eq!(fmu["bit_identical"], true, "{fmu}");
+    assert_eq!(fmu["max_abs_tau_diff_nm"], 0.0);
+    assert!(md.contains("Controller FMU in the loop"));
+
     let convergence: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(out.path().join("4.1/convergence.json")).unwrap(),
     )
