@@ -11,6 +11,7 @@ mod fmu_loop;
 mod load;
 mod plots;
 mod run;
+mod simulate;
 mod summary;
 
 use std::path::{Path, PathBuf};
@@ -54,6 +55,32 @@ enum Command {
         #[arg(long)]
         controller_fmu: Option<PathBuf>,
     },
+    /// Run any FMI 2.0 Co-Simulation FMU with inputs from CSV and outputs to CSV (like `fmpy simulate`).
+    Simulate {
+        /// The `.fmu` file.
+        fmu: PathBuf,
+        /// Stop time (s).
+        #[arg(long)]
+        stop_time: f64,
+        /// Communication step (s).
+        #[arg(long)]
+        step: f64,
+        /// Start time (s).
+        #[arg(long, default_value_t = 0.0)]
+        start_time: f64,
+        /// Input CSV: header `time,<input names>`; each row holds until the next (zero-order hold).
+        #[arg(long)]
+        input: Option<PathBuf>,
+        /// Output CSV (default: standard output).
+        #[arg(long)]
+        output: Option<PathBuf>,
+        /// A start value NAME=VALUE, set before initialization (repeatable).
+        #[arg(long = "start", value_parser = parse_start)]
+        start: Vec<(String, String)>,
+        /// Variables to record, comma separated (default: every output).
+        #[arg(long, value_delimiter = ',')]
+        outputs: Vec<String>,
+    },
     /// Only the step-size convergence study of one scenario.
     Convergence {
         /// The scenario file.
@@ -63,6 +90,13 @@ enum Command {
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
+}
+
+fn parse_start(text: &str) -> std::result::Result<(String, String), String> {
+    text.split_once('=')
+        .map(|(k, v)| (k.trim().to_owned(), v.trim().to_owned()))
+        .filter(|(k, _)| !k.is_empty())
+        .ok_or_else(|| format!("`{text}`: expected NAME=VALUE"))
 }
 
 fn write_text(path: &Path, text: &str) -> Result<()> {
@@ -259,6 +293,25 @@ fn run_command(command: Command) -> Result<()> {
             };
             reproduce(&files, &out, csv_period_s, skip_convergence, controller_fmu)
         }
+        Command::Simulate {
+            fmu,
+            stop_time,
+            step,
+            start_time,
+            input,
+            output,
+            start,
+            outputs,
+        } => simulate::simulate(&simulate::SimulateArgs {
+            fmu,
+            start_time_s: start_time,
+            stop_time_s: stop_time,
+            step_s: step,
+            input,
+            output,
+            start_values: start,
+            outputs,
+        }),
         Command::Convergence { scenario, out } => {
             let loaded = load::load_scenario(&scenario)?;
             std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;

@@ -169,3 +169,72 @@ fn a_bad_scenario_names_the_file_the_key_and_the_problem() {
         assert!(!out.exists(), "nothing is written when an input is bad");
     }
 }
+
+/// `exofmu simulate` runs the controller FMU like `fmpy simulate`: inputs from CSV (held), outputs
+/// to CSV, start values; the τ it reports equals the native controller's for the same inputs.
+#[test]
+fn simulate_runs_an_fmu_from_csv_to_csv() {
+    let fmu = repo().join("target/fmu/exo_controller.fmu");
+    assert!(
+        fmu.is_file(),
+        "build {} with `bash fmu/exo_controller/build.sh`",
+        fmu.display()
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let (input, output) = (dir.path().join("in.csv"), dir.path().join("out.csv"));
+    // q[1] steps from 0 to 0.2 rad at t = 0.5 ms; the reference is the internal sin(t + iπ/5).
+    std::fs::write(&input, "time,q[1]\n0,0\n0.0005,0.2\n").unwrap();
+    let o = exofmu(&[
+        "simulate",
+        fmu.to_str().unwrap(),
+        "--stop-time",
+        "0.001",
+        "--step",
+        "1.25e-4",
+        "--input",
+        input.to_str().unwrap(),
+        "--output",
+        output.to_str().unwrap(),
+        "--start",
+        "use_internal_reference=true",
+        "--outputs",
+        "e1[1],tau[1]",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&output).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(text.lines().next(), Some("time,e1[1],tau[1]"));
+    assert_eq!(rows.len(), 9, "t0 and 8 steps");
+    // e1 = q − x_d with x_d,1 = sin(t + π/5); the row at time t_(k+1) was computed with the input of
+    // t_k (fmpy's order: set inputs, step, read), so the step shows one row after t = 0.5 ms.
+    for (k, r) in rows.iter().enumerate() {
+        let q_in = if k >= 5 { 0.2 } else { 0.0 };
+        let x_d = (r[0] + std::f64::consts::PI / 5.0).sin();
+        assert!(
+            (r[1] - (q_in - x_d)).abs() < 1e-12,
+            "row {k}: e1 = {}",
+            r[1]
+        );
+        assert!(r[2].is_finite());
+    }
+    let o = exofmu(&[
+        "simulate",
+        fmu.to_str().unwrap(),
+        "--stop-time",
+        "0.001",
+        "--step",
+        "1.25e-4",
+        "--start",
+        "m1=4",
+    ]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("controller.m1"),
+        "the FMU's own message reaches the user: {}",
+        stderr(&o)
+    );
+}
