@@ -117,6 +117,17 @@ fn write_slot(
     Ok(())
 }
 
+/// [`write_slot`] for a variable the host sets.
+fn store(
+    p: &mut Parameters,
+    i: &mut Inputs,
+    v: &crate::variables::Variable,
+    value: f64,
+) -> Result<(), FmuError> {
+    write_slot(p, i, v.group.slot, v.joint, value)
+        .map_err(|()| FmuError::error(format!("`{}` cannot be set", v.name())))
+}
+
 impl ControllerFmu {
     fn fresh() -> Self {
         let (parameters, inputs) = start_values();
@@ -309,14 +320,7 @@ impl ControllerFmu {
             Role::Tunable if state == ModelState::STEP_COMPLETE => {
                 // Validate the new gain before it takes effect; the observer keeps its state.
                 let mut candidate = self.parameters.clone();
-                write_slot(
-                    &mut candidate,
-                    &mut self.inputs,
-                    v.group.slot,
-                    v.joint,
-                    value,
-                )
-                .map_err(|()| FmuError::error(format!("`{}` cannot be set", v.name())))?;
+                store(&mut candidate, &mut self.inputs, &v, value)?;
                 let controller = Self::build(&candidate).map_err(|e| {
                     FmuError::error(format!("`{}` = {value} refused: {}", v.name(), e.message))
                 })?;
@@ -329,28 +333,14 @@ impl ControllerFmu {
                 // Before stepping: takes effect when the controller is built; the observer restarts
                 // from w0, z0.
                 self.controller = None;
-                write_slot(
-                    &mut self.parameters,
-                    &mut self.inputs,
-                    v.group.slot,
-                    v.joint,
-                    value,
-                )
-                .map_err(|()| FmuError::error(format!("`{}` cannot be set", v.name())))?;
+                store(&mut self.parameters, &mut self.inputs, &v, value)?;
                 self.data = ControllerData::new(
                     JointVector::from(self.parameters.w0),
                     JointVector::from(self.parameters.z0),
                 );
             }
             Role::Input => {
-                write_slot(
-                    &mut self.parameters,
-                    &mut self.inputs,
-                    v.group.slot,
-                    v.joint,
-                    value,
-                )
-                .map_err(|()| FmuError::error(format!("`{}` cannot be set", v.name())))?;
+                store(&mut self.parameters, &mut self.inputs, &v, value)?;
                 self.data.evaluated = false;
             }
         }
