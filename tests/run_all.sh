@@ -1,6 +1,11 @@
 #!/usr/bin/env bash
-# Every check of the project: formatting, lints, docs, all Rust tests, then the controller FMU
-# built and driven by fmpy. CI runs exactly this.
+# Every check of the project: formatting, lints, docs, the Pinocchio golden regenerated, all Rust
+# tests, then the controller FMU built and driven by fmpy (and the Python tests of the golden). CI
+# runs exactly this.
+# The Rust tests compare the rigid-body dynamics with Pinocchio's golden
+# (tests/python/pinocchio_golden.py, pin pinned in tests/python/requirements.txt), regenerated here
+# into target/golden/ and passed to them as EXO_PINOCCHIO_GOLDEN; the last step's pytest checks that
+# the committed tests/golden/ copy is what the script writes.
 # Tests run in release mode: the energy and closed-loop tests take 10^5 steps, and the build is
 # shared with the main job (`cargo run --release -p exo_cli -- reproduce`).
 set -euo pipefail
@@ -14,6 +19,10 @@ echo "== cargo doc (warnings are errors)"
 RUSTDOCFLAGS="-D warnings" cargo doc --release --no-deps --workspace --locked --quiet
 echo "== controller FMU: build target/fmu/exo_controller.fmu (the importer's tests load it)"
 bash fmu/exo_controller/build.sh
+echo "== Pinocchio golden: target/golden/pinocchio-puma560-5dof.json (pinned venv in target/py-venv)"
+bash tests/python/setup_venv.sh
+target/py-venv/bin/python tests/python/pinocchio_golden.py --out target/golden/pinocchio-puma560-5dof.json
+export EXO_PINOCCHIO_GOLDEN="$PWD/target/golden/pinocchio-puma560-5dof.json"
 echo "== cargo test"
 cargo test --release --workspace --locked
 echo "== controller FMU in fmpy (pinned venv in target/py-venv)"

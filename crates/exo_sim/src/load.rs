@@ -59,6 +59,21 @@ pub struct PlantLoad {
 }
 
 impl PlantLoad {
+    /// No disturbance and no human: the plant feels only the commanded torque.
+    pub fn none() -> Self {
+        Self {
+            disturbance: SinusoidDisturbance {
+                amplitude_nm: [0.0; N_JOINTS],
+                angular_frequency_rad_per_s: 0.0,
+            },
+            interaction: InteractionTorque {
+                stiffness_nm_per_rad: 0.0,
+                damping_nm_s_per_rad: 0.0,
+            },
+            human_intent: SinusoidReference::paper(),
+        }
+    }
+
     /// τ_d + τ_h at time t and state (q, q̇) (N·m); it enters eq (1) on the left-hand side.
     #[inline]
     pub fn torque(&self, t_s: f64, q: &JointVector, qd: &JointVector) -> JointVector {
