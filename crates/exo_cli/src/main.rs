@@ -9,6 +9,7 @@ mod csv_out;
 mod figures;
 mod fmu_loop;
 mod load;
+mod plants;
 mod plots;
 mod run;
 mod simulate;
@@ -44,16 +45,8 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "out")]
         out: PathBuf,
-        /// Time between CSV rows (s); 0 writes every control period.
-        #[arg(long, default_value_t = 1e-3)]
-        csv_period_s: f64,
-        /// Skip the step-size convergence study.
-        #[arg(long)]
-        skip_convergence: bool,
-        /// Controller FMU for the FMU-in-the-loop run of scenario 4.1 [default:
-        /// target/fmu/exo_controller.fmu when it exists; build it with `bash fmu/exo_controller/build.sh`].
-        #[arg(long)]
-        controller_fmu: Option<PathBuf>,
+        #[command(flatten)]
+        options: ReproduceOptions,
     },
     /// Run any FMI 2.0 Co-Simulation FMU with inputs from CSV and outputs to CSV (like `fmpy simulate`).
     Simulate {
@@ -118,17 +111,49 @@ fn convergence_outputs(
     Ok(study)
 }
 
-fn reproduce(
-    files: &[PathBuf],
-    out: &Path,
+/// What `exofmu reproduce` does beyond running the scenario files.
+#[derive(clap::Args)]
+struct ReproduceOptions {
+    /// Time between CSV rows (s); 0 writes every control period.
+    #[arg(long, default_value_t = 1e-3)]
     csv_period_s: f64,
+    /// Skip the step-size convergence study.
+    #[arg(long)]
     skip_convergence: bool,
+    /// Controller FMU for the FMU-in-the-loop run of scenario 4.1 [default:
+    /// target/fmu/exo_controller.fmu when it exists; build it with `bash fmu/exo_controller/build.sh`].
+    #[arg(long)]
     controller_fmu: Option<PathBuf>,
-) -> Result<()> {
+    /// Arm file of the rigid-body and Rapier plants that scenario 4.1 is also run on.
+    #[arg(long, default_value = "models/arms/puma560-5dof-paper.toml")]
+    rigid_arm: PathBuf,
+    /// Rapier substeps (`num_solver_iterations`) per control period.
+    #[arg(long, default_value_t = 4)]
+    rapier_iterations: usize,
+    /// Skip running scenario 4.1 on the rigid-body and Rapier plants.
+    #[arg(long)]
+    skip_plants: bool,
+}
+
+fn reproduce(files: &[PathBuf], out: &Path, options: ReproduceOptions) -> Result<()> {
+    let ReproduceOptions {
+        csv_period_s,
+        skip_convergence,
+        controller_fmu,
+        ..
+    } = options;
     if !(csv_period_s.is_finite() && csv_period_s >= 0.0) {
         anyhow::bail!("--csv-period-s must be a finite number ≥ 0, got {csv_period_s}");
     }
     // Load everything first, so that a bad file fails before any output is written.
+    let rapier = exo_rapier::RapierSettings {
+        num_solver_iterations: options.rapier_iterations,
+    };
+    if !options.skip_plants {
+        rapier.validate().context("--rapier-iterations")?;
+        exo_rigid::ArmDescription::load(&options.rigid_arm)
+            .with_context(|| format!("--rigid-arm {}", options.rigid_arm.display()))?;
+    }
     let loaded: Vec<load::LoadedScenario> = files
         .iter()
         .map(|f| load::load_scenario(f))
@@ -182,12 +207,10 @@ fn reproduce(
         let default = PathBuf::from(fmu_loop::DEFAULT_FMU);
         default.is_file().then_some(default)
     });
-    let fmu_comparison = match (
-        outcomes.iter().find(|o| o.loaded.scenario.id == "4.1"),
-        fmu_path,
-    ) {
+    let scenario_4_1 = outcomes.iter().find(|o| o.loaded.scenario.id == "4.1");
+    let fmu_comparison = match (scenario_4_1, &fmu_path) {
         (Some(native), Some(path)) => {
-            let c = fmu_loop::compare(native, &path)?;
+            let c = fmu_loop::compare(native, path)?;
             println!(
                 "scenario 4.1 with the controller FMU in the loop: {} ({:.3} s, {:.0}x real time)",
                 if c.bit_identical {
@@ -199,6 +222,37 @@ fn reproduce(
                 c.real_time_factor
             );
             Some(c)
+        }
+        _ => None,
+    };
+    let plant_runs = match scenario_4_1 {
+        Some(o) if !options.skip_plants => {
+            let dir = out.join("plants");
+            std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+            let plant_options = plants::PlantOptions {
+                arm_file: &options.rigid_arm,
+                rapier,
+                controller_fmu: fmu_path.as_deref(),
+            };
+            let runs = plants::compare(&o.loaded, &plant_options, &dir)?;
+            for r in &runs {
+                println!(
+                    "scenario 4.1 on the {:<24} settles (1e-3 rad) at {}, RMS e1 {:.2e} rad, mismatch share {:.1} %, {:.0}x real time{}",
+                    r.plant,
+                    r.tracking_settle_s
+                        .last()
+                        .and_then(|(_, t)| *t)
+                        .map_or_else(|| "never".to_owned(), |t| format!("{t:.3} s")),
+                    r.rms_e1_second_half_rad,
+                    100.0 * r.mismatch_share,
+                    r.real_time_factor,
+                    r.fmu.as_ref().map_or_else(String::new, |f| format!(
+                        ", FMU {}",
+                        if f.bit_identical { "bit-identical".to_owned() } else { format!("max Δτ {:e}", f.max_abs_tau_diff_nm) }
+                    ))
+                );
+            }
+            Some(runs)
         }
         _ => None,
     };
@@ -249,6 +303,10 @@ fn reproduce(
         }
     }
     md.push_str(&fmu_loop::markdown(fmu_comparison.as_ref()));
+    if let (Some(runs), Some(o)) = (&plant_runs, scenario_4_1) {
+        md.push_str(&plants::markdown(runs, o.loaded.scenario.duration_s));
+        md.push_str("\nFigure and data: `plants/tracking.png`, `plants/plants.json`.\n");
+    }
     write_text(&out.join("summary.md"), &md)?;
     write_json(
         &out.join("summary.json"),
@@ -257,6 +315,7 @@ fn reproduce(
             "runs": runs_json,
             "convergence": convergence,
             "fmu_in_the_loop": fmu_comparison,
+            "plants": plant_runs,
         }),
     )?;
     println!("summary -> {}", out.join("summary.md").display());
@@ -282,16 +341,14 @@ fn run_command(command: Command) -> Result<()> {
             scenarios,
             scenario_files,
             out,
-            csv_period_s,
-            skip_convergence,
-            controller_fmu,
+            options,
         } => {
             let files = if scenario_files.is_empty() {
                 load::scenario_files(&scenarios)?
             } else {
                 scenario_files
             };
-            reproduce(&files, &out, csv_period_s, skip_convergence, controller_fmu)
+            reproduce(&files, &out, options)
         }
         Command::Simulate {
             fmu,

@@ -97,6 +97,28 @@ fn reproduce_writes_csv_figures_and_a_summary_of_every_claim() {
     assert_eq!(fmu["max_abs_tau_diff_nm"], 0.0);
     assert!(md.contains("Controller FMU in the loop"));
 
+    // 4.1 on the paper, rigid-body and Rapier plants, natively and with the FMU.
+    let plants = summary["plants"].as_array().expect("plants section");
+    assert_eq!(plants.len(), 3);
+    for p in plants {
+        let settle = p["tracking_settle_s"].as_array().unwrap();
+        let last = settle.last().unwrap().as_array().unwrap();
+        assert_eq!(last[0], 1e-3);
+        assert!(last[1].as_f64().is_some_and(|t| t < 1.0), "{p}");
+        assert!(p["rms_e1_second_half_rad"].as_f64().unwrap() < 1e-5, "{p}");
+        assert_eq!(p["fmu"]["bit_identical"], true, "{p}");
+    }
+    // The paper plant is the nominal model; the rigid arms differ from it by a few per cent (model.md §7).
+    assert_eq!(plants[0]["rms_d_mismatch"], 0.0);
+    for p in &plants[1..] {
+        let share = p["mismatch_share"].as_f64().unwrap();
+        assert!((0.01..0.3).contains(&share), "{p}");
+    }
+    assert!(md.contains("Scenario 4.1 on three plants"));
+    assert!(std::fs::read(out.path().join("plants/tracking.png"))
+        .unwrap()
+        .starts_with(b"\x89PNG"));
+
     let convergence: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(out.path().join("4.1/convergence.json")).unwrap(),
     )

@@ -12,7 +12,13 @@ use crate::{ArmDescription, JointKind, RigidError};
 struct Body {
     parent: Option<usize>,
     kind: JointKind,
-    origin: Isometry3<f64>,
+    /// Joint origin in the parent frame: translation, and rotation split (Rodrigues) so that
+    /// origin · Rot(axis, q) = along + cos q · across + sin q · turn without a trigonometric solve.
+    origin_translation: Vector3<f64>,
+    origin_rotation: Matrix3<f64>,
+    along: Matrix3<f64>,
+    across: Matrix3<f64>,
+    turn: Matrix3<f64>,
     axis: Vector3<f64>,
     mass: f64,
     com: Vector3<f64>,
@@ -47,11 +53,18 @@ impl<const N: usize> RigidBodyModel<N> {
         }
         let bodies = std::array::from_fn(|i| {
             let b = &arm.bodies[i];
+            let axis = b.axis.into_inner();
+            let rotation = *b.joint_origin.rotation.to_rotation_matrix().matrix();
+            let along = rotation * axis * axis.transpose();
             Body {
                 parent: b.parent,
                 kind: b.kind,
-                origin: b.joint_origin,
-                axis: b.axis.into_inner(),
+                origin_translation: b.joint_origin.translation.vector,
+                origin_rotation: rotation,
+                along,
+                across: rotation - along,
+                turn: rotation * axis.cross_matrix(),
+                axis,
                 mass: b.inertia.mass_kg,
                 com: b.inertia.com_m,
                 inertia_about_com: b.inertia.inertia_about_com_kg_m2,
@@ -82,42 +95,60 @@ impl<const N: usize> RigidBodyModel<N> {
         self.gravity
     }
 
-    /// Pose of every body frame in the world at `q`.
-    pub fn body_poses(&self, q: &SVector<f64, N>) -> [Isometry3<f64>; N] {
-        let mut poses = [Isometry3::identity(); N];
+    /// Rotation and position of every body frame in the world at `q`.
+    fn frames(&self, q: &SVector<f64, N>) -> [(Matrix3<f64>, Vector3<f64>); N] {
+        let mut frames = [(Matrix3::identity(), Vector3::zeros()); N];
         for (i, b) in self.bodies.iter().enumerate() {
-            let joint = match b.kind {
-                JointKind::Revolute => Isometry3::from_parts(
-                    Translation3::identity(),
-                    UnitQuaternion::from_scaled_axis(b.axis * q[i]),
-                ),
-                JointKind::Prismatic => Isometry3::from_parts(
-                    Translation3::from(b.axis * q[i]),
-                    UnitQuaternion::identity(),
+            let (parent_rotation, parent_position) = b
+                .parent
+                .map_or((Matrix3::identity(), Vector3::zeros()), |p| frames[p]);
+            let (local_rotation, local_position) = match b.kind {
+                JointKind::Revolute => {
+                    let (sin, cos) = q[i].sin_cos();
+                    (
+                        b.along + b.across * cos + b.turn * sin,
+                        b.origin_translation,
+                    )
+                }
+                JointKind::Prismatic => (
+                    b.origin_rotation,
+                    b.origin_translation + b.origin_rotation * b.axis * q[i],
                 ),
             };
-            let parent = b.parent.map_or(Isometry3::identity(), |p| poses[p]);
-            poses[i] = parent * b.origin * joint;
+            frames[i] = (
+                parent_rotation * local_rotation,
+                parent_position + parent_rotation * local_position,
+            );
         }
-        poses
+        frames
+    }
+
+    /// Pose of every body frame in the world at `q`.
+    pub fn body_poses(&self, q: &SVector<f64, N>) -> [Isometry3<f64>; N] {
+        self.frames(q).map(|(rotation, position)| {
+            Isometry3::from_parts(
+                Translation3::from(position),
+                UnitQuaternion::from_matrix(&rotation),
+            )
+        })
     }
 
     fn kinematics(&self, q: &SVector<f64, N>) -> Kinematics<N> {
-        let poses = self.body_poses(q);
+        let frames = self.frames(q);
         let mut k = Kinematics {
             motion: [Vector6::zeros(); N],
             inertia: [SpatialInertia::ZERO; N],
         };
         for (i, b) in self.bodies.iter().enumerate() {
-            let rotation = poses[i].rotation.to_rotation_matrix();
+            let (rotation, position) = &frames[i];
             let axis = rotation * b.axis;
             k.motion[i] = match b.kind {
-                JointKind::Revolute => spatial::rotation_about(&axis, &poses[i].translation.vector),
+                JointKind::Revolute => spatial::rotation_about(&axis, position),
                 JointKind::Prismatic => spatial::translation_along(&axis),
             };
-            let com = poses[i] * nalgebra::Point3::from(b.com);
+            let com = position + rotation * b.com;
             let about_com = rotation * b.inertia_about_com * rotation.transpose();
-            k.inertia[i] = SpatialInertia::new(b.mass, &com.coords, &about_com);
+            k.inertia[i] = SpatialInertia::new(b.mass, &com, &about_com);
         }
         k
     }

@@ -72,6 +72,15 @@ pub enum SimError {
         /// Why.
         reason: exo_model::ModelError,
     },
+    /// A plant that is not an `exo_model` model (a physics engine, an FMU) failed; the message is its
+    /// own and names the joint or setting.
+    #[error("plant failed at t = {time_s:.6} s: {message}")]
+    PlantEngine {
+        /// When (s).
+        time_s: f64,
+        /// The plant's error.
+        message: String,
+    },
     /// A controller outside this process (an FMU) failed; the message is its own.
     #[error("external controller failed at t = {time_s:.6} s: {message}")]
     External {

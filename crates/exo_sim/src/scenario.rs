@@ -12,7 +12,7 @@ use serde::Deserialize;
 
 use crate::closed_loop::{run_closed_loop, LoopSettings, PassiveObserver, Recording};
 use crate::load::{InteractionTorque, PlantLoad, SinusoidDisturbance};
-use crate::plant::AnalyticPlant;
+use crate::plant::{AnalyticPlant, Plant};
 use crate::SimError;
 
 /// Which models the plant and the controller use.
@@ -147,15 +147,16 @@ pub struct Scenario {
     pub metrics: MetricsConfig,
 }
 
-/// A scenario turned into objects, ready to run.
+/// A scenario turned into objects, ready to run. `P` is the plant: the scenario's own closed-form
+/// arm unless [`Scenario::build_with_plant`] was given another (a rigid-body or Rapier arm).
 #[derive(Debug, Clone)]
-pub struct ClosedLoopSetup {
+pub struct ClosedLoopSetup<P = AnalyticPlant<ClosedFormArm>> {
     /// The controller with its nominal model.
     pub controller: FixedTimeController<ClosedFormArm>,
     /// Observer initial state.
     pub data: ControllerData,
     /// The plant at its initial state.
-    pub plant: AnalyticPlant<ClosedFormArm>,
+    pub plant: P,
     /// Desired trajectory.
     pub reference: SinusoidReference,
     /// Observers that only watch the loop.
@@ -166,7 +167,7 @@ pub struct ClosedLoopSetup {
     pub bounds: Option<FixedTimeBounds>,
 }
 
-impl ClosedLoopSetup {
+impl<P: Plant> ClosedLoopSetup<P> {
     /// Runs the loop to the end and returns every sample.
     pub fn run(&mut self) -> Result<Recording, SimError> {
         run_closed_loop(
@@ -316,12 +317,45 @@ impl Scenario {
         }
     }
 
-    /// Builds the controller, plant and loop settings.
+    /// τ_d and τ_h as the scenario sets them (the human's intent is the reference).
+    pub fn plant_load(&self) -> PlantLoad {
+        PlantLoad {
+            disturbance: self.disturbance,
+            interaction: self.interaction,
+            human_intent: self.reference,
+        }
+    }
+
+    /// The arm's initial state.
+    pub fn initial_arm_state(&self) -> ArmState {
+        ArmState {
+            q: JointVector::from(self.initial_state.q_rad),
+            qd: JointVector::from(self.initial_state.qd_rad_per_s),
+        }
+    }
+
+    /// Builds the controller, the scenario's closed-form plant and the loop settings.
     pub fn build(
         &self,
         plant_constants: &PaperConstants,
         nominal_constants: &PaperConstants,
     ) -> Result<ClosedLoopSetup, SimError> {
+        let plant = AnalyticPlant::new(
+            ClosedFormArm::new(self.model.plant_variant, plant_constants),
+            self.plant_load(),
+            self.simulation.plant_substeps,
+            self.initial_arm_state(),
+        );
+        self.build_with_plant(nominal_constants, plant)
+    }
+
+    /// Builds the controller and loop settings around a plant of the caller's (which should start at
+    /// [`Scenario::initial_arm_state`] and carry [`Scenario::plant_load`]).
+    pub fn build_with_plant<P: Plant>(
+        &self,
+        nominal_constants: &PaperConstants,
+        plant: P,
+    ) -> Result<ClosedLoopSetup<P>, SimError> {
         let config = |reason| SimError::Config { reason };
         let observer = self.observer.build().map_err(config)?;
         let nominal = ClosedFormArm::new(self.model.nominal_variant, nominal_constants);
@@ -337,20 +371,6 @@ impl Scenario {
         let data = ControllerData::new(
             JointVector::from(init.observer_w),
             JointVector::from(init.observer_z),
-        );
-        let load = PlantLoad {
-            disturbance: self.disturbance,
-            interaction: self.interaction,
-            human_intent: self.reference,
-        };
-        let plant = AnalyticPlant::new(
-            ClosedFormArm::new(self.model.plant_variant, plant_constants),
-            load,
-            self.simulation.plant_substeps,
-            ArmState {
-                q: JointVector::from(init.q_rad),
-                qd: JointVector::from(init.qd_rad_per_s),
-            },
         );
         let passive = self
             .passive_observers

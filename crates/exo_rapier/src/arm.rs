@@ -1,0 +1,500 @@
+//! [`RapierArm`]: the multibody, its construction from an [`ArmDescription`], the [`Plant`] impl.
+
+use exo_model::{forward_dynamics, ArmState, JointMatrix, JointVector, N_JOINTS};
+use exo_rigid::{ArmDescription, JointKind, RigidBodyModel};
+use exo_sim::{Plant, PlantLoad, SimError};
+use nalgebra::{Isometry3, Vector3};
+use rapier3d_f64::math::{Pose, Rotation, Vector};
+use rapier3d_f64::prelude::{
+    GenericJointBuilder, JointAxesMask, MassProperties, Multibody, MultibodyJointHandle,
+    PhysicsWorld, RigidBodyBuilder, RigidBodyHandle,
+};
+use serde::Deserialize;
+
+use crate::RapierError;
+
+/// Index of the revolute coordinate (free `ANG_X`) in `MultibodyJoint::coords`.
+const REVOLUTE_COORD: usize = 3;
+/// Index of the prismatic coordinate (free `LIN_X`).
+const PRISMATIC_COORD: usize = 0;
+
+/// How Rapier integrates; the step size itself comes from [`Plant::step`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RapierSettings {
+    /// Rapier's `num_solver_iterations`, which for a multibody is the number of semi-implicit
+    /// Euler substeps per step (h = dt / iterations); ≥ 1. Cost ∝ iterations, error ∝ h.
+    pub num_solver_iterations: usize,
+}
+
+impl RapierSettings {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), RapierError> {
+        if self.num_solver_iterations == 0 {
+            return Err(RapierError::InvalidSetting {
+                field: "num_solver_iterations",
+                rule: "must be ≥ 1 (it is the number of substeps), found 0".to_owned(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// One body of the chain as Rapier sees it, with the constants the hot path needs.
+#[derive(Debug, Clone, Copy)]
+struct Link {
+    body: RigidBodyHandle,
+    /// The body of the parent link; `None` for the fixed base (its reaction is dropped).
+    parent_body: Option<RigidBodyHandle>,
+    /// Index of the link in the multibody (`Multibody::link`).
+    link_id: usize,
+    /// Index of the joint's DOF in Rapier's generalized vectors (`assembly_id`).
+    dof: usize,
+    kind: JointKind,
+    /// Joint axis in the body frame.
+    axis_body: Vector,
+    /// Centre of mass in the body frame (where a prismatic joint's force acts).
+    com_body: Vector,
+}
+
+/// The arm as a Rapier reduced-coordinate multibody, loaded by τ_d + τ_h, as an [`exo_sim::Plant`].
+///
+/// See the crate documentation for the integrator and how torques are applied.
+pub struct RapierArm {
+    world: PhysicsWorld,
+    /// Any joint of the chain: the handle through which the multibody is reached.
+    chain: MultibodyJointHandle,
+    links: [Link; N_JOINTS],
+    joint_names: [String; N_JOINTS],
+    /// The same arm in closed form, for [`Plant::acceleration`].
+    model: RigidBodyModel<N_JOINTS>,
+    load: PlantLoad,
+    settings: RapierSettings,
+    state: ArmState,
+    time_s: f64,
+}
+
+impl std::fmt::Debug for RapierArm {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RapierArm")
+            .field("joints", &self.joint_names)
+            .field("settings", &self.settings)
+            .field("time_s", &self.time_s)
+            .field("state", &self.state)
+            .finish_non_exhaustive()
+    }
+}
+
+fn vector(v: &Vector3<f64>) -> Vector {
+    Vector::new(v.x, v.y, v.z)
+}
+
+fn pose(iso: &Isometry3<f64>) -> Pose {
+    let q = iso.rotation.quaternion();
+    Pose::from_parts(
+        vector(&iso.translation.vector),
+        Rotation::from_xyzw(q.i, q.j, q.k, q.w).normalize(),
+    )
+}
+
+fn check_state(state: &ArmState, names: &[String; N_JOINTS]) -> Result<(), RapierError> {
+    for (quantity, v) in [("q", &state.q), ("qd", &state.qd)] {
+        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            return Err(RapierError::InvalidState {
+                quantity,
+                joint: i + 1,
+                name: names[i].clone(),
+                value: v[i],
+            });
+        }
+    }
+    Ok(())
+}
+
+impl RapierArm {
+    /// Builds the multibody of `desc` at `initial` (t = 0).
+    ///
+    /// A fixed base body plus one dynamic body per description body (no colliders, never
+    /// sleeping), mass properties from the description, each joint a `GenericJoint` whose free
+    /// axis (X of both joint frames) is the description's axis: `local_frame1 = joint_origin ·
+    /// R(X → axis)`, `local_frame2 = R(X → axis)`, so `body_to_parent = joint_origin · Rot(axis,
+    /// q)`, exactly the description's kinematics for any joint origin. Rapier's default joint
+    /// damping (0.1 N·m·s/rad) is zeroed and the armature is set per DOF.
+    pub fn new(
+        desc: &ArmDescription,
+        settings: RapierSettings,
+        load: PlantLoad,
+        initial: ArmState,
+    ) -> Result<Self, RapierError> {
+        settings.validate()?;
+        let model = RigidBodyModel::<N_JOINTS>::new(desc)?;
+        let joint_names: [String; N_JOINTS] = std::array::from_fn(|i| desc.bodies[i].joint.clone());
+        check_state(&initial, &joint_names)?;
+
+        let mut world = PhysicsWorld::new();
+        let g = desc.gravity_m_s2;
+        world.gravity = Vector::new(g.x, g.y, g.z);
+        world.integration_parameters.num_solver_iterations = settings.num_solver_iterations;
+        let base = world.insert_body(RigidBodyBuilder::fixed());
+
+        let mut bodies = [base; N_JOINTS];
+        let mut joints = Vec::with_capacity(N_JOINTS);
+        for (i, b) in desc.bodies.iter().enumerate() {
+            let inertia = &b.inertia;
+            let m = &inertia.inertia_about_com_kg_m2;
+            let inertia_matrix = rapier3d_f64::math::Matrix::from_cols(
+                vector(&m.column(0).into_owned()),
+                vector(&m.column(1).into_owned()),
+                vector(&m.column(2).into_owned()),
+            );
+            let handle = world.insert_body(
+                RigidBodyBuilder::dynamic()
+                    .can_sleep(false)
+                    .additional_mass_properties(MassProperties::with_inertia_matrix(
+                        vector(&inertia.com_m),
+                        inertia.mass_kg,
+                        inertia_matrix,
+                    )),
+            );
+            bodies[i] = handle;
+            let parent = match b.parent {
+                None => base,
+                Some(p) if p < i => bodies[p],
+                Some(p) => {
+                    return Err(RapierError::Build {
+                        joint: b.joint.clone(),
+                        reason: format!("parent body {p} does not come before body {i}"),
+                    })
+                }
+            };
+            let mask = match b.kind {
+                JointKind::Revolute => JointAxesMask::LOCKED_REVOLUTE_AXES,
+                JointKind::Prismatic => JointAxesMask::LOCKED_PRISMATIC_AXES,
+            };
+            // The joint's free axis is X of both joint frames; turn X onto the body-frame axis.
+            let x_to_axis = Rotation::from_rotation_arc(Vector::X, vector(&b.axis));
+            let joint = GenericJointBuilder::new(mask)
+                .local_frame1(pose(&b.joint_origin) * Pose::from_rotation(x_to_axis))
+                .local_frame2(Pose::from_rotation(x_to_axis));
+            let Some(h) = world.insert_multibody_joint(parent, handle, joint) else {
+                return Err(RapierError::Build {
+                    joint: b.joint.clone(),
+                    reason: "Rapier rejected the joint (it would close a kinematic loop)"
+                        .to_owned(),
+                });
+            };
+            joints.push(h);
+        }
+        let chain = *joints.last().ok_or_else(|| RapierError::Build {
+            joint: "<arm>".to_owned(),
+            reason: "the arm has no joints".to_owned(),
+        })?;
+
+        // The COM reads as 0 until this runs (rapier.md pitfall 8).
+        for h in &bodies {
+            world.bodies[*h].recompute_mass_properties_from_colliders(&world.colliders);
+        }
+
+        let mut links = [Link {
+            body: base,
+            parent_body: None,
+            link_id: 0,
+            dof: 0,
+            kind: JointKind::Revolute,
+            axis_body: Vector::X,
+            com_body: Vector::ZERO,
+        }; N_JOINTS];
+        {
+            let PhysicsWorld {
+                bodies: rb_set,
+                multibody_joints,
+                ..
+            } = &mut world;
+            let link_ids: Vec<usize> = joints
+                .iter()
+                .map(|h| multibody_joints.get(*h).map(|(_, id)| id))
+                .collect::<Option<_>>()
+                .ok_or_else(|| RapierError::Build {
+                    joint: "<arm>".to_owned(),
+                    reason: "a joint handle does not resolve to a link".to_owned(),
+                })?;
+            let mb = multibody_of(multibody_joints, chain)?;
+            // The fixed root still has 6 free DOFs until the first FK (pitfall 2).
+            mb.forward_kinematics(rb_set, true);
+            if mb.ndofs() != N_JOINTS {
+                return Err(RapierError::Build {
+                    joint: "<arm>".to_owned(),
+                    reason: format!("expected {N_JOINTS} DOFs, Rapier has {}", mb.ndofs()),
+                });
+            }
+            mb.damping_mut().fill(0.0); // Rapier's default 0.1 N·m·s/rad per DOF (pitfall 1).
+            for (i, b) in desc.bodies.iter().enumerate() {
+                let link = mb.link(link_ids[i]).ok_or_else(|| RapierError::Build {
+                    joint: b.joint.clone(),
+                    reason: "link missing from the multibody".to_owned(),
+                })?;
+                links[i] = Link {
+                    body: bodies[i],
+                    parent_body: b.parent.map(|p| bodies[p]),
+                    link_id: link_ids[i],
+                    dof: link.assembly_id(),
+                    kind: b.kind,
+                    axis_body: vector(&b.axis),
+                    com_body: vector(&b.inertia.com_m),
+                };
+                mb.armature_mut()[links[i].dof] = b.armature;
+            }
+        }
+
+        let mut arm = Self {
+            world,
+            chain,
+            links,
+            joint_names,
+            model,
+            load,
+            settings,
+            state: initial,
+            time_s: 0.0,
+        };
+        arm.set_state(&initial)?;
+        Ok(arm)
+    }
+
+    /// Moves the arm to `state` (time unchanged).
+    pub fn set_state(&mut self, state: &ArmState) -> Result<(), RapierError> {
+        check_state(state, &self.joint_names)?;
+        let links = self.links;
+        let PhysicsWorld {
+            bodies,
+            multibody_joints,
+            ..
+        } = &mut self.world;
+        let mb = multibody_of(multibody_joints, self.chain)?;
+        // `apply_displacements` adds to the coordinates, in DOF order.
+        let mut displacement = [0.0; N_JOINTS];
+        let mut velocity = [0.0; N_JOINTS];
+        for (i, l) in links.iter().enumerate() {
+            let now = mb
+                .link(l.link_id)
+                .map_or(0.0, |k| coordinate(k.joint().coords(), l.kind));
+            displacement[l.dof] = state.q[i] - now;
+            velocity[l.dof] = state.qd[i];
+        }
+        mb.apply_displacements(&displacement);
+        mb.generalized_velocity_mut().copy_from_slice(&velocity);
+        mb.forward_kinematics(bodies, false);
+        mb.update_rigid_bodies(bodies, true);
+        self.state = self.read_state()?;
+        Ok(())
+    }
+
+    /// The settings the arm was built with.
+    pub fn settings(&self) -> RapierSettings {
+        self.settings
+    }
+
+    /// The closed-form model of the same description (used by [`Plant::acceleration`]).
+    pub fn analytic_model(&self) -> &RigidBodyModel<N_JOINTS> {
+        &self.model
+    }
+
+    /// The plant-side load τ_d + τ_h.
+    pub fn load(&self) -> &PlantLoad {
+        &self.load
+    }
+
+    /// URDF joint names in coordinate order.
+    pub fn joint_names(&self) -> &[String; N_JOINTS] {
+        &self.joint_names
+    }
+
+    /// The Rapier world, for inspection.
+    pub fn world(&self) -> &PhysicsWorld {
+        &self.world
+    }
+
+    /// Rapier's own joint-space inertia M(q) (armature included) at the current state, in joint
+    /// order.
+    ///
+    /// `Multibody::dof_inverse_inertia` reassembles Rapier's M with dt = 0 (no damping terms) and
+    /// factorises it; M is rebuilt from that LU as P⁻¹·L·U, which is one rounding away from the
+    /// assembled matrix (inverting M⁻¹ would cost a factor cond(M)). Allocates; meant for checks.
+    pub fn mass_matrix(&mut self) -> Result<JointMatrix, RapierError> {
+        let PhysicsWorld {
+            bodies,
+            multibody_joints,
+            ..
+        } = &mut self.world;
+        let mb = multibody_of(multibody_joints, self.chain)?;
+        let _ = mb.dof_inverse_inertia(bodies);
+        let (p, l, u) = mb.inv_augmented_mass().clone().unpack();
+        let mut m_dof = l * u;
+        p.inv_permute_rows(&mut m_dof);
+        Ok(JointMatrix::from_fn(|i, j| {
+            m_dof[(self.links[i].dof, self.links[j].dof)]
+        }))
+    }
+
+    /// One step of `dt_s` under the commanded `tau` (N·m, held constant), with Rapier's error.
+    ///
+    /// τ_net = τ − (τ_d + τ_h)(t, q, q̇) is evaluated once at the start of the step and held over
+    /// all substeps (zero-order hold, like the commanded torque). A non-finite τ or load is
+    /// rejected before anything moves, so the arm stays usable. After
+    /// [`RapierError::NonFiniteState`] [`Plant::state`] and [`Plant::time_s`] still report the last
+    /// finite step, but the Rapier world holds the non-finite state: build a new arm.
+    pub fn try_step(&mut self, tau: &JointVector, dt_s: f64) -> Result<(), RapierError> {
+        if !(dt_s.is_finite() && dt_s > 0.0) {
+            return Err(RapierError::InvalidStep {
+                time_s: self.time_s,
+                dt_s,
+            });
+        }
+        let load = self.load.torque(self.time_s, &self.state.q, &self.state.qd);
+        for (source_name, v) in [("commanded torque", tau), ("plant load", &load)] {
+            if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+                return Err(RapierError::NonFiniteTorque {
+                    time_s: self.time_s,
+                    source_name,
+                    joint: i + 1,
+                    name: self.joint_names[i].clone(),
+                    value: v[i],
+                });
+            }
+        }
+        let net = tau - load;
+
+        self.world.integration_parameters.dt = dt_s;
+        self.apply_joint_forces(&net)?;
+        self.world.step();
+        let end_s = self.time_s + dt_s;
+        let state = self.read_state()?;
+        for (quantity, v) in [("q", &state.q), ("qd", &state.qd)] {
+            if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+                return Err(RapierError::NonFiniteState {
+                    time_s: end_s,
+                    quantity,
+                    joint: i + 1,
+                    name: self.joint_names[i].clone(),
+                    value: v[i],
+                });
+            }
+        }
+        self.state = state;
+        self.time_s = end_s;
+        Ok(())
+    }
+
+    /// Method (a) of rapier.md: each joint's generalized force as an equal and opposite pair on
+    /// the child and parent bodies, along the joint axis in world at the current pose. For every
+    /// ancestor joint the pair cancels exactly, so Rapier's Jᵀf is τ on this joint alone.
+    fn apply_joint_forces(&mut self, tau: &JointVector) -> Result<(), RapierError> {
+        let PhysicsWorld {
+            bodies,
+            multibody_joints,
+            ..
+        } = &mut self.world;
+        let (mb, _) = multibody_joints
+            .get(self.chain)
+            .ok_or_else(missing_multibody)?;
+        // User forces persist across steps in Rapier: clear them first.
+        for l in &self.links {
+            let rb = &mut bodies[l.body];
+            rb.reset_torques(false);
+            rb.reset_forces(false);
+        }
+        for (l, tau_i) in self.links.iter().zip(tau.iter()) {
+            let Some(link) = mb.link(l.link_id) else {
+                return Err(missing_multibody());
+            };
+            let world_from_body = link.local_to_world();
+            let axis_world = world_from_body.rotation * l.axis_body;
+            match l.kind {
+                JointKind::Revolute => {
+                    let torque = axis_world * *tau_i;
+                    bodies[l.body].add_torque(torque, true);
+                    if let Some(p) = l.parent_body {
+                        bodies[p].add_torque(-torque, true);
+                    }
+                }
+                JointKind::Prismatic => {
+                    // The pair acts at one point (the child's COM) so it has no moment.
+                    let force = axis_world * *tau_i;
+                    let point = world_from_body * l.com_body;
+                    bodies[l.body].add_force(force, true);
+                    if let Some(p) = l.parent_body {
+                        bodies[p].add_force_at_point(-force, point, true);
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn read_state(&self) -> Result<ArmState, RapierError> {
+        let (mb, _) = self
+            .world
+            .multibody_joints
+            .get(self.chain)
+            .ok_or_else(missing_multibody)?;
+        let qd_dof = mb.generalized_velocity();
+        let mut state = ArmState::default();
+        for (i, l) in self.links.iter().enumerate() {
+            let link = mb.link(l.link_id).ok_or_else(missing_multibody)?;
+            state.q[i] = coordinate(link.joint().coords(), l.kind);
+            state.qd[i] = qd_dof[l.dof];
+        }
+        Ok(state)
+    }
+}
+
+fn coordinate(coords: [f64; 6], kind: JointKind) -> f64 {
+    match kind {
+        JointKind::Revolute => coords[REVOLUTE_COORD],
+        JointKind::Prismatic => coords[PRISMATIC_COORD],
+    }
+}
+
+fn missing_multibody() -> RapierError {
+    RapierError::Build {
+        joint: "<arm>".to_owned(),
+        reason: "the multibody is no longer in the world".to_owned(),
+    }
+}
+
+fn multibody_of(
+    set: &mut rapier3d_f64::prelude::MultibodyJointSet,
+    chain: MultibodyJointHandle,
+) -> Result<&mut Multibody, RapierError> {
+    set.get_mut(chain)
+        .map(|(mb, _)| mb)
+        .ok_or_else(missing_multibody)
+}
+
+impl Plant for RapierArm {
+    fn time_s(&self) -> f64 {
+        self.time_s
+    }
+
+    fn state(&self) -> ArmState {
+        self.state
+    }
+
+    fn step(&mut self, tau: &JointVector, dt_s: f64) -> Result<(), SimError> {
+        self.try_step(tau, dt_s).map_err(SimError::from)
+    }
+
+    /// The continuous-time q̈ of the same arm from the closed-form [`RigidBodyModel`], under
+    /// τ − (τ_d + τ_h). Rapier has no acceleration query consistent with its step (its
+    /// `generalized_acceleration` is the last substep's linearly-implicit solve, O(h) off and stale
+    /// after the step), and the two models agree to rounding (M to 1e-15), so this is the
+    /// acceleration the Rapier step approximates.
+    fn acceleration(&self, tau: &JointVector) -> Result<JointVector, SimError> {
+        let (q, qd) = (&self.state.q, &self.state.qd);
+        let net = tau - self.load.torque(self.time_s, q, qd);
+        forward_dynamics(&self.model, q, qd, &net).map_err(|reason| SimError::Plant {
+            time_s: self.time_s,
+            reason,
+        })
+    }
+}
