@@ -19,6 +19,11 @@ echo "== cargo doc (warnings are errors)"
 RUSTDOCFLAGS="-D warnings" cargo doc --release --no-deps --workspace --locked --quiet
 echo "== controller FMU: build target/fmu/exo_controller.fmu (the importer's tests load it)"
 bash fmu/exo_controller/build.sh
+echo "== plant FMUs: build target/fmu/exo_plant_paper.fmu, exo_plant_rapier.fmu (their tests load them)"
+bash fmu/exo_plant_paper/build.sh
+bash fmu/exo_plant_rapier/build.sh
+echo "== system files: target/system/ (OSP, SSD, .ssp + FMUs) for the libcosim tests"
+cargo run --release --locked -q -p cosim_master --example write_system -- target/system
 echo "== Pinocchio golden: target/golden/pinocchio-puma560-5dof.json (pinned venv in target/py-venv)"
 bash tests/python/setup_venv.sh
 target/py-venv/bin/python tests/python/pinocchio_golden.py --out target/golden/pinocchio-puma560-5dof.json

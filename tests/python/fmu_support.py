@@ -25,6 +25,15 @@ REPO_ROOT = Path(__file__).resolve().parents[2]
 FMU_PATH = Path(os.environ.get("EXOFMU_TEST_FMU", REPO_ROOT / "target" / "fmu" / "exo_controller.fmu"))
 BUILD_HINT = "run `bash fmu/exo_controller/build.sh` from the repository root to build it"
 
+
+def fmu_path(model_identifier: str) -> Path:
+    """target/fmu/<model_identifier>.fmu, built by fmu/<model_identifier>/build.sh."""
+    return REPO_ROOT / "target" / "fmu" / f"{model_identifier}.fmu"
+
+
+def build_hint(model_identifier: str) -> str:
+    return f"run `bash fmu/{model_identifier}/build.sh` from the repository root to build it"
+
 N_JOINTS = 5
 CONTROL_PERIOD_S = 1.25e-4
 STATUS_LABELS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]

@@ -1,5 +1,7 @@
-//! Co-simulation master: a controller FMU, loaded by `fmi2_import`, in the sampled-data loop of
-//! `exo_sim` with a native plant.
+//! Co-simulation masters: a controller FMU, loaded by `fmi2_import`, in the sampled-data loop of
+//! `exo_sim` with a native plant ([`FmuController`]); and a generic fixed-step master for a
+//! system of FMUs ([`master`]) described by a [`SystemSpec`] that is written to and read from the
+//! OSP and SSP formats ([`system`]).
 //!
 //! [`FmuController`] adapts an FMU instance to [`exo_sim::SampledController`]: at each communication
 //! point the master sets the measured q, q̇ and the reference (x_d, ẋ_d, ẍ_d), reads the direct
@@ -15,21 +17,15 @@ use exo_model::{ArmState, JointVector, N_JOINTS};
 use exo_sim::{ControllerOutput, SampledController, Scenario, SimError};
 use fmi2_import::{Fmu, Instance, Stepping};
 
-/// Everything that can go wrong while setting up the co-simulation.
-#[derive(Debug, thiserror::Error)]
-pub enum CosimError {
-    /// The FMU refused a call or lacks a variable.
-    #[error("controller FMU: {0}")]
-    Fmu(#[from] fmi2_import::Fmi2Error),
-    /// The scenario cannot be expressed with the FMU's parameters.
-    #[error("scenario `{scenario}` cannot run in the controller FMU: {reason}")]
-    Unsupported {
-        /// The scenario id.
-        scenario: String,
-        /// Why.
-        reason: String,
-    },
-}
+mod error;
+pub mod master;
+pub mod system;
+
+pub use error::CosimError;
+pub use master::{Master, RunSummary, Scheme, Trace};
+pub use system::{
+    closed_loop, Component, Connection, Endpoint, SspFile, StartValue, SystemSpec, Value, ValueType,
+};
 
 /// Value references of one per-joint variable group.
 fn joints(fmu: &Fmu, base: &str) -> Result<[u32; N_JOINTS], CosimError> {

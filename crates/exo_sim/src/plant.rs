@@ -45,6 +45,12 @@ impl<A: ArmDynamics> AnalyticPlant<A> {
         }
     }
 
+    /// Moves the plant to `state` at time `time_s` (a restored FMU state, a start time other than 0).
+    pub fn set_state(&mut self, state: ArmState, time_s: f64) {
+        self.state = state;
+        self.time_s = time_s;
+    }
+
     /// The model being integrated.
     pub fn arm(&self) -> &A {
         &self.arm

@@ -13,10 +13,13 @@
 //! - FMU states: Get/Set/Free, and an explicit, versioned, little-endian serialization
 //!   ([`StateWriter`], [`StateReader`]) that restores in another process;
 //! - the resource URI parsed tolerantly ([`resource_folder`]);
-//! - deterministic `.fmu` packaging ([`package`]).
+//! - deterministic `.fmu` packaging ([`package`]);
+//! - one variable table per FMU that writes `modelDescription.xml` (GUID = hash of its content)
+//!   and drives get/set dispatch, and the host-grid clock ([`description`]).
 //!
 //! There are no globals and no thread-locals: all state lives in the instance.
 
+pub mod description;
 pub mod entry;
 mod logger;
 mod model;

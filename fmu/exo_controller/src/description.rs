@@ -3,12 +3,9 @@
 //! The GUID is the SHA-256 of the description written with an empty GUID, so any change to the
 //! variables, units or flags changes it, and a stale binary/XML pair is refused at instantiation.
 
-use std::fmt::Write;
+use fmi2_export::description::{ModelDescription, VARIABLE_TABLE_HEADER};
 
-use fmi2_export::LOG_CATEGORIES;
-use sha2::{Digest, Sha256};
-
-use crate::variables::{all, Role, Slot, Type, Variable};
+use crate::variables::{Slot, Variable, TABLE};
 use crate::MODEL_IDENTIFIER;
 
 /// Default communication step (s): the control period of section 4.1's converged run.
@@ -23,29 +20,9 @@ const UNITS: [(&str, &str); 6] = [
     ("s", r#"s="1""#),
 ];
 
-fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-/// Formats a start value the way the type wants it.
-fn start_text(v: &Variable, value: f64) -> String {
-    match v.group.ty {
-        Type::Real => format!("{value:?}"),
-        Type::Integer => format!("{}", value as i64),
-        Type::Boolean => (if value != 0.0 { "true" } else { "false" }).to_owned(),
-    }
-}
-
 /// 1-based indices of the inputs an output depends on.
 fn dependencies(v: &Variable) -> Vec<usize> {
-    let index = |slot: Slot, joint: usize| {
-        all()
-            .find(|x| x.group.slot == slot && x.joint == joint)
-            .map(|x| x.vr as usize + 1)
-    };
+    let index = |slot: Slot, joint: usize| TABLE.index_of(&slot, joint);
     let same_joint = |slots: &[Slot]| {
         slots
             .iter()
@@ -70,141 +47,31 @@ fn dependencies(v: &Variable) -> Vec<usize> {
     deps
 }
 
-fn write_description(guid: &str) -> String {
-    let mut x = String::new();
-    let w = &mut x;
-    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-    let _ = writeln!(
-        w,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_IDENTIFIER}" guid="{guid}" description="Fixed-time disturbance observer (FTDO) and non-singular terminal sliding-mode fixed-time controller (NTSMC) for a 5-DOF upper-limb exoskeleton (Zhang et al. 2020)" author="exofmu" version="{}" generationTool="exofmu fmi2_export" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
-        env!("CARGO_PKG_VERSION")
-    );
-    let _ = writeln!(
-        w,
-        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
-    );
-    let _ = writeln!(w, "  <UnitDefinitions>");
-    for (name, base) in UNITS {
-        let _ = writeln!(
-            w,
-            r#"    <Unit name="{}"><BaseUnit {base}/></Unit>"#,
-            escape(name)
-        );
-    }
-    let _ = writeln!(w, "  </UnitDefinitions>");
-    let _ = writeln!(w, "  <LogCategories>");
-    for (name, description) in LOG_CATEGORIES {
-        let _ = writeln!(
-            w,
-            r#"    <Category name="{name}" description="{}"/>"#,
-            escape(description)
-        );
-    }
-    let _ = writeln!(w, "  </LogCategories>");
-    let _ = writeln!(
-        w,
-        r#"  <DefaultExperiment startTime="0.0" stopTime="10.0" stepSize="{DEFAULT_STEP_S:?}"/>"#
-    );
-    let _ = writeln!(w, "  <ModelVariables>");
-    for v in all() {
-        let g = v.group;
-        let (causality, variability, initial) = match g.role {
-            Role::Input => ("input", "continuous", ""),
-            Role::Output => ("output", "continuous", r#" initial="calculated""#),
-            Role::Parameter => ("parameter", "fixed", r#" initial="exact""#),
-            Role::Tunable => ("parameter", "tunable", r#" initial="exact""#),
-        };
-        let variability = if g.ty == Type::Real {
-            variability
-        } else {
-            "fixed"
-        };
-        let _ = writeln!(
-            w,
-            r#"    <!-- {} --><ScalarVariable name="{}" valueReference="{}" causality="{causality}" variability="{variability}"{initial} description="{}">"#,
-            v.vr + 1,
-            v.name(),
-            v.vr,
-            escape(g.description)
-        );
-        let tag = match g.ty {
-            Type::Real => "Real",
-            Type::Integer => "Integer",
-            Type::Boolean => "Boolean",
-        };
-        let unit = g
-            .unit
-            .map(|u| format!(r#" unit="{}""#, escape(u)))
-            .unwrap_or_default();
-        let start = v
-            .start()
-            .map(|s| format!(r#" start="{}""#, start_text(&v, s)))
-            .unwrap_or_default();
-        let _ = writeln!(w, "      <{tag}{unit}{start}/>\n    </ScalarVariable>");
-    }
-    let _ = writeln!(w, "  </ModelVariables>");
-    let _ = writeln!(w, "  <ModelStructure>");
-    for section in ["Outputs", "InitialUnknowns"] {
-        let _ = writeln!(w, "    <{section}>");
-        for v in all().filter(|v| v.group.role == Role::Output) {
-            let deps = dependencies(&v);
-            let list: Vec<String> = deps.iter().map(|d| d.to_string()).collect();
-            let kinds = vec!["dependent"; deps.len()].join(" ");
-            let _ = writeln!(
-                w,
-                r#"      <Unknown index="{}" dependencies="{}" dependenciesKind="{kinds}"/>"#,
-                v.vr + 1,
-                list.join(" ")
-            );
-        }
-        let _ = writeln!(w, "    </{section}>");
-    }
-    let _ = writeln!(w, "  </ModelStructure>");
-    let _ = writeln!(w, "</fmiModelDescription>");
-    x
-}
+/// The description: the variable table, units and what the outputs depend on.
+pub static DESCRIPTION: ModelDescription<Slot> = ModelDescription {
+    model_identifier: MODEL_IDENTIFIER,
+    description: "Fixed-time disturbance observer (FTDO) and non-singular terminal sliding-mode fixed-time controller (NTSMC) for a 5-DOF upper-limb exoskeleton (Zhang et al. 2020)",
+    version: env!("CARGO_PKG_VERSION"),
+    units: &UNITS,
+    default_experiment: [0.0, 10.0, DEFAULT_STEP_S],
+    table: &TABLE,
+    output_dependencies: dependencies,
+    initial_dependencies: dependencies,
+};
 
 /// The GUID: `{` + the first 16 bytes of SHA-256(description with an empty GUID), as a UUID, `}`.
 pub fn guid() -> String {
-    let digest = Sha256::digest(write_description("").as_bytes());
-    let h: String = digest.iter().take(16).map(|b| format!("{b:02x}")).collect();
-    format!(
-        "{{{}-{}-{}-{}-{}}}",
-        &h[0..8],
-        &h[8..12],
-        &h[12..16],
-        &h[16..20],
-        &h[20..32]
-    )
+    DESCRIPTION.guid()
 }
 
 /// The complete `modelDescription.xml`.
 pub fn model_description() -> String {
-    write_description(&guid())
+    DESCRIPTION.xml()
 }
 
 /// `documentation/index.html`: what the FMU does, its variables and an example.
 pub fn documentation() -> String {
-    let mut rows = String::new();
-    for v in all() {
-        let g = v.group;
-        let role = match g.role {
-            Role::Input => "input",
-            Role::Output => "output",
-            Role::Parameter => "parameter (fixed)",
-            Role::Tunable => "parameter (tunable)",
-        };
-        let start = v.start().map(|s| start_text(&v, s)).unwrap_or_default();
-        let _ = writeln!(
-            rows,
-            "<tr><td><code>{}</code></td><td>{}</td><td>{role}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-            v.name(),
-            v.vr,
-            escape(g.unit.unwrap_or("")),
-            start,
-            escape(g.description)
-        );
-    }
+    let rows = DESCRIPTION.variable_rows_html();
     format!(
         r#"<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{MODEL_IDENTIFIER}</title></head>
@@ -232,8 +99,7 @@ the observer kind, the constant set and the initial observer state are fixed.</p
 res = simulate_fmu("{MODEL_IDENTIFIER}.fmu", stop_time=1.0, output_interval={DEFAULT_STEP_S},
                    start_values={{"use_internal_reference": True}}, output=["tau[1]", "tau[2]"])</pre>
 <h2>Variables</h2>
-<table border="1" cellspacing="0" cellpadding="3">
-<tr><th>name</th><th>value reference</th><th>causality</th><th>unit</th><th>start</th><th>description</th></tr>
+{VARIABLE_TABLE_HEADER}
 {rows}</table>
 </body></html>
 "#

@@ -5,11 +5,12 @@ use exo_control::{
     NtsmcGains, ReferenceSample, SinusoidReference,
 };
 use exo_model::{ArmState, ClosedFormArm, JointVector, ModelVariant, PaperConstants, N_JOINTS};
+use fmi2_export::description::Grid;
 use fmi2_export::{
     CoSimulationModel, FmuError, InstantiationContext, ModelState, StateReader, StateWriter,
 };
 
-use crate::variables::{all, variable, Role, Slot, Type};
+use crate::variables::{all, Role, Slot, Type, TABLE};
 use crate::MODEL_IDENTIFIER;
 
 const PAPER_CONSTANTS: &str = include_str!("../../../models/constants/paper.toml");
@@ -54,13 +55,6 @@ pub struct ControllerFmu {
     /// A run of equal steps: time = anchor + count · step, as a fixed-step host computes its grid
     /// (k · h), instead of the running sum t + h, which rounds differently every few steps.
     grid: Grid,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct Grid {
-    anchor_s: f64,
-    step_s: f64,
-    count: u64,
 }
 
 fn start_values() -> (Parameters, Inputs) {
@@ -267,9 +261,7 @@ impl ControllerFmu {
     }
 
     fn read(&mut self, vr: u32, ty: Type) -> Result<f64, FmuError> {
-        let v = variable(vr)
-            .filter(|v| v.group.ty == ty)
-            .ok_or_else(|| FmuError::unknown_variable(&format!("{ty:?}"), vr))?;
+        let v = TABLE.typed(vr, ty)?;
         if v.group.role == Role::Output {
             self.evaluate()?;
         }
@@ -301,22 +293,9 @@ impl ControllerFmu {
     }
 
     fn write(&mut self, state: ModelState, vr: u32, ty: Type, value: f64) -> Result<(), FmuError> {
-        let v = variable(vr)
-            .filter(|v| v.group.ty == ty)
-            .ok_or_else(|| FmuError::unknown_variable(&format!("{ty:?}"), vr))?;
+        let v = TABLE.typed(vr, ty)?;
+        v.check_settable(state)?;
         match v.group.role {
-            Role::Output => {
-                return Err(FmuError::error(format!(
-                    "`{}` is an output and cannot be set",
-                    v.name()
-                )))
-            }
-            Role::Parameter if state == ModelState::STEP_COMPLETE => {
-                return Err(FmuError::error(format!(
-                    "parameter `{}` is fixed: set it before fmi2ExitInitializationMode",
-                    v.name()
-                )))
-            }
             Role::Tunable if state == ModelState::STEP_COMPLETE => {
                 // Validate the new gain before it takes effect; the observer keeps its state.
                 let mut candidate = self.parameters.clone();
@@ -339,7 +318,7 @@ impl ControllerFmu {
                     JointVector::from(self.parameters.z0),
                 );
             }
-            Role::Input => {
+            Role::Input | Role::Output => {
                 store(&mut self.parameters, &mut self.inputs, &v, value)?;
                 self.data.evaluated = false;
             }
@@ -420,19 +399,8 @@ impl CoSimulationModel for ControllerFmu {
         controller
             .advance(&mut self.data, step_s)
             .map_err(|e| FmuError::error(e.to_string()))?;
-        // The host's time (fmi.md §d.9): while the host repeats one step size from our own time, the
-        // grid point anchor + count·h, bit-identical to a fixed-step host's k·h; otherwise t + h.
-        let g = &mut self.grid;
-        if g.count > 0 && g.step_s.to_bits() == step_s.to_bits() && current_time_s == self.time_s {
-            g.count += 1;
-        } else {
-            *g = Grid {
-                anchor_s: current_time_s,
-                step_s,
-                count: 1,
-            };
-        }
-        self.time_s = g.anchor_s + g.count as f64 * g.step_s;
+        // The host's time (fmi.md §d.9): the grid point anchor + count·h while the host repeats h.
+        self.time_s = self.grid.advance(self.time_s, current_time_s, step_s);
         Ok(())
     }
 
@@ -484,9 +452,7 @@ impl CoSimulationModel for ControllerFmu {
         w.bool(self.controller.is_some());
         w.f64(self.start_time_s);
         w.f64(self.time_s);
-        w.f64(self.grid.anchor_s);
-        w.f64(self.grid.step_s);
-        w.u64(self.grid.count);
+        self.grid.serialize(w);
     }
 
     fn deserialize(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
@@ -538,11 +504,7 @@ impl CoSimulationModel for ControllerFmu {
         let built = r.bool()?;
         let start = r.f64()?;
         let time = r.f64()?;
-        let grid = Grid {
-            anchor_s: r.f64()?,
-            step_s: r.f64()?,
-            count: r.u64()?,
-        };
+        let grid = Grid::deserialize(r)?;
         let controller = if built {
             Some(Self::build(&p).map_err(|e| e.message)?)
         } else {

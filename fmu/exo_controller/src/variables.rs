@@ -4,30 +4,13 @@
 
 use exo_model::N_JOINTS;
 
-/// FMI base type.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Type {
-    /// fmi2Real.
-    Real,
-    /// fmi2Integer.
-    Integer,
-    /// fmi2Boolean.
-    Boolean,
-}
+pub use fmi2_export::description::{Role, Type};
 
-/// What the variable is to the host.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Role {
-    /// `causality="input"`, continuous.
-    Input,
-    /// `causality="output"`, continuous, `initial="calculated"`.
-    Output,
-    /// `causality="parameter"`, `variability="fixed"`: set before `fmi2ExitInitializationMode`.
-    Parameter,
-    /// `causality="parameter"`, `variability="tunable"`: may also change between steps; a new value
-    /// is validated with the paper's rules before it takes effect (observer state kept).
-    Tunable,
-}
+/// A group of variables of this FMU (one scalar, or one per joint).
+pub type Group = fmi2_export::description::Group<Slot>;
+
+/// One scalar variable of this FMU.
+pub type Variable = fmi2_export::description::Variable<Slot>;
 
 /// Where a variable's value lives in the model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -78,27 +61,6 @@ pub enum Slot {
     TauMax,
 }
 
-/// A group of variables: one scalar, or one per joint (`name[1]`..`name[5]`).
-#[derive(Debug, Clone, Copy)]
-pub struct Group {
-    /// Name, or base of the structured name.
-    pub name: &'static str,
-    /// Whether there is one per joint.
-    pub per_joint: bool,
-    /// Base type.
-    pub ty: Type,
-    /// Causality.
-    pub role: Role,
-    /// Unit (declared in UnitDefinitions).
-    pub unit: Option<&'static str>,
-    /// Start value per joint (1-based joint number; 0 for scalars); `None` for outputs.
-    pub start: Option<fn(usize) -> f64>,
-    /// Where the value lives.
-    pub slot: Slot,
-    /// Description in the modelDescription.
-    pub description: &'static str,
-}
-
 const fn scalar(
     name: &'static str,
     ty: Type,
@@ -107,16 +69,7 @@ const fn scalar(
     slot: Slot,
     description: &'static str,
 ) -> Group {
-    Group {
-        name,
-        per_joint: false,
-        ty,
-        role: Role::Parameter,
-        unit,
-        start: Some(start),
-        slot,
-        description,
-    }
+    Group::parameter(name, ty, unit, start, slot, description)
 }
 
 /// A tunable Real gain.
@@ -147,16 +100,7 @@ const fn joints(
     slot: Slot,
     description: &'static str,
 ) -> Group {
-    Group {
-        name,
-        per_joint: true,
-        ty: Type::Real,
-        role,
-        unit: Some(unit),
-        start,
-        slot,
-        description,
-    }
+    Group::joints(name, role, unit, start, slot, description)
 }
 
 fn zero(_: usize) -> f64 {
@@ -173,14 +117,7 @@ fn w0_start(joint: usize) -> f64 {
     -(joint as f64 * std::f64::consts::PI / 5.0).cos()
 }
 
-macro_rules! constant {
-    ($v:expr) => {{
-        fn f(_: usize) -> f64 {
-            $v
-        }
-        f as fn(usize) -> f64
-    }};
-}
+use fmi2_export::start_fn as constant;
 
 /// Every variable of the FMU, in value-reference order.
 pub const GROUPS: [Group; 37] = [
@@ -243,81 +180,21 @@ pub const GROUPS: [Group; 37] = [
         description: "Torque limit of the joint (> 0; used when torque_limited)" },
 ];
 
-/// One scalar variable: its group and joint (0-based; 0 for scalars).
-#[derive(Debug, Clone, Copy)]
-pub struct Variable {
-    /// Its group.
-    pub group: &'static Group,
-    /// 0-based joint index (0 for scalars).
-    pub joint: usize,
-    /// Value reference.
-    pub vr: u32,
-}
-
-impl Variable {
-    /// The structured name, e.g. `q[3]`.
-    pub fn name(&self) -> String {
-        if self.group.per_joint {
-            format!("{}[{}]", self.group.name, self.joint + 1)
-        } else {
-            self.group.name.to_owned()
-        }
-    }
-
-    /// The start value, if the variable has one.
-    pub fn start(&self) -> Option<f64> {
-        self.group.start.map(|f| {
-            f(if self.group.per_joint {
-                self.joint + 1
-            } else {
-                0
-            })
-        })
-    }
-}
-
-const fn count() -> usize {
-    let mut n = 0;
-    let mut i = 0;
-    while i < GROUPS.len() {
-        n += if GROUPS[i].per_joint { N_JOINTS } else { 1 };
-        i += 1;
-    }
-    n
+fmi2_export::variable_table! {
+    /// The variables in value-reference order.
+    pub static TABLE: Slot = GROUPS, joints = N_JOINTS;
 }
 
 /// Number of scalar variables.
-pub const N_VARIABLES: usize = count();
-
-/// (group index, joint) for every value reference.
-const LOOKUP: [(u8, u8); N_VARIABLES] = {
-    let mut table = [(0u8, 0u8); N_VARIABLES];
-    let (mut g, mut k) = (0, 0);
-    while g < GROUPS.len() {
-        let n = if GROUPS[g].per_joint { N_JOINTS } else { 1 };
-        let mut j = 0;
-        while j < n {
-            table[k] = (g as u8, j as u8);
-            k += 1;
-            j += 1;
-        }
-        g += 1;
-    }
-    table
-};
+pub const N_VARIABLES: usize = fmi2_export::description::count(&GROUPS, N_JOINTS);
 
 /// The variable with value reference `vr`.
 #[inline]
 pub fn variable(vr: u32) -> Option<Variable> {
-    let (g, j) = *LOOKUP.get(vr as usize)?;
-    Some(Variable {
-        group: &GROUPS[g as usize],
-        joint: j as usize,
-        vr,
-    })
+    TABLE.variable(vr)
 }
 
 /// Every variable in value-reference order.
 pub fn all() -> impl Iterator<Item = Variable> {
-    (0..N_VARIABLES as u32).filter_map(variable)
+    TABLE.all()
 }

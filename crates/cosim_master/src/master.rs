@@ -1,0 +1,686 @@
+//! A generic fixed-step master: any [`SystemSpec`] of Co-Simulation FMUs through `fmi2_import`.
+//!
+//! ```text
+//! load every FMU ─► check connections (component, variable, output → input, type) ─► order them
+//! instantiate ─► start values (Instantiated) ─► setup experiment ─► enter init
+//!            ─► exchange once ─► exit init
+//! for k = 0..=N, t_k = start + k·h:
+//!     exchange: (1) connections whose output does not depend on a connected input, in spec order
+//!               (2) feedthrough connections, each after the inputs its output depends on
+//!     record every output of every component at t_k
+//!     if k < N: fmi2DoStep(t_k, h) on every component, in spec order
+//! terminate every component
+//! ```
+//!
+//! For controller + plant this is the native loop's order (plant state → controller → τ → plant
+//! step), so the result is the native one bit for bit when the FMUs compute what the native
+//! code does. A cycle of feedthrough outputs (an algebraic loop) has no such order and is
+//! refused with [`CosimError::AlgebraicLoop`]; dependencies come from `<ModelStructure>`
+//! ([`fmi2_import::Unknown::dependencies`]: absent = depends on every input). The time grid is
+//! `start + k·h`, never a running sum. The first FMU error stops the run, naming the component
+//! and the time, with the FMU's own message.
+
+use std::io::Write as _;
+use std::path::Path;
+
+use fmi2_import::{CanGet, CanSet, Causality, DataType, Fmu, Instance, Stepping};
+
+use crate::system::{Connection, SystemSpec, Value, ValueType};
+use crate::CosimError;
+
+/// A connection resolved against the FMUs.
+#[derive(Debug, Clone, Copy)]
+struct Link {
+    from: usize,
+    from_vr: u32,
+    to: usize,
+    to_vr: u32,
+    ty: ValueType,
+}
+
+/// How outputs reach inputs during a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Scheme {
+    /// Gauss-Seidel in dependency order (the default): at t_k, outputs without feedthrough are
+    /// copied first, then each feedthrough output after the inputs it depends on; then every
+    /// FMU steps. For controller + plant this is the native sampled-data loop.
+    #[default]
+    Ordered,
+    /// Jacobi, as libcosim's fixed-step algorithm: every FMU steps on the inputs it holds; the
+    /// outputs are read right after the step, and only then copied to the inputs for the next
+    /// step. A feedthrough output therefore reaches its input one step late (for
+    /// controller + plant: τ applied over [t_k, t_k+1] was computed from q(t_k-1)).
+    Jacobi,
+}
+
+/// The outputs of one component, grouped by type, with their recording columns.
+#[derive(Debug, Default)]
+struct Outputs {
+    real_vrs: Vec<u32>,
+    real_cols: Vec<usize>,
+    integer_vrs: Vec<u32>,
+    integer_cols: Vec<usize>,
+    boolean_vrs: Vec<u32>,
+    boolean_cols: Vec<usize>,
+}
+
+/// Every output of every component at every communication point, in memory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trace {
+    /// `component.variable` of each column (Integer and Boolean outputs as f64, Booleans 0/1).
+    pub columns: Vec<String>,
+    /// t_k (s).
+    pub time_s: Vec<f64>,
+    /// Row-major values: row k holds `columns.len()` values at `time_s[k]`.
+    pub values: Vec<f64>,
+}
+
+impl Trace {
+    /// The column `component.variable` over time.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let j = self.columns.iter().position(|c| c == name)?;
+        let n = self.columns.len();
+        Some(self.values.iter().skip(j).step_by(n).copied().collect())
+    }
+}
+
+/// What [`run`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSummary {
+    /// Communication steps N (N + 1 rows, t_0 … t_N).
+    pub steps: u64,
+    /// The recorded columns after `time`.
+    pub columns: Vec<String>,
+}
+
+/// The loaded, initialized system, ready to step.
+pub struct Master {
+    names: Vec<String>,
+    instances: Vec<Instance<Stepping>>,
+    /// Phase (1) then phase (2), already in execution order.
+    plan: Vec<Link>,
+    outputs: Vec<Outputs>,
+    columns: Vec<String>,
+    steps: u64,
+    start_s: f64,
+    step_s: f64,
+    scheme: Scheme,
+    // The Fmus are kept so the unpacked folders live as long as the master.
+    _fmus: Vec<Fmu>,
+}
+
+impl std::fmt::Debug for Master {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Master")
+            .field("components", &self.names)
+            .field("steps", &self.steps)
+            .finish_non_exhaustive()
+    }
+}
+
+fn causality_name(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+        Causality::Independent => "independent",
+    }
+}
+
+fn matches_type(ty: ValueType, found: DataType) -> bool {
+    matches!(
+        (ty, found),
+        (ValueType::Real, DataType::Real)
+            | (
+                ValueType::Integer,
+                DataType::Integer | DataType::Enumeration
+            )
+            | (ValueType::Boolean, DataType::Boolean)
+    )
+}
+
+/// The 1-based `ModelVariables` index of a variable (as `<Unknown index>` uses).
+fn index_of(fmu: &Fmu, name: &str) -> Option<u32> {
+    let i = fmu
+        .description()
+        .model_variables
+        .iter()
+        .position(|v| v.name == name)?;
+    u32::try_from(i + 1).ok()
+}
+
+/// The input indices (1-based) the output `index` depends on: `<Unknown dependencies>` filtered
+/// to inputs, every input when the attribute is absent.
+fn input_dependencies(fmu: &Fmu, index: u32) -> Vec<u32> {
+    let md = fmu.description();
+    let is_input =
+        |i: &u32| md.variable_by_index(*i).map(|v| v.causality) == Some(Causality::Input);
+    let all_inputs = || {
+        (1..=md.model_variables.len())
+            .filter_map(|i| u32::try_from(i).ok())
+            .filter(is_input)
+            .collect()
+    };
+    match md.model_structure.outputs.iter().find(|u| u.index == index) {
+        Some(u) => match &u.dependencies {
+            Some(deps) => deps.iter().copied().filter(is_input).collect(),
+            None => all_inputs(),
+        },
+        None => all_inputs(),
+    }
+}
+
+impl Master {
+    /// Loads every component's FMU from `dir/<source>`, checks the connections against the
+    /// model descriptions, orders the exchange, instantiates, sets the start values and
+    /// initializes (one ordered exchange inside initialization mode); [`Scheme::Ordered`].
+    pub fn new(spec: &SystemSpec, dir: &Path) -> Result<Self, CosimError> {
+        Self::with_scheme(spec, dir, Scheme::Ordered)
+    }
+
+    /// As [`Master::new`], stepping with `scheme`. Initialization is the same for both schemes:
+    /// one ordered exchange, which is the fixed point libcosim's repeated Jacobi sweeps reach
+    /// on a loop without algebraic cycles.
+    pub fn with_scheme(spec: &SystemSpec, dir: &Path, scheme: Scheme) -> Result<Self, CosimError> {
+        spec.validate()?;
+        let steps = spec.grid_steps()?;
+        let mut fmus = Vec::with_capacity(spec.components.len());
+        for c in &spec.components {
+            let path = dir.join(&c.source);
+            let fmu = Fmu::from_file(&path).map_err(|source| CosimError::LoadFmu {
+                component: c.name.clone(),
+                path: path.clone(),
+                source: Box::new(source),
+            })?;
+            fmus.push(fmu);
+        }
+        let position = |name: &str| spec.components.iter().position(|c| c.name == name);
+
+        // Resolve the connections; remember each destination's variable index for the ordering.
+        let mut links = Vec::with_capacity(spec.connections.len());
+        let mut to_index = Vec::with_capacity(spec.connections.len());
+        let mut from_index = Vec::with_capacity(spec.connections.len());
+        for conn in &spec.connections {
+            let mut ends = [(0, 0, 0); 2];
+            for (k, (end, expected)) in [
+                (&conn.from, Causality::Output),
+                (&conn.to, Causality::Input),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                let context = format!("connection {conn}");
+                let c = position(&end.component).ok_or_else(|| CosimError::UnknownComponent {
+                    context: context.clone(),
+                    component: end.component.clone(),
+                })?;
+                let v = fmus[c]
+                    .description()
+                    .variable(&end.variable)
+                    .ok_or_else(|| CosimError::UnknownVariable {
+                        context: context.clone(),
+                        component: end.component.clone(),
+                        fmu: spec.components[c].source.clone(),
+                        variable: end.variable.clone(),
+                    })?;
+                if v.causality != expected {
+                    return Err(CosimError::CausalityMismatch {
+                        connection: conn.to_string(),
+                        variable: end.to_string(),
+                        expected: causality_name(expected),
+                        found: causality_name(v.causality).to_owned(),
+                    });
+                }
+                if !matches_type(conn.value_type, v.data_type()) {
+                    return Err(CosimError::TypeMismatch {
+                        context,
+                        variable: end.to_string(),
+                        expected: conn.value_type.name().to_owned(),
+                        found: v.data_type().to_string(),
+                    });
+                }
+                let index = index_of(&fmus[c], &end.variable).unwrap_or_default();
+                ends[k] = (c, v.value_reference, index);
+            }
+            links.push(Link {
+                from: ends[0].0,
+                from_vr: ends[0].1,
+                to: ends[1].0,
+                to_vr: ends[1].1,
+                ty: conn.value_type,
+            });
+            from_index.push(ends[0].2);
+            to_index.push(ends[1].2);
+        }
+        let plan = order(&spec.connections, &links, &fmus, &from_index, &to_index)?;
+
+        // Recording columns: every output of every component, in file order.
+        let mut columns = Vec::new();
+        let mut outputs = Vec::with_capacity(fmus.len());
+        for (c, fmu) in fmus.iter().enumerate() {
+            let mut o = Outputs::default();
+            for v in fmu.description().outputs() {
+                let col = columns.len();
+                let (vrs, cols) = match v.data_type() {
+                    DataType::Real => (&mut o.real_vrs, &mut o.real_cols),
+                    DataType::Integer | DataType::Enumeration => {
+                        (&mut o.integer_vrs, &mut o.integer_cols)
+                    }
+                    DataType::Boolean => (&mut o.boolean_vrs, &mut o.boolean_cols),
+                    // A String output has no number to record.
+                    DataType::String => continue,
+                };
+                vrs.push(v.value_reference);
+                cols.push(col);
+                columns.push(format!("{}.{}", spec.components[c].name, v.name));
+            }
+            outputs.push(o);
+        }
+
+        // Instantiate, start values, initialize.
+        let component_error = |c: usize, source| CosimError::Component {
+            component: spec.components[c].name.clone(),
+            time_s: None,
+            source: Box::new(source),
+        };
+        let mut initializing = Vec::with_capacity(fmus.len());
+        for (c, (comp, fmu)) in spec.components.iter().zip(&fmus).enumerate() {
+            let mut inst = fmu
+                .instantiate(&comp.name)
+                .map_err(|e| component_error(c, e))?;
+            for s in &comp.start_values {
+                let context = format!("start value {}.{}", comp.name, s.variable);
+                let v = fmu.description().variable(&s.variable).ok_or_else(|| {
+                    CosimError::UnknownVariable {
+                        context: context.clone(),
+                        component: comp.name.clone(),
+                        fmu: comp.source.clone(),
+                        variable: s.variable.clone(),
+                    }
+                })?;
+                let variable = format!("{}.{}", comp.name, s.variable);
+                if !matches!(v.causality, Causality::Parameter | Causality::Input) {
+                    return Err(CosimError::NotSettable {
+                        variable,
+                        causality: causality_name(v.causality).to_owned(),
+                    });
+                }
+                if !matches_type(s.value.value_type(), v.data_type()) {
+                    return Err(CosimError::TypeMismatch {
+                        context,
+                        variable,
+                        expected: s.value.value_type().name().to_owned(),
+                        found: v.data_type().to_string(),
+                    });
+                }
+                let vr = [v.value_reference];
+                match s.value {
+                    Value::Real(x) => inst.set_real(&vr, &[x]),
+                    Value::Integer(x) => inst.set_integer(&vr, &[x]),
+                    Value::Boolean(x) => inst.set_boolean(&vr, &[x]),
+                }
+                .map_err(|e| component_error(c, e))?;
+            }
+            inst.setup_experiment(None, spec.start_s, Some(spec.stop_s))
+                .map_err(|e| component_error(c, e))?;
+            initializing.push(
+                inst.enter_initialization_mode()
+                    .map_err(|e| component_error(c, e))?,
+            );
+        }
+        let names: Vec<String> = spec.components.iter().map(|c| c.name.clone()).collect();
+        exchange(&mut initializing, &plan, &names, None)?;
+        let mut instances = Vec::with_capacity(initializing.len());
+        for (c, inst) in initializing.into_iter().enumerate() {
+            instances.push(
+                inst.exit_initialization_mode()
+                    .map_err(|e| component_error(c, e))?,
+            );
+        }
+        Ok(Self {
+            names,
+            instances,
+            plan,
+            outputs,
+            columns,
+            steps,
+            start_s: spec.start_s,
+            step_s: spec.step_s,
+            scheme,
+            _fmus: fmus,
+        })
+    }
+
+    /// The recorded columns, `component.variable`.
+    pub fn columns(&self) -> &[String] {
+        &self.columns
+    }
+
+    /// Communication steps N.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Runs t_0 … t_N, handing `sink` the time and every output (in [`Master::columns`] order)
+    /// at each point, then terminates every component.
+    pub fn run(
+        mut self,
+        mut sink: impl FnMut(f64, &[f64]) -> Result<(), CosimError>,
+    ) -> Result<(), CosimError> {
+        let mut buffers = Buffers {
+            row: vec![0.0; self.columns.len()],
+            ..Buffers::default()
+        };
+        let h = self.step_s;
+        // The grid point itself, as a fixed-step host computes it (no running sum).
+        let start_s = self.start_s;
+        let grid = move |k: u64| start_s + k as f64 * h;
+        match self.scheme {
+            Scheme::Ordered => {
+                for k in 0..=self.steps {
+                    let t = grid(k);
+                    exchange(&mut self.instances, &self.plan, &self.names, Some(t))?;
+                    self.read_outputs(t, &mut buffers)?;
+                    sink(t, &buffers.row)?;
+                    if k < self.steps {
+                        self.step(t)?;
+                    }
+                }
+            }
+            Scheme::Jacobi => {
+                // Initialization already set every input from a consistent set of outputs.
+                self.read_outputs(grid(0), &mut buffers)?;
+                sink(grid(0), &buffers.row)?;
+                let mut held = vec![Held::Real(0.0); self.plan.len()];
+                for k in 0..self.steps {
+                    let t = grid(k);
+                    self.step(t)?;
+                    let t_next = grid(k + 1);
+                    // Outputs as they are right after the step, before any input changes ...
+                    self.read_outputs(t_next, &mut buffers)?;
+                    for (l, v) in self.plan.iter().zip(held.iter_mut()) {
+                        *v = get(&mut self.instances[l.from], l)
+                            .map_err(component_error(&self.names[l.from], Some(t_next)))?;
+                    }
+                    // ... then every input takes its output's value, for the next step.
+                    for (l, v) in self.plan.iter().zip(&held) {
+                        set(&mut self.instances[l.to], l, *v)
+                            .map_err(component_error(&self.names[l.to], Some(t_next)))?;
+                    }
+                    sink(t_next, &buffers.row)?;
+                }
+            }
+        }
+        let end = grid(self.steps);
+        for (c, inst) in self.instances.into_iter().enumerate() {
+            inst.terminate()
+                .map_err(component_error(&self.names[c], Some(end)))?;
+        }
+        Ok(())
+    }
+
+    /// `fmi2DoStep(t, h)` on every component, in spec order.
+    fn step(&mut self, t: f64) -> Result<(), CosimError> {
+        for (c, inst) in self.instances.iter_mut().enumerate() {
+            inst.do_step(t, self.step_s)
+                .map_err(component_error(&self.names[c], Some(t)))?;
+        }
+        Ok(())
+    }
+
+    /// Every output of every component into `b.row`.
+    fn read_outputs(&mut self, t: f64, b: &mut Buffers) -> Result<(), CosimError> {
+        for (c, inst) in self.instances.iter_mut().enumerate() {
+            let o = &self.outputs[c];
+            let err = component_error(&self.names[c], Some(t));
+            if !o.real_vrs.is_empty() {
+                b.reals.resize(o.real_vrs.len(), 0.0);
+                inst.get_real(&o.real_vrs, &mut b.reals).map_err(err)?;
+                for (col, v) in o.real_cols.iter().zip(&b.reals) {
+                    b.row[*col] = *v;
+                }
+            }
+            if !o.integer_vrs.is_empty() {
+                b.ints.resize(o.integer_vrs.len(), 0);
+                inst.get_integer(&o.integer_vrs, &mut b.ints).map_err(err)?;
+                for (col, v) in o.integer_cols.iter().zip(&b.ints) {
+                    b.row[*col] = f64::from(*v);
+                }
+            }
+            if !o.boolean_vrs.is_empty() {
+                b.bools.resize(o.boolean_vrs.len(), false);
+                inst.get_boolean(&o.boolean_vrs, &mut b.bools)
+                    .map_err(err)?;
+                for (col, v) in o.boolean_cols.iter().zip(&b.bools) {
+                    b.row[*col] = f64::from(u8::from(*v));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Reused buffers of a run (no allocation per step).
+#[derive(Debug, Default)]
+struct Buffers {
+    row: Vec<f64>,
+    reals: Vec<f64>,
+    ints: Vec<i32>,
+    bools: Vec<bool>,
+}
+
+/// One value in transit from an output to an input.
+#[derive(Debug, Clone, Copy)]
+enum Held {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+}
+
+fn component_error(
+    name: &str,
+    time_s: Option<f64>,
+) -> impl Fn(fmi2_import::Fmi2Error) -> CosimError + Copy + '_ {
+    move |source| CosimError::Component {
+        component: name.to_owned(),
+        time_s,
+        source: Box::new(source),
+    }
+}
+
+fn get<S: CanGet>(inst: &mut Instance<S>, l: &Link) -> fmi2_import::Result<Held> {
+    Ok(match l.ty {
+        ValueType::Real => {
+            let mut v = [0.0];
+            inst.get_real(&[l.from_vr], &mut v)?;
+            Held::Real(v[0])
+        }
+        ValueType::Integer => {
+            let mut v = [0];
+            inst.get_integer(&[l.from_vr], &mut v)?;
+            Held::Integer(v[0])
+        }
+        ValueType::Boolean => {
+            let mut v = [false];
+            inst.get_boolean(&[l.from_vr], &mut v)?;
+            Held::Boolean(v[0])
+        }
+    })
+}
+
+fn set<S: CanSet>(inst: &mut Instance<S>, l: &Link, v: Held) -> fmi2_import::Result<()> {
+    match v {
+        Held::Real(x) => inst.set_real(&[l.to_vr], &[x]),
+        Held::Integer(x) => inst.set_integer(&[l.to_vr], &[x]),
+        Held::Boolean(x) => inst.set_boolean(&[l.to_vr], &[x]),
+    }
+    .map(|_| ())
+}
+
+/// Orders the connections: (1) those whose output depends on no connected input of its
+/// component, in spec order; (2) the feedthrough ones, each after every connection feeding an
+/// input its output depends on (depth-first; a cycle is an algebraic loop).
+fn order(
+    connections: &[Connection],
+    links: &[Link],
+    fmus: &[Fmu],
+    from_index: &[u32],
+    to_index: &[u32],
+) -> Result<Vec<Link>, CosimError> {
+    let n = links.len();
+    // preds[i]: the connections that feed an input that connection i's output depends on.
+    let preds: Vec<Vec<usize>> = (0..n)
+        .map(|i| {
+            let deps = input_dependencies(&fmus[links[i].from], from_index[i]);
+            (0..n)
+                .filter(|&j| links[j].to == links[i].from && deps.contains(&to_index[j]))
+                .collect()
+        })
+        .collect();
+    let mut plan: Vec<Link> = (0..n)
+        .filter(|&i| preds[i].is_empty())
+        .map(|i| links[i])
+        .collect();
+    // 0 = unvisited, 1 = on the stack, 2 = done.
+    let mut mark = vec![0_u8; n];
+    for i in (0..n).filter(|&i| preds[i].is_empty()) {
+        mark[i] = 2;
+    }
+    fn visit(
+        i: usize,
+        preds: &[Vec<usize>],
+        mark: &mut [u8],
+        stack: &mut Vec<usize>,
+        out: &mut Vec<usize>,
+    ) -> Result<(), Vec<usize>> {
+        match mark[i] {
+            2 => return Ok(()),
+            1 => {
+                let start = stack.iter().position(|&s| s == i).unwrap_or_default();
+                return Err(stack[start..].to_vec());
+            }
+            _ => {}
+        }
+        mark[i] = 1;
+        stack.push(i);
+        for &p in &preds[i] {
+            visit(p, preds, mark, stack, out)?;
+        }
+        stack.pop();
+        mark[i] = 2;
+        out.push(i);
+        Ok(())
+    }
+    let mut feedthrough = Vec::new();
+    let mut stack = Vec::new();
+    for i in 0..n {
+        visit(i, &preds, &mut mark, &mut stack, &mut feedthrough).map_err(|cycle| {
+            // The stack runs from a connection to those it waits for: print it in data-flow order.
+            let text: Vec<String> = cycle
+                .iter()
+                .rev()
+                .map(|&c| connections[c].to_string())
+                .collect();
+            CosimError::AlgebraicLoop {
+                cycle: text.join(", then "),
+            }
+        })?;
+    }
+    plan.extend(feedthrough.into_iter().map(|i| links[i]));
+    Ok(plan)
+}
+
+/// Copies every planned connection, output → input, in plan order (each input is set before
+/// any output that depends on it is read).
+fn exchange<S: CanGet + CanSet>(
+    instances: &mut [Instance<S>],
+    plan: &[Link],
+    names: &[String],
+    time_s: Option<f64>,
+) -> Result<(), CosimError> {
+    for l in plan {
+        let v = get(&mut instances[l.from], l).map_err(component_error(&names[l.from], time_s))?;
+        set(&mut instances[l.to], l, v).map_err(component_error(&names[l.to], time_s))?;
+    }
+    Ok(())
+}
+
+/// Runs the system in memory (FMUs from `dir/<source>`), [`Scheme::Ordered`].
+pub fn simulate(spec: &SystemSpec, dir: &Path) -> Result<Trace, CosimError> {
+    simulate_with(spec, dir, Scheme::Ordered)
+}
+
+/// Runs the system in memory with `scheme`.
+pub fn simulate_with(spec: &SystemSpec, dir: &Path, scheme: Scheme) -> Result<Trace, CosimError> {
+    let master = Master::with_scheme(spec, dir, scheme)?;
+    let columns = master.columns().to_vec();
+    let rows = usize::try_from(master.steps())
+        .unwrap_or(usize::MAX)
+        .saturating_add(1);
+    let mut time_s = Vec::with_capacity(rows);
+    let mut values = Vec::with_capacity(rows.saturating_mul(columns.len()));
+    master.run(|t, row| {
+        time_s.push(t);
+        values.extend_from_slice(row);
+        Ok(())
+    })?;
+    Ok(Trace {
+        columns,
+        time_s,
+        values,
+    })
+}
+
+/// A CSV field, quoted when it holds a comma, quote or line break.
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_owned()
+    }
+}
+
+/// Runs the system (FMUs from `dir/<source>`) with [`Scheme::Ordered`] and writes every output
+/// at every step to `out_csv`: header `time,<component>.<variable>,...`, numbers in shortest
+/// round-trip form.
+pub fn run(spec: &SystemSpec, dir: &Path, out_csv: &Path) -> Result<RunSummary, CosimError> {
+    run_with(spec, dir, out_csv, Scheme::Ordered)
+}
+
+/// As [`run`], stepping with `scheme`.
+pub fn run_with(
+    spec: &SystemSpec,
+    dir: &Path,
+    out_csv: &Path,
+    scheme: Scheme,
+) -> Result<RunSummary, CosimError> {
+    let master = Master::with_scheme(spec, dir, scheme)?;
+    let columns = master.columns().to_vec();
+    let steps = master.steps();
+    let io = |source| CosimError::Io {
+        action: "write",
+        path: out_csv.to_owned(),
+        source,
+    };
+    let file = std::fs::File::create(out_csv).map_err(|source| CosimError::Io {
+        action: "create",
+        path: out_csv.to_owned(),
+        source,
+    })?;
+    let mut w = std::io::BufWriter::new(file);
+    let header: Vec<String> = std::iter::once("time".to_owned())
+        .chain(columns.iter().map(|c| csv_field(c)))
+        .collect();
+    writeln!(w, "{}", header.join(",")).map_err(io)?;
+    master.run(|t, row| {
+        write!(w, "{t}").map_err(io)?;
+        for v in row {
+            write!(w, ",{v}").map_err(io)?;
+        }
+        writeln!(w).map_err(io)
+    })?;
+    w.flush().map_err(io)?;
+    Ok(RunSummary { steps, columns })
+}

@@ -1,0 +1,35 @@
+//! What the two plant FMUs (`exo_plant_paper`, `exo_plant_rapier`) share: the variable table, the
+//! instance logic and its FMU states, generic over the plant.
+//!
+//! - [`variables`]: the shared variables ([`variables::COMMON`]) and the [`variables::Slot`] type;
+//!   each FMU appends its integrator's Integer parameters with [`variables::groups`];
+//! - [`PlantKind`]: what an FMU crate provides (identifier, table, resources, how to build the
+//!   plant); [`PlantFmu`]`<K>` is the [`fmi2_export::CoSimulationModel`] it exports;
+//! - [`description`] and [`documentation`]: `modelDescription.xml` (GUID = hash of its content)
+//!   and `documentation/index.html` of an FMU;
+//! - `testing` (feature `testing`): the checks both FMUs' tests run on the built `.fmu`.
+//!
+//! # Step
+//! `fmi2DoStep(t, h)` calls `plant.step(&(tau - tau_d), h)` on the [`exo_sim::Plant`]: the input
+//! torque minus the extra disturbance input, held over the step; the plant adds its internal load
+//! τ_d(t) + τ_h(q, q̇, x_d(t)) (paper eqs 1-2) on its own clock, which starts at 0. With the
+//! default parameters and `tau_d = 0` this is bit for bit scenario 4.1's plant stepped natively.
+//! Then the state is checked against `max_abs_q`, `max_abs_qd` ([`exo_sim::SimError::Diverged`]).
+//!
+//! # Outputs and ModelStructure
+//! `q`, `qd` are `initial="calculated"` outputs: before the first step they are `q0`, `qd0`
+//! (InitialUnknowns lists that dependency), afterwards the plant's state. They do not depend on the
+//! inputs at the same instant (`dependencies=""` in Outputs): no direct feedthrough, so a master
+//! can close the loop with a feedthrough controller without an algebraic loop.
+//!
+//! # FMU states
+//! `fmi2GetFMUstate` clones the instance (the plant included); the serialized form is the
+//! parameters, inputs, q, q̇, the plant's clock, the FMU's time and grid, and deserializing rebuilds
+//! the plant there ([`PlantKind::build`]).
+
+mod model;
+#[cfg(feature = "testing")]
+pub mod testing;
+pub mod variables;
+
+pub use model::{description, documentation, Parameters, PlantFmu, PlantKind, DEFAULT_STEP_S};

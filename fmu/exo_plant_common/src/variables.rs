@@ -1,0 +1,132 @@
+//! The variables both plant FMUs share, and the slot type of their tables.
+//!
+//! Value references 0..44 are the same in both FMUs; each FMU appends its integrator's Integer
+//! parameters ([`Slot::Engine`]) with [`groups`].
+
+use exo_model::N_JOINTS;
+use fmi2_export::description::{Group, Role, Table, Type, Variable};
+use fmi2_export::start_fn;
+
+/// Where a variable's value lives in [`crate::PlantFmu`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Slot {
+    /// Commanded joint torque τ (input).
+    Tau,
+    /// Extra external disturbance τ_d (input), subtracted from τ and held over the step.
+    TauD,
+    /// Joint angle q (output).
+    Q,
+    /// Joint velocity q̇ (output).
+    Qd,
+    /// q(0).
+    Q0,
+    /// q̇(0).
+    Qd0,
+    /// A_i of the internal disturbance A_i sin(ω t).
+    DisturbanceAmplitude,
+    /// ω of the internal disturbance.
+    DisturbanceFrequency,
+    /// k_s of τ_h.
+    Stiffness,
+    /// k_d of τ_h.
+    Damping,
+    /// The human intent x_d,i = A sin(ω t + i φ) + offset: A, ω, φ, offset (index 0..4).
+    Intent(u8),
+    /// |q_i| beyond this is divergence.
+    MaxAbsQ,
+    /// |q̇_i| beyond this is divergence.
+    MaxAbsQd,
+    /// The FMU's own Integer parameter `k` (its integrator's settings).
+    Engine(u8),
+}
+
+/// Units the variables use (name, `BaseUnit` exponents).
+pub const UNITS: [(&str, &str); 5] = [
+    ("rad", r#"rad="1""#),
+    ("rad/s", r#"s="-1" rad="1""#),
+    ("N.m", r#"kg="1" m="2" s="-2""#),
+    ("N.m/rad", r#"kg="1" m="2" s="-2" rad="-1""#),
+    ("N.m.s/rad", r#"kg="1" m="2" s="-1" rad="-1""#),
+];
+
+fn zero(_: usize) -> f64 {
+    0.0
+}
+
+/// q(0) of scenario 4.1 (rad).
+fn q0_start(joint: usize) -> f64 {
+    [0.1, 0.2, 0.3, 0.4, 0.5][joint.clamp(1, N_JOINTS) - 1]
+}
+
+const fn real(
+    name: &'static str,
+    unit: Option<&'static str>,
+    start: fn(usize) -> f64,
+    slot: Slot,
+    description: &'static str,
+) -> Group<Slot> {
+    Group::parameter(name, Type::Real, unit, start, slot, description)
+}
+
+/// Number of shared variable groups.
+pub const N_COMMON: usize = 16;
+
+/// The shared groups, in value-reference order; the defaults are scenario 4.1's plant.
+pub const COMMON: [Group<Slot>; N_COMMON] = [
+    Group::joints("tau", Role::Input, "N.m", Some(zero), Slot::Tau, "Commanded joint torque (held over the step)"),
+    Group::joints("tau_d", Role::Input, "N.m", Some(zero), Slot::TauD,
+        "Extra external disturbance torque, added to the internal one: the arm feels tau - tau_d - (internal tau_d + tau_h)"),
+    Group::joints("q", Role::Output, "rad", None, Slot::Q, "Joint angle"),
+    Group::joints("qd", Role::Output, "rad/s", None, Slot::Qd, "Joint velocity"),
+    Group::joints("q0", Role::Parameter, "rad", Some(q0_start), Slot::Q0, "Initial joint angle q(0)"),
+    Group::joints("qd0", Role::Parameter, "rad/s", Some(zero), Slot::Qd0, "Initial joint velocity"),
+    Group::joints("disturbance_amplitude", Role::Parameter, "N.m", Some(start_fn!(0.5)), Slot::DisturbanceAmplitude,
+        "Amplitude A_i of the internal disturbance tau_d,i = A_i sin(w t)"),
+    real("disturbance_frequency", Some("rad/s"), start_fn!(1.0), Slot::DisturbanceFrequency,
+        "Angular frequency w of the internal disturbance"),
+    real("k_s", Some("N.m/rad"), start_fn!(50.0), Slot::Stiffness,
+        "Stiffness of the human interaction torque tau_h = k_s (q - x_d) + k_d (qd - xd_d)"),
+    real("k_d", Some("N.m.s/rad"), start_fn!(9.47), Slot::Damping, "Damping of the human interaction torque"),
+    real("intent_amplitude", Some("rad"), start_fn!(1.0), Slot::Intent(0),
+        "Human intent x_d,i = A sin(w t + i phi) + offset: amplitude A"),
+    real("intent_frequency", Some("rad/s"), start_fn!(1.0), Slot::Intent(1), "Human intent: angular frequency w"),
+    real("intent_phase_step", Some("rad"), start_fn!(std::f64::consts::PI / 5.0), Slot::Intent(2),
+        "Human intent: phase phi added per joint"),
+    real("intent_offset", Some("rad"), zero, Slot::Intent(3), "Human intent: constant offset"),
+    real("max_abs_q", Some("rad"), start_fn!(100.0), Slot::MaxAbsQ,
+        "Divergence bound: a step ending with |q_i| beyond it is an error (> 0)"),
+    real("max_abs_qd", Some("rad/s"), start_fn!(1e4), Slot::MaxAbsQd,
+        "Divergence bound: a step ending with |qd_i| beyond it is an error (> 0)"),
+];
+
+/// The shared groups followed by an FMU's own `engine` parameters (`T` = [`N_COMMON`] + `K`).
+pub const fn groups<const K: usize, const T: usize>(engine: [Group<Slot>; K]) -> [Group<Slot>; T] {
+    assert!(N_COMMON + K == T, "T must be N_COMMON + K");
+    let mut out = [COMMON[0]; T];
+    let mut i = 0;
+    while i < T {
+        out[i] = if i < N_COMMON {
+            COMMON[i]
+        } else {
+            engine[i - N_COMMON]
+        };
+        i += 1;
+    }
+    out
+}
+
+/// ModelStructure/Outputs: q and q̇ are states; no output depends on an input at the same
+/// instant (no direct feedthrough), so a master needs no algebraic loop through the plant.
+pub fn output_dependencies(_: &Variable<Slot>) -> Vec<usize> {
+    Vec::new()
+}
+
+/// ModelStructure/InitialUnknowns: q(0) = `q0`, q̇(0) = `qd0`.
+pub fn initial_dependencies(table: &Table<Slot>, v: &Variable<Slot>) -> Vec<usize> {
+    let source = match v.group.slot {
+        Slot::Q => Slot::Q0,
+        Slot::Qd => Slot::Qd0,
+        _ => return Vec::new(),
+    };
+    table.index_of(&source, v.joint).into_iter().collect()
+}

@@ -1,0 +1,13 @@
+//! Packs `target/fmu/exo_plant_paper.fmu` from the built cdylib:
+//! `package-exo-plant-paper <path to libexo_plant_paper.so> <output folder>`.
+
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    fmi2_export::package::packager_main(
+        exo_plant_paper::MODEL_IDENTIFIER,
+        exo_plant_paper::model_description(),
+        exo_plant_paper::documentation(),
+        &[],
+    )
+}

@@ -1,0 +1,22 @@
+//! Packs `target/fmu/exo_plant_rapier.fmu` from the built cdylib, with the arm files of
+//! `models/arms/` in `resources/`:
+//! `package-exo-plant-rapier <path to libexo_plant_rapier.so> <output folder>`.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use exo_plant_rapier::{ARM_FILE, URDF_FILE};
+
+fn main() -> ExitCode {
+    let arms = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/arms"));
+    let (arm, urdf) = (arms.join(ARM_FILE), arms.join(URDF_FILE));
+    fmi2_export::package::packager_main(
+        exo_plant_rapier::MODEL_IDENTIFIER,
+        exo_plant_rapier::model_description(),
+        exo_plant_rapier::documentation(),
+        &[
+            (&format!("resources/{ARM_FILE}"), &arm),
+            (&format!("resources/{URDF_FILE}"), &urdf),
+        ],
+    )
+}
