@@ -83,17 +83,8 @@ fn main() -> Result<(), Box<dyn Error>> {
     let out_dir = out_dir.ok_or(
         "usage: write_system OUT_DIR [--stop S] [--fmu-dir DIR] [--run CSV] [--run-jacobi CSV] [--native CSV]",
     )?;
-    std::fs::create_dir_all(&out_dir)?;
-    for fmu in [CONTROLLER_FMU, PLANT_FMU] {
-        let from = fmu_dir.join(fmu);
-        std::fs::copy(&from, out_dir.join(fmu))
-            .map_err(|e| format!("cannot copy {}: {e}", from.display()))?;
-    }
     let spec = closed_loop(CONTROLLER_FMU, PLANT_FMU, STEP_S, stop_s);
-    spec.validate()?;
-    std::fs::write(out_dir.join(OSP_FILE), spec.to_osp_xml())?;
-    std::fs::write(out_dir.join(SSD_FILE), spec.to_ssd_xml())?;
-    spec.write_ssp(&out_dir, &out_dir.join("closed_loop.ssp"))?;
+    spec.write_bundle(&fmu_dir, &out_dir, "closed_loop")?;
     println!(
         "wrote {OSP_FILE}, {SSD_FILE}, closed_loop.ssp and the FMUs to {}",
         out_dir.display()

@@ -1,5 +1,6 @@
 //! Co-simulation masters: a controller FMU, loaded by `fmi2_import`, in the sampled-data loop of
-//! `exo_sim` with a native plant ([`FmuController`]); and a generic fixed-step master for a
+//! `exo_sim` ([`FmuController`]) with a native plant or a plant FMU ([`FmuPlant`], so the loop's
+//! recorder and metrics are the native simulator's); and a generic fixed-step master for a
 //! system of FMUs ([`master`]) described by a [`SystemSpec`] that is written to and read from the
 //! OSP and SSP formats ([`system`]).
 //!
@@ -19,10 +20,12 @@ use fmi2_import::{Fmu, Instance, Stepping};
 
 mod error;
 pub mod master;
+mod plant;
 pub mod system;
 
 pub use error::CosimError;
 pub use master::{Master, RunSummary, Scheme, Trace};
+pub use plant::FmuPlant;
 pub use system::{
     closed_loop, Component, Connection, Endpoint, SspFile, StartValue, SystemSpec, Value, ValueType,
 };

@@ -216,6 +216,16 @@ pub fn closed_loop(controller_fmu: &str, plant_fmu: &str, step_s: f64, stop_s: f
     }
 }
 
+/// A file-system error on `path` while doing `action`, for `map_err`.
+fn io(action: &'static str, path: &Path) -> impl FnOnce(std::io::Error) -> CosimError {
+    let path = path.to_owned();
+    move |source| CosimError::Io {
+        action,
+        path,
+        source,
+    }
+}
+
 /// XML text with `& < > " '` escaped (for attributes and text alike).
 fn esc(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
@@ -466,6 +476,31 @@ impl SystemSpec {
         x
     }
 
+    /// Everything another host needs, in `out_dir`: a copy of each component's FMU (from
+    /// `fmu_dir/<source>`), `OspSystemStructure.xml` (libcosim), `SystemStructure.ssd` (SSP hosts,
+    /// FMUs beside it) and `<ssp_name>.ssp` (the same system as one archive). Returns the `.ssp` path.
+    pub fn write_bundle(
+        &self,
+        fmu_dir: &Path,
+        out_dir: &Path,
+        ssp_name: &str,
+    ) -> Result<PathBuf, CosimError> {
+        self.validate()?;
+        std::fs::create_dir_all(out_dir).map_err(io("create", out_dir))?;
+        for c in &self.components {
+            let (from, to) = (fmu_dir.join(&c.source), out_dir.join(&c.source));
+            if from != to {
+                std::fs::copy(&from, &to).map_err(io("copy", &from))?;
+            }
+        }
+        let (osp, ssd) = (out_dir.join(OSP_FILE), out_dir.join(SSD_FILE));
+        std::fs::write(&osp, self.to_osp_xml()).map_err(io("write", &osp))?;
+        std::fs::write(&ssd, self.to_ssd_xml()).map_err(io("write", &ssd))?;
+        let ssp = out_dir.join(format!("{ssp_name}.ssp"));
+        self.write_ssp(out_dir, &ssp)?;
+        Ok(ssp)
+    }
+
     /// Writes the `.ssp` archive: `SystemStructure.ssd` at the root, each component's FMU (read
     /// from `fmu_dir/<source>`) under `resources/<file name>`, the SSD's sources pointing there.
     /// Deterministic: sorted entries, fixed timestamps; FMUs stored (already deflated).
@@ -501,14 +536,6 @@ impl SystemSpec {
             c.source = entry;
         }
         fmus.sort();
-        let io = |action: &'static str, p: &Path| {
-            let p = p.to_owned();
-            move |source| CosimError::Io {
-                action,
-                path: p,
-                source,
-            }
-        };
         let file = std::fs::File::create(path).map_err(io("create", path))?;
         let mut zip = zip::ZipWriter::new(std::io::BufWriter::new(file));
         let options = |method| {

@@ -14,6 +14,7 @@ mod plots;
 mod run;
 mod simulate;
 mod summary;
+mod system;
 
 use std::path::{Path, PathBuf};
 
@@ -74,6 +75,9 @@ enum Command {
         #[arg(long, value_delimiter = ',')]
         outputs: Vec<String>,
     },
+    /// Co-simulation systems of the controller FMU and a plant FMU, for other FMI hosts or our master.
+    #[command(subcommand)]
+    System(SystemCommand),
     /// Only the step-size convergence study of one scenario.
     Convergence {
         /// The scenario file.
@@ -82,6 +86,41 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "out")]
         out: PathBuf,
+    },
+}
+
+#[derive(Subcommand)]
+enum SystemCommand {
+    /// Write OspSystemStructure.xml (libcosim), SystemStructure.ssd and closed_loop.ssp (SSP hosts)
+    /// with the FMUs: controller.tau → plant.tau, plant.q, plant.qd → controller.
+    Export {
+        /// Output folder.
+        #[arg(long, default_value = "out/system")]
+        out: PathBuf,
+        /// The plant FMU.
+        #[arg(long, value_enum, default_value = "paper")]
+        plant: system::PlantChoice,
+        /// Where the built FMUs are.
+        #[arg(long, default_value = "target/fmu")]
+        fmu_dir: PathBuf,
+        /// Communication step (s); scenario 4.1's control period by default.
+        #[arg(long, default_value_t = 1.25e-4)]
+        step: f64,
+        /// Stop time (s).
+        #[arg(long, default_value_t = 10.0)]
+        stop_time: f64,
+    },
+    /// Run a .ssp (or a SystemStructure.ssd with its FMUs) with the project's fixed-step master.
+    Run {
+        /// The .ssp archive or .ssd file.
+        file: PathBuf,
+        /// Output CSV: every output of every component at every step.
+        #[arg(long, default_value = "out/system/run.csv")]
+        output: PathBuf,
+        /// Step every FMU on the previous step's values (libcosim's scheme) instead of the
+        /// ordered plant → controller → plant exchange.
+        #[arg(long)]
+        jacobi: bool,
     },
 }
 
@@ -369,6 +408,24 @@ fn run_command(command: Command) -> Result<()> {
             start_values: start,
             outputs,
         }),
+        Command::System(SystemCommand::Export {
+            out,
+            plant,
+            fmu_dir,
+            step,
+            stop_time,
+        }) => system::export(&out, &fmu_dir, plant, step, stop_time),
+        Command::System(SystemCommand::Run {
+            file,
+            output,
+            jacobi,
+        }) => {
+            if let Some(dir) = output.parent().filter(|d| !d.as_os_str().is_empty()) {
+                std::fs::create_dir_all(dir)
+                    .with_context(|| format!("creating {}", dir.display()))?;
+            }
+            system::run(&file, &output, jacobi)
+        }
         Command::Convergence { scenario, out } => {
             let loaded = load::load_scenario(&scenario)?;
             std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;

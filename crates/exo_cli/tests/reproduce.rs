@@ -260,3 +260,92 @@ fn simulate_runs_an_fmu_from_csv_to_csv() {
         stderr(&o)
     );
 }
+
+/// `exofmu system export` writes the bundle, and `exofmu system run` of its `.ssp` reproduces the
+/// native 4.1 loop bit for bit (the ordered scheme is the native loop's), its state at t = 0.5 s
+/// read back from the CSV; a missing FMU folder is named.
+#[test]
+fn system_export_and_run_reproduce_the_native_loop() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("system");
+    let o = exofmu(&[
+        "system",
+        "export",
+        "--out",
+        out.to_str().unwrap(),
+        "--stop-time",
+        "0.5",
+    ]);
+    assert!(o.status.success(), "export failed: {}", stderr(&o));
+    for f in [
+        "OspSystemStructure.xml",
+        "SystemStructure.ssd",
+        "closed_loop.ssp",
+        "exo_plant_paper.fmu",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let csv = dir.path().join("run.csv");
+    let ssp = out.join("closed_loop.ssp");
+    let o = exofmu(&[
+        "system",
+        "run",
+        ssp.to_str().unwrap(),
+        "--output",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "run failed: {}", stderr(&o));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let last: Vec<f64> = lines
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert_eq!(last[0], 0.5);
+    let column = |name: &str| last[header.iter().position(|h| *h == name).unwrap()];
+
+    let scenario_text =
+        std::fs::read_to_string(repo().join("models/scenarios/4.1-fixed-time-tracking.toml"))
+            .unwrap();
+    let mut table: toml::Table = toml::from_str(&scenario_text).unwrap();
+    table.insert("duration_s".into(), toml::Value::Float(0.5));
+    let scenario = exo_sim::Scenario::from_table(table).unwrap();
+    let k = exo_model::PaperConstants::from_toml_str(
+        &std::fs::read_to_string(repo().join("models/constants/paper.toml")).unwrap(),
+    )
+    .unwrap();
+    let native = scenario.build(&k, &k).unwrap().run().unwrap();
+    let end = native.samples.last().unwrap();
+    for i in 0..5 {
+        assert_eq!(
+            column(&format!("plant.q[{}]", i + 1)),
+            end.q[i],
+            "q[{}]",
+            i + 1
+        );
+        assert_eq!(
+            column(&format!("plant.qd[{}]", i + 1)),
+            end.qd[i],
+            "qd[{}]",
+            i + 1
+        );
+    }
+
+    let o = exofmu(&[
+        "system",
+        "export",
+        "--out",
+        out.to_str().unwrap(),
+        "--fmu-dir",
+        "/nonexistent",
+    ]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("/nonexistent/exo_controller.fmu not found"),
+        "{}",
+        stderr(&o)
+    );
+}

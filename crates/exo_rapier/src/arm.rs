@@ -489,7 +489,7 @@ impl Plant for RapierArm {
     /// `generalized_acceleration` is the last substep's linearly-implicit solve, O(h) off and stale
     /// after the step), and the two models agree to rounding (M to 1e-15), so this is the
     /// acceleration the Rapier step approximates.
-    fn acceleration(&self, tau: &JointVector) -> Result<JointVector, SimError> {
+    fn acceleration(&mut self, tau: &JointVector) -> Result<JointVector, SimError> {
         let (q, qd) = (&self.state.q, &self.state.qd);
         let net = tau - self.load.torque(self.time_s, q, qd);
         forward_dynamics(&self.model, q, qd, &net).map_err(|reason| SimError::Plant {

@@ -7,7 +7,7 @@ use crate::SimError;
 
 /// A simulated arm that takes joint torques held constant over a step (zero-order hold).
 ///
-/// Implemented by [`AnalyticPlant`] now; the Rapier arm and plant FMUs implement it later.
+/// Implemented by [`AnalyticPlant`], the Rapier arm (`exo_rapier`) and plant FMUs (`cosim_master`).
 pub trait Plant {
     /// Current simulation time (s).
     fn time_s(&self) -> f64;
@@ -19,8 +19,9 @@ pub trait Plant {
     fn step(&mut self, tau: &JointVector, dt_s: f64) -> Result<(), SimError>;
 
     /// Joint acceleration at the current state under `tau`, including every plant-side load
-    /// (used to record the true lumped disturbance).
-    fn acceleration(&self, tau: &JointVector) -> Result<JointVector, SimError>;
+    /// (used to record the true lumped disturbance). `&mut` because asking an external plant (an
+    /// FMU) means setting its inputs.
+    fn acceleration(&mut self, tau: &JointVector) -> Result<JointVector, SimError>;
 }
 
 /// A closed-form arm integrated with classical RK4, `substeps` per step, loaded by τ_d and τ_h.
@@ -100,7 +101,7 @@ impl<A: ArmDynamics> Plant for AnalyticPlant<A> {
         Ok(())
     }
 
-    fn acceleration(&self, tau: &JointVector) -> Result<JointVector, SimError> {
+    fn acceleration(&mut self, tau: &JointVector) -> Result<JointVector, SimError> {
         self.qdd(self.time_s, &self.state.q, &self.state.qd, tau)
     }
 }

@@ -55,13 +55,17 @@ pub fn description<K: PlantKind>() -> ModelDescription<Slot> {
         units: &UNITS,
         default_experiment: [0.0, 10.0, DEFAULT_STEP_S],
         table: K::table(),
-        output_dependencies: variables::output_dependencies,
+        output_dependencies: output_dependencies::<K>,
         initial_dependencies: initial_dependencies::<K>,
     }
 }
 
 fn initial_dependencies<K: PlantKind>(v: &Variable<Slot>) -> Vec<usize> {
     variables::initial_dependencies(K::table(), v)
+}
+
+fn output_dependencies<K: PlantKind>(v: &Variable<Slot>) -> Vec<usize> {
+    variables::output_dependencies(K::table(), v)
 }
 
 /// Parameter values (all `fixed`), as set by the host.
@@ -130,7 +134,9 @@ impl Parameters {
             Slot::Intent(k) => self.intent.get_mut(k as usize)?,
             Slot::MaxAbsQ => &mut self.max_abs_q,
             Slot::MaxAbsQd => &mut self.max_abs_qd,
-            Slot::Tau | Slot::TauD | Slot::Q | Slot::Qd | Slot::Engine(_) => return None,
+            Slot::Tau | Slot::TauD | Slot::Q | Slot::Qd | Slot::Qdd | Slot::Engine(_) => {
+                return None
+            }
         })
     }
 
@@ -267,7 +273,7 @@ impl<K: PlantKind> PlantFmu<K> {
             .map_or_else(|| self.parameters.initial_state(), Plant::state)
     }
 
-    fn read(&self, vr: u32, ty: Type) -> Result<f64, FmuError> {
+    fn read(&mut self, vr: u32, ty: Type) -> Result<f64, FmuError> {
         let v = K::table().typed(vr, ty)?;
         let j = v.joint;
         Ok(match v.group.slot {
@@ -275,6 +281,18 @@ impl<K: PlantKind> PlantFmu<K> {
             Slot::TauD => self.tau_d[j],
             Slot::Q => self.state().q[j],
             Slot::Qd => self.state().qd[j],
+            Slot::Qdd => {
+                // Also in initialization mode: the plant is built from the parameters set so far.
+                self.build()?;
+                let net = self.tau - self.tau_d;
+                let plant = self
+                    .plant
+                    .as_mut()
+                    .ok_or_else(|| FmuError::error("no plant"))?;
+                plant
+                    .acceleration(&net)
+                    .map_err(|e| FmuError::error(e.to_string()))?[j]
+            }
             Slot::Engine(k) => f64::from(self.parameters.engine[k as usize]),
             // One accessor for get and set: a copy of the parameters is cheap.
             slot => self

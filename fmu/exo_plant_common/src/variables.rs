@@ -18,6 +18,8 @@ pub enum Slot {
     Q,
     /// Joint velocity q̇ (output).
     Qd,
+    /// Joint acceleration q̈ at the current state under the current inputs (output).
+    Qdd,
     /// q(0).
     Q0,
     /// q̇(0).
@@ -41,9 +43,10 @@ pub enum Slot {
 }
 
 /// Units the variables use (name, `BaseUnit` exponents).
-pub const UNITS: [(&str, &str); 5] = [
+pub const UNITS: [(&str, &str); 6] = [
     ("rad", r#"rad="1""#),
     ("rad/s", r#"s="-1" rad="1""#),
+    ("rad/s2", r#"s="-2" rad="1""#),
     ("N.m", r#"kg="1" m="2" s="-2""#),
     ("N.m/rad", r#"kg="1" m="2" s="-2" rad="-1""#),
     ("N.m.s/rad", r#"kg="1" m="2" s="-1" rad="-1""#),
@@ -69,7 +72,7 @@ const fn real(
 }
 
 /// Number of shared variable groups.
-pub const N_COMMON: usize = 16;
+pub const N_COMMON: usize = 17;
 
 /// The shared groups, in value-reference order; the defaults are scenario 4.1's plant.
 pub const COMMON: [Group<Slot>; N_COMMON] = [
@@ -78,6 +81,8 @@ pub const COMMON: [Group<Slot>; N_COMMON] = [
         "Extra external disturbance torque, added to the internal one: the arm feels tau - tau_d - (internal tau_d + tau_h)"),
     Group::joints("q", Role::Output, "rad", None, Slot::Q, "Joint angle"),
     Group::joints("qd", Role::Output, "rad/s", None, Slot::Qd, "Joint velocity"),
+    Group::joints("qdd", Role::Output, "rad/s2", None, Slot::Qdd,
+        "Joint acceleration at the current state under tau - tau_d and the internal load (continuous-time model; direct feedthrough from tau, tau_d)"),
     Group::joints("q0", Role::Parameter, "rad", Some(q0_start), Slot::Q0, "Initial joint angle q(0)"),
     Group::joints("qd0", Role::Parameter, "rad/s", Some(zero), Slot::Qd0, "Initial joint velocity"),
     Group::joints("disturbance_amplitude", Role::Parameter, "N.m", Some(start_fn!(0.5)), Slot::DisturbanceAmplitude,
@@ -115,10 +120,18 @@ pub const fn groups<const K: usize, const T: usize>(engine: [Group<Slot>; K]) ->
     out
 }
 
-/// ModelStructure/Outputs: q and q̇ are states; no output depends on an input at the same
-/// instant (no direct feedthrough), so a master needs no algebraic loop through the plant.
-pub fn output_dependencies(_: &Variable<Slot>) -> Vec<usize> {
-    Vec::new()
+/// ModelStructure/Outputs: q and q̇ are states, with no direct feedthrough, so a master needs no
+/// algebraic loop through the plant; q̈ depends on every `tau` and `tau_d` (M⁻¹ couples the joints).
+pub fn output_dependencies(table: &Table<Slot>, v: &Variable<Slot>) -> Vec<usize> {
+    match v.group.slot {
+        Slot::Qdd => (0..N_JOINTS)
+            .flat_map(|j| [Slot::Tau, Slot::TauD].map(|slot| table.index_of(&slot, j)))
+            .flatten()
+            .collect::<std::collections::BTreeSet<_>>()
+            .into_iter()
+            .collect(),
+        _ => Vec::new(),
+    }
 }
 
 /// ModelStructure/InitialUnknowns: q(0) = `q0`, q̇(0) = `qd0`.
@@ -126,6 +139,14 @@ pub fn initial_dependencies(table: &Table<Slot>, v: &Variable<Slot>) -> Vec<usiz
     let source = match v.group.slot {
         Slot::Q => Slot::Q0,
         Slot::Qd => Slot::Qd0,
+        // q̈(0) depends on the inputs and on every parameter (state, load and integrator).
+        Slot::Qdd => {
+            return table
+                .all()
+                .filter(|u| matches!(u.group.role, Role::Input | Role::Parameter))
+                .map(|u| u.index())
+                .collect()
+        }
         _ => return Vec::new(),
     };
     table.index_of(&source, v.joint).into_iter().collect()

@@ -120,7 +120,7 @@ impl Plant for RapierPlant {
     }
 
     /// The closed-form q̈ of the same arm under τ − load (see [`RapierArm`]'s `acceleration`).
-    fn acceleration(&self, tau: &JointVector) -> Result<JointVector, SimError> {
+    fn acceleration(&mut self, tau: &JointVector) -> Result<JointVector, SimError> {
         let load = self.load.torque(self.time_s, &self.state.q, &self.state.qd);
         let model = exo_rigid::RigidBodyModel::<N_JOINTS>::new(&self.description).map_err(|e| {
             SimError::PlantEngine {
