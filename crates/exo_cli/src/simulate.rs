@@ -234,7 +234,13 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
         None => None,
     };
 
-    let mut instance = fmu.instantiate(&md.co_simulation.model_identifier)?;
+    // Debug logging on, so that an FMU's own explanation reaches the error (pythonfmu, for one,
+    // logs nothing otherwise); the importer keeps only its last messages.
+    let options = fmi2_import::InstanceOptions {
+        visible: false,
+        logging_on: true,
+    };
+    let mut instance = fmu.instantiate_with(&md.co_simulation.model_identifier, options)?;
     for (name, value) in &args.start_values {
         let v = md
             .variable(name)
@@ -248,30 +254,50 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
     }
     let mut instance = init.exit_initialization_mode()?;
 
-    let mut writer: csv::Writer<Box<dyn std::io::Write>> = match &args.output {
-        Some(path) => csv::Writer::from_writer(Box::new(
+    // A file output is written under `<output>.partial` and renamed when the run is complete, so
+    // a failed or interrupted run never leaves a CSV that looks finished.
+    let partial = args.output.as_ref().map(|p| {
+        let mut name = p.as_os_str().to_owned();
+        name.push(".partial");
+        PathBuf::from(name)
+    });
+    let sink: Box<dyn std::io::Write> = match &partial {
+        Some(path) => Box::new(
             std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?,
-        )),
-        None => csv::Writer::from_writer(Box::new(std::io::stdout())),
+        ),
+        None => Box::new(std::io::stdout()),
     };
-    let header: Vec<&str> = std::iter::once("time")
-        .chain(outputs.iter().map(|v| v.name.as_str()))
-        .collect();
-    writer.write_record(&header)?;
-    let mut row = Vec::with_capacity(header.len());
-    record(&mut instance, &outputs, t0, &mut row)?;
-    writer.write_record(&row)?;
-    for k in 0..steps as u64 {
-        let t = t0 + k as f64 * h;
-        if let Some(inputs) = &inputs {
-            apply_inputs(&mut instance, inputs, t)?;
-        }
-        instance
-            .do_step(t, h)
-            .with_context(|| format!("fmi2DoStep at t = {t}"))?;
-        record(&mut instance, &outputs, t + h, &mut row)?;
+    let mut writer = csv::Writer::from_writer(sink);
+    let mut run = || -> Result<()> {
+        let header: Vec<&str> = std::iter::once("time")
+            .chain(outputs.iter().map(|v| v.name.as_str()))
+            .collect();
+        writer.write_record(&header)?;
+        let mut row = Vec::with_capacity(header.len());
+        record(&mut instance, &outputs, t0, &mut row)?;
         writer.write_record(&row)?;
+        for k in 0..steps as u64 {
+            let t = t0 + k as f64 * h;
+            if let Some(inputs) = &inputs {
+                apply_inputs(&mut instance, inputs, t)?;
+            }
+            instance
+                .do_step(t, h)
+                .with_context(|| format!("fmi2DoStep at t = {t}"))?;
+            record(&mut instance, &outputs, t + h, &mut row)?;
+            writer.write_record(&row)?;
+        }
+        writer.flush()?;
+        Ok(())
+    };
+    let result = run();
+    match (result, &args.output, &partial) {
+        (Ok(()), Some(output), Some(partial)) => std::fs::rename(partial, output)
+            .with_context(|| format!("renaming {} to {}", partial.display(), output.display())),
+        (Err(e), Some(_), Some(partial)) => Err(e.context(format!(
+            "the rows up to the failure are in {} (incomplete)",
+            partial.display()
+        ))),
+        (result, _, _) => result,
     }
-    writer.flush()?;
-    Ok(())
 }
