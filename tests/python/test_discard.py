@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -38,7 +37,7 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from test_foreign_fmu import PYTHONFMU, pythonfmu_env, read_csv, run_exofmu
+from test_foreign_fmu import build_pythonfmu, pythonfmu_env, read_csv, run_exofmu
 
 PLANT_SRC = Path(__file__).with_name("plants") / "Discarding.py"
 STOP = 1.0
@@ -65,18 +64,7 @@ REFUSAL_STATUS = {
 @pytest.fixture(scope="session")
 def discarding_fmu(tmp_path_factory) -> Path:
     """tests/python/plants/Discarding.py built by `pythonfmu build` into a temp dir."""
-    tmp = tmp_path_factory.mktemp("pythonfmu_discard")
-    src = tmp / "src"
-    src.mkdir()
-    script = Path(shutil.copy(PLANT_SRC, src))
-    out = tmp / "out"
-    cmd = [str(PYTHONFMU), "build", "-f", str(script), "-d", str(out)]
-    env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
-    p = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, env=env)
-    assert p.returncode == 0, f"{' '.join(cmd)} failed ({p.returncode}):\n{p.stdout}\n{p.stderr}"
-    fmu = out / "Discarding.fmu"
-    assert fmu.is_file(), f"pythonfmu build wrote no {fmu}:\n{p.stdout}"
-    return fmu
+    return build_pythonfmu(PLANT_SRC, tmp_path_factory.mktemp("pythonfmu_discard"))
 
 
 @pytest.fixture(scope="session")

@@ -210,22 +210,26 @@ def compare(what: str, names: list[str], got_t, got, want_t, want, tol: float | 
 # fixtures
 
 
-@pytest.fixture(scope="session")
-def plant_fmu(tmp_path_factory) -> Path:
-    """tests/python/plants/MassSpringDamper.py built by `pythonfmu build` into a temp dir (the
-    script is copied first, so importing it leaves no __pycache__ in the work tree)."""
-    tmp = tmp_path_factory.mktemp("pythonfmu")
+def build_pythonfmu(script_src: Path, tmp: Path) -> Path:
+    """`pythonfmu build` of `script_src` in `tmp` (the script is copied first, so importing it
+    leaves no __pycache__ in the work tree); the path of the built FMU."""
     src = tmp / "src"
     src.mkdir()
-    script = Path(shutil.copy(PLANT_SRC, src))
+    script = Path(shutil.copy(script_src, src))
     out = tmp / "out"
     cmd = [str(PYTHONFMU), "build", "-f", str(script), "-d", str(out)]
     env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
     p = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, env=env)
     assert p.returncode == 0, f"{' '.join(cmd)} failed ({p.returncode}):\n{p.stdout}\n{p.stderr}"
-    fmu = out / "MassSpringDamper.fmu"
+    fmu = out / f"{script_src.stem}.fmu"
     assert fmu.is_file(), f"pythonfmu build wrote no {fmu}:\n{p.stdout}"
     return fmu
+
+
+@pytest.fixture(scope="session")
+def plant_fmu(tmp_path_factory) -> Path:
+    """tests/python/plants/MassSpringDamper.py built by `pythonfmu build` into a temp dir."""
+    return build_pythonfmu(PLANT_SRC, tmp_path_factory.mktemp("pythonfmu"))
 
 
 @pytest.fixture(scope="session")
