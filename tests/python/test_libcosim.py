@@ -292,3 +292,50 @@ print(ex.status().current_time, repr(obs.last_real_values(i, [vr["q[1]"]])[0]))
     current_ns, q1 = p.stdout.split()[-2:]
     assert int(current_ns) == N_STEPS * STEP_NS
     assert float(q1) == from_osp["plant.q[1]"][-1]
+
+
+# ---------------------------------------------------------------------------------------------
+# the Rapier plant FMU: a physics engine inside a plant FMU, stepped by libcosim on worker threads
+
+
+@pytest.fixture(scope="session")
+def rapier_system(tmp_path_factory) -> Path:
+    """`exofmu system export --plant rapier` into a temp dir, and the project's master on its
+    `.ssp` with libcosim's scheme (`exofmu system run --jacobi`)."""
+    from test_foreign_fmu import exofmu_bin
+
+    if not (FMU_DIR / "exo_plant_rapier.fmu").is_file():
+        pytest.fail(f"{FMU_DIR / 'exo_plant_rapier.fmu'} not found: run `bash fmu/exo_plant_rapier/build.sh`",
+                    pytrace=False)  # fmt: skip
+    out = tmp_path_factory.mktemp("rapier_system")
+    exe = str(exofmu_bin())
+    for cmd in (
+        [exe, "system", "export", "--plant", "rapier", "--out", str(out), "--stop-time", str(STOP_S)],
+        [exe, "system", "run", str(out / "closed_loop.ssp"), "--output", str(out / "master_jacobi.csv"),
+         "--jacobi"],
+    ):  # fmt: skip
+        p = subprocess.run(cmd, cwd=REPO_ROOT, capture_output=True, text=True)
+        assert p.returncode == 0, f"{' '.join(cmd)} failed ({p.returncode}):\n{p.stderr}"
+    return out
+
+
+def test_libcosim_runs_the_rapier_plant_like_the_master(rapier_system, record_property):
+    """The Rapier plant FMU (a Rapier world per instance) in libcosim equals the project's master
+    running libcosim's scheme to the same-scheme tolerance: nothing in the plant depends on the
+    thread that steps it."""
+    from libcosimpy.CosimExecution import CosimExecution
+
+    quiet_libcosim()
+    got = run_libcosim(CosimExecution.from_osp_config_file(str(rapier_system / "OspSystemStructure.xml")))
+    jac = load_csv(rapier_system / "master_jacobi.csv")
+    q_names = [f"plant.{n}" for n in joint_names("q") + joint_names("qd")]
+    dq = max_abs_diff(got, jac, q_names)
+    record_property("rapier_libcosim_vs_master_jacobi_q_qd_max_abs", dq)
+    print("Rapier plant, libcosim vs master (Jacobi): q/qd", dq)
+    assert max(dq.values()) <= SAME_SCHEME_Q_TOL_RAD, dq
+    # And the arm tracks x_d,i = sin(t + i·π/5) (joints i = 1..5): the controller, on the paper
+    # model, settles on the rigid arm as on the paper plant (below 1e-3 rad from 0.78 s).
+    e1_end = max(
+        abs(got[f"plant.q[{i}]"][-1] - np.sin(STOP_S + i * np.pi / 5)) for i in range(1, N_JOINTS + 1)
+    )
+    assert e1_end < 1e-3, e1_end
