@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Creates (if missing) the Python venv for the FMU tests at target/py-venv and installs the pinned
-# tests/python/requirements.txt into it. Cached: the sha256 of requirements.txt is kept in a stamp
-# file in the venv, and pip only runs when it differs (or the venv is new or broken).
+# tests/python/requirements.txt into it; `setup_venv.sh VENV REQUIREMENTS` does the same for another
+# venv (the performance harness: target/bench-venv from bench/requirements.txt). Cached: the
+# sha256 of the requirements file is kept in a stamp file in the venv, and pip only runs when it
+# differs (or the venv is new or broken).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
-venv=target/py-venv
-req=tests/python/requirements.txt
+venv="${1:-target/py-venv}"
+req="${2:-tests/python/requirements.txt}"
 stamp="$venv/.requirements.sha256"
 want="$(sha256sum "$req" | cut -d' ' -f1)"
 

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use criterion::Criterion;
 use exo_model::{forward_dynamics, ArmDynamics, ArmState, JointVector, PaperArm, PaperConstants};
-use exo_sim::{run_closed_loop_with, ClosedLoopSetup, Plant, Scenario};
+use exo_sim::{ClosedLoopSetup, Plant, Scenario};
 
 fn repo(path: &str) -> String {
     format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))
@@ -34,18 +34,7 @@ fn setup(control_period_s: Option<f64>) -> ClosedLoopSetup {
 }
 
 fn run_without_recording(mut s: ClosedLoopSetup) -> usize {
-    let mut n = 0;
-    run_closed_loop_with(
-        &s.controller,
-        &mut s.data,
-        &mut s.plant,
-        &s.reference,
-        &mut s.passive,
-        &s.settings,
-        |_, _| n += 1,
-    )
-    .unwrap();
-    n
+    s.run_unrecorded().unwrap()
 }
 
 fn benches(c: &mut Criterion) {

@@ -168,6 +168,22 @@ pub struct ClosedLoopSetup<P = AnalyticPlant<ClosedFormArm>> {
 }
 
 impl<P: Plant> ClosedLoopSetup<P> {
+    /// Runs the loop to the end without recording (benchmarks, campaigns); returns the number of
+    /// samples taken.
+    pub fn run_unrecorded(&mut self) -> Result<usize, SimError> {
+        let mut samples = 0;
+        crate::closed_loop::run_closed_loop_with(
+            &self.controller,
+            &mut self.data,
+            &mut self.plant,
+            &self.reference,
+            &mut self.passive,
+            &self.settings,
+            |_, _| samples += 1,
+        )?;
+        Ok(samples)
+    }
+
     /// Runs the loop to the end and returns every sample.
     pub fn run(&mut self) -> Result<Recording, SimError> {
         run_closed_loop(

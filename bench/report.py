@@ -1,0 +1,303 @@
+"""Reads the measurements bench/run.sh left in a results folder, checks the equivalences, prints
+the table of medians and ratios and writes docs/performance.md.
+
+    python bench/report.py RESULTS_DIR --reproduce-csv CSV --system-csv CSV --started EPOCH_S
+
+Exit status 1 if an equivalence check fails (the document is written all the same, saying so).
+"""
+
+import argparse
+import datetime
+import json
+import pathlib
+import platform
+import re
+import statistics
+import subprocess
+import time
+
+import numpy as np
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+DOC = ROOT / "docs/performance.md"
+
+# Targets of the issue.
+CONTROLLER_STEP_US = 0.3
+ABI_STEP_US = 0.5
+REAL_TIME_FACTOR = 1000.0
+NUMPY_RATIO = 300.0
+RAPIER_OVER_MUJOCO = 2.0
+NUMPY_TOL_RAD = 1e-6
+MUJOCO_M_TOL = 1e-9
+FMPY_TOL_RAD = 1e-9
+
+
+def load_json(path):
+    return json.loads(path.read_text().strip().splitlines()[-1])
+
+
+def criterion(path):
+    """{benchmark id: ns per iteration} from criterion's `--output-format bencher` lines."""
+    pattern = re.compile(r"^test (.+?) \.\.\. bench:\s+([\d,\.]+) ns/iter")
+    out = {}
+    for line in path.read_text().splitlines():
+        m = pattern.match(line.strip())
+        if m:
+            out[m.group(1)] = float(m.group(2).replace(",", ""))
+    return out
+
+
+def pick(table, fragment, source):
+    hits = [v for k, v in table.items() if fragment in k]
+    if len(hits) != 1:
+        raise SystemExit(f"report: {source}: expected one benchmark matching {fragment!r}, "
+                         f"found {len(hits)} in {sorted(table)}")
+    return hits[0]
+
+
+def median(values):
+    return statistics.median(values)
+
+
+def verdict(ok):
+    return "PASS" if ok else "FAIL"
+
+
+def machine():
+    info = {}
+    try:
+        text = subprocess.run(["lscpu"], capture_output=True, text=True, check=True).stdout
+        for line in text.splitlines():
+            key, _, value = line.partition(":")
+            info[key.strip()] = value.strip()
+    except (OSError, subprocess.CalledProcessError):
+        pass
+    return {
+        "model": info.get("Model name", platform.processor() or "unknown"),
+        "cpus": info.get("CPU(s)", "?"),
+        "cores_per_socket": info.get("Core(s) per socket", "?"),
+        "threads_per_core": info.get("Thread(s) per core", "?"),
+        "sockets": info.get("Socket(s)", "?"),
+    }
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("results", type=pathlib.Path)
+    p.add_argument("--reproduce-csv", type=pathlib.Path, required=True)
+    p.add_argument("--system-csv", type=pathlib.Path, required=True)
+    p.add_argument("--started", type=float, required=True, help="epoch s at which run.sh started")
+    p.add_argument("--load-before", default="?")
+    args = p.parse_args()
+    r = args.results
+
+    # --- 2. closed loop: native vs numpy -------------------------------------------------------
+    native_runs = [load_json(f) for f in sorted(r.glob("native_*.json"))]
+    numpy_runs = [load_json(f) for f in sorted(r.glob("numpy_*.json"))]
+    native_s = [t for run in native_runs for t in run["loop_s"]]
+    numpy_s = [t for run in numpy_runs for t in run["loop_s"]]
+    steps = native_runs[0]["steps"]
+    duration_s = native_runs[0]["duration_s"]
+    numpy_duration_s = numpy_runs[0]["duration_s"]
+    numpy_steps = numpy_runs[0]["steps"]
+    native_med = median(native_s)
+    # The numpy loop is timed over numpy_duration_s; scaled per control period if shorter.
+    numpy_med = median(numpy_s) * steps / numpy_steps
+    rtf = duration_s / native_med
+
+    trajectory = np.load(r / "numpy_trajectory.npy")
+    ours = np.loadtxt(args.reproduce_csv, delimiter=",", skiprows=1, usecols=(0, 1, 2, 3, 4, 5),
+                      max_rows=trajectory.shape[0])
+    first_second = ours[:, 0] <= 1.0 + 1e-12
+    dq = np.abs(ours[:, 1:6] - trajectory[: ours.shape[0]])
+    dq_1s = float(dq[first_second].max())
+    dq_all = float(dq.max())
+    numpy_ok = dq_1s <= NUMPY_TOL_RAD
+
+    # --- 3. plant step: ours vs MuJoCo ---------------------------------------------------------
+    mj = load_json(r / "mujoco.json")
+    mj_step_us = median(mj["mj_step_us"])
+    rollout_us = median(mj["rollout_us"]) if mj.get("rollout_us") else None
+    core = criterion(r / "criterion_core.txt")
+    rigid = criterion(r / "criterion_rigid.txt")
+    rapier = criterion(r / "criterion_rapier.txt")
+    abi = criterion(r / "criterion_abi.txt")
+    rapier1_us = pick(rapier, "rapier_iters_1", "rapier bench") / 1e3
+    rapier4_us = pick(rapier, "rapier_iters_4", "rapier bench") / 1e3
+    rigid_rk4_us = pick(rigid, "rk4_plant_step_1ms", "rigid bench") / 1e3
+    paper_rk4_us = pick(core, "plant step (1 RK4 step", "core bench") / 1e3
+    controller_us = pick(core, "controller + observer step", "core bench") / 1e3
+    abi_us = pick(abi, "FMU control step via C ABI", "abi bench") / 1e3
+    native_bench_s = pick(core, "no recording/T = 1.25e-4", "core bench") / 1e9
+    rtf_bench = duration_s / native_bench_s
+    mj_ok = mj["M_rel_err_max"] <= MUJOCO_M_TOL
+
+    # --- 4. FMU host vs native -----------------------------------------------------------------
+    fmpy_runs = [load_json(f) for f in sorted(r.glob("fmpy_*.json"))]
+    fmpy_s = [t for run in fmpy_runs for t in run["loop_s"]]
+    fmpy_med = median(fmpy_s)
+    system_s = [float(f.read_text()) for f in sorted(r.glob("system_run_*.txt"))]
+    system_med = median(system_s)
+    q_native = np.array(native_runs[-1]["q_final_rad"])
+    q_fmpy = np.array(fmpy_runs[-1]["q_final_rad"])
+    dq_fmpy = float(np.abs(q_fmpy - q_native).max())
+    with open(args.system_csv) as f:
+        header = f.readline().strip().split(",")
+        last = None
+        for line in f:
+            last = line
+    row = dict(zip(header, (float(x) for x in last.strip().split(","))))
+    q_system = np.array([row[f"plant.q[{i}]"] for i in range(1, 6)])
+    dq_system = float(np.abs(q_system - q_native).max())
+    fmpy_ok = dq_fmpy <= FMPY_TOL_RAD and dq_system <= FMPY_TOL_RAD
+
+    # --- 5. Monte Carlo ------------------------------------------------------------------------
+    mc2 = load_json(r / "mc_threads_2.json")
+    mc1 = load_json(r / "mc_threads_1.json")
+
+    # --- the table -----------------------------------------------------------------------------
+    rows = [
+        ("controller + observer step, native (criterion)", f"{controller_us:.3f} µs", "",
+         f"≤ {CONTROLLER_STEP_US} µs", verdict(controller_us <= CONTROLLER_STEP_US)),
+        ("controller step through the C ABI: set 10, get 5, fmi2DoStep (criterion)",
+         f"{abi_us:.3f} µs", f"{abi_us / controller_us:.2f}× native step",
+         f"≤ {ABI_STEP_US} µs", verdict(abi_us <= ABI_STEP_US)),
+        (f"4.1 closed loop, {duration_s:g} s, {steps} periods, native (paper plant)",
+         f"{native_med * 1e3:.1f} ms", f"{rtf:.0f}× real time",
+         f"≥ {REAL_TIME_FACTOR:.0f}× real time", verdict(rtf >= REAL_TIME_FACTOR)),
+        ("the same, criterion (`core` bench, bench profile: thin LTO, 1 codegen unit)",
+         f"{native_bench_s * 1e3:.1f} ms", f"{rtf_bench:.0f}× real time",
+         f"≥ {REAL_TIME_FACTOR:.0f}× real time", verdict(rtf_bench >= REAL_TIME_FACTOR)),
+        (f"4.1 closed loop, numpy ({numpy_duration_s:g} s timed"
+         + (", scaled to 10 s" if numpy_steps != steps else "") + ")",
+         f"{numpy_med:.2f} s", f"{numpy_med / native_med:.0f}× native",
+         f"native ≥ {NUMPY_RATIO:.0f}× faster", verdict(numpy_med / native_med >= NUMPY_RATIO)),
+        ("plant step 1 ms: MuJoCo 4 Euler, mj_step(nstep) C loop", f"{mj_step_us:.2f} µs", "1×",
+         "", ""),
+    ]
+    if rollout_us is not None:
+        rows.append(("plant step 1 ms: MuJoCo 4 Euler, mujoco.rollout", f"{rollout_us:.2f} µs",
+                     f"{rollout_us / mj_step_us:.2f}× mj_step", "", ""))
+    rows += [
+        ("plant step 1 ms: Rapier f64, 1 solver iteration", f"{rapier1_us:.2f} µs",
+         f"{rapier1_us / mj_step_us:.2f}× MuJoCo", f"≤ {RAPIER_OVER_MUJOCO:g}× MuJoCo",
+         verdict(rapier1_us <= RAPIER_OVER_MUJOCO * mj_step_us)),
+        ("plant step 1 ms: Rapier f64, 4 iterations (reproduce's default)", f"{rapier4_us:.2f} µs",
+         f"{rapier4_us / mj_step_us:.2f}× MuJoCo", f"≤ {RAPIER_OVER_MUJOCO:g}× MuJoCo",
+         verdict(rapier4_us <= RAPIER_OVER_MUJOCO * mj_step_us)),
+        ("plant step 1 ms: rigid-body model, 1 RK4 step", f"{rigid_rk4_us:.2f} µs",
+         f"{rigid_rk4_us / mj_step_us:.2f}× MuJoCo", "", ""),
+        ("plant step: paper closed form, 1 RK4 step with τ_d, τ_h", f"{paper_rk4_us:.3f} µs",
+         f"{paper_rk4_us / mj_step_us:.2f}× MuJoCo", "", ""),
+        ("4.1, 10 s: controller FMU + paper plant FMU in fmpy (Python loop)",
+         f"{fmpy_med:.2f} s", f"{fmpy_med / native_med:.1f}× native", "", ""),
+        ("4.1, 10 s: `exofmu system run closed_loop.ssp` (process wall, incl. 80001-row CSV)",
+         f"{system_med:.2f} s", f"{system_med / native_med:.1f}× native", "", ""),
+        ("4.1, 10 s: native loop (as above)", f"{native_med:.3f} s", "1×", "", ""),
+        (f"Monte Carlo, {mc2['duration_s']:g}-s runs of 4.1, perturbed q(0), 2 threads",
+         f"{mc2['runs_per_s']:.1f} runs/s",
+         f"{mc2['runs_per_s'] / mc1['runs_per_s']:.2f}× 1 thread ({mc1['runs_per_s']:.1f} runs/s)",
+         "", ""),
+    ]
+    checks = [
+        (f"numpy loop vs `exofmu reproduce` q(t), t ≤ 1 s (tol {NUMPY_TOL_RAD:g} rad)",
+         f"max |Δq| = {dq_1s:.2e} rad (over {numpy_duration_s:g} s: {dq_all:.2e})",
+         verdict(numpy_ok)),
+        (f"MuJoCo M(q) vs Pinocchio golden, {mj['states']} states (tol {MUJOCO_M_TOL:g} rel.)",
+         f"max |ΔM| / max |M| = {mj['M_rel_err_max']:.2e}", verdict(mj_ok)),
+        (f"fmpy q(10 s) vs native (tol {FMPY_TOL_RAD:g} rad)", f"max |Δq| = {dq_fmpy:.2e} rad",
+         verdict(dq_fmpy <= FMPY_TOL_RAD)),
+        (f"`exofmu system run` q(10 s) vs native (tol {FMPY_TOL_RAD:g} rad)",
+         f"max |Δq| = {dq_system:.2e} rad", verdict(dq_system <= FMPY_TOL_RAD)),
+    ]
+    mc_failed = mc1["failed"] + mc2["failed"]
+
+    def table(header, body):
+        lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+        lines += ["| " + " | ".join(cell.replace("|", "\\|") for cell in row) + " |"
+                  for row in body]
+        return "\n".join(lines)
+
+    perf_table = table(["measurement", "median", "ratio", "target", "verdict"], rows)
+    check_table = table(["equivalence check", "measured", "verdict"], checks)
+    print(perf_table)
+    print()
+    print(check_table)
+
+    m = machine()
+    elapsed_s = time.time() - args.started
+    today = datetime.date.today().isoformat()
+    spread = lambda xs, scale=1.0, unit="": f"{min(xs) * scale:.3g}–{max(xs) * scale:.3g}{unit}"  # noqa: E731
+    doc = f"""# Performance
+
+Written by `bash bench/run.sh` (the harness in `bench/`; not part of `bash tests/run_all.sh`).
+Numbers are medians; ratios are the first column's median over the reference's.
+
+- Machine: {m['model']}, {m['cpus']} CPUs ({m['sockets']} socket(s) × {m['cores_per_socket']}
+  core(s) × {m['threads_per_core']} thread(s)); load average before the run: {args.load_before}.
+- Date: {today}. Command: `bash bench/run.sh`, which took {elapsed_s / 60:.1f} min
+  (including the builds it needed).
+- Rust: `rustc` release profile for the loop timings (`time_loop` example, `exofmu`), bench profile
+  (thin LTO, 1 codegen unit) for the criterion figures. Python {platform.python_version()},
+  numpy {np.__version__}, MuJoCo {mj['mujoco_version']}, fmpy 0.3.32 (pins: `bench/requirements.txt`).
+
+{perf_table}
+
+{check_table}
+
+## What was measured
+
+- **Closed loop vs numpy.** Scenario 4.1 (`models/scenarios/4.1-fixed-time-tracking.toml`: paper
+  plant and controller, T = 1.25e-4 s, 1 RK4 step per period, τ_d and τ_h in the plant).
+  Ours: `crates/exo_sim/examples/time_loop.rs loop`, which times `run_closed_loop_with` with a
+  counting sink (no recording, setup outside the clock): {len(native_s)} runs
+  ({spread(native_s, 1e3, ' ms')}). numpy: `bench/numpy_loop.py`, the same model, FTDO, NTSMC
+  and RK4 plant written with per-joint numpy arrays in a per-period Python loop (it stores q each
+  period into a preallocated array): {len(numpy_s)} runs of {numpy_duration_s:g} s
+  ({spread(numpy_s, 1, ' s')}), alternating with the native runs (3 native runs per numpy run).
+  The numpy trajectory equals `exofmu reproduce`'s to the last bits only because the reference
+  is computed as `reference.rs` does (sin/cos of ωt, then a rotation per joint): the observer
+  starts on s_o = 0, where v_o ∝ s_o/‖s_o‖^½ turns a 1e-16 difference in ẋ_d into 1e-8, and a
+  first draft with `np.sin(ωt + iφ)` differed by 1.6e-6 rad within the first second.
+- **Plant step vs MuJoCo.** `bench/mujoco_arm.py` writes the MJCF (`target/bench/arm.xml`) from
+  `models/arms/puma560-5dof-paper.toml` + URDF (joint 1 axis −z, armature, link6 welded as a
+  jointless child of link5, Euler, dt = 1 ms, contacts off, damping 0) and checks its M against
+  Pinocchio's. MuJoCo is timed through `mj_step(m, d, nstep=1000)` chunks (reset every 1000 steps,
+  as the Rapier bench does) from q = 0.1..0.5, q̇ = (0.3, −0.2, 0.1, 0.05, 0.4) under the gravity-
+  holding torque; {len(mj['mj_step_us'])} repeats of {spread(mj['mj_step_us'], 1, ' µs')}. Ours:
+  criterion, `cargo bench -p exo_rapier --bench rapier` (Rapier at 1 and 4 substeps, same start and
+  torque, 1 ms), `-p exo_rigid --bench rigid` (`rk4_plant_step_1ms`, rigid-body model, no loads),
+  `-p exo_sim --bench core` (`plant step`, paper closed form with τ_d and τ_h, one RK4 step; its
+  cost does not depend on the step size). MuJoCo's Euler step is one force evaluation, RK4 four.
+- **FMU host vs native.** `bench/fmpy_loop.py`: the controller FMU (`target/fmu/exo_controller.fmu`,
+  internal reference) and the paper plant FMU (`target/fmu/exo_plant_paper.fmu`) as two fmpy
+  `FMU2Slave`s in a Python loop, in the native order (get q, q̇ from the plant, set them into the
+  controller, get τ, set τ into the plant, doStep both); the stepping loop is timed. Our importer:
+  `target/release/exofmu system run target/system/closed_loop.ssp` (written by
+  `exofmu system export --out target/system --stop-time 10`), timed as a whole process, so its
+  figure includes unzipping, loading and writing the 80001-row CSV of every output.
+- **Monte Carlo.** `time_loop mc`: {mc2['runs']} runs of {mc2['duration_s']:g} s of 4.1, each from
+  q(0) + U(±0.05 rad) per joint (splitmix64, seed 1), over 2 threads (`std::thread::scope`), and the
+  same runs on 1 thread; the wall time includes building each run's setup. Failed runs:
+  {mc_failed}.
+
+## Notes
+
+- The targets are the issue's. This harness only measures: no Rust code was tuned for it.
+- Per control period the native loop costs {native_med / steps * 1e9:.0f} ns (release) or
+  {native_bench_s / steps * 1e9:.0f} ns (bench profile): one controller step, one RK4 plant step
+  (four forward-dynamics solves with τ_d, τ_h) and the plant acceleration for the recorded d, which
+  is computed even when nothing is recorded.
+- The criterion figures come from short runs (`--warm-up-time 1 --measurement-time 3`); criterion's
+  bencher output rounds to whole ns.
+- Other jobs on the machine, if any, show up as spread between runs (the ranges above) and as a
+  Monte Carlo scaling below 2× (here {mc2['runs_per_s'] / mc1['runs_per_s']:.2f}×).
+"""
+    DOC.write_text(doc)
+    print(f"\nwrote {DOC.relative_to(ROOT)} ({elapsed_s / 60:.1f} min since bench/run.sh started)")
+    if not (numpy_ok and mj_ok and fmpy_ok):
+        raise SystemExit("report: an equivalence check failed (see the table)")
+
+
+if __name__ == "__main__":
+    main()
