@@ -1349,6 +1349,15 @@ fn validate_variable(
             max: parse_i32(&element, "max", e.max.as_deref())?,
         })
     };
+    // FMI 2.0 §2.2.7: only Real variables may be continuous (the default variability).
+    if variability == Variability::Continuous && !matches!(kind, VariableKind::Real(_)) {
+        return Err(Fmi2Error::InvalidAttribute {
+            element: element(),
+            attribute: "variability",
+            value: v.variability.unwrap_or_else(|| "continuous (the default)".to_owned()),
+            expected: "allowed for a non-Real variable (only Real variables may be continuous: give discrete, fixed, tunable or constant)",
+        });
+    }
     Ok(ScalarVariable {
         name,
         value_reference,
@@ -1516,6 +1525,17 @@ mod tests {
             ModelDescription::parse(&bad),
             Err(Fmi2Error::InvalidAttribute { attribute: "start", ref element, .. }) if element == "ScalarVariable \"n\""
         ));
+        // An Integer with the default (continuous) variability, which fmpy also refuses.
+        let bad = MINIMAL.replace(
+            r#"name="n" valueReference="1" causality="parameter" variability="fixed""#,
+            r#"name="n" valueReference="1" causality="parameter""#,
+        );
+        assert_ne!(bad, MINIMAL);
+        let e = ModelDescription::parse(&bad).err().map(|e| e.to_string());
+        assert_eq!(
+            e.as_deref(),
+            Some("modelDescription.xml: ScalarVariable \"n\": variability=\"continuous (the default)\" is not allowed for a non-Real variable (only Real variables may be continuous: give discrete, fixed, tunable or constant)")
+        );
         let bad = MINIMAL.replace(r#"unit="N.m"/>"#, r#"unit="Nm"/>"#);
         assert!(matches!(
             ModelDescription::parse(&bad),
