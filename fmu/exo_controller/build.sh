@@ -1,12 +1,4 @@
 #!/usr/bin/env bash
 # Builds target/fmu/exo_controller.fmu: the release cdylib, then a deterministic zip with the
 # generated modelDescription.xml and documentation/index.html.
-set -euo pipefail
-cd "$(dirname "$0")/../.."
-cargo build --release --locked -p exo_controller
-# Debug info stays out of the FMU (the release profile keeps line tables for profiling): the binary
-# shrinks 5 to 8 times, and no host uses it.
-mkdir -p target/fmu/stripped
-strip --strip-debug -o target/fmu/stripped/libexo_controller.so target/release/libexo_controller.so
-cargo run --release --locked -q -p exo_controller --bin package-exo-controller -- \
-    target/fmu/stripped/libexo_controller.so target/fmu
+exec bash "$(dirname "$0")/../build.sh" exo_controller

@@ -63,6 +63,8 @@ pub type RapierPlantFmu = PlantFmu<RapierKind>;
 #[derive(Debug)]
 pub struct RapierPlant {
     description: Arc<ArmDescription>,
+    /// The analytic model of the same arm, for the continuous-time acceleration (`qdd`).
+    model: exo_rigid::RigidBodyModel<N_JOINTS>,
     settings: RapierSettings,
     load: PlantLoad,
     state: ArmState,
@@ -75,6 +77,7 @@ impl Clone for RapierPlant {
     fn clone(&self) -> Self {
         Self {
             description: Arc::clone(&self.description),
+            model: self.model,
             settings: self.settings,
             load: self.load,
             state: self.state,
@@ -122,18 +125,11 @@ impl Plant for RapierPlant {
     /// The closed-form q̈ of the same arm under τ − load (see [`RapierArm`]'s `acceleration`).
     fn acceleration(&mut self, tau: &JointVector) -> Result<JointVector, SimError> {
         let load = self.load.torque(self.time_s, &self.state.q, &self.state.qd);
-        let model = exo_rigid::RigidBodyModel::<N_JOINTS>::new(&self.description).map_err(|e| {
-            SimError::PlantEngine {
-                time_s: self.time_s,
-                message: e.to_string(),
-            }
-        })?;
-        exo_model::forward_dynamics(&model, &self.state.q, &self.state.qd, &(tau - load)).map_err(
-            |reason| SimError::Plant {
+        exo_model::forward_dynamics(&self.model, &self.state.q, &self.state.qd, &(tau - load))
+            .map_err(|reason| SimError::Plant {
                 time_s: self.time_s,
                 reason,
-            },
-        )
+            })
     }
 }
 
@@ -178,6 +174,8 @@ impl PlantKind for RapierKind {
         };
         let mut plant = RapierPlant {
             description: Arc::clone(description),
+            model: exo_rigid::RigidBodyModel::new(description)
+                .map_err(|e| FmuError::error(e.to_string()))?,
             settings,
             load: parameters.load(),
             state,
