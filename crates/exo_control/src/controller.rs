@@ -2,13 +2,14 @@
 //!
 //! Model/Data split, as in Pinocchio: [`FixedTimeController`] is immutable (nominal model, gains,
 //! precomputed exponents); [`ControllerData`] holds the observer state and the last outputs, and
-//! [`FixedTimeController::step`] updates it in place without allocating.
+//! [`crate::JointController::step`] updates it in place without allocating.
 
 use std::f64::consts::FRAC_PI_2;
 
 use exo_model::{ArmDynamics, ArmState, JointVector};
 
 use crate::gains::NtsmcGains;
+use crate::law::{clip_to_limits, validate_limits};
 use crate::observer::{DisturbanceObserver, ObserverState};
 use crate::power::{sgn, OddRoot};
 use crate::reference::ReferenceSample;
@@ -44,6 +45,7 @@ pub struct FixedTimeController<A> {
     observer: DisturbanceObserver,
     roots: Roots,
     torque_limits: Option<JointVector>,
+    finite_time_surface: bool,
 }
 
 /// Observer state and the last step's outputs.
@@ -102,7 +104,35 @@ pub fn phi_over_argument(x: f64, eta: f64) -> f64 {
     }
 }
 
-fn check_finite(quantity: &'static str, v: &JointVector) -> Result<(), ControlError> {
+/// Checks the measurement and the reference, then evaluates the nominal model at the measured
+/// state and factors its mass matrix (shared by every law).
+#[inline]
+pub(crate) fn nominal_terms<A: ArmDynamics>(
+    nominal: &A,
+    measured: &ArmState,
+    reference: &ReferenceSample,
+) -> Result<
+    (
+        exo_model::DynamicsTerms,
+        nalgebra::Cholesky<f64, nalgebra::U5>,
+    ),
+    ControlError,
+> {
+    check_finite("q", &measured.q)?;
+    check_finite("qd", &measured.qd)?;
+    check_finite("q_d", &reference.q)?;
+    check_finite("qd_d", &reference.qd)?;
+    check_finite("qdd_d", &reference.qdd)?;
+    let terms = nominal.terms(&measured.q, &measured.qd);
+    let chol = terms.mass.cholesky().ok_or(ControlError::Model(
+        exo_model::ModelError::MassMatrixNotPositiveDefinite {
+            q: measured.q.into(),
+        },
+    ))?;
+    Ok((terms, chol))
+}
+
+pub(crate) fn check_finite(quantity: &'static str, v: &JointVector) -> Result<(), ControlError> {
     match v.iter().position(|x| !x.is_finite()) {
         None => Ok(()),
         Some(joint) => Err(ControlError::NonFiniteInput {
@@ -137,20 +167,28 @@ impl<A: ArmDynamics> FixedTimeController<A> {
             observer,
             roots,
             torque_limits: None,
+            finite_time_surface: false,
         })
+    }
+
+    /// The finite-time NTSM this controller reduces to without its fixed-time terms: b = 0, so
+    /// s = e2^(m1/n1) + a e1^(m2/n2) and the reaching bracket is a s^(m2/n2). Both phases then
+    /// converge in a time that grows with the initial error (the baseline of the fixed-time claim).
+    pub fn with_finite_time_surface(mut self) -> Self {
+        self.gains.b = 0.0;
+        self.finite_time_surface = true;
+        self
+    }
+
+    /// Whether this is the finite-time form (b = 0) of [`Self::with_finite_time_surface`].
+    pub fn is_finite_time_surface(&self) -> bool {
+        self.finite_time_surface
     }
 
     /// Limits |τ_i| ≤ `limits_nm[i]` (N·m, each finite and > 0). The applied torque is clipped and
     /// the observer is fed the applied torque.
     pub fn with_torque_limits(mut self, limits_nm: JointVector) -> Result<Self, ControlError> {
-        if let Some(j) = limits_nm.iter().position(|l| !(l.is_finite() && *l > 0.0)) {
-            return Err(ControlError::InvalidGain {
-                field: "torque_limits_nm",
-                rule: "each limit must be finite and > 0",
-                got: format!("joint {}: {}", j + 1, limits_nm[j]),
-            });
-        }
-        self.torque_limits = Some(limits_nm);
+        self.torque_limits = Some(validate_limits(limits_nm)?);
         Ok(self)
     }
 
@@ -218,22 +256,6 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         (s, -cancel - reach - g.k1 * sgn(s))
     }
 
-    /// One control period: [`Self::evaluate`] then [`Self::advance`] by `dt_s`.
-    pub fn step(
-        &self,
-        data: &mut ControllerData,
-        measured: &ArmState,
-        reference: &ReferenceSample,
-        dt_s: f64,
-    ) -> Result<JointVector, ControlError> {
-        if !(dt_s.is_finite() && dt_s > 0.0) {
-            return Err(ControlError::InvalidStep { dt_s });
-        }
-        let tau = self.evaluate(data, measured, reference)?;
-        self.advance(data, dt_s)?;
-        Ok(tau)
-    }
-
     /// Computes e1, e2, s, s_o, v_o, u and τ at the current sample from the measured state and the
     /// reference, without advancing the observer. Calling it again with other inputs replaces the
     /// outputs (an FMU host may set its inputs several times before stepping).
@@ -243,17 +265,7 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         measured: &ArmState,
         reference: &ReferenceSample,
     ) -> Result<JointVector, ControlError> {
-        check_finite("q", &measured.q)?;
-        check_finite("qd", &measured.qd)?;
-        check_finite("q_d", &reference.q)?;
-        check_finite("qd_d", &reference.qd)?;
-        check_finite("qdd_d", &reference.qdd)?;
-        let terms = self.nominal.terms(&measured.q, &measured.qd);
-        let chol = terms.mass.cholesky().ok_or(ControlError::Model(
-            exo_model::ModelError::MassMatrixNotPositiveDefinite {
-                q: measured.q.into(),
-            },
-        ))?;
+        let (terms, chol) = nominal_terms(&self.nominal, measured, reference)?;
         // M⁻¹ (C x2 + G): the acceleration the nominal model predicts with τ = 0, negated.
         let drift = chol.solve(&(terms.velocity_torque + terms.gravity));
 
@@ -266,17 +278,9 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         check_finite("tau", &tau_commanded)?;
         // Actuator limits: the observer must see the torque actually applied, or it would read the
         // clipped part as disturbance. With τ = M u the applied acceleration is M⁻¹ τ_applied.
-        let (tau, u_applied) = match &self.torque_limits {
-            Some(limit)
-                if tau_commanded
-                    .iter()
-                    .zip(limit.iter())
-                    .any(|(t, l)| t.abs() > *l) =>
-            {
-                let clipped = tau_commanded.zip_map(limit, |t, l| t.clamp(-l, l));
-                (clipped, chol.solve(&clipped))
-            }
-            _ => (tau_commanded, u),
+        let (tau, u_applied) = match clip_to_limits(&tau_commanded, self.torque_limits.as_ref()) {
+            Some(clipped) => (clipped, chol.solve(&clipped)),
+            None => (tau_commanded, u),
         };
         data.e1 = e1;
         data.e2 = e2;

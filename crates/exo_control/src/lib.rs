@@ -16,7 +16,9 @@
 //!
 //! Principal items:
 //! - [`FixedTimeController`] (immutable model: nominal dynamics, gains) and [`ControllerData`]
-//!   (observer state and outputs), stepped by [`FixedTimeController::step`] without allocation;
+//!   (observer state and outputs), stepped by [`JointController::step`] without allocation;
+//! - [`JointController`], the interface every compared law implements, and [`ControlLaw`]: the
+//!   NTSMC (also in its finite-time form) or a [`BaselineController`] (PD + gravity, computed torque);
 //! - [`DisturbanceObserver`]: the FTDO, the finite-time observer of section 4.2, or none;
 //! - [`NtsmcGains`], [`FtdoGains`], [`FtoGains`] with the paper's admissibility conditions;
 //! - [`FixedTimeBounds`]: T_o, T_r, T_s and T (eqs 18, 43, 44, 47, 48);
@@ -25,6 +27,7 @@
 mod bounds;
 mod controller;
 mod gains;
+mod law;
 mod observer;
 mod power;
 mod reference;
@@ -32,6 +35,7 @@ mod reference;
 pub use bounds::FixedTimeBounds;
 pub use controller::{phi_over_argument, ControllerData, FixedTimeController};
 pub use gains::{FtdoGains, FtoGains, NtsmcGains};
+pub use law::{BaselineController, BaselineGains, BaselineKind, ControlLaw, JointController};
 pub use observer::{DisturbanceObserver, ObserverConfig, ObserverKind, ObserverState};
 pub use power::{sgn, OddRoot, OddRootPower};
 pub use reference::{ReferenceSample, SinusoidReference};

@@ -5,7 +5,8 @@
 
 use exo_control::{
     phi_over_argument, sgn, ControlError, ControllerData, DisturbanceObserver, FixedTimeBounds,
-    FixedTimeController, FtdoGains, FtoGains, NtsmcGains, OddRootPower, ReferenceSample,
+    FixedTimeController, FtdoGains, FtoGains, JointController, NtsmcGains, OddRootPower,
+    ReferenceSample,
 };
 use exo_model::{ArmDynamics, ArmState, JointVector, PaperArm, PaperConstants};
 use rand::{Rng, SeedableRng};
@@ -407,4 +408,28 @@ fn shared_roots_give_the_same_powers_as_the_direct_form() {
         }
         assert_eq!(root.root(0.0), 0.0);
     }
+}
+
+/// Without its fixed-time terms (b = 0) the surface is s = e2^(m1/n1) + a e1^(m2/n2).
+#[test]
+fn the_finite_time_form_drops_the_b_terms() {
+    let c = FixedTimeController::new(paper_arm(), table1(), DisturbanceObserver::None)
+        .unwrap()
+        .with_finite_time_surface();
+    assert!(c.is_finite_time_surface());
+    let e1 = exo_model::JointVector::from([-2.0, -0.3, 0.0, 0.4, 3.0]);
+    let e2 = exo_model::JointVector::from([0.5, -1.5, 0.2, 0.0, -0.7]);
+    let s = c.sliding_variable(&e1, &e2);
+    let odd = |x: f64, p: f64| x.signum() * x.abs().powf(p);
+    for i in 0..5 {
+        let expected = odd(e2[i], 5.0 / 3.0) + 20.0 * odd(e1[i], 7.0 / 5.0);
+        assert!(
+            (s[i] - expected).abs() < 1e-12 * (1.0 + expected.abs()),
+            "joint {i}"
+        );
+    }
+    // The fixed-time form differs by b e1^(9/5).
+    let full = FixedTimeController::new(paper_arm(), table1(), DisturbanceObserver::None).unwrap();
+    let diff = full.sliding_variable(&e1, &e2) - s;
+    assert!((diff[4] - 20.0 * odd(3.0, 9.0 / 5.0)).abs() < 1e-9);
 }

@@ -3,6 +3,7 @@
 
 #![allow(missing_docs, clippy::unwrap_used)]
 
+use exo_control::JointController;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 

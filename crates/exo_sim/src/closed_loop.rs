@@ -2,11 +2,12 @@
 //! integrated in between.
 
 use exo_control::{
-    ControllerData, DisturbanceObserver, FixedTimeController, ObserverState, SinusoidReference,
+    ControllerData, DisturbanceObserver, JointController, ObserverState, SinusoidReference,
 };
-use exo_model::{ArmDynamics, ArmState, JointVector};
+use exo_model::{ArmState, JointVector};
 
 use crate::plant::Plant;
+use crate::sensor::{Sensor, SensorConfig};
 use crate::SimError;
 
 /// One recorded control instant t_k (all angles in rad, rates in rad/s, torques in N·m,
@@ -15,17 +16,17 @@ use crate::SimError;
 pub struct Sample {
     /// t_k (s).
     pub t_s: f64,
-    /// Measured q.
+    /// The plant's true q (the controller measures it through the sensor model).
     pub q: JointVector,
-    /// Measured q̇.
+    /// The plant's true q̇.
     pub qd: JointVector,
     /// Reference x_d.
     pub q_ref: JointVector,
     /// Reference ẋ_d.
     pub qd_ref: JointVector,
-    /// e1 = q − x_d.
+    /// True tracking error e1 = q − x_d.
     pub e1: JointVector,
-    /// e2 = q̇ − ẋ_d.
+    /// True velocity error e2 = q̇ − ẋ_d.
     pub e2: JointVector,
     /// Commanded (and applied) τ, held until t_{k+1}.
     pub tau: JointVector,
@@ -102,6 +103,8 @@ pub struct LoopSettings {
     pub max_abs_q_rad: f64,
     /// A |q̇_i| beyond this is divergence (rad/s).
     pub max_abs_qd_rad_per_s: f64,
+    /// What the controller measures (noise, delay); the default is the true state.
+    pub sensor: SensorConfig,
 }
 
 impl LoopSettings {
@@ -135,8 +138,8 @@ pub(crate) fn check_state(
 
 /// Runs the loop from the plant's current state, calling `sink` at every control instant
 /// t_k = k·T for k = 0..=N. Allocation-free: the caller decides what to keep.
-pub fn run_closed_loop_with<A, P, F>(
-    controller: &FixedTimeController<A>,
+pub fn run_closed_loop_with<C, P, F>(
+    controller: &C,
     data: &mut ControllerData,
     plant: &mut P,
     reference: &SinusoidReference,
@@ -145,19 +148,21 @@ pub fn run_closed_loop_with<A, P, F>(
     mut sink: F,
 ) -> Result<(), SimError>
 where
-    A: ArmDynamics,
+    C: JointController,
     P: Plant,
     F: FnMut(&Sample, &[PassiveObserver]),
 {
     let dt = settings.control_period_s;
     let steps = settings.steps();
+    let mut sensor = Sensor::new(settings.sensor);
     check_state(&plant.state(), 0.0, settings)?;
     for k in 0..=steps {
         let t = k as f64 * dt;
         let state = plant.state();
+        let measured = sensor.measure(&state);
         let desired = reference.sample(t);
         let tau = controller
-            .step(data, &state, &desired, dt)
+            .step(data, &measured, &desired, dt)
             .map_err(|reason| SimError::Controller { time_s: t, reason })?;
         // The nominal model's acceleration under τ = M̂ u is u − M̂⁻¹(Ĉ q̇ + Ĝ) = ė2_model + ẍ_d.
         let nominal_qdd = data.e2_rate_model + desired.qdd;
@@ -172,8 +177,8 @@ where
                 qd: state.qd,
                 q_ref: desired.q,
                 qd_ref: desired.qd,
-                e1: data.e1,
-                e2: data.e2,
+                e1: state.q - desired.q,
+                e2: state.qd - desired.qd,
                 tau,
                 v_o: data.v_o,
                 d,
@@ -195,8 +200,8 @@ where
 }
 
 /// Runs the loop and keeps every sample and every passive estimate.
-pub fn run_closed_loop<A: ArmDynamics, P: Plant>(
-    controller: &FixedTimeController<A>,
+pub fn run_closed_loop<C: JointController, P: Plant>(
+    controller: &C,
     data: &mut ControllerData,
     plant: &mut P,
     reference: &SinusoidReference,

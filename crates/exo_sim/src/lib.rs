@@ -13,7 +13,8 @@
 //! - [`run_closed_loop`] / [`run_closed_loop_with`] and the recorded [`Sample`];
 //! - [`run_sampled_loop`] with any [`SampledController`] (an FMU through an importer);
 //! - [`RunMetrics`]: settling times, observer convergence, peak torque, RMS error, chattering;
-//! - [`Scenario`]: one run as TOML data (`models/scenarios/`).
+//! - [`SensorConfig`]: measurement noise and delay between the plant and the controller;
+//! - [`Scenario`]: one run as TOML data (`models/scenarios/`), with the control law it names.
 //!
 //! The loop allocates nothing per step (the recording is preallocated).
 
@@ -23,6 +24,7 @@ mod metrics;
 mod plant;
 mod sampled;
 mod scenario;
+mod sensor;
 
 pub use closed_loop::{
     run_closed_loop, run_closed_loop_with, LoopSettings, PassiveObserver, PassiveTrace, Recording,
@@ -35,9 +37,10 @@ pub use metrics::{
 pub use plant::{AnalyticPlant, Plant};
 pub use sampled::{run_sampled_loop, ControllerOutput, NativeController, SampledController};
 pub use scenario::{
-    merge_toml, ActuatorConfig, ClosedLoopSetup, InitialState, MetricsConfig, ModelConfig,
-    PassiveObserverConfig, Scenario, SimulationConfig,
+    merge_toml, ActuatorConfig, ClosedLoopSetup, InitialState, LawConfig, LawKind, MetricsConfig,
+    ModelConfig, PassiveObserverConfig, Scenario, SimulationConfig,
 };
+pub use sensor::{SensorConfig, MAX_DELAY_SAMPLES};
 
 /// Everything that can go wrong in a simulation.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -1,7 +1,7 @@
 //! The same sampled-data loop for any controller behind a small interface: the native controller,
 //! or an FMU through an importer (co-simulation with a native plant).
 
-use exo_control::{ControllerData, FixedTimeController, SinusoidReference};
+use exo_control::{ControllerData, JointController, SinusoidReference};
 use exo_model::{forward_dynamics, ArmDynamics, ArmState, JointVector};
 
 use crate::closed_loop::{LoopSettings, Recording, Sample};
@@ -34,17 +34,17 @@ pub trait SampledController {
     fn advance(&mut self, t_s: f64, dt_s: f64) -> Result<(), SimError>;
 }
 
-/// The native controller with its reference, as a [`SampledController`].
-pub struct NativeController<'a, A> {
+/// A native controller with its reference, as a [`SampledController`].
+pub struct NativeController<'a, C> {
     /// The controller.
-    pub controller: &'a FixedTimeController<A>,
+    pub controller: &'a C,
     /// Its data.
     pub data: &'a mut ControllerData,
     /// The reference it tracks.
     pub reference: SinusoidReference,
 }
 
-impl<A: ArmDynamics> SampledController for NativeController<'_, A> {
+impl<C: JointController> SampledController for NativeController<'_, C> {
     fn output(&mut self, t_s: f64, measured: &ArmState) -> Result<ControllerOutput, SimError> {
         let desired = self.reference.sample(t_s);
         let tau = self

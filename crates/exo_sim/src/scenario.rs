@@ -4,8 +4,9 @@
 //! [`Scenario::build`] takes the parsed constant sets.
 
 use exo_control::{
-    ControllerData, FixedTimeBounds, FixedTimeController, FtdoGains, FtoGains, NtsmcGains,
-    ObserverConfig, ObserverKind, ObserverState, SinusoidReference,
+    BaselineController, BaselineGains, BaselineKind, ControlLaw, ControllerData, FixedTimeBounds,
+    FixedTimeController, FtdoGains, FtoGains, NtsmcGains, ObserverConfig, ObserverKind,
+    ObserverState, SinusoidReference,
 };
 use exo_model::{ArmState, ClosedFormArm, JointVector, ModelVariant, PaperConstants, N_JOINTS};
 use serde::Deserialize;
@@ -13,6 +14,7 @@ use serde::Deserialize;
 use crate::closed_loop::{run_closed_loop, LoopSettings, PassiveObserver, Recording};
 use crate::load::{InteractionTorque, PlantLoad, SinusoidDisturbance};
 use crate::plant::{AnalyticPlant, Plant};
+use crate::sensor::SensorConfig;
 use crate::SimError;
 
 /// Which models the plant and the controller use.
@@ -87,6 +89,45 @@ pub struct ActuatorConfig {
     pub torque_limits_nm: [f64; N_JOINTS],
 }
 
+/// Which control law a scenario runs (`[law]`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LawKind {
+    /// The paper's NTSMC (eqs 19-21) with the `[observer]` the scenario names.
+    #[default]
+    Ntsmc,
+    /// The NTSMC without its fixed-time terms (b = 0), with the `[observer]`.
+    FiniteTimeNtsm,
+    /// PD + gravity compensation on the nominal model (`kp` N·m/rad, `kd` N·m·s/rad).
+    PdGravity,
+    /// Computed torque with PD feedback on the nominal model (`kp` 1/s², `kd` 1/s).
+    ComputedTorque,
+}
+
+/// The `[law]` table: the paper's controller unless it names a baseline.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LawConfig {
+    /// Which law.
+    #[serde(default)]
+    pub kind: LawKind,
+    /// Proportional gains of a baseline.
+    pub kp: Option<[f64; N_JOINTS]>,
+    /// Derivative gains of a baseline.
+    pub kd: Option<[f64; N_JOINTS]>,
+}
+
+impl LawConfig {
+    fn baseline(&self, kind: BaselineKind) -> Result<BaselineGains, SimError> {
+        let missing = |key: &str| invalid(key, "required when law.kind names a baseline");
+        Ok(BaselineGains {
+            kind,
+            kp: self.kp.ok_or_else(|| missing("law.kp"))?,
+            kd: self.kd.ok_or_else(|| missing("law.kd"))?,
+        })
+    }
+}
+
 /// An observer run alongside the loop without acting on it (`[[passive_observers]]`).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -131,6 +172,9 @@ pub struct Scenario {
     pub disturbance: SinusoidDisturbance,
     /// τ_h gains.
     pub interaction: InteractionTorque,
+    /// Which control law runs (default: the NTSMC).
+    #[serde(default)]
+    pub law: LawConfig,
     /// NTSMC gains.
     pub controller: NtsmcGains,
     /// Optional actuator limits.
@@ -141,6 +185,9 @@ pub struct Scenario {
     /// Observers that only watch the loop.
     #[serde(default)]
     pub passive_observers: Vec<PassiveObserverConfig>,
+    /// Measurement noise and delay (default: none).
+    #[serde(default)]
+    pub sensor: SensorConfig,
     /// Discretisation.
     pub simulation: SimulationConfig,
     /// Metric tolerances.
@@ -151,8 +198,8 @@ pub struct Scenario {
 /// arm unless [`Scenario::build_with_plant`] was given another (a rigid-body or Rapier arm).
 #[derive(Debug, Clone)]
 pub struct ClosedLoopSetup<P = AnalyticPlant<ClosedFormArm>> {
-    /// The controller with its nominal model.
-    pub controller: FixedTimeController<ClosedFormArm>,
+    /// The control law with its nominal model.
+    pub controller: ControlLaw<ClosedFormArm>,
     /// Observer initial state.
     pub data: ControllerData,
     /// The plant at its initial state.
@@ -311,6 +358,14 @@ impl Scenario {
             "metrics.observer_tolerance",
             self.metrics.observer_tolerance,
         )?;
+        self.sensor.validate()?;
+        let ntsmc = matches!(self.law.kind, LawKind::Ntsmc | LawKind::FiniteTimeNtsm);
+        if ntsmc && (self.law.kp.is_some() || self.law.kd.is_some()) {
+            return Err(invalid(
+                "law.kp",
+                "only a baseline law (pd_gravity, computed_torque) takes kp and kd",
+            ));
+        }
         for (i, p) in self.passive_observers.iter().enumerate() {
             check_finite_array(&format!("passive_observers[{i}].initial_w"), &p.initial_w)?;
             check_finite_array(&format!("passive_observers[{i}].initial_z"), &p.initial_z)?;
@@ -318,8 +373,12 @@ impl Scenario {
         Ok(())
     }
 
-    /// The fixed-time bounds, if the observer is the FTDO and `observer.disturbance_rate_bound` is set.
+    /// The fixed-time bounds, if the law is the NTSMC, the observer is the FTDO and
+    /// `observer.disturbance_rate_bound` is set.
     pub fn bounds(&self) -> Result<Option<FixedTimeBounds>, SimError> {
+        if self.law.kind != LawKind::Ntsmc {
+            return Ok(None);
+        }
         match (
             self.observer.kind,
             self.observer.fixed_time,
@@ -375,13 +434,35 @@ impl Scenario {
         let config = |reason| SimError::Config { reason };
         let observer = self.observer.build().map_err(config)?;
         let nominal = ClosedFormArm::new(self.model.nominal_variant, nominal_constants);
-        let mut controller =
-            FixedTimeController::new(nominal, self.controller, observer).map_err(config)?;
-        if let Some(actuator) = &self.actuator {
-            controller = controller
-                .with_torque_limits(JointVector::from(actuator.torque_limits_nm))
-                .map_err(config)?;
-        }
+        let limits = self
+            .actuator
+            .as_ref()
+            .map(|a| JointVector::from(a.torque_limits_nm));
+        let ntsmc = |finite_time: bool| -> Result<ControlLaw<ClosedFormArm>, SimError> {
+            let mut c =
+                FixedTimeController::new(nominal, self.controller, observer).map_err(config)?;
+            if finite_time {
+                c = c.with_finite_time_surface();
+            }
+            if let Some(l) = limits {
+                c = c.with_torque_limits(l).map_err(config)?;
+            }
+            Ok(ControlLaw::Ntsmc(c))
+        };
+        let baseline = |kind| -> Result<ControlLaw<ClosedFormArm>, SimError> {
+            let mut c =
+                BaselineController::new(nominal, self.law.baseline(kind)?).map_err(config)?;
+            if let Some(l) = limits {
+                c = c.with_torque_limits(l).map_err(config)?;
+            }
+            Ok(ControlLaw::Baseline(c))
+        };
+        let controller = match self.law.kind {
+            LawKind::Ntsmc => ntsmc(false)?,
+            LawKind::FiniteTimeNtsm => ntsmc(true)?,
+            LawKind::PdGravity => baseline(BaselineKind::PdGravity)?,
+            LawKind::ComputedTorque => baseline(BaselineKind::ComputedTorque)?,
+        };
         let bounds = self.bounds()?;
         let init = &self.initial_state;
         let data = ControllerData::new(
@@ -418,6 +499,7 @@ impl Scenario {
                 control_period_s: self.simulation.control_period_s,
                 max_abs_q_rad: self.simulation.max_abs_q_rad,
                 max_abs_qd_rad_per_s: self.simulation.max_abs_qd_rad_per_s,
+                sensor: self.sensor,
             },
             bounds,
         })

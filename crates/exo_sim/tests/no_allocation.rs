@@ -6,6 +6,7 @@
 mod common;
 
 use common::{paper_constants, scenario_41_with};
+use exo_control::JointController;
 use exo_model::{forward_dynamics, ArmDynamics, ArmState, JointVector, PaperArm};
 use exo_sim::{run_closed_loop_with, Plant};
 

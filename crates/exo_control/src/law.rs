@@ -1,0 +1,273 @@
+//! One interface for every joint-torque controller the project compares: the paper's NTSMC (with
+//! the FTDO, the FTO or no observer, and in its finite-time form) and two classical baselines.
+//!
+//! ```text
+//!   PD + gravity compensation   τ = −Kp e1 − Kd e2 + Ĝ(q)
+//!   computed torque (PD)        τ = M̂(q) (ẍ_d − Kp e1 − Kd e2) + Ĉ(q, q̇) q̇ + Ĝ(q)
+//! ```
+//!
+//! Every law evaluates into the same [`ControllerData`] (e1, e2, τ and the nominal model's
+//! acceleration), so the simulation loop, the metrics and the campaign tools take any of them.
+
+use exo_model::{ArmDynamics, ArmState, JointVector};
+use serde::Deserialize;
+
+use crate::controller::{check_finite, nominal_terms, ControllerData, FixedTimeController};
+use crate::reference::ReferenceSample;
+use crate::{ControlError, DisturbanceObserver};
+
+/// A sampled joint-torque controller: `evaluate` at each sample, then `advance` by the period.
+pub trait JointController {
+    /// Computes τ (and the diagnostics in `data`) at the current sample without advancing any
+    /// internal state; calling it again with other inputs replaces the outputs.
+    fn evaluate(
+        &self,
+        data: &mut ControllerData,
+        measured: &ArmState,
+        reference: &ReferenceSample,
+    ) -> Result<JointVector, ControlError>;
+
+    /// Advances the internal state (the observer, if any) by `dt_s` with the last evaluation.
+    fn advance(&self, data: &mut ControllerData, dt_s: f64) -> Result<(), ControlError>;
+
+    /// One control period: `evaluate`, then `advance` by `dt_s`.
+    fn step(
+        &self,
+        data: &mut ControllerData,
+        measured: &ArmState,
+        reference: &ReferenceSample,
+        dt_s: f64,
+    ) -> Result<JointVector, ControlError> {
+        if !(dt_s.is_finite() && dt_s > 0.0) {
+            return Err(ControlError::InvalidStep { dt_s });
+        }
+        let tau = self.evaluate(data, measured, reference)?;
+        self.advance(data, dt_s)?;
+        Ok(tau)
+    }
+}
+
+/// Which classical controller a [`BaselineGains`] describes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BaselineKind {
+    /// τ = −Kp e1 − Kd e2 + Ĝ(q); Kp in N·m/rad, Kd in N·m·s/rad.
+    PdGravity,
+    /// τ = M̂(ẍ_d − Kp e1 − Kd e2) + Ĉ q̇ + Ĝ; Kp in 1/s², Kd in 1/s.
+    ComputedTorque,
+}
+
+/// Gains of a classical baseline (per joint, each finite and > 0).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BaselineGains {
+    /// Which law.
+    pub kind: BaselineKind,
+    /// Proportional gains.
+    pub kp: [f64; exo_model::N_JOINTS],
+    /// Derivative gains.
+    pub kd: [f64; exo_model::N_JOINTS],
+}
+
+impl BaselineGains {
+    /// Every gain finite and > 0.
+    pub fn validate(&self) -> Result<(), ControlError> {
+        for (field, gains) in [("baseline.kp", &self.kp), ("baseline.kd", &self.kd)] {
+            if let Some(j) = gains.iter().position(|k| !(k.is_finite() && *k > 0.0)) {
+                return Err(ControlError::InvalidGain {
+                    field,
+                    rule: "each gain must be finite and > 0",
+                    got: format!("joint {}: {}", j + 1, gains[j]),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A classical controller on the nominal model: PD + gravity compensation or computed torque.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BaselineController<A> {
+    nominal: A,
+    gains: BaselineGains,
+    kp: JointVector,
+    kd: JointVector,
+    torque_limits: Option<JointVector>,
+}
+
+impl<A: ArmDynamics> BaselineController<A> {
+    /// A baseline on `nominal`; the gains are validated.
+    pub fn new(nominal: A, gains: BaselineGains) -> Result<Self, ControlError> {
+        gains.validate()?;
+        Ok(Self {
+            nominal,
+            gains,
+            kp: JointVector::from(gains.kp),
+            kd: JointVector::from(gains.kd),
+            torque_limits: None,
+        })
+    }
+
+    /// Clips |τ_i| to `limits_nm[i]` (each finite and > 0).
+    pub fn with_torque_limits(mut self, limits_nm: JointVector) -> Result<Self, ControlError> {
+        self.torque_limits = Some(validate_limits(limits_nm)?);
+        Ok(self)
+    }
+
+    /// The gains.
+    pub fn gains(&self) -> &BaselineGains {
+        &self.gains
+    }
+
+    /// The nominal model.
+    pub fn nominal(&self) -> &A {
+        &self.nominal
+    }
+}
+
+/// Checks torque limits: each finite and > 0.
+pub(crate) fn validate_limits(limits_nm: JointVector) -> Result<JointVector, ControlError> {
+    match limits_nm.iter().position(|l| !(l.is_finite() && *l > 0.0)) {
+        None => Ok(limits_nm),
+        Some(j) => Err(ControlError::InvalidGain {
+            field: "torque_limits_nm",
+            rule: "each limit must be finite and > 0",
+            got: format!("joint {}: {}", j + 1, limits_nm[j]),
+        }),
+    }
+}
+
+/// τ clipped to ±limits, or `None` when no limit is exceeded (the common case costs no copy).
+#[inline]
+pub(crate) fn clip_to_limits(
+    tau: &JointVector,
+    limits: Option<&JointVector>,
+) -> Option<JointVector> {
+    let limit = limits?;
+    tau.iter()
+        .zip(limit.iter())
+        .any(|(t, l)| t.abs() > *l)
+        .then(|| tau.zip_map(limit, |t, l| t.clamp(-l, l)))
+}
+
+impl<A: ArmDynamics> JointController for BaselineController<A> {
+    fn evaluate(
+        &self,
+        data: &mut ControllerData,
+        measured: &ArmState,
+        reference: &ReferenceSample,
+    ) -> Result<JointVector, ControlError> {
+        let (terms, chol) = nominal_terms(&self.nominal, measured, reference)?;
+        let e1 = measured.q - reference.q;
+        let e2 = measured.qd - reference.qd;
+        let pd = self.kp.component_mul(&e1) + self.kd.component_mul(&e2);
+        let tau_commanded = match self.gains.kind {
+            BaselineKind::PdGravity => terms.gravity - pd,
+            BaselineKind::ComputedTorque => {
+                terms.mass * (reference.qdd - pd) + terms.velocity_torque + terms.gravity
+            }
+        };
+        check_finite("tau", &tau_commanded)?;
+        let tau =
+            clip_to_limits(&tau_commanded, self.torque_limits.as_ref()).unwrap_or(tau_commanded);
+        let qdd_model = chol.solve(&(tau - terms.velocity_torque - terms.gravity));
+        *data = ControllerData {
+            e1,
+            e2,
+            u: qdd_model,
+            tau,
+            tau_commanded,
+            e2_rate_model: qdd_model - reference.qdd,
+            evaluated: true,
+            ..*data
+        };
+        Ok(tau)
+    }
+
+    fn advance(&self, data: &mut ControllerData, dt_s: f64) -> Result<(), ControlError> {
+        if !(dt_s.is_finite() && dt_s > 0.0) {
+            return Err(ControlError::InvalidStep { dt_s });
+        }
+        if !data.evaluated {
+            return Err(ControlError::NotEvaluated);
+        }
+        data.evaluated = false;
+        data.steps += 1;
+        Ok(())
+    }
+}
+
+/// Any of the compared controllers, chosen at run time.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ControlLaw<A> {
+    /// The paper's NTSMC with its observer (or its finite-time form).
+    Ntsmc(FixedTimeController<A>),
+    /// PD + gravity compensation or computed torque.
+    Baseline(BaselineController<A>),
+}
+
+impl<A: ArmDynamics> ControlLaw<A> {
+    /// The nominal model the law uses.
+    pub fn nominal(&self) -> &A {
+        match self {
+            Self::Ntsmc(c) => c.nominal(),
+            Self::Baseline(c) => c.nominal(),
+        }
+    }
+
+    /// The observer feeding the law (`None` for the baselines).
+    pub fn observer(&self) -> &DisturbanceObserver {
+        match self {
+            Self::Ntsmc(c) => c.observer(),
+            Self::Baseline(_) => &DisturbanceObserver::None,
+        }
+    }
+
+    /// The NTSMC, if this is one.
+    pub fn as_ntsmc(&self) -> Option<&FixedTimeController<A>> {
+        match self {
+            Self::Ntsmc(c) => Some(c),
+            Self::Baseline(_) => None,
+        }
+    }
+}
+
+impl<A: ArmDynamics> JointController for ControlLaw<A> {
+    #[inline]
+    fn evaluate(
+        &self,
+        data: &mut ControllerData,
+        measured: &ArmState,
+        reference: &ReferenceSample,
+    ) -> Result<JointVector, ControlError> {
+        match self {
+            Self::Ntsmc(c) => c.evaluate(data, measured, reference),
+            Self::Baseline(c) => c.evaluate(data, measured, reference),
+        }
+    }
+
+    #[inline]
+    fn advance(&self, data: &mut ControllerData, dt_s: f64) -> Result<(), ControlError> {
+        match self {
+            Self::Ntsmc(c) => c.advance(data, dt_s),
+            Self::Baseline(c) => c.advance(data, dt_s),
+        }
+    }
+}
+
+impl<A: ArmDynamics> JointController for FixedTimeController<A> {
+    #[inline]
+    fn evaluate(
+        &self,
+        data: &mut ControllerData,
+        measured: &ArmState,
+        reference: &ReferenceSample,
+    ) -> Result<JointVector, ControlError> {
+        FixedTimeController::evaluate(self, data, measured, reference)
+    }
+
+    #[inline]
+    fn advance(&self, data: &mut ControllerData, dt_s: f64) -> Result<(), ControlError> {
+        FixedTimeController::advance(self, data, dt_s)
+    }
+}
