@@ -73,6 +73,11 @@ fn load_constants(path: &str, key: &str, scenario: &Path) -> Result<PaperConstan
     PaperConstants::from_toml_str(&text).with_context(|| format!("constant file {path}"))
 }
 
+/// A scenario file as one TOML table: its `base` chain merged, constant paths made absolute.
+pub fn load_merged_table(path: &Path) -> Result<toml::Table> {
+    load_table(path, 0)
+}
+
 /// Reads a scenario file (following `base`), validates it and loads its constant sets.
 pub fn load_scenario(path: &Path) -> Result<LoadedScenario> {
     let table = load_table(path, 0)?;

@@ -14,6 +14,7 @@ mod plots;
 mod run;
 mod simulate;
 mod summary;
+mod sweep;
 mod system;
 
 use std::path::{Path, PathBuf};
@@ -78,6 +79,9 @@ enum Command {
     /// Co-simulation systems of the controller FMU and a plant FMU, for other FMI hosts or our master.
     #[command(subcommand)]
     System(SystemCommand),
+    /// Monte Carlo campaigns (the fixed-time sweep): run a shard, or merge shards.
+    #[command(subcommand)]
+    Sweep(SweepCommand),
     /// Only the step-size convergence study of one scenario.
     Convergence {
         /// The scenario file.
@@ -86,6 +90,45 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "out")]
         out: PathBuf,
+    },
+}
+
+#[derive(Subcommand)]
+enum SweepCommand {
+    /// Run a campaign (or one shard of it) in parallel; the whole campaign also writes
+    /// summary.md, summary.json, settling.png and the slowest runs as scenario files.
+    Run {
+        /// The campaign file (`models/campaigns/*.toml`).
+        campaign: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "out/sweep")]
+        out: PathBuf,
+        /// Run only shard k of n (runs r with r mod n = k − 1), writing shard-k-of-n.csv.
+        #[arg(long, default_value = "1/1")]
+        shard: String,
+        /// Continue an interrupted run from its .partial file.
+        #[arg(long)]
+        resume: bool,
+        /// Overwrite earlier results in the output folder.
+        #[arg(long)]
+        force: bool,
+        /// Worker threads (default: one per core).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Merge shard CSVs into runs.csv and write the summary and the plot.
+    Merge {
+        /// The campaign file the shards ran.
+        campaign: PathBuf,
+        /// The shard CSVs.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "out/sweep")]
+        out: PathBuf,
+        /// Overwrite an earlier runs.csv.
+        #[arg(long)]
+        force: bool,
     },
 }
 
@@ -376,6 +419,44 @@ fn main() -> std::process::ExitCode {
 
 fn run_command(command: Command) -> Result<()> {
     match command {
+        Command::Sweep(SweepCommand::Run {
+            campaign,
+            out,
+            shard,
+            resume,
+            force,
+            threads,
+        }) => {
+            let shard = exo_campaign::Shard::parse(&shard)?;
+            if let Some(n) = threads {
+                if n == 0 {
+                    anyhow::bail!("--threads must be ≥ 1");
+                }
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(n)
+                    .build_global()
+                    .context("cannot start the worker threads")?;
+            }
+            let loaded = sweep::load_campaign(&campaign)?;
+            sweep::run(
+                &loaded,
+                &sweep::SweepArgs {
+                    out,
+                    shard,
+                    resume,
+                    force,
+                },
+            )
+        }
+        Command::Sweep(SweepCommand::Merge {
+            campaign,
+            shards,
+            out,
+            force,
+        }) => {
+            let loaded = sweep::load_campaign(&campaign)?;
+            sweep::merge_files(&loaded, &shards, &out, force)
+        }
         Command::Reproduce {
             scenarios,
             scenario_files,

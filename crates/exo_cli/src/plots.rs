@@ -28,7 +28,7 @@ pub struct Panel {
 }
 
 const MAX_POINTS: usize = 4000;
-const COLORS: [RGBColor; 6] = [
+pub(crate) const COLORS: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),

@@ -4,6 +4,8 @@
 use exo_control::{
     ControllerData, DisturbanceObserver, JointController, ObserverState, SinusoidReference,
 };
+use std::ops::ControlFlow;
+
 use exo_model::{ArmState, JointVector};
 
 use crate::plant::Plant;
@@ -152,6 +154,37 @@ where
     P: Plant,
     F: FnMut(&Sample, &[PassiveObserver]),
 {
+    run_closed_loop_until(
+        controller,
+        data,
+        plant,
+        reference,
+        passive,
+        settings,
+        |s, p| {
+            sink(s, p);
+            ControlFlow::Continue(())
+        },
+    )
+    .map(|_| ())
+}
+
+/// [`run_closed_loop_with`], stopping early when `sink` returns `Break` (a campaign stops a run
+/// once it has settled). Returns the time of the last sample taken (s).
+pub fn run_closed_loop_until<C, P, F>(
+    controller: &C,
+    data: &mut ControllerData,
+    plant: &mut P,
+    reference: &SinusoidReference,
+    passive: &mut [PassiveObserver],
+    settings: &LoopSettings,
+    mut sink: F,
+) -> Result<f64, SimError>
+where
+    C: JointController,
+    P: Plant,
+    F: FnMut(&Sample, &[PassiveObserver]) -> ControlFlow<()>,
+{
     let dt = settings.control_period_s;
     let steps = settings.steps();
     let mut sensor = Sensor::new(settings.sensor);
@@ -170,7 +203,7 @@ where
         for p in passive.iter_mut() {
             (p.s_o, p.v_o) = p.observer.output(&p.state, &data.e2);
         }
-        sink(
+        let flow = sink(
             &Sample {
                 t_s: t,
                 q: state.q,
@@ -187,6 +220,9 @@ where
             },
             passive,
         );
+        if flow.is_break() {
+            return Ok(t);
+        }
         for p in passive.iter_mut() {
             p.observer
                 .advance(&mut p.state, &p.s_o, &p.v_o, &data.e2_rate_model, dt);
@@ -196,7 +232,7 @@ where
             check_state(&plant.state(), t + dt, settings)?;
         }
     }
-    Ok(())
+    Ok(steps as f64 * dt)
 }
 
 /// Runs the loop and keeps every sample and every passive estimate.

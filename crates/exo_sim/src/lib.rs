@@ -27,8 +27,8 @@ mod scenario;
 mod sensor;
 
 pub use closed_loop::{
-    run_closed_loop, run_closed_loop_with, LoopSettings, PassiveObserver, PassiveTrace, Recording,
-    Sample,
+    run_closed_loop, run_closed_loop_until, run_closed_loop_with, LoopSettings, PassiveObserver,
+    PassiveTrace, Recording, Sample,
 };
 pub use load::{InteractionTorque, PlantLoad, SinusoidDisturbance};
 pub use metrics::{
