@@ -122,6 +122,37 @@ impl ControllerSpec {
         self.law == LawKind::Ntsmc && self.observer == exo_control::ObserverKind::FixedTime
     }
 
+    /// The `[law]` and `[observer]` tables that select this controller in a scenario.
+    pub fn scenario_overlay(&self) -> toml::Table {
+        let law = match self.law {
+            LawKind::Ntsmc => "ntsmc",
+            LawKind::FiniteTimeNtsm => "finite_time_ntsm",
+            LawKind::PdGravity => "pd_gravity",
+            LawKind::ComputedTorque => "computed_torque",
+        };
+        let observer = match self.observer {
+            exo_control::ObserverKind::FixedTime => "fixed_time",
+            exo_control::ObserverKind::FiniteTime => "finite_time",
+            exo_control::ObserverKind::None => "none",
+        };
+        let array =
+            |v: &[f64; N_JOINTS]| toml::Value::Array(v.iter().map(|x| (*x).into()).collect());
+        let mut law_table = toml::Table::new();
+        law_table.insert("kind".into(), law.into());
+        if let Some(kp) = &self.kp {
+            law_table.insert("kp".into(), array(kp));
+        }
+        if let Some(kd) = &self.kd {
+            law_table.insert("kd".into(), array(kd));
+        }
+        let mut observer_table = toml::Table::new();
+        observer_table.insert("kind".into(), observer.into());
+        let mut t = toml::Table::new();
+        t.insert("law".into(), law_table.into());
+        t.insert("observer".into(), observer_table.into());
+        t
+    }
+
     /// Whether the law has an observer whose settling is judged.
     pub fn has_observer(&self) -> bool {
         matches!(self.law, LawKind::Ntsmc | LawKind::FiniteTimeNtsm)

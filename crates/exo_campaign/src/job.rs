@@ -5,7 +5,7 @@ use std::ops::ControlFlow;
 use std::time::Instant;
 
 use exo_model::PaperConstants;
-use exo_sim::{merge_toml, run_closed_loop_until, LawKind, Sample, Scenario};
+use exo_sim::{merge_toml, run_closed_loop_until, Sample, Scenario};
 use serde::{Deserialize, Serialize};
 
 use crate::campaign::{Campaign, ControllerSpec, RunDraw};
@@ -131,32 +131,9 @@ pub fn overlay(
     let w0 = draw.e2 - draw.s_o;
     let amplitude =
         exo_model::JointVector::from(base.disturbance.amplitude_nm) * draw.disturbance_scale;
-    let law_name = match controller.law {
-        LawKind::Ntsmc => "ntsmc",
-        LawKind::FiniteTimeNtsm => "finite_time_ntsm",
-        LawKind::PdGravity => "pd_gravity",
-        LawKind::ComputedTorque => "computed_torque",
-    };
-    let mut law = vec![("kind", toml::Value::String(law_name.into()))];
-    if let Some(kp) = controller.kp {
-        law.push(("kp", array(&kp.into())));
-    }
-    if let Some(kd) = controller.kd {
-        law.push(("kd", array(&kd.into())));
-    }
-    let observer_kind = match controller.observer {
-        exo_control::ObserverKind::FixedTime => "fixed_time",
-        exo_control::ObserverKind::FiniteTime => "finite_time",
-        exo_control::ObserverKind::None => "none",
-    };
     let t = campaign.settling.tracking_tolerance_rad;
     [
         ("duration_s", toml::Value::Float(campaign.duration_s)),
-        ("law", table(law)),
-        (
-            "observer",
-            table(vec![("kind", toml::Value::String(observer_kind.into()))]),
-        ),
         (
             "initial_state",
             table(vec![
@@ -197,6 +174,7 @@ pub fn overlay(
     ]
     .into_iter()
     .map(|(k, v)| (k.to_owned(), v))
+    .chain(controller.scenario_overlay())
     .collect()
 }
 

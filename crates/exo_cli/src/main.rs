@@ -4,6 +4,7 @@
 //! series, PNG figures equivalent to the paper's Figs 4-12 and the metrics, then a summary that
 //! puts each claim of the paper beside the measured value, and a step-size convergence study.
 
+mod compare;
 mod convergence;
 mod csv_out;
 mod figures;
@@ -79,6 +80,18 @@ enum Command {
     /// Co-simulation systems of the controller FMU and a plant FMU, for other FMI hosts or our master.
     #[command(subcommand)]
     System(SystemCommand),
+    /// Baselines and robustness: every controller of a comparison file under every condition;
+    /// writes README.md (the tables), cells.json and plots.
+    Compare {
+        /// The comparison file (`models/campaigns/robustness.toml`).
+        file: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value_os_t = compare::default_out())]
+        out: PathBuf,
+        /// Overwrite earlier results.
+        #[arg(long)]
+        force: bool,
+    },
     /// Monte Carlo campaigns (the fixed-time sweep): run a shard, or merge shards.
     #[command(subcommand)]
     Sweep(SweepCommand),
@@ -419,6 +432,7 @@ fn main() -> std::process::ExitCode {
 
 fn run_command(command: Command) -> Result<()> {
     match command {
+        Command::Compare { file, out, force } => compare::run(&file, &out, force),
         Command::Sweep(SweepCommand::Run {
             campaign,
             out,

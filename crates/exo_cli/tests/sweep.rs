@@ -5,24 +5,16 @@
 
 #![allow(clippy::unwrap_used)]
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+
+use common::{exofmu, repo};
+
+use std::path::Path;
+use std::process::Output;
 
 use exo_campaign::{overlay, read_csv, Campaign, JobResult};
 use exo_model::PaperConstants;
 use exo_sim::{merge_toml, settling_time, Scenario};
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn exofmu(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_exofmu"))
-        .args(args)
-        .current_dir(repo())
-        .output()
-        .unwrap()
-}
 
 fn ok(o: &Output) {
     assert!(

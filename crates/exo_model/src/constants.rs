@@ -91,6 +91,45 @@ pub struct PaperConstants {
 }
 
 impl PaperConstants {
+    /// The same arm with every inertia constant (Table A1, kg·m²) times `factor`, the gravity
+    /// constants unchanged: the ±20 % inertia mismatch of the robustness study.
+    pub fn with_inertia_scaled(&self, factor: f64) -> Self {
+        let i = &self.inertia_kg_m2;
+        let s = |v: f64| v * factor;
+        Self {
+            name: format!("{} (inertia ×{factor})", self.name),
+            source: self.source.clone(),
+            inertia_kg_m2: InertiaConstants {
+                i1: s(i.i1),
+                i2: s(i.i2),
+                i3: s(i.i3),
+                i4: s(i.i4),
+                i5: s(i.i5),
+                i6: s(i.i6),
+                i7: s(i.i7),
+                i8: s(i.i8),
+                i9: s(i.i9),
+                i10: s(i.i10),
+                i11: s(i.i11),
+                i12: s(i.i12),
+                i13: s(i.i13),
+                i14: s(i.i14),
+                i15: s(i.i15),
+                i16: s(i.i16),
+                i17: s(i.i17),
+                i18: s(i.i18),
+                i19: s(i.i19),
+                i20: s(i.i20),
+                i21: s(i.i21),
+                i22: s(i.i22),
+                i23: s(i.i23),
+                i24: s(i.i24),
+                im3: s(i.im3),
+            },
+            gravity_nm: self.gravity_nm,
+        }
+    }
+
     /// Parses and validates a constant set from TOML text (see `models/constants/paper.toml`).
     ///
     /// A missing, unknown or non-finite constant is an error that names it.
