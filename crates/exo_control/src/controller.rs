@@ -6,13 +6,14 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use exo_model::{ArmDynamics, ArmState, JointVector};
+use exo_model::{ArmDynamics, ArmState, JointVector, N_JOINTS};
 
 use crate::gains::NtsmcGains;
 use crate::law::{clip_to_limits, validate_limits};
 use crate::observer::{DisturbanceObserver, ObserverState};
-use crate::power::{sgn, OddRoot};
+use crate::power::OddRoot;
 use crate::reference::ReferenceSample;
+use crate::variant::{LawVariant, SwitchingTerm};
 use crate::ControlError;
 
 /// The roots behind every power of eqs (19) and (21), and the constant ratios.
@@ -46,6 +47,7 @@ pub struct FixedTimeController<A> {
     roots: Roots,
     torque_limits: Option<JointVector>,
     finite_time_surface: bool,
+    variant: LawVariant,
 }
 
 /// Observer state and the last step's outputs.
@@ -73,6 +75,15 @@ pub struct ControllerData {
     /// u − M⁻¹(C x2 + G) − ẍ_d: the rate of e2 the nominal model predicts without disturbance
     /// (rad/s²). Passive observers advance with it.
     pub e2_rate_model: JointVector,
+    /// Super-twisting state ν (rad/s²); stays 0 for the other switching forms.
+    pub twisting: JointVector,
+    /// Torque of the reaching term, M (n1/m1) φ(·)/· (a s^(m2/n2) + b s^(m3/n3))^(n1/m1), with the
+    /// sign it enters τ (N·m): a diagnostic of where peaks come from.
+    pub tau_reach: JointVector,
+    /// Torque of the switching term (−M k1 sgn s or its variant) (N·m).
+    pub tau_switching: JointVector,
+    /// Torque of the disturbance compensation, −M v_o (N·m).
+    pub tau_observer: JointVector,
     /// Number of completed steps.
     pub steps: u64,
     /// Whether the outputs belong to the current sample (set by `evaluate`, cleared by `advance`).
@@ -168,6 +179,7 @@ impl<A: ArmDynamics> FixedTimeController<A> {
             roots,
             torque_limits: None,
             finite_time_surface: false,
+            variant: LawVariant::default(),
         })
     }
 
@@ -178,6 +190,17 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         self.gains.b = 0.0;
         self.finite_time_surface = true;
         self
+    }
+
+    /// A practical form of the law ([`LawVariant`]: boundary layer, super-twisting, smoothed φ).
+    pub fn with_variant(mut self, variant: LawVariant) -> Self {
+        self.variant = variant;
+        self
+    }
+
+    /// The law's variant (the paper's by default).
+    pub fn variant(&self) -> &LawVariant {
+        &self.variant
     }
 
     /// Whether this is the finite-time form (b = 0) of [`Self::with_finite_time_surface`].
@@ -220,18 +243,23 @@ impl<A: ArmDynamics> FixedTimeController<A> {
     /// The sliding variable s (eq 19) and the feedback part of eq (21), i.e. u without
     /// M⁻¹(C x2 + G) + ẍ_d − v_o:
     /// −(n1/m1)(a (m2/n2) e1^(m2/n2−1) + b (m3/n3) e1^(m3/n3−1)) e2^(2−m1/n1)
-    /// −(n1/m1) φ(e2^(m1/n1−1)) e2^(1−m1/n1) (a s^(m2/n2) + b s^(m3/n3))^(n1/m1) − k1 sgn s.
+    /// −(n1/m1) φ(e2^(m1/n1−1)) e2^(1−m1/n1) (a s^(m2/n2) + b s^(m3/n3))^(n1/m1) − k1 sgn s
+    /// (with the variant's φ and switching term; a super-twisting state ν = 0).
     pub fn sliding_law(&self, e1: &JointVector, e2: &JointVector) -> (JointVector, JointVector) {
         let mut s = JointVector::zeros();
         let mut feedback = JointVector::zeros();
         for i in 0..e1.len() {
-            (s[i], feedback[i]) = self.joint_law(e1[i], e2[i]);
+            let (si, cancel, reach) = self.joint_law(e1[i], e2[i]);
+            s[i] = si;
+            feedback[i] =
+                -cancel - reach + self.variant.switching.acceleration(si, self.gains.k1, 0.0);
         }
         (s, feedback)
     }
 
+    /// s and the magnitudes of the cancelling and reaching terms of eq (21) for one joint.
     #[inline]
-    fn joint_law(&self, e1: f64, e2: f64) -> (f64, f64) {
+    fn joint_law(&self, e1: f64, e2: f64) -> (f64, f64, f64) {
         let (g, r) = (&self.gains, &self.roots);
         let pow = OddRoot::power;
         let root_e2 = r.n1.root(e2);
@@ -252,8 +280,11 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         let root3_s = if g.n3 == g.n2 { root2_s } else { r.n3.root(s) };
         let bracket = g.a * pow(s, root2_s, g.m2) + g.b * pow(s, root3_s, g.m3);
         let outer = pow(bracket, r.m1.root(bracket), g.n1);
-        let reach = r.n1_over_m1 * phi_over_argument(pow(e2, root_e2, g.m1 - g.n1), g.eta) * outer;
-        (s, -cancel - reach - g.k1 * sgn(s))
+        let phi = self
+            .variant
+            .phi
+            .over_argument(pow(e2, root_e2, g.m1 - g.n1), g.eta);
+        (s, cancel, r.n1_over_m1 * phi * outer)
     }
 
     /// Computes e1, e2, s, s_o, v_o, u and τ at the current sample from the measured state and the
@@ -272,7 +303,21 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         let e1 = measured.q - reference.q;
         let e2 = measured.qd - reference.qd;
         let (s_o, v_o) = self.observer.output(&data.observer, &e2);
-        let (s, feedback) = self.sliding_law(&e1, &e2);
+        let mut s = JointVector::zeros();
+        let mut reach = JointVector::zeros();
+        let mut switching = JointVector::zeros();
+        let mut feedback = JointVector::zeros();
+        for i in 0..N_JOINTS {
+            let (si, cancel, reach_i) = self.joint_law(e1[i], e2[i]);
+            let switch_i = self
+                .variant
+                .switching
+                .acceleration(si, self.gains.k1, data.twisting[i]);
+            s[i] = si;
+            reach[i] = -reach_i;
+            switching[i] = switch_i;
+            feedback[i] = -cancel - reach_i + switch_i;
+        }
         let u = drift + reference.qdd - v_o + feedback;
         let tau_commanded = terms.mass * u;
         check_finite("tau", &tau_commanded)?;
@@ -291,6 +336,9 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         data.tau = tau;
         data.tau_commanded = tau_commanded;
         data.e2_rate_model = u_applied - drift - reference.qdd;
+        data.tau_reach = terms.mass * reach;
+        data.tau_switching = terms.mass * switching;
+        data.tau_observer = -(terms.mass * v_o);
         data.evaluated = true;
         Ok(tau)
     }
@@ -311,6 +359,11 @@ impl<A: ArmDynamics> FixedTimeController<A> {
             &data.e2_rate_model,
             dt_s,
         );
+        if let SwitchingTerm::SuperTwisting { .. } = self.variant.switching {
+            for i in 0..N_JOINTS {
+                data.twisting[i] += self.variant.switching.state_rate(data.s[i]) * dt_s;
+            }
+        }
         data.evaluated = false;
         data.steps += 1;
         Ok(())

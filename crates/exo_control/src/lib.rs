@@ -19,6 +19,8 @@
 //!   (observer state and outputs), stepped by [`JointController::step`] without allocation;
 //! - [`JointController`], the interface every compared law implements, and [`ControlLaw`]: the
 //!   NTSMC (also in its finite-time form) or a [`BaselineController`] (PD + gravity, computed torque);
+//! - [`LawVariant`] ([`VariantConfig`]): practical forms of the law (boundary layer, super-twisting,
+//!   smoothed φ) for a sampled, torque-limited actuator;
 //! - [`DisturbanceObserver`]: the FTDO, the finite-time observer of section 4.2, or none;
 //! - [`NtsmcGains`], [`FtdoGains`], [`FtoGains`] with the paper's admissibility conditions;
 //! - [`FixedTimeBounds`]: T_o, T_r, T_s and T (eqs 18, 43, 44, 47, 48);
@@ -31,6 +33,7 @@ mod law;
 mod observer;
 mod power;
 mod reference;
+mod variant;
 
 pub use bounds::FixedTimeBounds;
 pub use controller::{phi_over_argument, ControllerData, FixedTimeController};
@@ -39,6 +42,7 @@ pub use law::{BaselineController, BaselineGains, BaselineKind, ControlLaw, Joint
 pub use observer::{DisturbanceObserver, ObserverConfig, ObserverKind, ObserverState};
 pub use power::{sgn, OddRoot, OddRootPower};
 pub use reference::{ReferenceSample, SinusoidReference};
+pub use variant::{LawVariant, PhiForm, PhiKind, SwitchingKind, SwitchingTerm, VariantConfig};
 
 /// Everything that can go wrong in this crate.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -41,6 +41,20 @@ pub struct Sample {
     pub s: JointVector,
     /// Observer sliding variable s_o.
     pub s_o: JointVector,
+    /// The parts of τ from the reaching term, the switching term and the disturbance compensation
+    /// (N·m; zero for laws without them): where peaks and chattering come from.
+    pub tau_terms: TorqueTerms,
+}
+
+/// Three parts of the NTSMC torque, each M(q) times its acceleration term (N·m).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TorqueTerms {
+    /// −M (n1/m1) φ(·)/· (a s^(m2/n2) + b s^(m3/n3))^(n1/m1).
+    pub reach: JointVector,
+    /// −M k1 sgn s, or its variant.
+    pub switching: JointVector,
+    /// −M v_o.
+    pub observer: JointVector,
 }
 
 /// An observer that estimates d from the loop's signals (e2, u, the nominal model) without acting
@@ -217,6 +231,11 @@ where
                 d,
                 s: data.s,
                 s_o: data.s_o,
+                tau_terms: TorqueTerms {
+                    reach: data.tau_reach,
+                    switching: data.tau_switching,
+                    observer: data.tau_observer,
+                },
             },
             passive,
         );

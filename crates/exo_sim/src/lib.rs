@@ -28,7 +28,7 @@ mod sensor;
 
 pub use closed_loop::{
     run_closed_loop, run_closed_loop_until, run_closed_loop_with, LoopSettings, PassiveObserver,
-    PassiveTrace, Recording, Sample,
+    PassiveTrace, Recording, Sample, TorqueTerms,
 };
 pub use load::{InteractionTorque, PlantLoad, SinusoidDisturbance};
 pub use metrics::{

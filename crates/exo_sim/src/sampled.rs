@@ -113,6 +113,7 @@ where
             d: plant.acceleration(&out.tau)? - nominal_qdd,
             s: out.s,
             s_o: out.s_o,
+            tau_terms: Default::default(),
         });
         if k < steps {
             plant.step(&out.tau, dt)?;

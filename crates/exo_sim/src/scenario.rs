@@ -6,7 +6,7 @@
 use exo_control::{
     BaselineController, BaselineGains, BaselineKind, ControlLaw, ControllerData, FixedTimeBounds,
     FixedTimeController, FtdoGains, FtoGains, NtsmcGains, ObserverConfig, ObserverKind,
-    ObserverState, SinusoidReference,
+    ObserverState, SinusoidReference, VariantConfig,
 };
 use exo_model::{ArmState, ClosedFormArm, JointVector, ModelVariant, PaperConstants, N_JOINTS};
 use serde::Deserialize;
@@ -177,6 +177,9 @@ pub struct Scenario {
     pub law: LawConfig,
     /// NTSMC gains.
     pub controller: NtsmcGains,
+    /// Practical form of the NTSMC law (default: the paper's).
+    #[serde(default)]
+    pub variant: VariantConfig,
     /// Optional actuator limits.
     #[serde(default)]
     pub actuator: Option<ActuatorConfig>,
@@ -438,9 +441,11 @@ impl Scenario {
             .actuator
             .as_ref()
             .map(|a| JointVector::from(a.torque_limits_nm));
+        let variant = self.variant.build().map_err(config)?;
         let ntsmc = |finite_time: bool| -> Result<ControlLaw<ClosedFormArm>, SimError> {
-            let mut c =
-                FixedTimeController::new(nominal, self.controller, observer).map_err(config)?;
+            let mut c = FixedTimeController::new(nominal, self.controller, observer)
+                .map_err(config)?
+                .with_variant(variant);
             if finite_time {
                 c = c.with_finite_time_surface();
             }

@@ -1,0 +1,232 @@
+//! Practical forms of the NTSMC law for a sampled, torque-limited actuator (`[variant]` in a
+//! scenario). Each keeps the structure of eq (21) and replaces one non-smooth factor:
+//!
+//! ```text
+//!   switching term  paper           −k1 sgn(s)
+//!                   boundary layer  −k1 sat(s / Φ)                   (continuous; linear for |s| < Φ)
+//!                   super-twisting  −k_a |s|^½ sgn(s) + ν,  ν̇ = −k_b sgn(s)   (continuous control)
+//!   φ(x)/x          paper           φ(x)/x of eq (20): up to ≈ 1.2/η near x ≈ η, x = e2^(m1/n1 − 1)
+//!                   smoothed        x / (x² + ε²): ≈ 1/x for x ≫ ε, at most 1/(2ε), C^∞
+//! ```
+//!
+//! The paper's law is the default. Torque limits (with the observer fed the applied torque) are
+//! set separately ([`crate::FixedTimeController::with_torque_limits`]).
+
+use serde::Deserialize;
+
+use crate::ControlError;
+
+/// Which switching term (`variant.switching`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SwitchingKind {
+    /// −k1 sgn(s), as printed.
+    #[default]
+    Sign,
+    /// −k1 sat(s/Φ).
+    BoundaryLayer,
+    /// −k_a |s|^½ sgn(s) + ν, ν̇ = −k_b sgn(s), in place of −k1 sgn(s).
+    SuperTwisting,
+}
+
+/// Which φ(x)/x factor (`variant.phi`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PhiKind {
+    /// φ(x)/x of eq (20).
+    #[default]
+    Paper,
+    /// x / (x² + ε²).
+    Smoothed,
+}
+
+/// The `[variant]` table.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VariantConfig {
+    /// The switching term.
+    #[serde(default)]
+    pub switching: SwitchingKind,
+    /// Φ of the boundary layer (units of s), > 0.
+    pub boundary_layer_width: Option<f64>,
+    /// k_a of the super-twisting term (rad/s² per unit √s), > 0.
+    pub super_twisting_k_sqrt: Option<f64>,
+    /// k_b of the super-twisting integral (rad/s³), > 0.
+    pub super_twisting_k_int: Option<f64>,
+    /// The φ factor.
+    #[serde(default)]
+    pub phi: PhiKind,
+    /// ε of the smoothed φ, > 0.
+    pub phi_epsilon: Option<f64>,
+}
+
+/// The switching term, validated.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum SwitchingTerm {
+    /// −k1 sgn(s).
+    #[default]
+    Sign,
+    /// −k1 sat(s/Φ).
+    BoundaryLayer {
+        /// Φ.
+        width: f64,
+    },
+    /// −k_a |s|^½ sgn(s) + ν, ν̇ = −k_b sgn(s).
+    SuperTwisting {
+        /// k_a.
+        k_sqrt: f64,
+        /// k_b.
+        k_int: f64,
+    },
+}
+
+/// The φ factor, validated.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum PhiForm {
+    /// φ(x)/x of eq (20).
+    #[default]
+    Paper,
+    /// x / (x² + ε²).
+    Smoothed {
+        /// ε.
+        epsilon: f64,
+    },
+}
+
+/// A variant of the law: the paper's by default.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LawVariant {
+    /// The switching term.
+    pub switching: SwitchingTerm,
+    /// The φ factor.
+    pub phi: PhiForm,
+}
+
+fn required(
+    field: &'static str,
+    value: Option<f64>,
+    because: &'static str,
+) -> Result<f64, ControlError> {
+    let v = value.ok_or(ControlError::InvalidGain {
+        field,
+        rule: because,
+        got: "missing".to_owned(),
+    })?;
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(ControlError::InvalidGain {
+            field,
+            rule: "must be finite and > 0",
+            got: v.to_string(),
+        })
+    }
+}
+
+impl VariantConfig {
+    /// The validated variant; a parameter the chosen form needs must be present and > 0, and one it
+    /// does not use is refused (it would be silently ignored).
+    pub fn build(&self) -> Result<LawVariant, ControlError> {
+        let unused = |field: &'static str, v: Option<f64>, rule: &'static str| match v {
+            Some(x) => Err(ControlError::InvalidGain {
+                field,
+                rule,
+                got: x.to_string(),
+            }),
+            None => Ok(()),
+        };
+        let switching = match self.switching {
+            SwitchingKind::Sign => SwitchingTerm::Sign,
+            SwitchingKind::BoundaryLayer => SwitchingTerm::BoundaryLayer {
+                width: required(
+                    "variant.boundary_layer_width",
+                    self.boundary_layer_width,
+                    "required by switching = \"boundary_layer\"",
+                )?,
+            },
+            SwitchingKind::SuperTwisting => SwitchingTerm::SuperTwisting {
+                k_sqrt: required(
+                    "variant.super_twisting_k_sqrt",
+                    self.super_twisting_k_sqrt,
+                    "required by switching = \"super_twisting\"",
+                )?,
+                k_int: required(
+                    "variant.super_twisting_k_int",
+                    self.super_twisting_k_int,
+                    "required by switching = \"super_twisting\"",
+                )?,
+            },
+        };
+        if self.switching != SwitchingKind::BoundaryLayer {
+            unused(
+                "variant.boundary_layer_width",
+                self.boundary_layer_width,
+                "only used by switching = \"boundary_layer\"",
+            )?;
+        }
+        if self.switching != SwitchingKind::SuperTwisting {
+            let rule = "only used by switching = \"super_twisting\"";
+            unused(
+                "variant.super_twisting_k_sqrt",
+                self.super_twisting_k_sqrt,
+                rule,
+            )?;
+            unused(
+                "variant.super_twisting_k_int",
+                self.super_twisting_k_int,
+                rule,
+            )?;
+        }
+        let phi = match self.phi {
+            PhiKind::Paper => {
+                unused(
+                    "variant.phi_epsilon",
+                    self.phi_epsilon,
+                    "only used by phi = \"smoothed\"",
+                )?;
+                PhiForm::Paper
+            }
+            PhiKind::Smoothed => PhiForm::Smoothed {
+                epsilon: required(
+                    "variant.phi_epsilon",
+                    self.phi_epsilon,
+                    "required by phi = \"smoothed\"",
+                )?,
+            },
+        };
+        Ok(LawVariant { switching, phi })
+    }
+}
+
+impl PhiForm {
+    /// The factor φ(x)/x (x ≥ 0) with the paper's η.
+    #[inline]
+    pub fn over_argument(&self, x: f64, eta: f64) -> f64 {
+        match *self {
+            Self::Paper => crate::controller::phi_over_argument(x, eta),
+            Self::Smoothed { epsilon } => x / (x * x + epsilon * epsilon),
+        }
+    }
+}
+
+impl SwitchingTerm {
+    /// The term's acceleration for sliding variable `s`, switching gain `k1` and super-twisting
+    /// state `nu` (rad/s²).
+    #[inline]
+    pub fn acceleration(&self, s: f64, k1: f64, nu: f64) -> f64 {
+        match *self {
+            Self::Sign => -k1 * crate::sgn(s),
+            Self::BoundaryLayer { width } => -k1 * (s / width).clamp(-1.0, 1.0),
+            Self::SuperTwisting { k_sqrt, .. } => -k_sqrt * s.abs().sqrt() * crate::sgn(s) + nu,
+        }
+    }
+
+    /// ν̇ of the super-twisting state (0 for the other forms).
+    #[inline]
+    pub fn state_rate(&self, s: f64) -> f64 {
+        match *self {
+            Self::SuperTwisting { k_int, .. } => -k_int * crate::sgn(s),
+            _ => 0.0,
+        }
+    }
+}
