@@ -295,6 +295,42 @@ fn reproduce(files: &[PathBuf], out: &Path, options: ReproduceOptions) -> Result
         }
         _ => None,
     };
+    let actuator_scenarios: Vec<&load::LoadedScenario> = plants::ACTUATOR_SCENARIOS
+        .iter()
+        .filter_map(|id| {
+            outcomes
+                .iter()
+                .find(|o| o.loaded.scenario.id == *id)
+                .map(|o| &o.loaded)
+        })
+        .collect();
+    let actuator_runs = if options.skip_plants || actuator_scenarios.is_empty() {
+        None
+    } else {
+        let runs =
+            plants::actuator_modes(&actuator_scenarios, &options.rigid_arm, &out.join("plants"))?;
+        for run in &runs {
+            let what = run.metrics.as_ref().map_or_else(
+                || run.failure.clone().unwrap_or_default(),
+                |r| {
+                    format!(
+                        "settles (1e-3 rad) at {}, peak τ applied {:.1} N·m, max |q − q_torque| {:.2e} rad",
+                        r.tracking_settle_s
+                            .last()
+                            .and_then(|(_, t)| *t)
+                            .map_or_else(|| "never".to_owned(), |t| format!("{t:.3} s")),
+                        r.peak_abs_tau_applied_nm,
+                        r.max_abs_q_diff_from_torque_rad
+                    )
+                },
+            );
+            println!(
+                "scenario {:<18} on the Rapier arm, {:<18} {what}",
+                run.scenario, run.actuator
+            );
+        }
+        Some(runs)
+    };
     let mut convergence = Vec::new();
     if !skip_convergence {
         for o in &outcomes {
@@ -346,6 +382,10 @@ fn reproduce(files: &[PathBuf], out: &Path, options: ReproduceOptions) -> Result
         md.push_str(&plants::markdown(runs, o.loaded.scenario.duration_s));
         md.push_str("\nFigure and data: `plants/tracking.png`, `plants/plants.json`.\n");
     }
+    if let Some(runs) = &actuator_runs {
+        md.push_str(&plants::actuator_markdown(runs));
+        md.push_str("\nData: `plants/actuators.json`.\n");
+    }
     write_text(&out.join("summary.md"), &md)?;
     write_json(
         &out.join("summary.json"),
@@ -355,6 +395,7 @@ fn reproduce(files: &[PathBuf], out: &Path, options: ReproduceOptions) -> Result
             "convergence": convergence,
             "fmu_in_the_loop": fmu_comparison,
             "plants": plant_runs,
+            "rapier_actuators": actuator_runs,
         }),
     )?;
     println!("summary -> {}", out.join("summary.md").display());

@@ -2,6 +2,9 @@
 //! (RK4), and the same arm as a Rapier multibody. The controller keeps the paper model, so on the
 //! rigid arms the model mismatch joins τ_d and τ_h in the lumped disturbance the FTDO must absorb.
 //! Each plant is run with the native controller and, when the FMU is given, with the controller FMU.
+//!
+//! [`actuator_modes`] runs 4.1 and 4.1-torque-limited on the Rapier arm once per actuator (torque,
+//! motor, servo on the reference) and tabulates what the joints received (`actuators.md`).
 
 use std::path::Path;
 use std::time::Instant;
@@ -11,7 +14,10 @@ use cosim_master::FmuController;
 use exo_model::{forward_dynamics, ArmDynamics, ClosedFormArm, JointVector, N_JOINTS};
 use exo_rapier::{RapierArm, RapierSettings};
 use exo_rigid::{ArmDescription, RigidBodyModel};
-use exo_sim::{run_sampled_loop, AnalyticPlant, Plant, Recording, RunMetrics, Sample};
+use exo_sim::{
+    run_sampled_loop, AnalyticPlant, Plant, RapierActuatorKind, RapierConfig, Recording,
+    RunMetrics, Sample, ServoSetpointKind, SimError,
+};
 use serde::Serialize;
 
 use crate::load::LoadedScenario;
@@ -309,6 +315,15 @@ fn figure(path: &Path, runs: &[PlantRun], recordings: &[Recording]) -> Result<()
     )
 }
 
+/// "t₁ / t₂" of the settling times per band, "never" where a joint never settles.
+fn settle_cell(tracking_settle_s: &[(f64, Option<f64>)]) -> String {
+    tracking_settle_s
+        .iter()
+        .map(|(_, t)| t.map_or_else(|| "never".to_owned(), |t| format!("{t:.3}")))
+        .collect::<Vec<_>>()
+        .join(" / ")
+}
+
 /// The table for the summary.
 pub fn markdown(runs: &[PlantRun], duration_s: f64) -> String {
     let mut md = String::from(
@@ -323,12 +338,7 @@ pub fn markdown(runs: &[PlantRun], duration_s: f64) -> String {
          |---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in runs {
-        let settle = r
-            .tracking_settle_s
-            .iter()
-            .map(|(_, t)| t.map_or_else(|| "never".to_owned(), |t| format!("{t:.3}")))
-            .collect::<Vec<_>>()
-            .join(" / ");
+        let settle = settle_cell(&r.tracking_settle_s);
         let fmu = r.fmu.as_ref().map_or_else(
             || "not run".to_owned(),
             |f| {
@@ -355,6 +365,287 @@ pub fn markdown(runs: &[PlantRun], duration_s: f64) -> String {
             r.rms_observer_error_sampled,
             duration_s / r.loop_wall_time_s,
             fmu
+        ));
+    }
+    md
+}
+
+/// The scenarios [`actuator_modes`] runs, by id.
+pub const ACTUATOR_SCENARIOS: [&str; 2] = ["4.1", "4.1-torque-limited"];
+
+/// One scenario on the Rapier arm with one actuator.
+#[derive(Debug, Clone, Serialize)]
+pub struct ActuatorRun {
+    /// Scenario id.
+    pub scenario: String,
+    /// `torque`, `motor`, `servo (reference)` or `servo (controller)`.
+    pub actuator: String,
+    /// What the run measured; `None` when it failed.
+    pub metrics: Option<ActuatorMetrics>,
+    /// Why the run stopped (divergence, ...), with the time.
+    pub failure: Option<String>,
+}
+
+/// The measured part of an [`ActuatorRun`].
+#[derive(Debug, Clone, Serialize)]
+pub struct ActuatorMetrics {
+    /// Worst joint's settling time into each tracking band (s); `None` if a joint never settles.
+    pub tracking_settle_s: Vec<(f64, Option<f64>)>,
+    /// max over joints of the RMS of e1 over the second half (rad).
+    pub rms_e1_second_half_rad: f64,
+    /// max |τ| the controller commanded (N·m).
+    pub peak_abs_tau_commanded_nm: f64,
+    /// max |τ| the joints received (N·m), from [`RapierArm::applied_torque_estimate_nm`].
+    pub peak_abs_tau_applied_nm: f64,
+    /// max over steps and joints of |τ_applied| / limit, when the scenario has limits.
+    pub max_applied_over_limit: Option<f64>,
+    /// Σ_i TV(τ_applied,i) per second over the second half (N·m/s).
+    pub chattering_applied_nm_per_s: f64,
+    /// max over samples and joints of |q − q_torque| against the torque path of the same scenario.
+    pub max_abs_q_diff_from_torque_rad: f64,
+    /// Wall time of the loop (s).
+    pub loop_wall_time_s: f64,
+}
+
+/// The Rapier arm that records the torque its joints received at every step.
+struct Recorded {
+    arm: RapierArm,
+    applied_nm: Vec<JointVector>,
+}
+
+impl Plant for Recorded {
+    fn time_s(&self) -> f64 {
+        self.arm.time_s()
+    }
+
+    fn state(&self) -> exo_model::ArmState {
+        self.arm.state()
+    }
+
+    fn step(&mut self, tau: &JointVector, dt_s: f64) -> Result<(), SimError> {
+        self.arm.step(tau, dt_s)?;
+        let applied = self
+            .arm
+            .applied_torque_estimate_nm()
+            .unwrap_or(JointVector::repeat(f64::NAN));
+        self.applied_nm.push(applied);
+        Ok(())
+    }
+
+    fn acceleration(&mut self, tau: &JointVector) -> Result<JointVector, SimError> {
+        self.arm.acceleration(tau)
+    }
+}
+
+/// The modes of the table: actuator and, for the servo, its setpoint. The servo on the
+/// controller's setpoints is left out: with the scenario's 50 rad/s servo it cannot realise the
+/// controller's torque (its k_d·T is about 1 % of M) and 4.1 diverges at 5.3 s; it is a scenario
+/// option (`setpoint = "controller"`), tested in `exo_rapier/tests/actuators.rs`.
+const MODES: [(&str, RapierActuatorKind, ServoSetpointKind); 3] = [
+    (
+        "torque",
+        RapierActuatorKind::Torque,
+        ServoSetpointKind::Reference,
+    ),
+    (
+        "motor",
+        RapierActuatorKind::Motor,
+        ServoSetpointKind::Reference,
+    ),
+    (
+        "servo (reference)",
+        RapierActuatorKind::Servo,
+        ServoSetpointKind::Reference,
+    ),
+];
+
+/// Runs each of `scenarios` on the Rapier arm of `arm_file` in every mode of [`MODES`] and writes
+/// `actuators.md` and `actuators.json` into `out`. A scenario without a `[rapier]` table uses the
+/// first one given (4.1 borrows 4.1-torque-limited's iterations and servo gains); servo modes are
+/// skipped when no `[rapier.servo]` table is found.
+pub fn actuator_modes(
+    scenarios: &[&LoadedScenario],
+    arm_file: &Path,
+    out: &Path,
+) -> Result<Vec<ActuatorRun>> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let desc = ArmDescription::load(arm_file)
+        .with_context(|| format!("rigid arm {}", arm_file.display()))?;
+    let shared = scenarios
+        .iter()
+        .find_map(|l| l.scenario.rapier.clone())
+        .unwrap_or_default();
+    let mut runs = Vec::new();
+    for loaded in scenarios {
+        let base = loaded.scenario.rapier.clone().unwrap_or(shared.clone());
+        let mut torque_q: Vec<JointVector> = Vec::new();
+        for (name, kind, setpoint) in MODES {
+            let servo = base.servo.clone().map(|mut s| {
+                s.setpoint = setpoint;
+                s
+            });
+            if kind == RapierActuatorKind::Servo && servo.is_none() {
+                continue;
+            }
+            let mut sc = loaded.scenario.clone();
+            sc.rapier = Some(RapierConfig {
+                actuator: kind,
+                servo,
+                ..base.clone()
+            });
+            let context = || format!("scenario {} on the Rapier arm, actuator {name}", sc.id);
+            let steps = (sc.duration_s / sc.simulation.control_period_s).round() as usize;
+            let plant = Recorded {
+                arm: RapierArm::for_scenario(&desc, &sc).with_context(context)?,
+                applied_nm: Vec::with_capacity(steps + 1),
+            };
+            let mut setup = sc
+                .build_with_plant(&loaded.nominal_constants, plant)
+                .with_context(context)?;
+            let started = Instant::now();
+            let (metrics, failure) = match setup.run() {
+                // The servo on the controller's setpoints can diverge: that is a result, not an
+                // error of the command (the torque path must not fail).
+                Err(e) if kind != RapierActuatorKind::Torque => (None, Some(e.to_string())),
+                Err(e) => return Err(e).with_context(context),
+                Ok(recording) => {
+                    let loop_wall_time_s = started.elapsed().as_secs_f64();
+                    let q: Vec<JointVector> = recording.samples.iter().map(|s| s.q).collect();
+                    if kind == RapierActuatorKind::Torque {
+                        torque_q.clone_from(&q);
+                    }
+                    let m = actuator_metrics(
+                        loaded,
+                        &recording.samples,
+                        &setup.plant.applied_nm,
+                        &q,
+                        &torque_q,
+                        loop_wall_time_s,
+                    );
+                    (Some(m), None)
+                }
+            };
+            runs.push(ActuatorRun {
+                scenario: sc.id.clone(),
+                actuator: name.to_owned(),
+                metrics,
+                failure,
+            });
+        }
+    }
+    std::fs::write(out.join("actuators.md"), actuator_markdown(&runs))
+        .with_context(|| format!("writing {}", out.join("actuators.md").display()))?;
+    let json = serde_json::to_string_pretty(&runs).context("serialising actuators.json")?;
+    std::fs::write(out.join("actuators.json"), json)
+        .with_context(|| format!("writing {}", out.join("actuators.json").display()))?;
+    Ok(runs)
+}
+
+fn actuator_metrics(
+    loaded: &LoadedScenario,
+    samples: &[Sample],
+    applied_nm: &[JointVector],
+    q: &[JointVector],
+    torque_q: &[JointVector],
+    loop_wall_time_s: f64,
+) -> ActuatorMetrics {
+    let sc = &loaded.scenario;
+    let metrics = RunMetrics::compute(
+        samples,
+        &sc.metrics.tracking_tolerances_rad,
+        sc.metrics.observer_tolerance,
+    );
+    // The same samples with the torque the joints received over each period (the last sample
+    // starts no period: it keeps the last applied torque).
+    let applied_samples: Vec<Sample> = samples
+        .iter()
+        .enumerate()
+        .map(|(k, s)| Sample {
+            tau: applied_nm
+                .get(k)
+                .or(applied_nm.last())
+                .copied()
+                .unwrap_or(s.tau),
+            ..*s
+        })
+        .collect();
+    let applied = RunMetrics::compute(
+        &applied_samples,
+        &sc.metrics.tracking_tolerances_rad,
+        sc.metrics.observer_tolerance,
+    );
+    let late = second_half(samples);
+    ActuatorMetrics {
+        tracking_settle_s: metrics
+            .tracking
+            .iter()
+            .map(|t| (t.tolerance, t.worst_s()))
+            .collect(),
+        rms_e1_second_half_rad: (0..N_JOINTS)
+            .map(|i| rms(late.iter().map(|s| s.e1[i])))
+            .fold(0.0, f64::max),
+        peak_abs_tau_commanded_nm: metrics.peak_abs_tau_nm.iter().copied().fold(0.0, f64::max),
+        peak_abs_tau_applied_nm: applied.peak_abs_tau_nm.iter().copied().fold(0.0, f64::max),
+        max_applied_over_limit: sc.actuator.as_ref().map(|a| {
+            applied_nm
+                .iter()
+                .map(|t| {
+                    (0..N_JOINTS)
+                        .map(|i| t[i].abs() / a.torque_limits_nm[i])
+                        .fold(0.0, f64::max)
+                })
+                .fold(0.0, f64::max)
+        }),
+        chattering_applied_nm_per_s: applied.chattering_nm_per_s.iter().sum(),
+        max_abs_q_diff_from_torque_rad: q
+            .iter()
+            .zip(torque_q)
+            .map(|(a, b)| (a - b).amax())
+            .fold(0.0, f64::max),
+        loop_wall_time_s,
+    }
+}
+
+/// The per-mode table for the summary.
+pub fn actuator_markdown(runs: &[ActuatorRun]) -> String {
+    let mut md = String::from(
+        "\n## Rapier arm: torque, motor and servo actuators\n\nThe Rapier arm (paper arm file, `[rapier]` \
+         settings of `4.1-torque-limited.toml`) driven three ways: `torque` applies τ as equal and \
+         opposite body torques (exact); `motor` has each joint's Rapier motor deliver τ (force-based \
+         velocity motor at an unreachable target, max_force = min(|τ|, limit)); the servo is each \
+         joint's Rapier position/velocity motor (k_p, k_d of `[rapier.servo]`, max_force = the limit) \
+         tracking the reference x_d(t_{k+1}), a baseline: the controller still runs, but its torque \
+         (the commanded column) is not applied. Applied τ is what the \
+         joints received, inferred from the motion (Rapier 0.36 does not report motor impulses); \
+         peak and chattering (Σ_i TV(τ_i)/s over the second half) are of the applied τ. \
+         Δq is max |q − q_torque| over the run.\n\n\
+         | scenario | actuator | settle 1e-2 / 1e-3 rad (s) | RMS e1 (rad) | peak τ commanded (N·m) | peak τ applied (N·m) | max |τ|/limit | chattering (N·m/s) | Δq vs torque (rad) | wall time (s) |\n\
+         |---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for run in runs {
+        let Some(r) = &run.metrics else {
+            md.push_str(&format!(
+                "| {} | {} | {} | | | | | | | |\n",
+                run.scenario,
+                run.actuator,
+                run.failure.as_deref().unwrap_or("failed")
+            ));
+            continue;
+        };
+        let settle = settle_cell(&r.tracking_settle_s);
+        md.push_str(&format!(
+            "| {} | {} | {} | {:.2e} | {:.3e} | {:.3e} | {} | {:.3e} | {:.2e} | {:.2} |\n",
+            run.scenario,
+            run.actuator,
+            settle,
+            r.rms_e1_second_half_rad,
+            r.peak_abs_tau_commanded_nm,
+            r.peak_abs_tau_applied_nm,
+            r.max_applied_over_limit
+                .map_or_else(|| "no limit".to_owned(), |x| format!("{x:.4}")),
+            r.chattering_applied_nm_per_s,
+            r.max_abs_q_diff_from_torque_rad,
+            r.loop_wall_time_s
         ));
     }
     md

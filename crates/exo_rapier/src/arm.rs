@@ -2,15 +2,16 @@
 
 use exo_model::{forward_dynamics, ArmState, JointMatrix, JointVector, N_JOINTS};
 use exo_rigid::{ArmDescription, JointKind, RigidBodyModel};
-use exo_sim::{Plant, PlantLoad, SimError};
+use exo_sim::{Plant, PlantLoad, Scenario, SimError};
 use nalgebra::{Isometry3, Vector3};
 use rapier3d_f64::math::{Pose, Rotation, Vector};
 use rapier3d_f64::prelude::{
-    GenericJointBuilder, JointAxesMask, MassProperties, Multibody, MultibodyJointHandle,
-    PhysicsWorld, RigidBodyBuilder, RigidBodyHandle,
+    GenericJointBuilder, JointAxesMask, JointAxis, MassProperties, MotorModel, Multibody,
+    MultibodyJointHandle, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle,
 };
 use serde::Deserialize;
 
+use crate::actuator::{scenario_actuator, Actuator, ServoSetpoint, UNREACHABLE_MOTOR_VELOCITY};
 use crate::RapierError;
 
 /// Index of the revolute coordinate (free `ANG_X`) in `MultibodyJoint::coords`.
@@ -70,8 +71,28 @@ pub struct RapierArm {
     model: RigidBodyModel<N_JOINTS>,
     load: PlantLoad,
     settings: RapierSettings,
+    actuator: Actuator,
     state: ArmState,
     time_s: f64,
+    /// The last step's start state, held load and size, for [`RapierArm::applied_torque_estimate_nm`].
+    last_step: Option<StepRecord>,
+}
+
+/// One joint motor's setting for a step (Rapier's `JointMotor` fields, force-based).
+struct JointMotorCommand {
+    target_pos: f64,
+    target_vel: f64,
+    stiffness: f64,
+    damping: f64,
+    max_force: f64,
+}
+
+/// What one step started from.
+#[derive(Debug, Clone, Copy)]
+struct StepRecord {
+    before: ArmState,
+    load_nm: JointVector,
+    dt_s: f64,
 }
 
 impl std::fmt::Debug for RapierArm {
@@ -79,6 +100,7 @@ impl std::fmt::Debug for RapierArm {
         f.debug_struct("RapierArm")
             .field("joints", &self.joint_names)
             .field("settings", &self.settings)
+            .field("actuator", &self.actuator.name())
             .field("time_s", &self.time_s)
             .field("state", &self.state)
             .finish_non_exhaustive()
@@ -254,11 +276,87 @@ impl RapierArm {
             model,
             load,
             settings,
+            actuator: Actuator::Torque,
             state: initial,
             time_s: 0.0,
+            last_step: None,
         };
         arm.set_state(&initial)?;
         Ok(arm)
+    }
+
+    /// The arm `scenario` describes on `desc`: its `[rapier]` settings and actuator
+    /// ([`scenario_actuator`]), its load τ_d + τ_h and its initial state.
+    pub fn for_scenario(desc: &ArmDescription, scenario: &Scenario) -> Result<Self, RapierError> {
+        let (settings, actuator) = scenario_actuator(scenario)?;
+        Self::new(
+            desc,
+            settings,
+            scenario.plant_load(),
+            scenario.initial_arm_state(),
+        )?
+        .with_actuator(actuator)
+    }
+
+    /// The same arm driven through `actuator` ([`Actuator::Torque`] unless this is called).
+    pub fn with_actuator(mut self, actuator: Actuator) -> Result<Self, RapierError> {
+        actuator.validate()?;
+        self.actuator = actuator;
+        let links = self.links;
+        let mb = multibody_of(&mut self.world.multibody_joints, self.chain)?;
+        for l in &links {
+            let link = mb.link_mut(l.link_id).ok_or_else(missing_multibody)?;
+            let data = &mut link.joint.data;
+            // Configured on every step; off until then (and for good on the torque path).
+            data.motor_axes = JointAxesMask::empty();
+            data.set_motor_model(motor_axis(l.kind), MotorModel::ForceBased);
+        }
+        Ok(self)
+    }
+
+    /// How τ is applied.
+    pub fn actuator(&self) -> &Actuator {
+        &self.actuator
+    }
+
+    /// The generalized force the joints received over the last step (N·m), on average, inferred
+    /// from the motion: M(q̄) (q̇⁺ − q̇)/dt + C(q̄, q̄̇) q̄̇ + G(q̄) + τ_load, with the closed-form
+    /// model at the step's midpoint state q̄, q̄̇ and the load held over the step. `None` before
+    /// the first step.
+    ///
+    /// Rapier 0.36 does not write multibody motor impulses back (`unit_multibody_joint.rs`:
+    /// "TODO: we don't support impulse writeback for internal constraints yet"; the motor's
+    /// `impulse` stays 0), so this is how a motor's or servo's torque is read. It is exact up to
+    /// Rapier's O(h) discretisation: on the torque path, where τ is known, it is within 1.2e-2 N·m
+    /// of τ over 2 s of a PD saturating at the PUMA limits, h = 0.25 ms (`tests/actuators.rs`).
+    pub fn applied_torque_estimate_nm(&self) -> Option<JointVector> {
+        let r = self.last_step?;
+        let q = 0.5 * (r.before.q + self.state.q);
+        let qd = 0.5 * (r.before.qd + self.state.qd);
+        let qdd = (self.state.qd - r.before.qd) / r.dt_s;
+        Some(
+            self.model.mass_matrix(&q) * qdd
+                + self.model.coriolis_matrix(&q, &qd) * qd
+                + self.model.gravity(&q)
+                + r.load_nm,
+        )
+    }
+
+    /// Rapier's own `JointMotor::impulse` per joint after the last step (N·m·s). Rapier 0.36 never
+    /// writes it for a multibody joint, so it reads 0 even while a motor works; kept so that a test
+    /// notices when a Rapier release starts writing it back.
+    pub fn motor_impulses(&self) -> Result<JointVector, RapierError> {
+        let (mb, _) = self
+            .world
+            .multibody_joints
+            .get(self.chain)
+            .ok_or_else(missing_multibody)?;
+        let mut out = JointVector::zeros();
+        for (i, l) in self.links.iter().enumerate() {
+            let link = mb.link(l.link_id).ok_or_else(missing_multibody)?;
+            out[i] = link.joint.data.motors[motor_axis(l.kind) as usize].impulse;
+        }
+        Ok(out)
     }
 
     /// Moves the arm to `state` (time unchanged).
@@ -286,6 +384,7 @@ impl RapierArm {
         mb.forward_kinematics(bodies, false);
         mb.update_rigid_bodies(bodies, true);
         self.state = self.read_state()?;
+        self.last_step = None;
         Ok(())
     }
 
@@ -362,10 +461,52 @@ impl RapierArm {
                 });
             }
         }
-        let net = tau - load;
-
         self.world.integration_parameters.dt = dt_s;
-        self.apply_joint_forces(&net)?;
+        match self.actuator {
+            Actuator::Torque => self.apply_joint_forces(&(tau - load))?,
+            // The load is not the motor's: it stays a body torque, outside the motor's limit.
+            Actuator::Motor { torque_limits_nm } => {
+                self.apply_joint_forces(&-load)?;
+                // Damping 0 and stiffness 0: a rigid velocity row, so the impulse always hits its
+                // bound ±max_force·h in the direction of τ.
+                self.set_motors(|i| JointMotorCommand {
+                    target_pos: 0.0,
+                    target_vel: UNREACHABLE_MOTOR_VELOCITY.copysign(tau[i]),
+                    stiffness: 0.0,
+                    damping: 0.0,
+                    max_force: tau[i]
+                        .abs()
+                        .min(torque_limits_nm.map_or(f64::INFINITY, |m| m[i])),
+                })?;
+            }
+            Actuator::Servo(servo) => {
+                self.apply_joint_forces(&-load)?;
+                let (q_sp, qd_sp) = match servo.setpoint {
+                    ServoSetpoint::Reference(reference) => {
+                        let r = reference.sample(self.time_s + dt_s);
+                        (r.q, r.qd)
+                    }
+                    ServoSetpoint::Controller => {
+                        let (q, qd) = (&self.state.q, &self.state.qd);
+                        let qdd = forward_dynamics(&self.model, q, qd, tau).map_err(|reason| {
+                            RapierError::Setpoint {
+                                time_s: self.time_s,
+                                reason,
+                            }
+                        })?;
+                        (q + dt_s * qd + 0.5 * dt_s * dt_s * qdd, qd + dt_s * qdd)
+                    }
+                };
+                self.set_motors(|i| JointMotorCommand {
+                    target_pos: q_sp[i],
+                    target_vel: qd_sp[i],
+                    stiffness: servo.stiffness_nm_per_rad[i],
+                    damping: servo.damping_nm_s_per_rad[i],
+                    max_force: servo.torque_limits_nm.map_or(f64::INFINITY, |m| m[i]),
+                })?;
+            }
+        }
+        let before = self.state;
         self.world.step();
         let end_s = self.time_s + dt_s;
         let state = self.read_state()?;
@@ -382,6 +523,30 @@ impl RapierArm {
         }
         self.state = state;
         self.time_s = end_s;
+        self.last_step = Some(StepRecord {
+            before,
+            load_nm: load,
+            dt_s,
+        });
+        Ok(())
+    }
+
+    /// Sets every joint's (force-based) motor to `command(joint index)` and turns it on.
+    fn set_motors(
+        &mut self,
+        command: impl Fn(usize) -> JointMotorCommand,
+    ) -> Result<(), RapierError> {
+        let links = self.links;
+        let mb = multibody_of(&mut self.world.multibody_joints, self.chain)?;
+        for (i, l) in links.iter().enumerate() {
+            let c = command(i);
+            let axis = motor_axis(l.kind);
+            let link = mb.link_mut(l.link_id).ok_or_else(missing_multibody)?;
+            link.joint
+                .data
+                .set_motor(axis, c.target_pos, c.target_vel, c.stiffness, c.damping)
+                .set_motor_max_force(axis, c.max_force);
+        }
         Ok(())
     }
 
@@ -445,6 +610,14 @@ impl RapierArm {
             state.qd[i] = qd_dof[l.dof];
         }
         Ok(state)
+    }
+}
+
+/// The joint axis a motor drives: the one free axis of the joint.
+fn motor_axis(kind: JointKind) -> JointAxis {
+    match kind {
+        JointKind::Revolute => JointAxis::AngX,
+        JointKind::Prismatic => JointAxis::LinX,
     }
 }
 

@@ -61,6 +61,15 @@ pub enum RapierError {
         /// The offending value (N·m).
         value: f64,
     },
+    /// The servo setpoint of `setpoint = "controller"` could not be computed (M(q) not positive
+    /// definite); nothing was stepped.
+    #[error("at t = {time_s:.6} s: servo setpoint from the commanded torque: {reason}")]
+    Setpoint {
+        /// When (s).
+        time_s: f64,
+        /// Why.
+        reason: exo_model::ModelError,
+    },
     /// Rapier's state became NaN or infinite during a step.
     #[error(
         "state became non-finite at t = {time_s:.6} s: {quantity}[{joint}] (`{name}`) = {value}"
@@ -99,7 +108,8 @@ impl From<RapierError> for SimError {
                 limit: f64::INFINITY,
             },
             RapierError::NonFiniteTorque { time_s, .. }
-            | RapierError::InvalidStep { time_s, .. } => SimError::PlantEngine {
+            | RapierError::InvalidStep { time_s, .. }
+            | RapierError::Setpoint { time_s, .. } => SimError::PlantEngine {
                 time_s,
                 message: e.to_string(),
             },

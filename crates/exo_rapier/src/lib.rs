@@ -44,8 +44,12 @@
 //!   on the step path allocates nothing itself.
 //! - Joint limits are not enforced, as in the analytic plant.
 
+mod actuator;
 mod arm;
 mod error;
 
+pub use actuator::{
+    scenario_actuator, Actuator, ServoSetpoint, ServoSettings, UNREACHABLE_MOTOR_VELOCITY,
+};
 pub use arm::{RapierArm, RapierSettings};
 pub use error::RapierError;

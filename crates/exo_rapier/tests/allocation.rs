@@ -7,7 +7,8 @@
 //! `acceleration` / `state` must not allocate at all.
 //!
 //! Measured: 5 + 4·iterations allocations per step (9 / 13 / 21; 800 / 1360 / 2480 B) while
-//! Rapier's energy guard is off (h·max|q̇| < 1e-3), 18 (iters 1) / 31 (iters 2) when it is on.
+//! Rapier's energy guard is off (h·max|q̇| < 1e-3), 18 (iters 1) / 31 (iters 2) when it is on; the
+//! same counts with the joint motors (`motor`, `servo`) as with body torques.
 
 #![allow(clippy::unwrap_used)]
 
@@ -15,6 +16,7 @@ mod common;
 
 use common::{arm, load, ARM_FILES};
 use exo_model::{ArmState, JointVector};
+use exo_rapier::{Actuator, ServoSetpoint, ServoSettings};
 use exo_sim::Plant;
 
 #[test]
@@ -28,8 +30,23 @@ fn allocations_per_step_are_bounded_and_freed() {
             q,
             qd: JointVector::new(1.0, -0.8, 0.6, -0.4, 0.2) * qd_max,
         };
-        for iterations in [1, 2, 4] {
-            let mut plant = arm(&desc, iterations, initial);
+        let servo = Actuator::Servo(ServoSettings {
+            stiffness_nm_per_rad: JointVector::repeat(100.0),
+            damping_nm_s_per_rad: JointVector::repeat(10.0),
+            torque_limits_nm: Some(JointVector::repeat(50.0)),
+            setpoint: ServoSetpoint::Controller,
+        });
+        let motor = Actuator::Motor {
+            torque_limits_nm: Some(JointVector::repeat(20.0)),
+        };
+        for (iterations, actuator) in [1, 2, 4]
+            .into_iter()
+            .flat_map(|i| [(i, Actuator::Torque), (i, motor), (i, servo)])
+        {
+            let name = actuator.name();
+            let mut plant = arm(&desc, iterations, initial)
+                .with_actuator(actuator)
+                .unwrap();
             for _ in 0..10 {
                 plant.step(&tau, 1e-3).unwrap(); // warm up Rapier's workspaces
             }
@@ -38,21 +55,25 @@ fn allocations_per_step_are_bounded_and_freed() {
                 .collect();
             let first = per_step[0];
             println!(
-                "{speed}, iters {iterations}: {} allocations, {} bytes per step (max held {})",
+                "{speed}, {name}, iters {iterations}: {} allocations, {} bytes per step (max held {})",
                 first.count_total, first.bytes_total, first.count_max
             );
             for info in &per_step {
                 // Bounded per substep, and everything allocated is freed within the step.
                 assert!(
                     info.count_total <= 10 + 15 * iterations as u64 && info.count_current == 0,
-                    "{speed}, iters {iterations}: {info:?}"
+                    "{speed}, {name}, iters {iterations}: {info:?}"
                 );
             }
             let queries = allocation_counter::measure(|| {
                 std::hint::black_box(plant.acceleration(&tau).unwrap());
                 std::hint::black_box(plant.state());
+                std::hint::black_box(plant.applied_torque_estimate_nm());
             });
-            assert_eq!(queries.count_total, 0, "acceleration/state allocated");
+            assert_eq!(
+                queries.count_total, 0,
+                "acceleration/state/applied torque allocated"
+            );
         }
     }
 }

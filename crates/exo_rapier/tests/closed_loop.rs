@@ -9,69 +9,13 @@
 
 mod common;
 
-use common::{arm, bare, load, ARM_FILES};
-use exo_control::SinusoidReference;
-use exo_model::{ArmState, JointVector};
+use common::{arm, bare, load, max_diff, run_pd, Pd, ARM_FILES, PD_DT_S as DT_S};
+use exo_model::ArmState;
 use exo_rigid::{ArmDescription, RigidBodyModel};
-use exo_sim::{AnalyticPlant, Plant, PlantLoad};
+use exo_sim::{AnalyticPlant, PlantLoad};
 
-const DT_S: f64 = 1e-3;
-const STEPS: usize = 5000;
 /// RK4 substeps of the truth (h = 0.2 ms); checked against twice as many.
 const TRUTH_SUBSTEPS: u32 = 5;
-
-struct Pd {
-    model: RigidBodyModel<5>,
-    kp: JointVector,
-    kd: JointVector,
-    reference: SinusoidReference,
-}
-
-impl Pd {
-    /// Kp = 100·M_ii, Kd = 20·M_ii with M = M(0): ω_n ≈ 10 rad/s and ζ ≈ 1 on every joint, so the
-    /// low-inertia wrist is as well damped as the shoulder (and stable at 1 kHz).
-    fn new(desc: &ArmDescription) -> Self {
-        let model = RigidBodyModel::<5>::new(desc).unwrap();
-        let m = model.mass_matrix(&JointVector::zeros());
-        Self {
-            model,
-            kp: JointVector::from_fn(|i, _| 100.0 * m[(i, i)]),
-            kd: JointVector::from_fn(|i, _| 20.0 * m[(i, i)]),
-            // q_ref,i = 0.5 sin(t + iπ/5): the paper's reference at half its amplitude.
-            reference: SinusoidReference {
-                amplitude_rad: 0.5,
-                ..SinusoidReference::paper()
-            },
-        }
-    }
-
-    /// τ = G(q) + Kp (q_ref − q) + Kd (q̇_ref − q̇).
-    fn torque(&self, t_s: f64, s: &ArmState) -> JointVector {
-        let r = self.reference.sample(t_s);
-        self.model.gravity(&s.q)
-            + self.kp.component_mul(&(r.q - s.q))
-            + self.kd.component_mul(&(r.qd - s.qd))
-    }
-}
-
-/// q at every sample t_k = k·dt, k = 0..=STEPS.
-fn run(plant: &mut impl Plant, pd: &Pd) -> Vec<JointVector> {
-    let mut out = Vec::with_capacity(STEPS + 1);
-    out.push(plant.state().q);
-    for _ in 0..STEPS {
-        let tau = pd.torque(plant.time_s(), &plant.state());
-        plant.step(&tau, DT_S).unwrap();
-        out.push(plant.state().q);
-    }
-    out
-}
-
-fn max_diff(a: &[JointVector], b: &[JointVector]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).amax())
-        .fold(0.0, f64::max)
-}
 
 #[test]
 fn closed_loop_error_is_first_order_in_substep() {
@@ -93,12 +37,14 @@ fn closed_loop_error_is_first_order_in_substep() {
         ] {
             let analytic =
                 |substeps| AnalyticPlant::new(model, PlantLoad::none(), substeps, initial);
-            let truth = run(&mut analytic(TRUTH_SUBSTEPS), &pd);
-            let truth_error = max_diff(&truth, &run(&mut analytic(2 * TRUTH_SUBSTEPS), &pd));
+            let truth = run_pd(&mut analytic(TRUTH_SUBSTEPS), &pd);
+            let truth_error = max_diff(&truth, &run_pd(&mut analytic(2 * TRUTH_SUBSTEPS), &pd));
 
             let errors: Vec<f64> = [1, 2, 4]
                 .iter()
-                .map(|&iterations| max_diff(&run(&mut arm(desc, iterations, initial), &pd), &truth))
+                .map(|&iterations| {
+                    max_diff(&run_pd(&mut arm(desc, iterations, initial), &pd), &truth)
+                })
                 .collect();
             let ratios = [errors[0] / errors[1], errors[1] / errors[2]];
             println!(

@@ -7,7 +7,7 @@ mod common;
 
 use common::{arm, load, ARM_FILES};
 use exo_model::{ArmState, JointVector};
-use exo_rapier::{RapierArm, RapierError, RapierSettings};
+use exo_rapier::{Actuator, RapierArm, RapierError, RapierSettings, ServoSetpoint, ServoSettings};
 use exo_sim::{Plant, PlantLoad, SimError};
 
 fn settings(num_solver_iterations: usize) -> RapierSettings {
@@ -151,4 +151,133 @@ fn overflowing_state_is_an_error_not_a_panic() {
     println!("{e}");
     // The plant keeps reporting the last finite state and time.
     assert_eq!((plant.state(), plant.time_s()), (ArmState::default(), 0.0));
+}
+
+/// Scenario 4.1 with `extra` appended (a `[rapier]` table), parsed and validated.
+fn scenario_with(extra: &str) -> Result<exo_sim::Scenario, SimError> {
+    let text = std::fs::read_to_string(common::repo(
+        "models/scenarios/4.1-fixed-time-tracking.toml",
+    ))
+    .unwrap();
+    exo_sim::Scenario::from_toml_str(&format!("{text}\n{extra}"))
+}
+
+const SERVO: &str = "[rapier.servo]\nstiffness_nm_per_rad = [400.0, 400.0, 400.0, 40.0, 40.0]\n\
+                     damping_nm_s_per_rad = [40.0, 40.0, 40.0, 4.0, 4.0]\nsetpoint = \"reference\"\n";
+
+#[test]
+fn bad_rapier_tables_are_rejected_naming_the_key() {
+    let cases = [
+        (
+            "[rapier]\nsolver_iterations = 0\n".to_owned(),
+            "rapier.solver_iterations",
+        ),
+        (
+            "[rapier]\nactuator = \"servo\"\n".to_owned(),
+            "rapier.servo",
+        ),
+        (
+            format!(
+                "[rapier]\nactuator = \"servo\"\n{}",
+                SERVO.replace("400.0, 400.0, 400.0, 40.0", "400.0, -1.0, 400.0, 40.0")
+            ),
+            "rapier.servo.stiffness_nm_per_rad[1]",
+        ),
+        (
+            format!(
+                "[rapier]\n{}",
+                SERVO.replace(
+                    "[40.0, 40.0, 40.0, 4.0, 4.0]",
+                    "[40.0, 40.0, 40.0, 4.0, nan]"
+                )
+            ),
+            "rapier.servo.damping_nm_s_per_rad[4]",
+        ),
+        (
+            format!(
+                "[rapier]\n{}",
+                SERVO
+                    .replace(
+                        "400.0, 400.0, 400.0, 40.0, 40.0",
+                        "400.0, 400.0, 0.0, 40.0, 40.0"
+                    )
+                    .replace("40.0, 40.0, 40.0, 4.0, 4.0", "40.0, 40.0, 0.0, 4.0, 4.0")
+            ),
+            "rapier.servo[2]",
+        ),
+    ];
+    for (extra, key) in cases {
+        let e = scenario_with(&extra).unwrap_err();
+        assert!(
+            matches!(&e, SimError::InvalidScenario { key: k, .. } if k == key),
+            "{extra}: {e:?}"
+        );
+        println!("{e}");
+    }
+    for (extra, word) in [
+        ("[rapier]\nactuator = \"hydraulic\"\n", "hydraulic"),
+        ("[rapier]\nsubsteps = 4\n", "substeps"),
+        (
+            "[rapier]\nactuator = \"servo\"\n[rapier.servo]\nsetpoint = \"reference\"\n",
+            "stiffness_nm_per_rad",
+        ),
+    ] {
+        let e = scenario_with(extra).unwrap_err();
+        assert!(
+            matches!(&e, SimError::Parse { message } if message.contains(word)),
+            "{extra}: {e:?}"
+        );
+    }
+    // The defaults: the torque path, 4 substeps.
+    let sc = scenario_with("[rapier]\n").unwrap();
+    assert_eq!(
+        exo_rapier::scenario_actuator(&sc).unwrap(),
+        (settings(4), exo_rapier::Actuator::Torque)
+    );
+    let sc = scenario_with(&format!(
+        "[rapier]\nactuator = \"servo\"\nsolver_iterations = 2\n{SERVO}"
+    ))
+    .unwrap();
+    let (s, a) = exo_rapier::scenario_actuator(&sc).unwrap();
+    assert_eq!((s, a.name()), (settings(2), "servo"));
+}
+
+#[test]
+fn bad_actuators_are_rejected_naming_the_field_and_joint() {
+    let desc = load(ARM_FILES[0]);
+    let mut limits = JointVector::repeat(10.0);
+    limits[3] = 0.0;
+    let servo = |k: f64, c: f64| {
+        Actuator::Servo(ServoSettings {
+            stiffness_nm_per_rad: JointVector::repeat(k),
+            damping_nm_s_per_rad: JointVector::repeat(c),
+            torque_limits_nm: None,
+            setpoint: ServoSetpoint::Controller,
+        })
+    };
+    for (actuator, field, joint) in [
+        (
+            Actuator::Motor {
+                torque_limits_nm: Some(limits),
+            },
+            "motor.torque_limits_nm",
+            "joint 4",
+        ),
+        (
+            servo(f64::INFINITY, 1.0),
+            "servo.stiffness_nm_per_rad",
+            "joint 1",
+        ),
+        (servo(1.0, -1.0), "servo.damping_nm_s_per_rad", "joint 1"),
+        (servo(0.0, 0.0), "servo", "joint 1"),
+    ] {
+        let e = arm(&desc, 1, ArmState::default())
+            .with_actuator(actuator)
+            .unwrap_err();
+        assert!(
+            matches!(&e, RapierError::InvalidSetting { field: f, rule } if *f == field && rule.contains(joint)),
+            "{e:?}"
+        );
+        println!("{e}");
+    }
 }

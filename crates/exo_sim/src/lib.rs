@@ -36,7 +36,8 @@ pub use plant::{AnalyticPlant, Plant};
 pub use sampled::{run_sampled_loop, ControllerOutput, NativeController, SampledController};
 pub use scenario::{
     merge_toml, ActuatorConfig, ClosedLoopSetup, InitialState, MetricsConfig, ModelConfig,
-    PassiveObserverConfig, Scenario, SimulationConfig,
+    PassiveObserverConfig, RapierActuatorKind, RapierConfig, RapierServoConfig, Scenario,
+    ServoSetpointKind, SimulationConfig,
 };
 
 /// Everything that can go wrong in a simulation.

@@ -5,10 +5,11 @@
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
+use exo_control::SinusoidReference;
 use exo_model::{ArmState, JointVector};
 use exo_rapier::{RapierArm, RapierSettings};
-use exo_rigid::ArmDescription;
-use exo_sim::PlantLoad;
+use exo_rigid::{ArmDescription, RigidBodyModel};
+use exo_sim::{Plant, PlantLoad};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -88,4 +89,64 @@ pub fn relative_max<const R: usize, const C: usize>(
     b: &nalgebra::SMatrix<f64, R, C>,
 ) -> f64 {
     (a - b).amax() / b.amax()
+}
+
+/// Control period of the PD loops (s).
+pub const PD_DT_S: f64 = 1e-3;
+/// Length of a PD run in control periods (5 s).
+pub const PD_STEPS: usize = 5000;
+
+/// PD + gravity compensation tracking a 0.5 rad sine: the plant-in-the-loop case of rapier.md.
+pub struct Pd {
+    pub model: RigidBodyModel<5>,
+    pub kp: JointVector,
+    pub kd: JointVector,
+    pub reference: SinusoidReference,
+}
+
+impl Pd {
+    /// Kp = 100·M_ii, Kd = 20·M_ii with M = M(0): ω_n ≈ 10 rad/s and ζ ≈ 1 on every joint, so the
+    /// low-inertia wrist is as well damped as the shoulder (and stable at 1 kHz).
+    pub fn new(desc: &ArmDescription) -> Self {
+        let model = RigidBodyModel::<5>::new(desc).unwrap();
+        let m = model.mass_matrix(&JointVector::zeros());
+        Self {
+            model,
+            kp: JointVector::from_fn(|i, _| 100.0 * m[(i, i)]),
+            kd: JointVector::from_fn(|i, _| 20.0 * m[(i, i)]),
+            // q_ref,i = 0.5 sin(t + iπ/5): the paper's reference at half its amplitude.
+            reference: SinusoidReference {
+                amplitude_rad: 0.5,
+                ..SinusoidReference::paper()
+            },
+        }
+    }
+
+    /// τ = G(q) + Kp (q_ref − q) + Kd (q̇_ref − q̇).
+    pub fn torque(&self, t_s: f64, s: &ArmState) -> JointVector {
+        let r = self.reference.sample(t_s);
+        self.model.gravity(&s.q)
+            + self.kp.component_mul(&(r.q - s.q))
+            + self.kd.component_mul(&(r.qd - s.qd))
+    }
+}
+
+/// q at every sample t_k = k·dt, k = 0..=PD_STEPS, under the PD held over each period.
+pub fn run_pd(plant: &mut impl Plant, pd: &Pd) -> Vec<JointVector> {
+    let mut out = Vec::with_capacity(PD_STEPS + 1);
+    out.push(plant.state().q);
+    for _ in 0..PD_STEPS {
+        let tau = pd.torque(plant.time_s(), &plant.state());
+        plant.step(&tau, PD_DT_S).unwrap();
+        out.push(plant.state().q);
+    }
+    out
+}
+
+/// max over samples and joints of |a − b|.
+pub fn max_diff(a: &[JointVector], b: &[JointVector]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).amax())
+        .fold(0.0, f64::max)
 }
