@@ -618,8 +618,9 @@ pub fn actuator_markdown(runs: &[ActuatorRun]) -> String {
          (the commanded column) is not applied. Applied τ is what the \
          joints received, inferred from the motion (Rapier 0.36 does not report motor impulses); \
          peak and chattering (Σ_i TV(τ_i)/s over the second half) are of the applied τ. \
-         Δq is max |q − q_torque| over the run.\n\n\
-         | scenario | actuator | settle 1e-2 / 1e-3 rad (s) | RMS e1 (rad) | peak τ commanded (N·m) | peak τ applied (N·m) | max |τ|/limit | chattering (N·m/s) | Δq vs torque (rad) | wall time (s) |\n\
+         The estimate is good to about 0.02 N·m (torque path, `exo_rapier/tests/actuators.rs`), so a \
+         max |τ|/limit of 1.0001 is within it. Δq is max |q − q_torque| over the run.\n\n\
+         | scenario | actuator | settle 1e-2 / 1e-3 rad (s) | RMS e1 (rad) | peak τ commanded (N·m) | peak τ applied (N·m) | max \\|τ\\|/limit | chattering (N·m/s) | Δq vs torque (rad) | wall time (s) |\n\
          |---|---|---|---|---|---|---|---|---|---|\n",
     );
     for run in runs {

@@ -115,6 +115,25 @@ fn reproduce_writes_csv_figures_and_a_summary_of_every_claim() {
         assert!((0.01..0.3).contains(&share), "{p}");
     }
     assert!(md.contains("Scenario 4.1 on three plants"));
+
+    // 4.1 and 4.1-torque-limited on the Rapier arm with each actuator.
+    let actuators = summary["rapier_actuators"]
+        .as_array()
+        .expect("actuator section");
+    assert_eq!(actuators.len(), 6, "2 scenarios × torque, motor, servo");
+    for a in actuators {
+        let m = &a["metrics"];
+        assert!(m.is_object(), "{a}");
+        if a["actuator"] == "motor" {
+            let dq = m["max_abs_q_diff_from_torque_rad"].as_f64().unwrap();
+            assert!(dq > 0.0 && dq < 1e-4, "motor vs torque path: {a}");
+        }
+        if a["scenario"] == "4.1-torque-limited" {
+            let over = m["max_applied_over_limit"].as_f64().unwrap();
+            assert!(over <= 1.001, "a joint got more than its limit: {a}");
+        }
+    }
+    assert!(md.contains("Rapier arm: torque, motor and servo actuators"));
     assert!(std::fs::read(out.path().join("plants/tracking.png"))
         .unwrap()
         .starts_with(b"\x89PNG"));

@@ -72,6 +72,10 @@ pub struct RapierArm {
     load: PlantLoad,
     settings: RapierSettings,
     actuator: Actuator,
+    /// Per-joint [lower, upper] enforced by Rapier, if any.
+    joint_limits: Option<[[f64; 2]; N_JOINTS]>,
+    /// Steps that ended with the joint at or beyond a limit (see [`RapierArm::limit_steps`]).
+    limit_steps: [usize; N_JOINTS],
     state: ArmState,
     time_s: f64,
     /// The last step's start state, held load and size, for [`RapierArm::applied_torque_estimate_nm`].
@@ -277,6 +281,8 @@ impl RapierArm {
             load,
             settings,
             actuator: Actuator::Torque,
+            joint_limits: None,
+            limit_steps: [0; N_JOINTS],
             state: initial,
             time_s: 0.0,
             last_step: None,
@@ -289,13 +295,66 @@ impl RapierArm {
     /// ([`scenario_actuator`]), its load τ_d + τ_h and its initial state.
     pub fn for_scenario(desc: &ArmDescription, scenario: &Scenario) -> Result<Self, RapierError> {
         let (settings, actuator) = scenario_actuator(scenario)?;
-        Self::new(
+        let arm = Self::new(
             desc,
             settings,
             scenario.plant_load(),
             scenario.initial_arm_state(),
         )?
-        .with_actuator(actuator)
+        .with_actuator(actuator)?;
+        match scenario.rapier.as_ref().and_then(|r| r.joint_limits_rad) {
+            Some(limits) => arm.with_joint_limits(limits),
+            None => Ok(arm),
+        }
+    }
+
+    /// The same arm with Rapier's joint limits on: per joint [lower, upper] (rad, or m for a
+    /// prismatic joint), finite, lower < upper, the current state inside.
+    ///
+    /// Rapier enforces a limit with a one-sided PGS row that acts once the joint has passed it
+    /// (soft, ERP/CFM from `joint_defaults`), in every mode. In `motor` and `servo` it also clamps
+    /// the motor's target velocity to [(lower − q)/h, (upper − q)/h] on every substep: the
+    /// saturated motor then brakes to reach the limit within one substep instead of pushing
+    /// through, so near a limit it delivers less than |τ| ([`RapierArm::limit_steps`] counts
+    /// those steps, [`RapierArm::applied_torque_estimate_nm`] shows the torque).
+    pub fn with_joint_limits(mut self, limits: [[f64; 2]; N_JOINTS]) -> Result<Self, RapierError> {
+        for (i, [lower, upper]) in limits.iter().copied().enumerate() {
+            let name = &self.joint_names[i];
+            if !(lower.is_finite() && upper.is_finite() && lower < upper) {
+                return Err(RapierError::InvalidSetting {
+                    field: "joint_limits_rad",
+                    rule: format!(
+                        "joint {} (`{name}`): needs finite lower < upper, found [{lower}, {upper}]",
+                        i + 1
+                    ),
+                });
+            }
+            let q = self.state.q[i];
+            if !(lower..=upper).contains(&q) {
+                return Err(RapierError::InvalidSetting {
+                    field: "joint_limits_rad",
+                    rule: format!(
+                        "joint {} (`{name}`): the state q = {q} is outside [{lower}, {upper}]",
+                        i + 1
+                    ),
+                });
+            }
+        }
+        let links = self.links;
+        let mb = multibody_of(&mut self.world.multibody_joints, self.chain)?;
+        for (l, bounds) in links.iter().zip(limits) {
+            let link = mb.link_mut(l.link_id).ok_or_else(missing_multibody)?;
+            link.joint.data.set_limits(motor_axis(l.kind), bounds);
+        }
+        self.joint_limits = Some(limits);
+        Ok(self)
+    }
+
+    /// Per joint, how many steps ended with the joint at a limit: beyond it, or within one
+    /// substep's travel h·|q̇| (+1e-9) of it. Those are the steps in which Rapier's limit row or
+    /// its motor target-velocity clamp acted. All zero without joint limits.
+    pub fn limit_steps(&self) -> [usize; N_JOINTS] {
+        self.limit_steps
     }
 
     /// The same arm driven through `actuator` ([`Actuator::Torque`] unless this is called).
@@ -519,6 +578,15 @@ impl RapierArm {
                     name: self.joint_names[i].clone(),
                     value: v[i],
                 });
+            }
+        }
+        if let Some(limits) = &self.joint_limits {
+            let h_s = dt_s / self.settings.num_solver_iterations as f64;
+            for (i, [lower, upper]) in limits.iter().enumerate() {
+                let band = h_s * state.qd[i].abs() + 1e-9;
+                if state.q[i] >= upper - band || state.q[i] <= lower + band {
+                    self.limit_steps[i] += 1;
+                }
             }
         }
         self.state = state;

@@ -6,12 +6,16 @@
 //!   (exo_rigid)          │                 multibody joints, no colliders, damping 0, armature
 //!                        └──► RigidBodyModel<5> (same description; used by `acceleration`)
 //!
-//!   step(τ, dt):  τ_net = τ − (τ_d + τ_h)(t_k, q_k, q̇_k)    evaluated once: zero-order hold
-//!                 ±τ_net,i·axis_i as body torques on child / parent link, world.step(), read q, q̇
+//!   step(τ, dt):  τ_load = (τ_d + τ_h)(t_k, q_k, q̇_k)       evaluated once: zero-order hold
+//!                 torque: ±(τ − τ_load)_i·axis_i as body torques on child / parent link
+//!                 motor:  −τ_load as body torques; joint motor i delivers τ_i (≤ its limit)
+//!                 servo:  −τ_load as body torques; joint motor i tracks (q_sp, q̇_sp)
+//!                 world.step(), read q, q̇
 //! ```
 //!
 //! Principal items: [`RapierArm`] (the plant), [`RapierSettings`] (substeps; serde, so it can sit
-//! in a scenario file) and [`RapierError`].
+//! in a scenario file), [`Actuator`] (torque, motor or servo; [`scenario_actuator`] maps a
+//! scenario's `[rapier]` table onto it) and [`RapierError`].
 //!
 //! # How torques reach the joints
 //! Rapier has no generalized-force input for a multibody, so each joint torque is applied as an
@@ -20,6 +24,37 @@
 //! base). Rapier maps body wrenches through the link Jacobians, Jᵀf; the pair cancels for every
 //! ancestor joint, so the generalized force is exactly τ on that joint (`shared/design/rapier.md`
 //! method (a)). A prismatic joint gets a force pair acting at one point instead.
+//!
+//! # Actuators
+//! [`Actuator::Torque`] is the path above, exact, and the reference. The other two drive each
+//! joint's Rapier motor (`MotorModel::ForceBased`, so gains and forces are N·m), a PGS row on the
+//! joint's DOF whose impulse Rapier bounds by max_force·h per substep; the load τ_d + τ_h stays a
+//! body torque, outside any motor limit.
+//! - [`Actuator::Motor`] (rapier.md method (b)): a velocity motor with the target
+//!   ±[`UNREACHABLE_MOTOR_VELOCITY`] in the direction of τ, no stiffness or damping and
+//!   max_force = min(|τ|, limit), so the row always ends on its bound and the joint gets exactly
+//!   that. It goes through the plain M where the rest of the dynamics uses Rapier's implicit M, so
+//!   it is less accurate than the torque path: open loop over 1 s, 1.84× the error against RK4
+//!   (both arm files, iters 1 and 4); in the closed loop the two differ by 0.07–2·h rad (h =
+//!   dt / iterations), first order (`tests/actuators.rs`).
+//! - [`Actuator::Servo`]: a position/velocity servo f = k_p (q_sp − q) + k_d (q̇_sp − q̇), capped at
+//!   the limit, on the reference ([`ServoSetpoint::Reference`], a baseline: τ is ignored) or on the
+//!   state τ would reach at the end of the step ([`ServoSetpoint::Controller`]); the latter
+//!   realises τ only when k_d·T ≫ M.
+//!
+//! Rapier 0.36 does not write multibody motor impulses back (checked: `motor_impulses` reads 0);
+//! [`RapierArm::applied_torque_estimate_nm`] infers what the joints received from the motion.
+//!
+//! # Joint limits
+//! Off by default in every mode, as in the analytic plants (4.1's reference leaves the PUMA range
+//! of joints 2 and 3). With [`RapierArm::with_joint_limits`] (or `[rapier] joint_limits_rad`):
+//! - `torque`: Rapier's one-sided limit row stops the joint once it has passed the limit (soft: it
+//!   overshoots by ~1e-8 rad) and pushes it back;
+//! - `motor` and `servo`: the same row, and Rapier clamps the motor's target velocity to
+//!   [(lower − q)/h, (upper − q)/h]: the motor brakes so as to land on the limit within a substep
+//!   and then delivers only what holds the joint there, not |τ|.
+//!
+//! [`RapierArm::limit_steps`] counts the steps that ended at a limit, so the clamp is never silent.
 //!
 //! # Integrator
 //! One [`exo_sim::Plant::step`] of `dt` is `num_solver_iterations` substeps of
@@ -42,7 +77,7 @@
 //! - Rapier allocates on every step: 5 + 4·iterations allocations (LU factorisations, solver
 //!   buffers, its modified-bodies list), more while its energy guard is on. This crate's own code
 //!   on the step path allocates nothing itself.
-//! - Joint limits are not enforced, as in the analytic plant.
+//! - Joint limits are not enforced unless asked for (see above); the analytic plant has none.
 
 mod actuator;
 mod arm;

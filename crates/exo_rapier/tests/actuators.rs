@@ -11,6 +11,8 @@
 
 mod common;
 
+use std::f64::consts::FRAC_PI_4;
+
 use common::{arm, bare, load, max_diff, run_pd, Pd, ARM_FILES, PD_DT_S, PD_STEPS};
 use exo_model::{ArmState, JointVector};
 use exo_rapier::{Actuator, RapierArm, ServoSetpoint, ServoSettings};
@@ -397,6 +399,97 @@ fn a_stiff_servo_on_the_controllers_setpoints_realises_the_controllers_torque() 
         assert!(
             soft > 30.0 * stiff,
             "{name}: the soft servo ({soft:e}) tracks as well"
+        );
+    }
+}
+
+/// The PUMA 560 joint ranges (rad), the URDF's `lower`/`upper` (which rounds π/4 and 5π/4).
+const PUMA_RANGES_RAD: [[f64; 2]; 5] = [
+    [-2.7925, 2.7925],
+    [-5.0 * FRAC_PI_4, FRAC_PI_4],
+    [-FRAC_PI_4, 5.0 * FRAC_PI_4],
+    [-1.9199, 2.9671],
+    [-1.7453, 1.7453],
+];
+
+struct LimitRun {
+    max_q5_rad: f64,
+    limit_steps: [usize; 5],
+    /// Median estimated τ5 over the steps that ended at the limit (N·m); the median, because
+    /// the step that stops the joint takes a large impulse.
+    median_tau5_at_limit_nm: f64,
+}
+
+/// Joints 1-4 held at 0 by the PD, joint 5 driven by a constant 15 N·m (limit 20.1): it reaches
+/// its upper limit 1.7453 rad after about 0.2 s and is pressed against it for the rest of 1 s.
+fn press_joint_5(actuator: Actuator, limits: bool) -> LimitRun {
+    let desc = load(ARM_FILES[0]);
+    let mut pd = Pd::new(&desc);
+    pd.reference.amplitude_rad = 0.0;
+    let mut plant = driven(&desc, 4, ArmState::default(), actuator);
+    if limits {
+        plant = plant.with_joint_limits(PUMA_RANGES_RAD).unwrap();
+    }
+    let mut max_q5_rad = f64::NEG_INFINITY;
+    let mut at_limit_nm = Vec::new();
+    for _ in 0..1000 {
+        let mut tau = pd.torque(plant.time_s(), &plant.state());
+        tau[4] = 15.0;
+        let before = plant.limit_steps()[4];
+        plant.try_step(&tau, PD_DT_S).unwrap();
+        max_q5_rad = max_q5_rad.max(plant.state().q[4]);
+        if plant.limit_steps()[4] > before {
+            at_limit_nm.push(plant.applied_torque_estimate_nm().unwrap()[4]);
+        }
+    }
+    at_limit_nm.sort_by(f64::total_cmp);
+    LimitRun {
+        max_q5_rad,
+        limit_steps: plant.limit_steps(),
+        median_tau5_at_limit_nm: at_limit_nm
+            .get(at_limit_nm.len() / 2)
+            .copied()
+            .unwrap_or(f64::NAN),
+    }
+}
+
+#[test]
+fn joint_limits_stop_the_joint_in_every_mode_and_the_motor_then_delivers_less() {
+    let upper = PUMA_RANGES_RAD[4][1];
+    let motor = Actuator::Motor {
+        torque_limits_nm: Some(JointVector::from(PUMA_LIMITS_NM)),
+    };
+    let free = press_joint_5(motor, false);
+    println!("no limits, motor: max q5 {:.3} rad", free.max_q5_rad);
+    assert!(
+        free.max_q5_rad > upper + 1.0,
+        "nothing stops the joint without limits"
+    );
+    assert_eq!(free.limit_steps, [0; 5]);
+    for (name, actuator) in [("torque", Actuator::Torque), ("motor", motor)] {
+        let run = press_joint_5(actuator, true);
+        println!(
+            "limits on, {name}: max q5 − upper = {:.3e} rad, steps at a limit {:?}, median τ5 \
+             received there {:.3} N·m (commanded 15)",
+            run.max_q5_rad - upper,
+            run.limit_steps,
+            run.median_tau5_at_limit_nm
+        );
+        assert!(run.max_q5_rad <= upper + 1e-2, "{name}: {}", run.max_q5_rad);
+        if name == "motor" {
+            // The clamped target velocity (upper − q)/h lands the joint on the limit exactly.
+            assert!(run.max_q5_rad <= upper + 1e-12, "{}", run.max_q5_rad);
+        } else {
+            // The limit row acts only once the joint is past the limit (and is soft).
+            assert!(run.max_q5_rad > upper, "{}", run.max_q5_rad);
+        }
+        assert!(run.limit_steps[4] > 500, "{name}: {:?}", run.limit_steps);
+        assert_eq!(run.limit_steps[..4], [0; 4], "{name}");
+        // Pressed against the limit the joint stops: it gets only what holds it, not 15 N·m.
+        assert!(
+            run.median_tau5_at_limit_nm.abs() < 1.5,
+            "{name}: {}",
+            run.median_tau5_at_limit_nm
         );
     }
 }

@@ -169,6 +169,12 @@ const SERVO: &str = "[rapier.servo]\nstiffness_nm_per_rad = [400.0, 400.0, 400.0
 fn bad_rapier_tables_are_rejected_naming_the_key() {
     let cases = [
         (
+            "[rapier]\njoint_limits_rad = [[-1.0, 1.0], [-1.0, 1.0], [1.0, -1.0], [-1.0, 1.0], \
+             [-1.0, 1.0]]\n"
+                .to_owned(),
+            "rapier.joint_limits_rad[2]",
+        ),
+        (
             "[rapier]\nsolver_iterations = 0\n".to_owned(),
             "rapier.solver_iterations",
         ),
@@ -240,6 +246,26 @@ fn bad_rapier_tables_are_rejected_naming_the_key() {
     .unwrap();
     let (s, a) = exo_rapier::scenario_actuator(&sc).unwrap();
     assert_eq!((s, a.name()), (settings(2), "servo"));
+}
+
+#[test]
+fn bad_joint_limits_are_rejected_naming_the_joint() {
+    let desc = load(ARM_FILES[0]);
+    let mut limits = [[-1.0, 1.0]; 5];
+    limits[1] = [0.5, f64::NAN];
+    let e = arm(&desc, 1, ArmState::default())
+        .with_joint_limits(limits)
+        .unwrap_err();
+    assert!(e.to_string().contains("joint 2 (`joint2`)"), "{e}");
+    limits[1] = [0.5, 1.0]; // q = 0 is outside
+    let e = arm(&desc, 1, ArmState::default())
+        .with_joint_limits(limits)
+        .unwrap_err();
+    assert!(
+        matches!(&e, RapierError::InvalidSetting { field: "joint_limits_rad", rule } if rule.contains("joint 2") && rule.contains("outside")),
+        "{e:?}"
+    );
+    println!("{e}");
 }
 
 #[test]

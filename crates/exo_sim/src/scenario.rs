@@ -144,6 +144,12 @@ pub struct RapierConfig {
     /// The servo, required when `actuator = "servo"` (ignored otherwise).
     #[serde(default)]
     pub servo: Option<RapierServoConfig>,
+    /// Per-joint [lower, upper] (rad), enforced by Rapier's joint-limit rows in every mode; none by
+    /// default, like the analytic plants. In `motor` and `servo` Rapier also clamps the motor's
+    /// target velocity to [(lower − q)/h, (upper − q)/h], so near a limit the motor delivers less
+    /// than asked.
+    #[serde(default)]
+    pub joint_limits_rad: Option<[[f64; 2]; N_JOINTS]>,
 }
 
 impl Default for RapierConfig {
@@ -152,6 +158,7 @@ impl Default for RapierConfig {
             actuator: RapierActuatorKind::default(),
             solver_iterations: default_solver_iterations(),
             servo: None,
+            joint_limits_rad: None,
         }
     }
 }
@@ -164,6 +171,14 @@ impl RapierConfig {
                 "rapier.solver_iterations",
                 "must be ≥ 1 (it is the number of substeps), found 0",
             ));
+        }
+        for (i, [lower, upper]) in self.joint_limits_rad.iter().flatten().enumerate() {
+            if !(lower.is_finite() && upper.is_finite() && lower < upper) {
+                return Err(invalid(
+                    &format!("rapier.joint_limits_rad[{i}]"),
+                    &format!("must be finite with lower < upper (got [{lower}, {upper}])"),
+                ));
+            }
         }
         match &self.servo {
             None if self.actuator == RapierActuatorKind::Servo => Err(invalid(
