@@ -38,7 +38,8 @@ pub use plant::{AnalyticPlant, Plant};
 pub use sampled::{run_sampled_loop, ControllerOutput, NativeController, SampledController};
 pub use scenario::{
     merge_toml, ActuatorConfig, ClosedLoopSetup, InitialState, LawConfig, LawKind, MetricsConfig,
-    ModelConfig, PassiveObserverConfig, Scenario, SimulationConfig,
+    ModelConfig, PassiveObserverConfig, RapierActuatorKind, RapierConfig, RapierServoConfig,
+    Scenario, ServoSetpointKind, SimulationConfig,
 };
 pub use sensor::{SensorConfig, MAX_DELAY_SAMPLES};
 
