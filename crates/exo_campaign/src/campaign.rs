@@ -110,6 +110,10 @@ pub struct ControllerSpec {
     pub kp: Option<[f64; N_JOINTS]>,
     /// Baseline gains.
     pub kd: Option<[f64; N_JOINTS]>,
+    /// Further scenario keys for this controller only, e.g. `{ variant = { switching =
+    /// "boundary_layer", boundary_layer_width = 0.05 } }`.
+    #[serde(default)]
+    pub overlay: toml::Table,
 }
 
 fn default_observer() -> exo_control::ObserverKind {
@@ -119,7 +123,9 @@ fn default_observer() -> exo_control::ObserverKind {
 impl ControllerSpec {
     /// Whether this is the paper's design (NTSMC + FTDO), the one the fixed-time claim is about.
     pub fn is_paper_design(&self) -> bool {
-        self.law == LawKind::Ntsmc && self.observer == exo_control::ObserverKind::FixedTime
+        self.law == LawKind::Ntsmc
+            && self.observer == exo_control::ObserverKind::FixedTime
+            && !self.overlay.contains_key("variant")
     }
 
     /// The `[law]` and `[observer]` tables that select this controller in a scenario.
@@ -150,6 +156,7 @@ impl ControllerSpec {
         let mut t = toml::Table::new();
         t.insert("law".into(), law_table.into());
         t.insert("observer".into(), observer_table.into());
+        exo_sim::merge_toml(&mut t, self.overlay.clone());
         t
     }
 
@@ -205,6 +212,9 @@ pub struct Campaign {
     pub max_abs_qd_rad_per_s: f64,
     /// The controllers compared (at least one).
     pub controllers: Vec<ControllerSpec>,
+    /// FNV-1a of the file's keys and values, set by [`Campaign::from_toml_str`].
+    #[serde(skip)]
+    fingerprint: String,
 }
 
 /// The random part of one run, shared by every controller (a paired comparison).
@@ -235,10 +245,21 @@ fn random_direction(rng: &mut Pcg64Mcg) -> JointVector {
 impl Campaign {
     /// Parses and validates a campaign file's text.
     pub fn from_toml_str(text: &str) -> Result<Self, CampaignError> {
-        let c: Self = toml::from_str(text).map_err(|e| CampaignError::Parse {
+        let parse = |e: toml::de::Error| CampaignError::Parse {
             message: e.to_string(),
-        })?;
+        };
+        let mut c: Self = toml::from_str(text).map_err(parse)?;
         c.validate()?;
+        // The parsed table, written back: comments and layout do not change the fingerprint,
+        // any key or value does.
+        let table: toml::Table = toml::from_str(text).map_err(parse)?;
+        let canonical = toml::to_string(&table).unwrap_or_else(|_| text.to_owned());
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in canonical.bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+        c.fingerprint = format!("{h:016x}");
         Ok(c)
     }
 
@@ -318,15 +339,9 @@ impl Campaign {
         }
     }
 
-    /// A stable fingerprint of the campaign's settings (FNV-1a of its debug form), written into
-    /// every row so that merging refuses shards of different campaigns.
+    /// A fingerprint of the campaign file's keys and values, written into every row so that
+    /// merging and resuming refuse rows of a different or edited campaign.
     pub fn fingerprint(&self) -> String {
-        let text = format!("{self:?}");
-        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-        for b in text.bytes() {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0100_0000_01b3);
-        }
-        format!("{h:016x}")
+        self.fingerprint.clone()
     }
 }

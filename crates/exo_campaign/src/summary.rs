@@ -59,6 +59,11 @@ pub struct ControllerSummary {
     pub observer: Worst,
     /// Runs whose tracking settled after the bound T (eq 48), or never.
     pub over_bound: Vec<usize>,
+    /// Every run with |e1(0)| below this settled within T (or, without a bound, by the end): the
+    /// largest |e1(0)| of an unbroken run of good results from the smallest error up (rad).
+    pub bounded_up_to_rad: Option<f64>,
+    /// The smallest |e1(0)| of a run that did not settle within T (or at all) (rad).
+    pub first_failure_rad: Option<f64>,
     /// Largest |ḋ| seen (rad/s³), against the L the bound assumes.
     pub max_abs_d_rate: f64,
     /// Runs whose |ḋ| exceeded L, so T_o's assumption did not hold.
@@ -97,8 +102,24 @@ impl CampaignSummary {
             .map(|spec| {
                 let mine: Vec<&JobResult> =
                     rows.iter().filter(|r| r.controller == spec.label).collect();
+                let good = |r: &JobResult| match (r.tracking_settle_s, t_bound) {
+                    (Some(s), Some(t)) => s <= t,
+                    (Some(_), None) => true,
+                    (None, _) => false,
+                };
+                let mut by_error: Vec<&JobResult> = mine.clone();
+                by_error.sort_by(|a, b| a.e1_norm_rad.total_cmp(&b.e1_norm_rad));
+                let first_bad = by_error.iter().position(|r| !good(r));
+                let bounded_up_to_rad = match first_bad {
+                    Some(0) => None,
+                    Some(k) => Some(by_error[k - 1].e1_norm_rad),
+                    None => by_error.last().map(|r| r.e1_norm_rad),
+                };
+                let first_failure_rad = first_bad.map(|k| by_error[k].e1_norm_rad);
                 ControllerSummary {
                     label: spec.label.clone(),
+                    bounded_up_to_rad,
+                    first_failure_rad,
                     paper_design: spec.is_paper_design(),
                     runs: mine.len(),
                     failed: mine.iter().filter(|r| r.error.is_some()).count(),
@@ -175,13 +196,13 @@ impl CampaignSummary {
         }
         let _ = writeln!(
             md,
-            "| controller | runs | failed | step not converged | max tracking settle (s) | not settled | max surface settle (s) | max observer settle (s) | tracking > T | max abs d-rate (rad/s³) | runs with abs d-rate > L |"
+            "| controller | runs | failed | step not converged | max tracking settle (s) | not settled | max surface settle (s) | max observer settle (s) | tracking > T | all good up to abs e1(0) (rad) | first bad abs e1(0) (rad) | max abs d-rate (rad/s³) | runs with abs d-rate > L |"
         );
-        let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
         for c in &self.controllers {
             let _ = writeln!(
                 md,
-                "| {}{} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3e} | {} |",
+                "| {}{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3e} | {} |",
                 c.label,
                 if c.paper_design { " (paper)" } else { "" },
                 c.runs,
@@ -196,6 +217,10 @@ impl CampaignSummary {
                 } else {
                     "—".into()
                 },
+                c.bounded_up_to_rad
+                    .map_or("—".into(), |v| format!("{v:.3e}")),
+                c.first_failure_rad
+                    .map_or("none".into(), |v| format!("{v:.3e}")),
                 c.max_abs_d_rate,
                 c.runs_over_rate_bound,
             );

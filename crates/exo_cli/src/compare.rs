@@ -52,16 +52,35 @@ pub struct Condition {
 pub struct Comparison {
     /// Identifier.
     pub name: String,
+    /// Title of the written README.
+    pub title: String,
+    /// What the comparison shows (Markdown, printed under the title).
+    #[serde(default)]
+    pub description: String,
     /// Base scenario, relative to this file.
     pub base_scenario: String,
     /// Arm file of the rigid and Rapier plants, relative to this file.
     pub rigid_arm: String,
     /// Rapier substeps per control period.
     pub rapier_solver_iterations: usize,
+    /// Band of the observer's settling time, max |d − v_o| (rad/s²).
+    #[serde(default = "default_observer_tolerance")]
+    pub observer_tolerance: f64,
+    /// The joint whose torque the figure shows (1-based).
+    #[serde(default = "default_figure_joint")]
+    pub figure_joint: usize,
     /// The controllers (columns).
     pub controllers: Vec<ControllerSpec>,
     /// The conditions (rows).
     pub conditions: Vec<Condition>,
+}
+
+fn default_observer_tolerance() -> f64 {
+    0.1
+}
+
+fn default_figure_joint() -> usize {
+    2
 }
 
 /// The figures of merit of one (condition, controller) run.
@@ -80,6 +99,21 @@ pub struct Cell {
     pub peak_abs_tau_nm: Option<f64>,
     /// Total variation of τ per second over the second half, summed over joints (N·m/s).
     pub chattering_nm_per_s: Option<f64>,
+    /// When max |τ_i| happened (s).
+    pub peak_tau_time_s: Option<f64>,
+    /// max over joints of the RMS sample-to-sample change |τ_i(k+1) − τ_i(k)| over the second half
+    /// (N·m): the amplitude of the switching.
+    pub switching_amplitude_nm: Option<f64>,
+    /// The chattering index of each part of τ (reach, switching, observer compensation), same
+    /// definition as `chattering_nm_per_s` (N·m/s).
+    pub chattering_by_term_nm_per_s: Option<[f64; 3]>,
+    /// max |τ_i| of each part (reach, switching, observer) over the run (N·m).
+    pub peak_by_term_nm: Option<[f64; 3]>,
+    /// Slowest joint's settling time of |d − v_o| into the comparison's observer band (s), for laws
+    /// with an observer.
+    pub observer_settle_s: Option<f64>,
+    /// max over the run of max_i |τ_i| / limit_i, if the scenario has torque limits.
+    pub max_torque_over_limit: Option<f64>,
     /// Wall time (s).
     pub wall_time_s: f64,
     /// Why the run failed.
@@ -108,6 +142,18 @@ fn load(path: &Path) -> Result<Prepared> {
     let arm = ArmDescription::load(&arm_path)
         .with_context(|| format!("comparison file {}: key `rigid_arm`", path.display()))?;
     let rigid = RigidBodyModel::<N_JOINTS>::new(&arm)?;
+    if !(comparison.observer_tolerance.is_finite() && comparison.observer_tolerance > 0.0) {
+        bail!(
+            "comparison file {}: key `observer_tolerance` must be finite and > 0",
+            path.display()
+        );
+    }
+    if !(1..=N_JOINTS).contains(&comparison.figure_joint) {
+        bail!(
+            "comparison file {}: key `figure_joint` must be 1..={N_JOINTS}",
+            path.display()
+        );
+    }
     if comparison.controllers.is_empty() || comparison.conditions.is_empty() {
         bail!(
             "comparison file {}: needs at least one [[controllers]] and one [[conditions]]",
@@ -153,11 +199,13 @@ fn cell(
     spec: &ControllerSpec,
 ) -> (Cell, Option<Recording>) {
     let started = Instant::now();
+    let mut limits: Option<[f64; N_JOINTS]> = None;
     let result = (|| -> Result<Recording> {
         let mut table = prep.base_table.clone();
         merge_toml(&mut table, condition.overlay.clone());
         merge_toml(&mut table, spec.scenario_overlay());
         let scenario = Scenario::from_table(table)?;
+        limits = scenario.actuator.as_ref().map(|a| a.torque_limits_nm);
         let b = &prep.base;
         let plant_constants = match condition.plant_inertia_scale {
             Some(f) => b.plant_constants.with_inertia_scaled(f),
@@ -200,14 +248,53 @@ fn cell(
         settle_s: Vec::new(),
         peak_abs_tau_nm: None,
         chattering_nm_per_s: None,
+        peak_tau_time_s: None,
+        switching_amplitude_nm: None,
+        chattering_by_term_nm_per_s: None,
+        peak_by_term_nm: None,
+        observer_settle_s: None,
+        max_torque_over_limit: None,
         wall_time_s,
         error: None,
     };
     match result {
         Ok(rec) => {
-            let m = RunMetrics::compute(&rec.samples, tolerances, 1.0);
+            let m =
+                RunMetrics::compute(&rec.samples, tolerances, prep.comparison.observer_tolerance);
             let end = rec.samples.last().map_or(0.0, |s| s.t_s);
             let late: Vec<&Sample> = rec.samples.iter().filter(|s| s.t_s >= 0.5 * end).collect();
+            let span = (end - late.first().map_or(end, |s| s.t_s)).max(f64::MIN_POSITIVE);
+            let tv = |f: &dyn Fn(&Sample) -> exo_model::JointVector| -> f64 {
+                late.windows(2)
+                    .map(|w| (f(w[1]) - f(w[0])).abs().sum())
+                    .sum::<f64>()
+                    / span
+            };
+            let peak = |f: &dyn Fn(&Sample) -> exo_model::JointVector| -> f64 {
+                rec.samples.iter().map(|s| f(s).amax()).fold(0.0, f64::max)
+            };
+            let (i_peak, _) = m
+                .peak_abs_tau_nm
+                .iter()
+                .enumerate()
+                .fold(
+                    (0, 0.0),
+                    |acc, (i, v)| if *v > acc.1 { (i, *v) } else { acc },
+                );
+            let switching_amplitude = (0..N_JOINTS)
+                .map(|i| rms(late.windows(2).map(|w| w[1].tau[i] - w[0].tau[i])))
+                .fold(0.0, f64::max);
+            let over_limit = limits.map(|l| {
+                rec.samples
+                    .iter()
+                    .map(|s| {
+                        (0..N_JOINTS)
+                            .map(|i| s.tau[i].abs() / l[i])
+                            .fold(0.0, f64::max)
+                    })
+                    .fold(0.0, f64::max)
+            });
+            let has_observer = spec.has_observer();
             let rms_e1 = (0..N_JOINTS)
                 .map(|i| rms(late.iter().map(|s| s.e1[i])))
                 .fold(0.0, f64::max);
@@ -221,6 +308,27 @@ fn cell(
                         .collect(),
                     peak_abs_tau_nm: Some(m.peak_abs_tau_nm.iter().copied().fold(0.0, f64::max)),
                     chattering_nm_per_s: Some(m.chattering_nm_per_s.iter().sum()),
+                    peak_tau_time_s: Some(m.peak_tau_time_s[i_peak]),
+                    switching_amplitude_nm: Some(switching_amplitude),
+                    chattering_by_term_nm_per_s: Some([
+                        tv(&|s| s.tau_terms.reach),
+                        tv(&|s| s.tau_terms.switching),
+                        tv(&|s| s.tau_terms.observer),
+                    ]),
+                    peak_by_term_nm: Some([
+                        peak(&|s| s.tau_terms.reach),
+                        peak(&|s| s.tau_terms.switching),
+                        peak(&|s| s.tau_terms.observer),
+                    ]),
+                    observer_settle_s: if has_observer {
+                        m.observer
+                            .settle_s
+                            .iter()
+                            .try_fold(0.0_f64, |acc, t| t.map(|t| acc.max(t)))
+                    } else {
+                        None
+                    },
+                    max_torque_over_limit: over_limit,
                     ..base
                 },
                 Some(rec),
@@ -243,22 +351,72 @@ fn fmt_opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
 fn markdown(prep: &Prepared, cells: &[Cell], file: &Path) -> String {
     let c = &prep.comparison;
     let mut md = format!(
-        "# Baselines and robustness\n\nWritten by `exofmu compare {}`. Each cell is one 10-s run of \
-         scenario 4.1 (`{}`) with one thing changed; the controllers' nominal model is the paper's \
-         in every run. RMS: max over joints of the RMS of e1 over the second half of the run. \
+        "# {}\n\n{}\n\nWritten by `exofmu compare {}`. Each cell is one run of the base scenario \
+         (`{}`) with one thing changed; the controllers' nominal model is the paper's in every run. RMS: max over joints of the RMS of e1 over the second half of the run. \
          Settle: the slowest joint's settling time into each band |e1| < {:?} rad (— never). Peak τ: \
          max |τ_i|. Chattering: total variation of τ per second over the second half, summed over \
          joints.\n\n",
+        c.title,
+        c.description.trim(),
         file.display(),
         c.base_scenario,
         prep.base.scenario.metrics.tracking_tolerances_rad,
     );
-    for (title, get) in [
-        ("Tracking RMS of e1, second half (rad)", 0),
-        ("Settling time into each band (s)", 1),
-        ("Peak |τ| (N·m)", 2),
-        ("Chattering index (N·m/s)", 3),
-    ] {
+    let sci = |v: f64| format!("{v:.3e}");
+    let three = |v: [f64; 3]| format!("{:.2e} / {:.2e} / {:.2e}", v[0], v[1], v[2]);
+    type Column<'a> = (&'a str, Box<dyn Fn(&Cell) -> String + 'a>);
+    let tables: Vec<Column> = vec![
+        (
+            "Tracking RMS of e1, second half (rad)",
+            Box::new(|x: &Cell| fmt_opt(x.rms_e1_rad, |v| format!("{v:.2e}"))),
+        ),
+        (
+            "Settling time into each band (s)",
+            Box::new(|x: &Cell| {
+                x.settle_s
+                    .iter()
+                    .map(|(_, t)| fmt_opt(*t, |v| format!("{v:.3}")))
+                    .collect::<Vec<_>>()
+                    .join(" / ")
+            }),
+        ),
+        (
+            "Peak |τ| (N·m)",
+            Box::new(move |x: &Cell| fmt_opt(x.peak_abs_tau_nm, sci)),
+        ),
+        (
+            "When the peak happens (s)",
+            Box::new(|x: &Cell| fmt_opt(x.peak_tau_time_s, |v| format!("{v:.4}"))),
+        ),
+        (
+            "Chattering index (N·m/s)",
+            Box::new(move |x: &Cell| fmt_opt(x.chattering_nm_per_s, sci)),
+        ),
+        (
+            "Switching amplitude: RMS of τ_i(k+1) − τ_i(k), second half, worst joint (N·m)",
+            Box::new(move |x: &Cell| fmt_opt(x.switching_amplitude_nm, sci)),
+        ),
+        (
+            "Chattering index by part of τ: reaching / switching / observer compensation (N·m/s)",
+            Box::new(move |x: &Cell| {
+                x.chattering_by_term_nm_per_s
+                    .map_or_else(|| "—".into(), three)
+            }),
+        ),
+        (
+            "Peak |τ_i| by part of τ: reaching / switching / observer compensation (N·m)",
+            Box::new(move |x: &Cell| x.peak_by_term_nm.map_or_else(|| "—".into(), three)),
+        ),
+        (
+            "Observer settling, max |d − v_o| below the observer band (s)",
+            Box::new(|x: &Cell| fmt_opt(x.observer_settle_s, |v| format!("{v:.3}"))),
+        ),
+        (
+            "max_k max_i |τ_i| / limit_i (torque-limited conditions)",
+            Box::new(|x: &Cell| fmt_opt(x.max_torque_over_limit, |v| format!("{v:.6}"))),
+        ),
+    ];
+    for (title, get) in &tables {
         md.push_str(&format!("## {title}\n\n| condition |"));
         for s in &c.controllers {
             md.push_str(&format!(" {} |", s.label));
@@ -274,17 +432,7 @@ fn markdown(prep: &Prepared, cells: &[Cell], file: &Path) -> String {
                     .find(|x| x.condition == cond.label && x.controller == s.label);
                 let text = match cell {
                     Some(x) if x.error.is_some() => "failed".to_owned(),
-                    Some(x) => match get {
-                        0 => fmt_opt(x.rms_e1_rad, |v| format!("{v:.2e}")),
-                        1 => x
-                            .settle_s
-                            .iter()
-                            .map(|(_, t)| fmt_opt(*t, |v| format!("{v:.3}")))
-                            .collect::<Vec<_>>()
-                            .join(" / "),
-                        2 => fmt_opt(x.peak_abs_tau_nm, |v| format!("{v:.3e}")),
-                        _ => fmt_opt(x.chattering_nm_per_s, |v| format!("{v:.3e}")),
-                    },
+                    Some(x) => get(x),
                     None => "—".to_owned(),
                 };
                 md.push_str(&format!(" {text} |"));
@@ -356,12 +504,23 @@ pub fn run(file: &Path, out: &Path, force: bool) -> Result<()> {
     };
     plots::draw(
         &out.join("tracking.png"),
-        &[Panel {
-            title: format!("{}: {}", c.name, c.conditions[0].label),
-            x_label: "t (s)".into(),
-            y_label: "log10 max_i |e1_i| (rad)".into(),
-            series: series(&|s| s.e1.amax().max(1e-12).log10()),
-        }],
+        &[
+            Panel {
+                title: format!("{}: {}", c.name, c.conditions[0].label),
+                x_label: "t (s)".into(),
+                y_label: "log10 max_i |e1_i| (rad)".into(),
+                series: series(&|s| s.e1.amax().max(1e-12).log10()),
+            },
+            Panel {
+                title: format!(
+                    "torque of joint {} (the band is the sample-to-sample switching)",
+                    c.figure_joint
+                ),
+                x_label: "t (s)".into(),
+                y_label: format!("tau_{} (N.m)", c.figure_joint),
+                series: series(&|s| s.tau[c.figure_joint - 1]),
+            },
+        ],
     )?;
     let by_condition: Vec<Series> = c
         .controllers

@@ -286,9 +286,14 @@ fn write_worst_cases(
         let Some(row) = worst else { continue };
         let draw = c.draw(row.run);
         let mut table = overlay(c, &loaded.base.scenario, &draw, spec, row.control_period_s);
+        // Relative to the written file, so that the folder can move with the repository.
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        let here = std::fs::canonicalize(dir)
+            .with_context(|| format!("cannot resolve {}", dir.display()))?;
+        let base = pathdiff::diff_paths(&base_path, &here).unwrap_or_else(|| base_path.clone());
         table.insert(
             "base".into(),
-            toml::Value::String(base_path.to_string_lossy().into_owned()),
+            toml::Value::String(base.to_string_lossy().into_owned()),
         );
         table.insert(
             "id".into(),
@@ -301,7 +306,6 @@ fn write_worst_cases(
                 spec.label, row.run, c.name, row.campaign, s.runs
             )),
         );
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
         let path = dir.join(format!(
             "{}-run{}.toml",
             crate::csv_out::slug(&spec.label),

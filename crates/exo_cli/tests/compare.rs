@@ -13,6 +13,7 @@ fn comparison(extra: &str) -> String {
     format!(
         r#"
 name = "small"
+title = "Small"
 base_scenario = {base:?}
 rigid_arm = {arm:?}
 rapier_solver_iterations = 1

@@ -169,7 +169,13 @@ fn sweep_settling_times_match_a_full_offline_recomputation_and_shards_merge_to_t
         .unwrap();
     let mut worst: toml::Table = toml::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
     let base_path = worst.remove("base").unwrap();
-    assert!(Path::new(base_path.as_str().unwrap()).ends_with("4.1-fixed-time-tracking.toml"));
+    let base_path = worst_dir.join(base_path.as_str().unwrap());
+    assert!(base_path.ends_with("4.1-fixed-time-tracking.toml"));
+    assert_eq!(
+        std::fs::canonicalize(&base_path).unwrap(),
+        std::fs::canonicalize(repo().join("models/scenarios/4.1-fixed-time-tracking.toml"))
+            .unwrap()
+    );
     let mut t = base_table.clone();
     merge_toml(&mut t, worst);
     let run: usize = file

@@ -302,7 +302,9 @@ impl<A: ArmDynamics> FixedTimeController<A> {
 
         let e1 = measured.q - reference.q;
         let e2 = measured.qd - reference.qd;
-        let (s_o, v_o) = self.observer.output(&data.observer, &e2);
+        let (s_o, v_o) =
+            self.observer
+                .output_layered(&data.observer, &e2, self.variant.observer_layer);
         let mut s = JointVector::zeros();
         let mut reach = JointVector::zeros();
         let mut switching = JointVector::zeros();
@@ -352,12 +354,13 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         if !data.evaluated {
             return Err(ControlError::NotEvaluated);
         }
-        self.observer.advance(
+        self.observer.advance_layered(
             &mut data.observer,
             &data.s_o,
             &data.v_o,
             &data.e2_rate_model,
             dt_s,
+            self.variant.observer_layer,
         );
         if let SwitchingTerm::SuperTwisting { .. } = self.variant.switching {
             for i in 0..N_JOINTS {

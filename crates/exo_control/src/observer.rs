@@ -51,8 +51,20 @@ impl DisturbanceObserver {
     /// s_o = e2 − w and the estimate v_o at the current sample.
     #[inline]
     pub fn output(&self, state: &ObserverState, e2: &JointVector) -> (JointVector, JointVector) {
+        self.output_layered(state, e2, 0.0)
+    }
+
+    /// [`Self::output`] with a boundary layer of width `layer` (rad/s) on the discontinuous
+    /// factors: s/‖s‖^α becomes s/max(‖s‖, layer)^α, linear inside the layer (0: the paper's).
+    #[inline]
+    pub fn output_layered(
+        &self,
+        state: &ObserverState,
+        e2: &JointVector,
+        layer: f64,
+    ) -> (JointVector, JointVector) {
         let s_o = e2 - state.w;
-        let v_o = self.estimate(&s_o, &state.z);
+        let v_o = self.estimate_layered(&s_o, &state.z, layer);
         (s_o, v_o)
     }
 
@@ -68,21 +80,44 @@ impl DisturbanceObserver {
         e2_rate_model: &JointVector,
         dt_s: f64,
     ) {
+        self.advance_layered(state, s_o, v_o, e2_rate_model, dt_s, 0.0);
+    }
+
+    /// [`Self::advance`] with the boundary layer of [`Self::output_layered`].
+    #[inline]
+    pub fn advance_layered(
+        &self,
+        state: &mut ObserverState,
+        s_o: &JointVector,
+        v_o: &JointVector,
+        e2_rate_model: &JointVector,
+        dt_s: f64,
+        layer: f64,
+    ) {
         state.w += (e2_rate_model + v_o) * dt_s;
-        state.z += self.integral_rate(s_o) * dt_s;
+        state.z += self.integral_rate_layered(s_o, layer) * dt_s;
     }
 
     /// The disturbance estimate v from the auxiliary sliding variable s_o and the integral state z.
     #[inline]
     pub fn estimate(&self, s_o: &JointVector, z: &JointVector) -> JointVector {
+        self.estimate_layered(s_o, z, 0.0)
+    }
+
+    /// [`Self::estimate`] with the boundary layer of [`Self::output_layered`].
+    #[inline]
+    pub fn estimate_layered(&self, s_o: &JointVector, z: &JointVector, layer: f64) -> JointVector {
         let norm = s_o.norm();
+        let layered = norm.max(layer);
         match self {
             Self::FixedTime(k) => {
-                scaled_by_norm_power(s_o, norm, 0.5) * k.lambda1
+                scaled_by_norm_power(s_o, layered, 0.5) * k.lambda1
                     + s_o * (k.lambda2 * norm.powf(k.p - 1.0))
                     + z
             }
-            Self::FiniteTime(k) => scaled_by_norm_power(s_o, norm, 0.5) * k.kf1 + s_o * k.kf2 + z,
+            Self::FiniteTime(k) => {
+                scaled_by_norm_power(s_o, layered, 0.5) * k.kf1 + s_o * k.kf2 + z
+            }
             Self::None => JointVector::zeros(),
         }
     }
@@ -90,7 +125,13 @@ impl DisturbanceObserver {
     /// The rate ż of the integral state.
     #[inline]
     pub fn integral_rate(&self, s_o: &JointVector) -> JointVector {
-        let norm = s_o.norm();
+        self.integral_rate_layered(s_o, 0.0)
+    }
+
+    /// [`Self::integral_rate`] with the boundary layer of [`Self::output_layered`].
+    #[inline]
+    pub fn integral_rate_layered(&self, s_o: &JointVector, layer: f64) -> JointVector {
+        let norm = s_o.norm().max(layer);
         match self {
             Self::FixedTime(k) => scaled_by_norm_power(s_o, norm, 1.0) * k.g,
             Self::FiniteTime(k) => scaled_by_norm_power(s_o, norm, 1.0) * k.kf3 + s_o * k.kf4,

@@ -7,7 +7,13 @@
 //!                   super-twisting  −k_a |s|^½ sgn(s) + ν,  ν̇ = −k_b sgn(s)   (continuous control)
 //!   φ(x)/x          paper           φ(x)/x of eq (20): up to ≈ 1.2/η near x ≈ η, x = e2^(m1/n1 − 1)
 //!                   smoothed        x / (x² + ε²): ≈ 1/x for x ≫ ε, at most 1/(2ε), C^∞
+//!   observer        paper           s_o/‖s_o‖^½ and s_o/‖s_o‖ in eq (16)
+//!                   boundary layer  s_o/max(‖s_o‖, δ)^½ and s_o/max(‖s_o‖, δ): linear for ‖s_o‖ < δ
 //! ```
+//!
+//! The observer's layer is there because, once the switching term is continuous, the FTDO's own
+//! discontinuities (the super-twisting integral g s_o/‖s_o‖) are what still switch τ at every
+//! sample; inside the layer the estimate converges to a band of width O(δ) instead of exactly.
 //!
 //! The paper's law is the default. Torque limits (with the observer fed the applied torque) are
 //! set separately ([`crate::FixedTimeController::with_torque_limits`]).
@@ -58,6 +64,8 @@ pub struct VariantConfig {
     pub phi: PhiKind,
     /// ε of the smoothed φ, > 0.
     pub phi_epsilon: Option<f64>,
+    /// δ of the observer's boundary layer (rad/s), > 0; absent: the paper's observer.
+    pub observer_boundary_layer: Option<f64>,
 }
 
 /// The switching term, validated.
@@ -100,6 +108,8 @@ pub struct LawVariant {
     pub switching: SwitchingTerm,
     /// The φ factor.
     pub phi: PhiForm,
+    /// δ of the observer's boundary layer (rad/s); 0 is the paper's observer.
+    pub observer_layer: f64,
 }
 
 fn required(
@@ -194,7 +204,19 @@ impl VariantConfig {
                 )?,
             },
         };
-        Ok(LawVariant { switching, phi })
+        let observer_layer = match self.observer_boundary_layer {
+            None => 0.0,
+            Some(_) => required(
+                "variant.observer_boundary_layer",
+                self.observer_boundary_layer,
+                "must be finite and > 0",
+            )?,
+        };
+        Ok(LawVariant {
+            switching,
+            phi,
+            observer_layer,
+        })
     }
 }
 

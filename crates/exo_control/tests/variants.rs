@@ -75,6 +75,7 @@ fn each_variant_matches_its_closed_form() {
             LawVariant {
                 switching: SwitchingTerm::BoundaryLayer { width },
                 phi: PhiForm::Paper,
+                observer_layer: 0.0,
             },
             Box::new(|x| phi_over_argument(x, 0.01)),
             Box::new(move |s: f64| -(s / width).clamp(-1.0, 1.0)),
@@ -83,6 +84,7 @@ fn each_variant_matches_its_closed_form() {
             LawVariant {
                 switching: SwitchingTerm::Sign,
                 phi: PhiForm::Smoothed { epsilon: eps },
+                observer_layer: 0.0,
             },
             Box::new(move |x| x / (x * x + eps * eps)),
             Box::new(|s: f64| -s.signum()),
@@ -104,6 +106,7 @@ fn each_variant_matches_its_closed_form() {
     let layer = controller(LawVariant {
         switching: SwitchingTerm::BoundaryLayer { width },
         phi: PhiForm::Paper,
+        observer_layer: 0.0,
     })
     .sliding_law(&e1, &e2);
     for i in 0..5 {
@@ -136,6 +139,7 @@ fn super_twisting_integrates_the_sign_of_s() {
     let c = controller(LawVariant {
         switching: SwitchingTerm::SuperTwisting { k_sqrt, k_int },
         phi: PhiForm::Paper,
+        observer_layer: 0.0,
     });
     let paper = controller(LawVariant::default());
     let (e1, e2) = errors();
@@ -226,4 +230,50 @@ fn variant_settings_follow_their_rules() {
         let err = config.build().unwrap_err().to_string();
         assert!(err.contains(field), "{config:?}: {err}");
     }
+}
+
+/// The observer's boundary layer: s/max(‖s‖, δ)^α, so linear inside the layer and the paper's
+/// factors outside it.
+#[test]
+fn the_observer_layer_is_linear_inside_and_exact_outside() {
+    let gains = exo_control::FtdoGains {
+        lambda1: 20.0,
+        lambda2: 30.0,
+        p: 1.5,
+        g: 20.0,
+    };
+    let observer = DisturbanceObserver::FixedTime(gains);
+    let delta = 0.01;
+    let z = JointVector::from([0.1, -0.2, 0.0, 0.3, 0.05]);
+    let direction = JointVector::from([1.0, -2.0, 0.5, 0.0, 1.5]).normalize();
+    for scale in [1e-4, 5e-3, 2e-2, 1.0] {
+        let s = direction * scale;
+        let n = s.norm();
+        let layered_rate = observer.integral_rate_layered(&s, delta);
+        let layered_v = observer.estimate_layered(&s, &z, delta);
+        if n >= delta {
+            assert_eq!(layered_rate, observer.integral_rate(&s));
+            assert_eq!(layered_v, observer.estimate(&s, &z));
+        } else {
+            let rate = s * (gains.g / delta);
+            let v = s * (gains.lambda1 / delta.sqrt()) + s * (gains.lambda2 * n.powf(0.5)) + z;
+            assert!((layered_rate - rate).amax() < 1e-12, "rate at {scale}");
+            assert!((layered_v - v).amax() < 1e-12, "v at {scale}");
+            assert!(layered_rate.norm() < gains.g);
+        }
+    }
+    let v = VariantConfig {
+        observer_boundary_layer: Some(0.02),
+        ..VariantConfig::default()
+    };
+    assert_eq!(v.build().unwrap().observer_layer, 0.02);
+    let bad = VariantConfig {
+        observer_boundary_layer: Some(0.0),
+        ..VariantConfig::default()
+    };
+    assert!(bad
+        .build()
+        .unwrap_err()
+        .to_string()
+        .contains("variant.observer_boundary_layer"));
 }
