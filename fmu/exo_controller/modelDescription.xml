@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="exo_controller" guid="{4ed46894-2a6a-6359-bcfc-4426a435c413}" description="Fixed-time disturbance observer (FTDO) and non-singular terminal sliding-mode fixed-time controller (NTSMC) for a 5-DOF upper-limb exoskeleton (Zhang et al. 2020)" author="exofmu" version="0.1.0" generationTool="exofmu fmi2_export" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="exo_controller" guid="{bf971bb8-babe-4346-6ff0-b1b5b8703f70}" description="Fixed-time disturbance observer (FTDO) and non-singular terminal sliding-mode fixed-time controller (NTSMC) for a 5-DOF upper-limb exoskeleton (Zhang et al. 2020)" author="exofmu" version="0.1.0" generationTool="exofmu fmi2_export" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="exo_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad"><BaseUnit rad="1"/></Unit>
@@ -294,6 +294,27 @@
     </ScalarVariable>
     <!-- 93 --><ScalarVariable name="tau_max[5]" valueReference="92" causality="parameter" variability="fixed" initial="exact" description="Torque limit of the joint (&gt; 0; used when torque_limited)">
       <Real unit="N.m" start="20.1"/>
+    </ScalarVariable>
+    <!-- 94 --><ScalarVariable name="switching" valueReference="93" causality="parameter" variability="fixed" initial="exact" description="Switching term of the law: 0 -k1 sgn(s) (paper), 1 boundary layer -k1 sat(s/Phi), 2 super-twisting -k_a |s|^(1/2) sgn(s) + nu, nu' = -k_b sgn(s)">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <!-- 95 --><ScalarVariable name="boundary_layer_width" valueReference="94" causality="parameter" variability="fixed" initial="exact" description="Boundary-layer width Phi (&gt; 0; used when switching = 1)">
+      <Real start="0.1"/>
+    </ScalarVariable>
+    <!-- 96 --><ScalarVariable name="super_twisting_k_sqrt" valueReference="95" causality="parameter" variability="fixed" initial="exact" description="Super-twisting gain k_a (&gt; 0; used when switching = 2)">
+      <Real unit="rad/s2" start="1.5"/>
+    </ScalarVariable>
+    <!-- 97 --><ScalarVariable name="super_twisting_k_int" valueReference="96" causality="parameter" variability="fixed" initial="exact" description="Super-twisting integral gain k_b (&gt; 0; used when switching = 2)">
+      <Real unit="rad/s3" start="1.1"/>
+    </ScalarVariable>
+    <!-- 98 --><ScalarVariable name="phi_form" valueReference="97" causality="parameter" variability="fixed" initial="exact" description="phi(x)/x factor: 0 as eq (20) (paper), 1 smoothed x/(x^2 + epsilon^2)">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <!-- 99 --><ScalarVariable name="phi_epsilon" valueReference="98" causality="parameter" variability="fixed" initial="exact" description="epsilon of the smoothed phi (&gt; 0; used when phi_form = 1)">
+      <Real start="0.3"/>
+    </ScalarVariable>
+    <!-- 100 --><ScalarVariable name="observer_boundary_layer" valueReference="99" causality="parameter" variability="fixed" initial="exact" description="Boundary layer delta on the observer's s_o/|s_o| factors (0: the paper's observer; &gt; 0: linear inside |s_o| &lt; delta)">
+      <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -78,6 +78,12 @@ impl FmuController {
                 "the FMU's nominal model is the corrected one".into(),
             ));
         }
+        if scenario.law.kind != exo_sim::LawKind::Ntsmc {
+            return Err(unsupported(format!(
+                "law.kind = {:?}: the controller FMU implements the NTSMC",
+                scenario.law.kind
+            )));
+        }
         let mut c = fmu.instantiate(&format!("controller-{}", scenario.id))?;
         let g = &scenario.controller;
         for (name, v) in [
@@ -139,6 +145,29 @@ impl FmuController {
             c.set_boolean_by_name("torque_limited", true)?;
             for (i, l) in actuator.torque_limits_nm.iter().enumerate() {
                 c.set_real_by_name(&format!("tau_max[{}]", i + 1), *l)?;
+            }
+        }
+        let v = &scenario.variant;
+        let switching = match v.switching {
+            exo_control::SwitchingKind::Sign => 0,
+            exo_control::SwitchingKind::BoundaryLayer => 1,
+            exo_control::SwitchingKind::SuperTwisting => 2,
+        };
+        c.set_integer_by_name("switching", switching)?;
+        let phi = match v.phi {
+            exo_control::PhiKind::Paper => 0,
+            exo_control::PhiKind::Smoothed => 1,
+        };
+        c.set_integer_by_name("phi_form", phi)?;
+        for (name, value) in [
+            ("boundary_layer_width", v.boundary_layer_width),
+            ("super_twisting_k_sqrt", v.super_twisting_k_sqrt),
+            ("super_twisting_k_int", v.super_twisting_k_int),
+            ("phi_epsilon", v.phi_epsilon),
+            ("observer_boundary_layer", v.observer_boundary_layer),
+        ] {
+            if let Some(x) = value {
+                c.set_real_by_name(name, x)?;
             }
         }
         c.setup_experiment(None, 0.0, Some(scenario.duration_s))?;

@@ -71,6 +71,39 @@ fn the_fto_and_torque_limits_also_match() {
     compare("duration_s = 0.5\n[observer]\nkind = \"finite_time\"\n[actuator]\ntorque_limits_nm = [97.6, 186.4, 89.4, 24.2, 20.1]");
 }
 
+/// The practical variants are FMU parameters too: each one, run through the FMU at 1 kHz with the
+/// torque limits, equals the native run bit for bit (super-twisting also checks that ν is stepped).
+#[test]
+fn the_practical_variants_match_through_the_fmu() {
+    let limits = "[actuator]\ntorque_limits_nm = [97.6, 186.4, 89.4, 24.2, 20.1]\n[simulation]\ncontrol_period_s = 1e-3\nplant_substeps = 8\n";
+    for variant in [
+        "switching = \"boundary_layer\"\nboundary_layer_width = 0.1\nobserver_boundary_layer = 0.01",
+        "switching = \"super_twisting\"\nsuper_twisting_k_sqrt = 1.5\nsuper_twisting_k_int = 1.1",
+        "phi = \"smoothed\"\nphi_epsilon = 0.3",
+    ] {
+        compare(&format!("duration_s = 2.0\n{limits}[variant]\n{variant}\n"));
+    }
+}
+
+/// An invalid variant parameter is refused by the FMU with a message naming it.
+#[test]
+fn an_invalid_variant_parameter_is_refused_by_name() {
+    let (sc, k) = scenario("duration_s = 0.1");
+    let fmu = controller_fmu();
+    let mut c = fmu.instantiate("bad-variant").unwrap();
+    c.set_integer_by_name("switching", 1).unwrap();
+    c.set_real_by_name("boundary_layer_width", -0.5).unwrap();
+    c.setup_experiment(None, 0.0, Some(sc.duration_s)).unwrap();
+    let err = c
+        .enter_initialization_mode()
+        .and_then(|c| c.exit_initialization_mode())
+        .map(|_| ())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("boundary_layer_width"), "{err}");
+    let _ = k;
+}
+
 #[test]
 fn an_fmu_error_stops_the_run_with_the_fmu_message() {
     let (sc, k) = scenario("duration_s = 0.1");

@@ -2,7 +2,8 @@
 
 use exo_control::{
     ControllerData, DisturbanceObserver, FixedTimeBounds, FixedTimeController, FtdoGains, FtoGains,
-    NtsmcGains, ReferenceSample, SinusoidReference,
+    LawVariant, NtsmcGains, PhiKind, ReferenceSample, SinusoidReference, SwitchingKind,
+    VariantConfig,
 };
 use exo_model::{ArmState, ClosedFormArm, JointVector, ModelVariant, PaperConstants, N_JOINTS};
 use fmi2_export::description::Grid;
@@ -30,6 +31,9 @@ struct Parameters {
     z0: [f64; N_JOINTS],
     torque_limited: bool,
     tau_max: [f64; N_JOINTS],
+    switching: i32,
+    phi_form: i32,
+    variant: [f64; 5],
 }
 
 /// Input values.
@@ -70,6 +74,9 @@ fn start_values() -> (Parameters, Inputs) {
         z0: [0.0; N_JOINTS],
         torque_limited: false,
         tau_max: [0.0; N_JOINTS],
+        switching: 0,
+        phi_form: 0,
+        variant: [0.0; 5],
     };
     let mut inputs = Inputs::default();
     for v in all() {
@@ -106,6 +113,9 @@ fn write_slot(
         Slot::Z0 => p.z0[joint] = value,
         Slot::TorqueLimited => p.torque_limited = value != 0.0,
         Slot::TauMax => p.tau_max[joint] = value,
+        Slot::Switching => p.switching = value as i32,
+        Slot::PhiForm => p.phi_form = value as i32,
+        Slot::VariantGain(k) => p.variant[k as usize] = value,
         Slot::Tau | Slot::VO | Slot::S | Slot::SO | Slot::E1 | Slot::E2 => return Err(()),
     }
     Ok(())
@@ -209,13 +219,64 @@ impl ControllerFmu {
             }
         }
         let nominal = ClosedFormArm::new(ModelVariant::Corrected, &constants);
-        let controller = FixedTimeController::new(nominal, gains, observer).map_err(invalid)?;
+        let controller = FixedTimeController::new(nominal, gains, observer)
+            .map_err(invalid)?
+            .with_variant(Self::variant(p)?);
         if p.torque_limited {
             return controller
                 .with_torque_limits(JointVector::from(p.tau_max))
                 .map_err(|e| FmuError::error(format!("parameter `tau_max`: {e}")));
         }
         Ok(controller)
+    }
+
+    /// The law's variant; only the parameters the chosen forms use are checked (the others keep
+    /// their start values and are ignored, as their descriptions say).
+    fn variant(p: &Parameters) -> Result<LawVariant, FmuError> {
+        let v = &p.variant;
+        let switching = match p.switching {
+            0 => SwitchingKind::Sign,
+            1 => SwitchingKind::BoundaryLayer,
+            2 => SwitchingKind::SuperTwisting,
+            other => {
+                return Err(FmuError::error(format!(
+                    "parameter `switching` must be 0 (sgn), 1 (boundary layer) or 2 (super-twisting), got {other}"
+                )))
+            }
+        };
+        let phi = match p.phi_form {
+            0 => PhiKind::Paper,
+            1 => PhiKind::Smoothed,
+            other => {
+                return Err(FmuError::error(format!(
+                    "parameter `phi_form` must be 0 (paper) or 1 (smoothed), got {other}"
+                )))
+            }
+        };
+        if !(v[4].is_finite() && v[4] >= 0.0) {
+            return Err(FmuError::error(format!(
+                "parameter `observer_boundary_layer` must be finite and ≥ 0 (0: off), got {}",
+                v[4]
+            )));
+        }
+        let used = |on: bool, x: f64| on.then_some(x);
+        VariantConfig {
+            switching,
+            boundary_layer_width: used(switching == SwitchingKind::BoundaryLayer, v[0]),
+            super_twisting_k_sqrt: used(switching == SwitchingKind::SuperTwisting, v[1]),
+            super_twisting_k_int: used(switching == SwitchingKind::SuperTwisting, v[2]),
+            phi,
+            phi_epsilon: used(phi == PhiKind::Smoothed, v[3]),
+            observer_boundary_layer: used(v[4] > 0.0, v[4]),
+        }
+        .build()
+        // The core's messages name `variant.<key>`; the FMU's parameter has the bare name.
+        .map_err(|e| {
+            FmuError::error(format!(
+                "parameter check failed: {}",
+                e.to_string().replace("variant.", "")
+            ))
+        })
     }
 
     fn controller(&mut self) -> Result<&FixedTimeController<ClosedFormArm>, FmuError> {
@@ -289,6 +350,9 @@ impl ControllerFmu {
             Slot::Z0 => p.z0[j],
             Slot::TorqueLimited => f64::from(u8::from(p.torque_limited)),
             Slot::TauMax => p.tau_max[j],
+            Slot::Switching => f64::from(p.switching),
+            Slot::PhiForm => f64::from(p.phi_form),
+            Slot::VariantGain(k) => p.variant[k as usize],
         })
     }
 
@@ -428,6 +492,9 @@ impl CoSimulationModel for ControllerFmu {
         w.f64s(&p.z0);
         w.bool(p.torque_limited);
         w.f64s(&p.tau_max);
+        w.i64(i64::from(p.switching));
+        w.i64(i64::from(p.phi_form));
+        w.f64s(&p.variant);
         let i = &self.inputs;
         for v in [&i.q, &i.qd, &i.q_ref, &i.qd_ref, &i.qdd_ref] {
             put_vector(w, v);
@@ -444,6 +511,7 @@ impl CoSimulationModel for ControllerFmu {
             &d.u,
             &d.tau,
             &d.e2_rate_model,
+            &d.twisting,
         ] {
             put_vector(w, v);
         }
@@ -474,6 +542,9 @@ impl CoSimulationModel for ControllerFmu {
         r.f64s(&mut p.z0)?;
         p.torque_limited = r.bool()?;
         r.f64s(&mut p.tau_max)?;
+        p.switching = int(r)?;
+        p.phi_form = int(r)?;
+        r.f64s(&mut p.variant)?;
         let mut i = Inputs::default();
         for v in [
             &mut i.q,
@@ -496,6 +567,7 @@ impl CoSimulationModel for ControllerFmu {
             &mut d.u,
             &mut d.tau,
             &mut d.e2_rate_model,
+            &mut d.twisting,
         ] {
             *v = get_vector(r)?;
         }

@@ -59,6 +59,13 @@ pub enum Slot {
     TorqueLimited,
     /// |τ_i| ≤ `tau_max[i]`.
     TauMax,
+    /// The switching term: 0 k1 sgn(s) (paper), 1 boundary layer, 2 super-twisting.
+    Switching,
+    /// The φ factor: 0 paper, 1 smoothed.
+    PhiForm,
+    /// A variant parameter: boundary_layer_width, super_twisting_k_sqrt, super_twisting_k_int,
+    /// phi_epsilon, observer_boundary_layer (index 0..5).
+    VariantGain(u8),
 }
 
 const fn scalar(
@@ -120,7 +127,7 @@ fn w0_start(joint: usize) -> f64 {
 use fmi2_export::start_fn as constant;
 
 /// Every variable of the FMU, in value-reference order.
-pub const GROUPS: [Group; 37] = [
+pub const GROUPS: [Group; 44] = [
     joints("q", Role::Input, "rad", Some(zero), Slot::Q, "Measured joint angle"),
     joints("qd", Role::Input, "rad/s", Some(zero), Slot::Qd, "Measured joint velocity"),
     joints("q_ref", Role::Input, "rad", Some(zero), Slot::QRef, "Reference angle x_d (ignored with use_internal_reference)"),
@@ -178,6 +185,20 @@ pub const GROUPS: [Group; 37] = [
         "Clip tau to +-tau_max; the observer is then fed the applied (clipped) torque"),
     Group { name: "tau_max", per_joint: true, ty: Type::Real, role: Role::Parameter, unit: Some("N.m"), start: Some(puma_torque_limit), slot: Slot::TauMax,
         description: "Torque limit of the joint (> 0; used when torque_limited)" },
+    scalar("switching", Type::Integer, None, constant!(0.0), Slot::Switching,
+        "Switching term of the law: 0 -k1 sgn(s) (paper), 1 boundary layer -k1 sat(s/Phi), 2 super-twisting -k_a |s|^(1/2) sgn(s) + nu, nu' = -k_b sgn(s)"),
+    scalar("boundary_layer_width", Type::Real, None, constant!(0.1), Slot::VariantGain(0),
+        "Boundary-layer width Phi (> 0; used when switching = 1)"),
+    scalar("super_twisting_k_sqrt", Type::Real, Some("rad/s2"), constant!(1.5), Slot::VariantGain(1),
+        "Super-twisting gain k_a (> 0; used when switching = 2)"),
+    scalar("super_twisting_k_int", Type::Real, Some("rad/s3"), constant!(1.1), Slot::VariantGain(2),
+        "Super-twisting integral gain k_b (> 0; used when switching = 2)"),
+    scalar("phi_form", Type::Integer, None, constant!(0.0), Slot::PhiForm,
+        "phi(x)/x factor: 0 as eq (20) (paper), 1 smoothed x/(x^2 + epsilon^2)"),
+    scalar("phi_epsilon", Type::Real, None, constant!(0.3), Slot::VariantGain(3),
+        "epsilon of the smoothed phi (> 0; used when phi_form = 1)"),
+    scalar("observer_boundary_layer", Type::Real, Some("rad/s"), constant!(0.0), Slot::VariantGain(4),
+        "Boundary layer delta on the observer's s_o/|s_o| factors (0: the paper's observer; > 0: linear inside |s_o| < delta)"),
 ];
 
 fmi2_export::variable_table! {
