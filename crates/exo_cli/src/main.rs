@@ -230,7 +230,49 @@ struct ReproduceOptions {
     skip_plants: bool,
 }
 
+/// Runs the main job into `OUT.partial`, then swaps it in: an interrupted run never leaves a
+/// half-written `OUT` that looks complete, and the results of the previous run are kept (one
+/// generation) in `OUT.previous` instead of being overwritten.
 fn reproduce(files: &[PathBuf], out: &Path, options: ReproduceOptions) -> Result<()> {
+    let Some(name) = out.file_name() else {
+        anyhow::bail!(
+            "--out {}: needs a folder name (not `.` or `/`)",
+            out.display()
+        );
+    };
+    let sibling = |suffix: &str| {
+        let mut n = name.to_owned();
+        n.push(suffix);
+        out.with_file_name(n)
+    };
+    let (staging, previous) = (sibling(".partial"), sibling(".previous"));
+    if staging.exists() {
+        std::fs::remove_dir_all(&staging)
+            .with_context(|| format!("removing the unfinished {}", staging.display()))?;
+    }
+    reproduce_into(files, &staging, options)?;
+    if out.exists() {
+        if previous.exists() {
+            std::fs::remove_dir_all(&previous)
+                .with_context(|| format!("removing {}", previous.display()))?;
+        }
+        std::fs::rename(out, &previous).with_context(|| {
+            format!(
+                "moving the earlier {} to {}",
+                out.display(),
+                previous.display()
+            )
+        })?;
+        println!("earlier results moved to {}", previous.display());
+    }
+    std::fs::rename(&staging, out)
+        .with_context(|| format!("renaming {} to {}", staging.display(), out.display()))?;
+    println!("results in {}", out.display());
+    Ok(())
+}
+
+/// The main job, writing into `out` (the staging folder).
+fn reproduce_into(files: &[PathBuf], out: &Path, options: ReproduceOptions) -> Result<()> {
     let ReproduceOptions {
         csv_period_s,
         skip_convergence,

@@ -11,13 +11,14 @@ use std::path::{Path, PathBuf};
 
 #[test]
 fn reproduce_writes_csv_figures_and_a_summary_of_every_claim() {
-    let out = tempfile::tempdir().unwrap();
-    let o = exofmu(&["reproduce", "--out", out.path().to_str().unwrap()]);
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let out = out.as_path();
+    let o = exofmu(&["reproduce", "--out", out.to_str().unwrap()]);
     assert!(o.status.success(), "reproduce failed: {}", stderr(&o));
 
     let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.path().join("summary.json")).unwrap())
-            .unwrap();
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let claims = summary["claims"].as_array().unwrap();
     assert_eq!(
         claims.len(),
@@ -34,11 +35,11 @@ fn reproduce_writes_csv_figures_and_a_summary_of_every_claim() {
         .find(|c| c["claim"].as_str().unwrap().starts_with("ε = 0.998"))
         .unwrap();
     assert_eq!(bounds["verdict"], "holds");
-    let md = std::fs::read_to_string(out.path().join("summary.md")).unwrap();
+    let md = std::fs::read_to_string(out.join("summary.md")).unwrap();
     assert!(md.contains("| scenario | source | claim |") && md.contains("4.2"));
 
     // CSV: t_s + 11 quantities × 5 joints, one row per millisecond over 10 s.
-    let csv = std::fs::read_to_string(out.path().join("4.1/timeseries.csv")).unwrap();
+    let csv = std::fs::read_to_string(out.join("4.1/timeseries.csv")).unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(header.len(), 1 + 11 * 5);
@@ -55,7 +56,7 @@ fn reproduce_writes_csv_figures_and_a_summary_of_every_claim() {
     // The CSV carries the same initial state as the scenario file.
     assert_eq!(&rows[0][1..6], &[0.1, 0.2, 0.3, 0.4, 0.5]);
 
-    let csv42 = std::fs::read_to_string(out.path().join("4.2/timeseries.csv")).unwrap();
+    let csv42 = std::fs::read_to_string(out.join("4.2/timeseries.csv")).unwrap();
     let header42 = csv42.lines().next().unwrap();
     assert!(header42.contains("v_ftdo_rad_per_s2_1") && header42.contains("v_fto_rad_per_s2_5"));
 
@@ -67,7 +68,7 @@ fn reproduce_writes_csv_figures_and_a_summary_of_every_claim() {
         "4.1/fig11_tracking_error.png",
         "4.2/fig12_observer_comparison.png",
     ] {
-        let bytes = std::fs::read(out.path().join(png)).unwrap();
+        let bytes = std::fs::read(out.join(png)).unwrap();
         assert!(
             bytes.starts_with(b"\x89PNG\r\n\x1a\n") && bytes.len() > 10_000,
             "{png}"
@@ -121,14 +122,13 @@ fn reproduce_writes_csv_figures_and_a_summary_of_every_claim() {
         }
     }
     assert!(md.contains("Rapier arm: torque, motor and servo actuators"));
-    assert!(std::fs::read(out.path().join("plants/tracking.png"))
+    assert!(std::fs::read(out.join("plants/tracking.png"))
         .unwrap()
         .starts_with(b"\x89PNG"));
 
-    let convergence: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(out.path().join("4.1/convergence.json")).unwrap(),
-    )
-    .unwrap();
+    let convergence: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("4.1/convergence.json")).unwrap())
+            .unwrap();
     assert_eq!(convergence["period_rows"].as_array().unwrap().len(), 6);
     let converged = convergence["largest_converged_period_s"].as_f64().unwrap();
     let default = convergence["default_period_s"].as_f64().unwrap();
@@ -136,6 +136,36 @@ fn reproduce_writes_csv_figures_and_a_summary_of_every_claim() {
         converged >= default,
         "the default period {default} s must be one the study accepts ({converged} s)"
     );
+}
+
+/// A second run does not overwrite the first silently: the earlier results move to OUT.previous,
+/// and the run writes into OUT.partial until it has finished.
+#[test]
+fn a_second_reproduce_keeps_the_first_results_in_out_previous() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let args = [
+        "reproduce",
+        "--scenario",
+        "models/scenarios/4.2b-ftdo-in-the-loop.toml",
+        "--skip-convergence",
+        "--skip-plants",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let first = exofmu(&args);
+    assert!(first.status.success(), "{}", stderr(&first));
+    std::fs::write(out.join("marker"), "first run").unwrap();
+    let second = exofmu(&args);
+    assert!(second.status.success(), "{}", stderr(&second));
+    let previous = tmp.path().join("out.previous");
+    assert_eq!(
+        std::fs::read_to_string(previous.join("marker")).unwrap(),
+        "first run"
+    );
+    assert!(out.join("summary.md").is_file() && !out.join("marker").exists());
+    assert!(!tmp.path().join("out.partial").exists());
+    assert!(String::from_utf8_lossy(&second.stdout).contains("out.previous"));
 }
 
 #[test]
