@@ -454,9 +454,10 @@ fn markdown(prep: &Prepared, cells: &[Cell], file: &Path) -> String {
         }
         md.push('\n');
     }
-    md.push_str(
-        "![tracking error on the paper scenario](tracking.png)\n\n![RMS by condition](rms.png)\n",
-    );
+    md.push_str(&format!(
+        "![tracking error and torque, {}](tracking.png)\n\n![RMS and chattering by condition](by_condition.png)\n",
+        c.conditions[0].label
+    ));
     md
 }
 
@@ -522,39 +523,49 @@ pub fn run(file: &Path, out: &Path, force: bool) -> Result<()> {
             },
         ],
     )?;
-    let by_condition: Vec<Series> = c
-        .controllers
-        .iter()
-        .map(|s| Series {
-            label: s.label.clone(),
-            points: c
-                .conditions
-                .iter()
-                .enumerate()
-                .filter_map(|(i, cond)| {
-                    cells
-                        .iter()
-                        .find(|x| x.condition == cond.label && x.controller == s.label)
-                        .and_then(|x| x.rms_e1_rad)
-                        .map(|v| (i as f64, v.max(1e-12).log10()))
-                })
-                .collect(),
-            dashed: false,
-        })
-        .collect();
+    let by_condition = |get: &dyn Fn(&Cell) -> Option<f64>| -> Vec<Series> {
+        c.controllers
+            .iter()
+            .map(|s| Series {
+                label: s.label.clone(),
+                points: c
+                    .conditions
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(i, cond)| {
+                        cells
+                            .iter()
+                            .find(|x| x.condition == cond.label && x.controller == s.label)
+                            .and_then(get)
+                            .map(|v| (i as f64, v.max(1e-12).log10()))
+                    })
+                    .collect(),
+                dashed: false,
+            })
+            .collect()
+    };
+    let rows = format!(
+        "0 = {}, ..., {} = {}",
+        c.conditions[0].label,
+        c.conditions.len() - 1,
+        c.conditions[c.conditions.len() - 1].label
+    );
     plots::draw(
-        &out.join("rms.png"),
-        &[Panel {
-            title: format!(
-                "RMS of e1 by condition (0 = {}, ..., {} = {})",
-                c.conditions[0].label,
-                c.conditions.len() - 1,
-                c.conditions[c.conditions.len() - 1].label
-            ),
-            x_label: "condition (row of the table)".into(),
-            y_label: "log10 RMS e1 (rad)".into(),
-            series: by_condition,
-        }],
+        &out.join("by_condition.png"),
+        &[
+            Panel {
+                title: format!("RMS of e1 by condition ({rows})"),
+                x_label: "condition (row of the tables)".into(),
+                y_label: "log10 RMS e1 (rad)".into(),
+                series: by_condition(&|x| x.rms_e1_rad),
+            },
+            Panel {
+                title: "chattering index by condition".into(),
+                x_label: "condition (row of the tables)".into(),
+                y_label: "log10 chattering (N.m/s)".into(),
+                series: by_condition(&|x| x.chattering_nm_per_s),
+            },
+        ],
     )?;
     write_atomically(
         &out.join("cells.json"),

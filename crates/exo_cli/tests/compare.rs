@@ -82,7 +82,7 @@ fn compare_fills_every_cell_and_respects_the_torque_limits() {
     }
     let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
     assert!(!readme.contains("failed"), "{readme}");
-    assert!(out.join("tracking.png").exists() && out.join("rms.png").exists());
+    assert!(out.join("tracking.png").exists() && out.join("by_condition.png").exists());
 
     let again = exofmu(&["compare", f, "--out", o]);
     assert!(!again.status.success());
