@@ -121,6 +121,9 @@ pub struct LoopSettings {
     pub max_abs_qd_rad_per_s: f64,
     /// What the controller measures (noise, delay); the default is the true state.
     pub sensor: SensorConfig,
+    /// Whether each sample gets the true disturbance d, which costs one more forward dynamics of
+    /// the plant per period; without it `Sample::d` is NaN (benchmarks, runs that never read d).
+    pub record_disturbance: bool,
 }
 
 impl LoopSettings {
@@ -212,8 +215,12 @@ where
             .step(data, &measured, &desired, dt)
             .map_err(|reason| SimError::Controller { time_s: t, reason })?;
         // The nominal model's acceleration under τ = M̂ u is u − M̂⁻¹(Ĉ q̇ + Ĝ) = ė2_model + ẍ_d.
-        let nominal_qdd = data.e2_rate_model + desired.qdd;
-        let d = plant.acceleration(&tau)? - nominal_qdd;
+        let d = if settings.record_disturbance {
+            let nominal_qdd = data.e2_rate_model + desired.qdd;
+            plant.acceleration(&tau)? - nominal_qdd
+        } else {
+            JointVector::repeat(f64::NAN)
+        };
         for p in passive.iter_mut() {
             (p.s_o, p.v_o) = p.observer.output(&p.state, &data.e2);
         }

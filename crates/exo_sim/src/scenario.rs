@@ -351,17 +351,21 @@ pub struct ClosedLoopSetup<P = AnalyticPlant<ClosedFormArm>> {
 }
 
 impl<P: Plant> ClosedLoopSetup<P> {
-    /// Runs the loop to the end without recording (benchmarks, campaigns); returns the number of
-    /// samples taken.
+    /// Runs the loop to the end without recording, and without the true disturbance d that only a
+    /// recording needs (benchmarks); returns the number of samples taken.
     pub fn run_unrecorded(&mut self) -> Result<usize, SimError> {
         let mut samples = 0;
+        let settings = LoopSettings {
+            record_disturbance: false,
+            ..self.settings
+        };
         crate::closed_loop::run_closed_loop_with(
             &self.controller,
             &mut self.data,
             &mut self.plant,
             &self.reference,
             &mut self.passive,
-            &self.settings,
+            &settings,
             |_, _| samples += 1,
         )?;
         Ok(samples)
@@ -641,6 +645,7 @@ impl Scenario {
                 max_abs_q_rad: self.simulation.max_abs_q_rad,
                 max_abs_qd_rad_per_s: self.simulation.max_abs_qd_rad_per_s,
                 sensor: self.sensor,
+                record_disturbance: true,
             },
             bounds,
         })

@@ -179,3 +179,23 @@ fn bad_law_and_sensor_settings_are_errors_naming_the_key() {
         "{err}"
     );
 }
+
+/// Skipping the true disturbance (run_unrecorded) changes nothing in the trajectory: d is only
+/// recorded, never fed back.
+#[test]
+fn an_unrecorded_run_ends_in_the_same_state_as_a_recorded_one() {
+    let scenario = scenario_41_with("duration_s = 0.3\n").unwrap();
+    let constants = paper_constants();
+    let mut recorded = scenario.build(&constants, &constants).unwrap();
+    let rec = recorded.run().unwrap();
+    let mut unrecorded = scenario.build(&constants, &constants).unwrap();
+    let n = unrecorded.run_unrecorded().unwrap();
+    assert_eq!(n, rec.samples.len());
+    use exo_sim::Plant;
+    assert_eq!(unrecorded.plant.state(), recorded.plant.state());
+    assert_eq!(unrecorded.data, recorded.data);
+    assert!(rec
+        .samples
+        .iter()
+        .all(|s| s.d.iter().all(|x| x.is_finite())));
+}
