@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="exo_plant_rapier" guid="{9f4fb547-82a9-8d5d-93cb-ac88c4e57104}" description="The 5-DOF upper-limb exoskeleton arm (PUMA 560-class URDF + arm file) as a Rapier reduced-coordinate multibody, under the paper's disturbance and human interaction torque" author="exofmu" version="0.1.0" generationTool="exofmu fmi2_export" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="exo_plant_rapier" guid="{5ea820b2-dfda-116f-bab0-ba4cf7f4ebac}" description="The 5-DOF upper-limb exoskeleton arm (PUMA 560-class URDF + arm file) as a Rapier reduced-coordinate multibody, under the paper's disturbance and human interaction torque" author="exofmu" version="0.1.0" generationTool="exofmu fmi2_export" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="exo_plant_rapier" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad"><BaseUnit rad="1"/></Unit>
@@ -163,7 +163,7 @@
     <!-- 49 --><ScalarVariable name="max_abs_qd" valueReference="48" causality="parameter" variability="fixed" initial="exact" description="Divergence bound: a step ending with |qd_i| beyond it is an error (&gt; 0)">
       <Real unit="rad/s" start="10000.0"/>
     </ScalarVariable>
-    <!-- 50 --><ScalarVariable name="num_solver_iterations" valueReference="49" causality="parameter" variability="fixed" initial="exact" description="Rapier's semi-implicit Euler substeps per communication step (&gt;= 1)">
+    <!-- 50 --><ScalarVariable name="num_solver_iterations" valueReference="49" causality="parameter" variability="fixed" initial="exact" description="Rapier's semi-implicit Euler substeps per communication step (1 to 1000)">
       <Integer start="4"/>
     </ScalarVariable>
   </ModelVariables>

@@ -23,11 +23,48 @@ use crate::serial::{StateReader, StateWriter};
 use crate::state::{mask, ModelState};
 use crate::uri::resource_folder;
 
-/// One FMU instance: the model, where it is in the state machine, and the host's logger.
+/// One FMU instance: the model, where it is in the state machine, the host's logger, and the
+/// FMU states it made.
 pub struct Instance<M> {
     model: M,
     state: ModelState,
     logger: Logger,
+    /// Every live `fmi2FMUstate` this instance made: a pointer the host passes is used only if it
+    /// is one of these (so a stale, foreign or garbage pointer is an error, not a wild read), and
+    /// `fmi2FreeInstance` frees the ones the host did not (FMI 2.0.4 §2.1.5: it frees all memory
+    /// the FMU allocated).
+    saved: Vec<*mut SavedState<M>>,
+}
+
+impl<M> Instance<M> {
+    /// The saved state behind `state`, if this instance made it and it is live.
+    fn saved_state(&self, state: fmi2FMUstate) -> Result<&SavedState<M>, FmuError> {
+        if state.is_null() {
+            return Err(null_argument("FMUstate"));
+        }
+        let ptr = state.cast::<SavedState<M>>();
+        if !self.saved.contains(&ptr) {
+            return Err(foreign_state(state));
+        }
+        // SAFETY: `ptr` is in `saved`: made by `Box::into_raw` in `store` and not freed yet.
+        Ok(unsafe { &*ptr })
+    }
+}
+
+impl<M> Drop for Instance<M> {
+    fn drop(&mut self) {
+        for ptr in self.saved.drain(..) {
+            // SAFETY: each entry came from `Box::into_raw` in `store` and is freed only here or
+            // in `free_fmu_state`, which removes it from the list first.
+            drop(unsafe { Box::from_raw(ptr) });
+        }
+    }
+}
+
+fn foreign_state(state: fmi2FMUstate) -> FmuError {
+    FmuError::error(format!(
+        "FMUstate {state:p} was not made by this instance, or was freed already"
+    ))
 }
 
 /// A saved FMU state (`fmi2FMUstate` points to one).
@@ -231,6 +268,7 @@ pub unsafe fn instantiate<M: CoSimulationModel>(
                     model,
                     state: ModelState::INSTANTIATED,
                     logger,
+                    saved: Vec::new(),
                 });
                 Box::into_raw(instance).cast::<c_void>()
             }
@@ -656,23 +694,32 @@ fn serialize_saved<M: CoSimulationModel>(saved: &SavedState<M>) -> Vec<u8> {
     w.finish()
 }
 
-/// Stores `saved` in `*slot`, reusing the state it already points to.
-///
-/// # Safety
-/// `*slot` is NULL or a state made by this module for model `M` and not yet freed.
-unsafe fn store<M: CoSimulationModel>(slot: &mut fmi2FMUstate, saved: SavedState<M>) {
+/// Stores `saved` in `*slot`: a new state for NULL, else the live state of `saved_states` that
+/// `*slot` points to is overwritten (FMI's reuse of a state); any other pointer is refused.
+fn store<M: CoSimulationModel>(
+    saved_states: &mut Vec<*mut SavedState<M>>,
+    slot: &mut fmi2FMUstate,
+    saved: SavedState<M>,
+) -> Result<(), FmuError> {
     if slot.is_null() {
-        *slot = Box::into_raw(Box::new(saved)).cast::<c_void>();
-    } else {
-        // SAFETY: per the contract `*slot` is a live `SavedState<M>` we allocated.
-        unsafe { *slot.cast::<SavedState<M>>() = saved };
+        let ptr = Box::into_raw(Box::new(saved));
+        saved_states.push(ptr);
+        *slot = ptr.cast::<c_void>();
+        return Ok(());
     }
+    let ptr = slot.cast::<SavedState<M>>();
+    if !saved_states.contains(&ptr) {
+        return Err(foreign_state(*slot));
+    }
+    // SAFETY: `ptr` is a live `SavedState<M>` of this instance (checked just above).
+    unsafe { *ptr = saved };
+    Ok(())
 }
 
 /// `fmi2GetFMUstate`.
 ///
 /// # Safety
-/// See `with_instance` (c is NULL or a live instance of this model, one thread at a time) and `store`; `state` is writable.
+/// See `with_instance` (c is NULL or a live instance of this model, one thread at a time); `state` is writable (`*state` may be anything: only NULL or a live state of this instance is used).
 pub unsafe fn get_fmu_state<M: CoSimulationModel>(
     c: fmi2Component,
     state: *mut fmi2FMUstate,
@@ -686,8 +733,7 @@ pub unsafe fn get_fmu_state<M: CoSimulationModel>(
                 model: inst.model.clone(),
                 state: inst.state,
             };
-            // SAFETY: forwarded contract on `*slot`.
-            store(slot, saved);
+            store(&mut inst.saved, slot, saved)?;
             ok()
         })
     }
@@ -696,7 +742,7 @@ pub unsafe fn get_fmu_state<M: CoSimulationModel>(
 /// `fmi2SetFMUstate`.
 ///
 /// # Safety
-/// See `with_instance` (c is NULL or a live instance of this model, one thread at a time); `state` is NULL or a live state of this model.
+/// See `with_instance` (c is NULL or a live instance of this model, one thread at a time); `state` may be any value (only a live state of this instance is used).
 pub unsafe fn set_fmu_state<M: CoSimulationModel>(
     c: fmi2Component,
     state: fmi2FMUstate,
@@ -704,13 +750,10 @@ pub unsafe fn set_fmu_state<M: CoSimulationModel>(
     // SAFETY: forwarded contract.
     unsafe {
         with_instance::<M>(c, "fmi2SetFMUstate", mask::ANY_BUT_BUSY, |inst| {
-            if state.is_null() {
-                return Err(null_argument("FMUstate"));
-            }
-            // SAFETY: non-NULL, and by contract a live `SavedState<M>` made by `store`.
-            let saved = &*state.cast::<SavedState<M>>();
-            inst.model = saved.model.clone();
-            inst.state = saved.state;
+            let saved = inst.saved_state(state)?;
+            let (model, saved_state) = (saved.model.clone(), saved.state);
+            inst.model = model;
+            inst.state = saved_state;
             ok()
         })
     }
@@ -719,7 +762,7 @@ pub unsafe fn set_fmu_state<M: CoSimulationModel>(
 /// `fmi2FreeFMUstate`: frees `*state` and sets it to NULL.
 ///
 /// # Safety
-/// See `with_instance` (c is NULL or a live instance of this model, one thread at a time); `*state` is NULL or a live state of this model.
+/// See `with_instance` (c is NULL or a live instance of this model, one thread at a time); `state` is writable (`*state` may be anything: only a live state of this instance is freed).
 pub unsafe fn free_fmu_state<M: CoSimulationModel>(
     c: fmi2Component,
     state: *mut fmi2FMUstate,
@@ -730,12 +773,20 @@ pub unsafe fn free_fmu_state<M: CoSimulationModel>(
             c,
             "fmi2FreeFMUstate",
             mask::ANY_BUT_BUSY.or(ModelState::FATAL),
-            |_| {
+            |inst| {
                 // SAFETY: forwarded contract: one writable state pointer.
                 let slot = &mut output(state, 1, "FMUstate")?[0];
                 if !slot.is_null() {
-                    // SAFETY: `*slot` is a live `SavedState<M>` from `store`, freed exactly once here.
-                    drop(Box::from_raw(slot.cast::<SavedState<M>>()));
+                    let ptr = slot.cast::<SavedState<M>>();
+                    let at = inst
+                        .saved
+                        .iter()
+                        .position(|p| *p == ptr)
+                        .ok_or_else(|| foreign_state(*slot))?;
+                    inst.saved.swap_remove(at);
+                    // SAFETY: `ptr` was a live state of this instance and is no longer listed,
+                    // so it is freed exactly once, here.
+                    drop(Box::from_raw(ptr));
                     *slot = std::ptr::null_mut();
                 }
                 ok()
@@ -755,15 +806,17 @@ pub unsafe fn serialized_fmu_state_size<M: CoSimulationModel>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        with_instance::<M>(c, "fmi2SerializedFMUstateSize", mask::ANY_BUT_BUSY, |_| {
-            if state.is_null() {
-                return Err(null_argument("FMUstate"));
-            }
-            // SAFETY: non-NULL live `SavedState<M>` by contract.
-            let saved = &*state.cast::<SavedState<M>>();
-            output(size, 1, "size")?[0] = serialize_saved(saved).len();
-            ok()
-        })
+        with_instance::<M>(
+            c,
+            "fmi2SerializedFMUstateSize",
+            mask::ANY_BUT_BUSY,
+            |inst| {
+                let length = serialize_saved(inst.saved_state(state)?).len();
+                // SAFETY: forwarded contract: one writable size.
+                output(size, 1, "size")?[0] = length;
+                ok()
+            },
+        )
     }
 }
 
@@ -779,12 +832,8 @@ pub unsafe fn serialize_fmu_state<M: CoSimulationModel>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        with_instance::<M>(c, "fmi2SerializeFMUstate", mask::ANY_BUT_BUSY, |_| {
-            if state.is_null() {
-                return Err(null_argument("FMUstate"));
-            }
-            // SAFETY: non-NULL live `SavedState<M>` by contract.
-            let blob = serialize_saved(&*state.cast::<SavedState<M>>());
+        with_instance::<M>(c, "fmi2SerializeFMUstate", mask::ANY_BUT_BUSY, |inst| {
+            let blob = serialize_saved(inst.saved_state(state)?);
             if size < blob.len() {
                 return Err(FmuError::error(format!(
                     "buffer of {size} bytes, the state needs {}",
@@ -799,10 +848,11 @@ pub unsafe fn serialize_fmu_state<M: CoSimulationModel>(
     }
 }
 
-/// `fmi2DeSerializeFMUstate`: refuses blobs of another model, build or format version.
+/// `fmi2DeSerializeFMUstate`: refuses blobs of another model, build or format version, and
+/// truncated or corrupted ones.
 ///
 /// # Safety
-/// See `with_instance` (c is NULL or a live instance of this model, one thread at a time) and `store`; `bytes` points to `size` readable bytes.
+/// See `with_instance` (c is NULL or a live instance of this model, one thread at a time); `bytes` points to `size` readable bytes; `state` as in `get_fmu_state`.
 pub unsafe fn deserialize_fmu_state<M: CoSimulationModel>(
     c: fmi2Component,
     bytes: *const fmi2Byte,
@@ -831,7 +881,7 @@ pub unsafe fn deserialize_fmu_state<M: CoSimulationModel>(
             let saved = parse().map_err(FmuError::error)?;
             // SAFETY: forwarded contract: one writable state pointer, NULL or ours.
             let slot = &mut output(state, 1, "FMUstate")?[0];
-            store(slot, saved);
+            store(&mut inst.saved, slot, saved)?;
             ok()
         })
     }

@@ -1,12 +1,18 @@
 //! An explicit, versioned, little-endian byte format for saved FMU states.
 //!
-//! A blob starts with a magic number, the format version, the model identifier and the GUID, so a
-//! blob from another model or build is refused with a message instead of being misread.
+//! A blob starts with a magic number, the format version, the model identifier, the GUID and the
+//! blob's total length, and ends with the SHA-256 of everything before it. So a blob from another
+//! model, build or format version, a truncated one and a bit-flipped one are each refused with a
+//! message naming the problem instead of being misread.
+
+use sha2::{Digest, Sha256};
 
 /// Appends fields to a blob.
 #[derive(Debug, Default)]
 pub struct StateWriter {
     bytes: Vec<u8>,
+    /// Where the total length goes (patched by [`StateWriter::finish`]).
+    length_at: usize,
 }
 
 /// Reads fields back, failing with the offset of the first short read.
@@ -17,18 +23,24 @@ pub struct StateReader<'a> {
 }
 
 const MAGIC: &[u8; 8] = b"EXOFMI2S";
-const FORMAT_VERSION: u32 = 1;
+/// 2: total length after the GUID and a SHA-256 trailer (version 1 had neither).
+const FORMAT_VERSION: u32 = 2;
+/// Bytes of the SHA-256 trailer.
+const DIGEST_BYTES: usize = 32;
 
 impl StateWriter {
     /// A blob with the header for `model_identifier` and `guid`.
     pub fn new(model_identifier: &str, guid: &str) -> Self {
         let mut w = Self {
-            bytes: Vec::with_capacity(512),
+            bytes: Vec::with_capacity(1024),
+            length_at: 0,
         };
         w.bytes.extend_from_slice(MAGIC);
         w.u32(FORMAT_VERSION);
         w.str(model_identifier);
         w.str(guid);
+        w.length_at = w.bytes.len();
+        w.u64(0);
         w
     }
 
@@ -75,14 +87,19 @@ impl StateWriter {
         self.bytes.extend_from_slice(v.as_bytes());
     }
 
-    /// The finished blob.
-    pub fn finish(self) -> Vec<u8> {
+    /// The finished blob: the total length patched in, the SHA-256 trailer appended.
+    pub fn finish(mut self) -> Vec<u8> {
+        let total = (self.bytes.len() + DIGEST_BYTES) as u64;
+        self.bytes[self.length_at..self.length_at + 8].copy_from_slice(&total.to_le_bytes());
+        let digest = Sha256::digest(&self.bytes);
+        self.bytes.extend_from_slice(&digest);
         self.bytes
     }
 }
 
 impl<'a> StateReader<'a> {
-    /// Checks the header against `model_identifier` and `guid`.
+    /// Checks the header against `model_identifier` and `guid`, then the length and the
+    /// SHA-256 trailer; the fields are read from what lies between header and trailer.
     pub fn new(bytes: &'a [u8], model_identifier: &str, guid: &str) -> Result<Self, String> {
         let mut r = Self { bytes, at: 0 };
         if r.take(MAGIC.len())? != MAGIC {
@@ -104,6 +121,31 @@ impl<'a> StateReader<'a> {
         if their_guid != guid {
             return Err(format!("state of build {their_guid}, this build is {guid}"));
         }
+        let declared = r.u64()?;
+        let actual = bytes.len() as u64;
+        if declared != actual {
+            return Err(if declared > actual {
+                format!("serialized state truncated: {actual} bytes, its header says {declared}")
+            } else {
+                format!(
+                    "serialized state has {} trailing bytes after its {declared} bytes",
+                    actual - declared
+                )
+            });
+        }
+        let Some(payload_end) = bytes.len().checked_sub(DIGEST_BYTES).filter(|&e| e >= r.at) else {
+            return Err(format!(
+                "serialized state truncated: {actual} bytes leave no room for its checksum"
+            ));
+        };
+        let (payload, digest) = bytes.split_at(payload_end);
+        if Sha256::digest(payload).as_slice() != digest {
+            return Err(
+                "serialized state corrupted: its SHA-256 checksum does not match its content"
+                    .into(),
+            );
+        }
+        r.bytes = payload;
         Ok(r)
     }
 
@@ -189,7 +231,7 @@ impl<'a> StateReader<'a> {
             Ok(())
         } else {
             Err(format!(
-                "serialized state has {} trailing bytes",
+                "serialized state has {} unread bytes before its checksum",
                 self.bytes.len() - self.at
             ))
         }
@@ -230,6 +272,30 @@ mod tests {
         assert!(StateReader::new(&blob[..5], "m", "{g}")
             .unwrap_err()
             .contains("truncated"));
+        assert!(StateReader::new(&blob[..blob.len() - 1], "m", "{g}")
+            .unwrap_err()
+            .contains("truncated"));
+        let mut longer = blob.clone();
+        longer.push(0);
+        assert!(StateReader::new(&longer, "m", "{g}")
+            .unwrap_err()
+            .contains("1 trailing bytes"));
+        let mut w = StateWriter::new("m", "{g}");
+        w.f64(1.0);
+        let good = w.finish();
+        // Every single bit flip after the header is caught (the header's own fields say more).
+        let header = good.len() - DIGEST_BYTES - 8;
+        for bit in header * 8..good.len() * 8 {
+            let mut flipped = good.clone();
+            flipped[bit / 8] ^= 1 << (bit % 8);
+            let e = StateReader::new(&flipped, "m", "{g}").unwrap_err();
+            assert!(e.contains("corrupted"), "bit {bit}: {e}");
+        }
+        for bit in 0..header * 8 {
+            let mut flipped = good.clone();
+            flipped[bit / 8] ^= 1 << (bit % 8);
+            assert!(StateReader::new(&flipped, "m", "{g}").is_err(), "bit {bit}");
+        }
         assert!(StateReader::new(b"garbage!garbage!", "m", "{g}")
             .unwrap_err()
             .contains("magic"));

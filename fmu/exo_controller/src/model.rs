@@ -295,6 +295,13 @@ impl ControllerFmu {
     fn write(&mut self, state: ModelState, vr: u32, ty: Type, value: f64) -> Result<(), FmuError> {
         let v = TABLE.typed(vr, ty)?;
         v.check_settable(state)?;
+        if !value.is_finite() {
+            // Refused when set, so a NaN never reaches the law and no output is ever NaN.
+            let name = v.name();
+            return Err(FmuError::error(format!(
+                "non-finite {name} = {value}: `{name}` must be finite"
+            )));
+        }
         match v.group.role {
             Role::Tunable if state == ModelState::STEP_COMPLETE => {
                 // Validate the new gain before it takes effect; the observer keeps its state.

@@ -357,8 +357,15 @@ fn bad_calls_are_errors_not_crashes() {
         "unknown value reference"
     );
     let c = ready();
-    assert_eq!(set(c, &[vr("q[2]")], &[f64::NAN]), fmi2Status::OK);
-    assert_eq!(get(c, &joints("tau")), Err(fmi2Status::Error), "NaN input");
+    assert_eq!(
+        set(c, &[vr("q[2]")], &[f64::NAN]),
+        fmi2Status::Error,
+        "NaN input"
+    );
+    // Terminated, but outputs stay readable: the NaN was not stored, so tau is finite.
+    assert_eq!(get(c, &[vr("q[2]")]), Ok(vec![0.0]), "NaN not stored");
+    let tau = get(c, &joints("tau")).unwrap();
+    assert!(tau.iter().all(|t| t.is_finite()), "{tau:?}");
     assert_eq!(
         step(c, 0.0),
         fmi2Status::Error,

@@ -33,3 +33,8 @@ pub mod testing;
 pub mod variables;
 
 pub use model::{description, documentation, Parameters, PlantFmu, PlantKind, DEFAULT_STEP_S};
+
+/// Most integrator substeps (`rk4_substeps`, `num_solver_iterations`) per communication step: one
+/// `fmi2DoStep` stays bounded in time (found by the call-sequence fuzzer of `crates/fmi_stress`:
+/// `rk4_substeps = 2147483647` made one step run for minutes).
+pub const MAX_SUBSTEPS: i32 = 1000;

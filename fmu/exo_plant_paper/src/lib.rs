@@ -37,7 +37,7 @@ const GROUPS: [Group<Slot>; N_COMMON + 2] = groups([
         None,
         start_fn!(1.0),
         Slot::Engine(1),
-        "Classical RK4 steps per communication step (>= 1)",
+        "Classical RK4 steps per communication step (1 to 1000)",
     ),
 ]);
 
@@ -69,9 +69,13 @@ impl PlantKind for PaperArm {
 
     fn check_engine_parameter(k: u8, value: i32) -> Result<(), String> {
         match (k, value) {
-            (0, 1 | 2) | (1, 1..) => Ok(()),
+            (0, 1 | 2) | (1, 1..=exo_plant_common::MAX_SUBSTEPS) => Ok(()),
             (0, _) => Err(format!("must be 1 (paper) or 2 (Armstrong), got {value}")),
-            _ => Err(format!("must be >= 1, got {value}")),
+            // The cap keeps one fmi2DoStep bounded in time (2^31 RK4 steps would hang the host).
+            _ => Err(format!(
+                "must be in 1..={}, got {value}",
+                exo_plant_common::MAX_SUBSTEPS
+            )),
         }
     }
 

@@ -3,7 +3,7 @@
 //!
 //! The arm is read at instantiation from the FMU's `resources/`: [`ARM_FILE`] and the URDF it
 //! names ([`URDF_FILE`]), copies of `models/arms/`. A missing or invalid file is an instantiation
-//! error naming it. `num_solver_iterations` (≥ 1) is Rapier's number of semi-implicit Euler
+//! error naming it. `num_solver_iterations` (1 to 1000) is Rapier's number of semi-implicit Euler
 //! substeps per communication step. Everything else (variables, doStep, FMU states) is
 //! [`exo_plant_common`].
 //!
@@ -44,7 +44,7 @@ const GROUPS: [Group<Slot>; N_COMMON + 1] = groups([Group::parameter(
     None,
     start_fn!(4.0),
     Slot::Engine(0),
-    "Rapier's semi-implicit Euler substeps per communication step (>= 1)",
+    "Rapier's semi-implicit Euler substeps per communication step (1 to 1000)",
 )]);
 
 fmi2_export::variable_table! {
@@ -156,10 +156,14 @@ impl PlantKind for RapierKind {
     }
 
     fn check_engine_parameter(_: u8, value: i32) -> Result<(), String> {
-        if value >= 1 {
+        // The cap keeps one fmi2DoStep bounded in time.
+        if (1..=exo_plant_common::MAX_SUBSTEPS).contains(&value) {
             Ok(())
         } else {
-            Err(format!("must be >= 1, got {value}"))
+            Err(format!(
+                "must be in 1..={}, got {value}",
+                exo_plant_common::MAX_SUBSTEPS
+            ))
         }
     }
 
