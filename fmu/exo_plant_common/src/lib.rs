@@ -35,6 +35,6 @@ pub mod variables;
 pub use model::{description, documentation, Parameters, PlantFmu, PlantKind, DEFAULT_STEP_S};
 
 /// Most integrator substeps (`rk4_substeps`, `num_solver_iterations`) per communication step: one
-/// `fmi2DoStep` stays bounded in time (found by the call-sequence fuzzer of `crates/fmi_stress`:
-/// `rk4_substeps = 2147483647` made one step run for minutes).
+/// `fmi2DoStep` stays bounded in time (without it, `rk4_substeps = 2147483647`, which the
+/// call-sequence fuzzer of `crates/fmi_stress` sets, would make one step run for hours).
 pub const MAX_SUBSTEPS: i32 = 1000;

@@ -289,9 +289,18 @@ impl<K: PlantKind> PlantFmu<K> {
                     .plant
                     .as_mut()
                     .ok_or_else(|| FmuError::error("no plant"))?;
-                plant
+                let qdd = plant
                     .acceleration(&net)
-                    .map_err(|e| FmuError::error(e.to_string()))?[j]
+                    .map_err(|e| FmuError::error(e.to_string()))?[j];
+                // Finite inputs can still overflow (tau = 1e308, tau_d = -1e308): never an OK NaN.
+                if !qdd.is_finite() {
+                    return Err(FmuError::error(format!(
+                        "`{}` = {qdd} is not finite: the input torque tau - tau_d = {} overflows the acceleration",
+                        v.name(),
+                        net[j]
+                    )));
+                }
+                qdd
             }
             Slot::Engine(k) => f64::from(self.parameters.engine[k as usize]),
             // One accessor for get and set: a copy of the parameters is cheap.
