@@ -24,6 +24,7 @@ pub mod closed_loop;
 pub mod cycles;
 pub mod fuzz;
 pub mod raw;
+pub mod states;
 
 pub use raw::FmuUnderTest;
 
