@@ -13,14 +13,20 @@ pub const MAX_ENTRIES: usize = 10_000;
 /// the bytes actually inflated are both checked, so a zip bomb with lying headers stops too.
 pub const MAX_UNPACKED_BYTES: u64 = 1 << 30;
 
-/// Limits applied while unpacking; [`Limits::default`] uses [`MAX_ENTRIES`] and
-/// [`MAX_UNPACKED_BYTES`].
+/// Default limit on the size of `modelDescription.xml`, in bytes (256 MiB; the largest real-world
+/// descriptions, with 10^5 variables, are tens of MB).
+pub const MAX_MODEL_DESCRIPTION_BYTES: u64 = 256 << 20;
+
+/// Limits applied while unpacking and reading; [`Limits::default`] uses [`MAX_ENTRIES`],
+/// [`MAX_UNPACKED_BYTES`] and [`MAX_MODEL_DESCRIPTION_BYTES`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Limits {
     /// Most entries (files and folders) an archive may have.
     pub max_entries: usize,
     /// Most bytes all entries may unpack to.
     pub max_unpacked_bytes: u64,
+    /// Most bytes `modelDescription.xml` may have.
+    pub max_model_description_bytes: u64,
 }
 
 impl Default for Limits {
@@ -28,6 +34,7 @@ impl Default for Limits {
         Self {
             max_entries: MAX_ENTRIES,
             max_unpacked_bytes: MAX_UNPACKED_BYTES,
+            max_model_description_bytes: MAX_MODEL_DESCRIPTION_BYTES,
         }
     }
 }
@@ -108,7 +115,7 @@ pub(crate) fn unpack(archive: &Path, limits: &Limits) -> Result<Unpacked> {
                 limit: limits.max_unpacked_bytes,
             });
         }
-        entries.push((path, entry.is_dir()));
+        entries.push((path, entry.is_dir(), entry.size()));
     }
 
     let dir = tempfile::Builder::new()
@@ -129,7 +136,7 @@ pub(crate) fn unpack(archive: &Path, limits: &Limits) -> Result<Unpacked> {
     };
 
     let mut budget = limits.max_unpacked_bytes;
-    for (i, (relative, is_dir)) in entries.into_iter().enumerate() {
+    for (i, (relative, is_dir, declared_size)) in entries.into_iter().enumerate() {
         let target = dir.path().join(&relative);
         if is_dir || relative.as_os_str().is_empty() {
             fs::create_dir_all(&target).map_err(io_error("create", &target))?;
@@ -147,9 +154,11 @@ pub(crate) fn unpack(archive: &Path, limits: &Limits) -> Result<Unpacked> {
             }
             Err(e) => return Err(io_error("create", &target)(e)),
         };
-        // Copy at most budget + 1 bytes: one more than allowed means the entry inflates past
-        // its declared size and past the limit.
-        let mut limited = (&mut entry).take(budget.saturating_add(1));
+        // Copy at most one byte more than the entry declares and the budget allows: a lying
+        // header (a zip bomb declaring 100 bytes and inflating to gigabytes) stops right there
+        // instead of filling the disk up to the total limit.
+        let allowed = budget.min(declared_size);
+        let mut limited = (&mut entry).take(allowed.saturating_add(1));
         let written = io::copy(&mut limited, &mut out).map_err(|e| {
             // The zip crate reports CRC and inflate errors as io::Error.
             Fmi2Error::Zip {
@@ -158,6 +167,12 @@ pub(crate) fn unpack(archive: &Path, limits: &Limits) -> Result<Unpacked> {
                 source: zip::result::ZipError::Io(e),
             }
         })?;
+        if written > declared_size {
+            return Err(Fmi2Error::EntryLargerThanDeclared {
+                entry: name,
+                declared: declared_size,
+            });
+        }
         if written > budget {
             return Err(Fmi2Error::ArchiveTooLarge {
                 entry: name,

@@ -442,15 +442,61 @@ pub enum DependencyKind {
     Discrete,
 }
 
+/// Deepest element nesting [`ModelDescription::parse`] accepts.
+pub const MAX_XML_DEPTH: usize = 100;
+
+/// Fails if elements nest deeper than [`MAX_XML_DEPTH`] (one streaming pass, no allocation per
+/// element beyond quick-xml's stack of open names); malformed XML is left to the parser proper.
+fn check_depth(xml: &str) -> Result<()> {
+    let mut reader = quick_xml::Reader::from_str(xml);
+    let mut depth = 0usize;
+    loop {
+        match reader.read_event() {
+            Ok(quick_xml::events::Event::Start(_)) => {
+                depth += 1;
+                if depth > MAX_XML_DEPTH {
+                    return Err(Fmi2Error::XmlTooDeep {
+                        limit: MAX_XML_DEPTH,
+                        offset: reader.buffer_position(),
+                    });
+                }
+            }
+            Ok(quick_xml::events::Event::End(_)) => depth = depth.saturating_sub(1),
+            Ok(quick_xml::events::Event::Eof) | Err(_) => return Ok(()),
+            Ok(_) => {}
+        }
+    }
+}
+
 impl ModelDescription {
-    /// Reads and checks `modelDescription.xml`.
+    /// Reads and checks `modelDescription.xml` (at most [`crate::MAX_MODEL_DESCRIPTION_BYTES`]).
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Fmi2Error::Io {
-            action: "read",
-            path: path.to_owned(),
-            source,
+        Self::from_file_with_limit(path, crate::MAX_MODEL_DESCRIPTION_BYTES)
+    }
+
+    /// As [`ModelDescription::from_file`], refusing files larger than `max_bytes`.
+    pub fn from_file_with_limit(path: &Path, max_bytes: u64) -> Result<Self> {
+        let io = |action| {
+            move |source| Fmi2Error::Io {
+                action,
+                path: path.to_owned(),
+                source,
+            }
+        };
+        let size = std::fs::metadata(path).map_err(io("read"))?.len();
+        if size > max_bytes {
+            return Err(Fmi2Error::ModelDescriptionTooLarge {
+                file: path.to_owned(),
+                size,
+                limit: max_bytes,
+            });
+        }
+        let bytes = std::fs::read(path).map_err(io("read"))?;
+        let text = std::str::from_utf8(&bytes).map_err(|e| Fmi2Error::NotUtf8 {
+            file: path.to_owned(),
+            offset: e.valid_up_to(),
         })?;
-        Self::parse(&text).map_err(|e| match e {
+        Self::parse(text).map_err(|e| match e {
             Fmi2Error::MalformedXml { source, .. } => Fmi2Error::MalformedXml {
                 file: path.to_owned(),
                 source,
@@ -459,8 +505,10 @@ impl ModelDescription {
         })
     }
 
-    /// Parses and checks the text of a `modelDescription.xml`.
+    /// Parses and checks the text of a `modelDescription.xml`; elements may nest at most
+    /// [`MAX_XML_DEPTH`] deep.
     pub fn parse(xml: &str) -> Result<Self> {
+        check_depth(xml)?;
         let raw: raw::ModelDescription =
             quick_xml::de::from_str(xml).map_err(|source| Fmi2Error::MalformedXml {
                 file: "modelDescription.xml".into(),

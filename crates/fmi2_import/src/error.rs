@@ -82,6 +82,17 @@ pub enum Fmi2Error {
         /// The limit in bytes.
         limit: u64,
     },
+    /// An entry inflates to more bytes than its header declares (a zip bomb with lying sizes);
+    /// unpacking stops one byte past the declared size.
+    #[error(
+        "archive entry {entry:?} inflates to more than the {declared} bytes its header declares"
+    )]
+    EntryLargerThanDeclared {
+        /// The entry name as stored.
+        entry: String,
+        /// The size the archive declares for it.
+        declared: u64,
+    },
     /// The archive has no `modelDescription.xml` at its root.
     #[error("{archive}: no modelDescription.xml at the archive root")]
     MissingModelDescription {
@@ -111,6 +122,34 @@ pub enum Fmi2Error {
         file: PathBuf,
         /// The parser's message.
         source: quick_xml::DeError,
+    },
+    /// `modelDescription.xml` is larger than [`crate::Limits::max_model_description_bytes`]
+    /// (default [`crate::MAX_MODEL_DESCRIPTION_BYTES`]).
+    #[error("{file}: {size} bytes, more than the limit of {limit} bytes for a model description")]
+    ModelDescriptionTooLarge {
+        /// The file.
+        file: PathBuf,
+        /// Its size.
+        size: u64,
+        /// The limit.
+        limit: u64,
+    },
+    /// `modelDescription.xml` is not UTF-8 (FMI 2.0 requires UTF-8).
+    #[error("{file}: not UTF-8 (FMI 2.0 requires it): invalid byte at offset {offset}")]
+    NotUtf8 {
+        /// The file.
+        file: PathBuf,
+        /// Where the first invalid byte is.
+        offset: usize,
+    },
+    /// Elements nest deeper than [`crate::MAX_XML_DEPTH`] (an FMI 2.0 description needs 5 levels;
+    /// the limit leaves room for vendor annotations and stops pathological nesting).
+    #[error("modelDescription.xml: elements nest deeper than the limit of {limit} levels (at byte {offset})")]
+    XmlTooDeep {
+        /// The limit.
+        limit: usize,
+        /// Byte offset where the limit was crossed.
+        offset: u64,
     },
     /// A required element is absent.
     #[error("modelDescription.xml: {parent} has no <{element}> element")]

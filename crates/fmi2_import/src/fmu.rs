@@ -42,15 +42,22 @@ impl Fmu {
     pub fn from_file_with_limits(path: impl AsRef<Path>, limits: &Limits) -> Result<Self> {
         let unpacked = unpack(path.as_ref(), limits)?;
         let folder = unpacked.dir.path().to_owned();
-        let description = ModelDescription::from_file(&folder.join("modelDescription.xml"))
-            .map_err(|e| match e {
-                // Name the file inside the archive, not in the temporary folder.
-                Fmi2Error::MalformedXml { source, .. } => Fmi2Error::MalformedXml {
-                    file: path.as_ref().join("modelDescription.xml"),
-                    source,
-                },
+        let description = ModelDescription::from_file_with_limit(
+            &folder.join("modelDescription.xml"),
+            limits.max_model_description_bytes,
+        )
+        .map_err(|e| {
+            // Name the file inside the archive, not in the temporary folder.
+            let file = path.as_ref().join("modelDescription.xml");
+            match e {
+                Fmi2Error::MalformedXml { source, .. } => Fmi2Error::MalformedXml { file, source },
+                Fmi2Error::ModelDescriptionTooLarge { size, limit, .. } => {
+                    Fmi2Error::ModelDescriptionTooLarge { file, size, limit }
+                }
+                Fmi2Error::NotUtf8 { offset, .. } => Fmi2Error::NotUtf8 { file, offset },
                 other => other,
-            })?;
+            }
+        })?;
         let (platform, extension) = platform_binary()?;
         let relative = format!(
             "binaries/{platform}/{}.{extension}",

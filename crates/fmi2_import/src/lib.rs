@@ -26,10 +26,15 @@
 //!    components ([`Fmi2Error::EntryEscapes`]), absolute paths ([`Fmi2Error::AbsoluteEntry`]),
 //!    symbolic links ([`Fmi2Error::SymlinkEntry`]), more than [`MAX_ENTRIES`] entries
 //!    ([`Fmi2Error::TooManyEntries`]), more than [`MAX_UNPACKED_BYTES`] declared, and again while
-//!    inflating, so lying headers do not help ([`Fmi2Error::ArchiveTooLarge`]). Then
+//!    inflating, so lying headers do not help ([`Fmi2Error::ArchiveTooLarge`]); an entry that
+//!    inflates past its own declared size stops one byte later
+//!    ([`Fmi2Error::EntryLargerThanDeclared`]). Then
 //!    `modelDescription.xml` ([`Fmi2Error::MissingModelDescription`]) and
 //!    `binaries/linux64/<modelIdentifier>.so` ([`Fmi2Error::MissingBinary`]) must exist.
-//! 2. **Model description** ([`ModelDescription`], safe): serde + quick-xml into string-typed raw
+//! 2. **Model description** ([`ModelDescription`], safe): at most
+//!    [`MAX_MODEL_DESCRIPTION_BYTES`] ([`Fmi2Error::ModelDescriptionTooLarge`]), UTF-8
+//!    ([`Fmi2Error::NotUtf8`]), elements nested at most [`MAX_XML_DEPTH`] deep
+//!    ([`Fmi2Error::XmlTooDeep`]); then serde + quick-xml into string-typed raw
 //!    structs (unknown elements and attributes are ignored), then a checking pass into typed
 //!    values: value references, causality, variability, initial, start, units (declared in
 //!    `<UnitDefinitions>`, inherited from `declaredType`), the `<CoSimulation>` flags with the XSD
@@ -92,8 +97,9 @@ mod fmu;
 mod instance;
 mod logger;
 
-pub use archive::{Limits, MAX_ENTRIES, MAX_UNPACKED_BYTES};
+pub use archive::{Limits, MAX_ENTRIES, MAX_MODEL_DESCRIPTION_BYTES, MAX_UNPACKED_BYTES};
 pub use binding::COSIMULATION_FUNCTIONS;
+pub use description::MAX_XML_DEPTH;
 pub use description::{
     BaseUnit, BooleanAttributes, Causality, CoSimulation, DataType, DefaultExperiment,
     DependencyKind, DisplayUnit, EnumerationAttributes, EnumerationItem, Initial,
