@@ -30,5 +30,7 @@ target/py-venv/bin/python tests/python/pinocchio_golden.py --out target/golden/p
 export EXO_PINOCCHIO_GOLDEN="$PWD/target/golden/pinocchio-puma560-5dof.json"
 echo "== cargo test"
 cargo test --release --workspace --locked
+echo "== leak check: 300 lifecycle cycles of each FMU under valgrind (10^5: bash tests/fuzz/valgrind_cycles.sh)"
+bash tests/fuzz/valgrind_cycles.sh 300
 echo "== controller FMU in fmpy (pinned venv in target/py-venv)"
 bash tests/python/run.sh

@@ -7,7 +7,7 @@
 # Usage: bash tests/fuzz/valgrind_cycles.sh [CYCLES [FMU_NAME ...]]
 #   default: 100000 cycles of each of exo_controller, exo_plant_paper, exo_plant_rapier
 #   (about 25 min each for the controller and the paper plant, more for the Rapier plant, on one
-#   core); the test command runs 1000 cycles of each (about 40 s in all).
+#   core); the test command runs 300 cycles of each (about 25 s in all).
 # Needs the FMUs: bash fmu/NAME/build.sh.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
