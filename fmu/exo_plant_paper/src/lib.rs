@@ -73,7 +73,7 @@ impl PlantKind for PaperArm {
             (0, _) => Err(format!("must be 1 (paper) or 2 (Armstrong), got {value}")),
             // The cap keeps one fmi2DoStep bounded in time (2^31 RK4 steps would hang the host).
             _ => Err(format!(
-                "must be in 1..={}, got {value}",
+                "must be >= 1 and <= {}, got {value}",
                 exo_plant_common::MAX_SUBSTEPS
             )),
         }

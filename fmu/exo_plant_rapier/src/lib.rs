@@ -161,7 +161,7 @@ impl PlantKind for RapierKind {
             Ok(())
         } else {
             Err(format!(
-                "must be in 1..={}, got {value}",
+                "must be >= 1 and <= {}, got {value}",
                 exo_plant_common::MAX_SUBSTEPS
             ))
         }
