@@ -32,5 +32,7 @@ echo "== cargo test"
 cargo test --release --workspace --locked
 echo "== leak check: 300 lifecycle cycles of each FMU under valgrind (10^5: bash tests/fuzz/valgrind_cycles.sh)"
 bash tests/fuzz/valgrind_cycles.sh 300
+echo "== the call-sequence fuzzer under valgrind: 3000 calls per FMU (more: bash tests/fuzz/valgrind_fuzz.sh)"
+bash tests/fuzz/valgrind_fuzz.sh 3000
 echo "== controller FMU in fmpy (pinned venv in target/py-venv)"
 bash tests/python/run.sh

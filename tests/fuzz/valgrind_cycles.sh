@@ -17,25 +17,10 @@ names=("$@")
 [ ${#names[@]} -gt 0 ] || names=(exo_controller exo_plant_paper exo_plant_rapier)
 cargo build --release --locked -q -p fmi_stress --bin lifecycle-cycles
 mkdir -p target/fuzz
+. tests/fuzz/valgrind_common.sh
 status=0
 for name in "${names[@]}"; do
-    log="target/fuzz/valgrind-$name-$cycles.log"
-    start=$(date +%s)
-    if ! valgrind --leak-check=full --errors-for-leak-kinds=definite --error-exitcode=9 \
-        --log-file="$log" target/release/lifecycle-cycles "$name" "$cycles"; then
-        echo "FAIL $name: valgrind or the driver failed (see $log)" >&2
-        status=1
-    fi
-    echo "== $name: $cycles cycles under valgrind in $(( $(date +%s) - start )) s ($log)"
-    sed -n '/LEAK SUMMARY/,/suppressed/p;/ERROR SUMMARY/p' "$log" | sed 's/^==[0-9]*== //'
-    if ! grep -q "definitely lost: 0 bytes in 0 blocks" "$log" \
-        && ! grep -q "All heap blocks were freed" "$log"; then
-        echo "FAIL $name: memory definitely lost" >&2
-        status=1
-    fi
-    if ! grep -q "ERROR SUMMARY: 0 errors" "$log"; then
-        echo "FAIL $name: valgrind found errors" >&2
-        status=1
-    fi
+    run_checked "$name: $cycles cycles" "target/fuzz/valgrind-$name-$cycles.log" \
+        target/release/lifecycle-cycles "$name" "$cycles"
 done
 exit $status
