@@ -133,9 +133,11 @@ unsafe fn with_instance<M: CoSimulationModel>(
             instance
                 .logger
                 .log(e.status, category, &format!("{function}: {}", e.message));
+            // Escalation only: a failing call that Fatal allows (an unsupported function,
+            // fmi2FreeFMUstate) must not bring a Fatal instance back to Terminated.
             if e.status == fmi2Status::Fatal {
                 instance.state = ModelState::FATAL;
-            } else if e.status == fmi2Status::Error {
+            } else if e.status == fmi2Status::Error && instance.state != ModelState::FATAL {
                 instance.state = ModelState::TERMINATED;
             }
             e.status
@@ -145,7 +147,9 @@ unsafe fn with_instance<M: CoSimulationModel>(
                 "{function}: internal error (Rust panic): {}",
                 panic_text(payload.as_ref())
             ));
-            instance.state = ModelState::TERMINATED;
+            if instance.state != ModelState::FATAL {
+                instance.state = ModelState::TERMINATED;
+            }
             fmi2Status::Error
         }
     }

@@ -70,6 +70,12 @@ impl CoSimulationModel for Fragile {
         Err(FmuError::unknown_variable("Boolean", vr))
     }
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), FmuError> {
+        if self.x > 10.0 {
+            return Err(FmuError {
+                status: fmi2Status::Fatal,
+                message: "x beyond repair".into(),
+            });
+        }
         assert!(self.x <= 1.0, "x = {} is out of the model's range", self.x);
         self.x += h;
         self.t = t + h;
@@ -166,6 +172,52 @@ fn a_panic_in_the_model_is_an_error_status_and_terminates_the_instance() {
         assert_eq!(
             entry::enter_initialization_mode::<Fragile>(c),
             fmi2Status::OK
+        );
+        entry::free_instance::<Fragile>(c);
+    }
+}
+
+#[test]
+fn fatal_stays_fatal() {
+    let c = instance();
+    // SAFETY: as above.
+    unsafe {
+        assert_eq!(
+            entry::enter_initialization_mode::<Fragile>(c),
+            fmi2Status::OK
+        );
+        assert_eq!(
+            entry::exit_initialization_mode::<Fragile>(c),
+            fmi2Status::OK
+        );
+        assert_eq!(
+            entry::set_real::<Fragile>(c, [0].as_ptr(), 1, [20.0].as_ptr()),
+            fmi2Status::OK
+        );
+        assert_eq!(
+            entry::do_step::<Fragile>(c, 0.0, 0.5, fmi2True),
+            fmi2Status::Fatal
+        );
+        // Calls that run in the Fatal state and fail (an unsupported function, freeing a
+        // state that is not the instance's) must not de-escalate it to Terminated.
+        assert_eq!(
+            entry::unsupported::<Fragile>(c, "fmi2SetTime"),
+            fmi2Status::Error
+        );
+        let mut garbage = 0x10 as fmi2_export::ffi::fmi2FMUstate;
+        assert_eq!(
+            entry::free_fmu_state::<Fragile>(c, &mut garbage),
+            fmi2Status::Error
+        );
+        assert_eq!(
+            entry::reset::<Fragile>(c),
+            fmi2Status::Error,
+            "reset after fmi2Fatal"
+        );
+        let mut x = [0.0];
+        assert_eq!(
+            entry::get_real::<Fragile>(c, [0].as_ptr(), 1, x.as_mut_ptr()),
+            fmi2Status::Error
         );
         entry::free_instance::<Fragile>(c);
     }
