@@ -127,10 +127,10 @@ fn instance() -> fmi2Component {
     c
 }
 
-#[test]
-fn a_panic_in_the_model_is_an_error_status_and_terminates_the_instance() {
+/// An instance after fmi2ExitInitializationMode.
+fn stepping() -> fmi2Component {
     let c = instance();
-    // SAFETY: `c` is a live Fragile instance used by this thread only; arrays outlive the calls.
+    // SAFETY: `c` is a live Fragile instance used by this thread only.
     unsafe {
         assert_eq!(
             entry::enter_initialization_mode::<Fragile>(c),
@@ -140,6 +140,15 @@ fn a_panic_in_the_model_is_an_error_status_and_terminates_the_instance() {
             entry::exit_initialization_mode::<Fragile>(c),
             fmi2Status::OK
         );
+    }
+    c
+}
+
+#[test]
+fn a_panic_in_the_model_is_an_error_status_and_terminates_the_instance() {
+    let c = stepping();
+    // SAFETY: `c` is a live Fragile instance used by this thread only; arrays outlive the calls.
+    unsafe {
         assert_eq!(
             entry::do_step::<Fragile>(c, 0.0, 0.5, fmi2True),
             fmi2Status::OK
@@ -179,17 +188,9 @@ fn a_panic_in_the_model_is_an_error_status_and_terminates_the_instance() {
 
 #[test]
 fn fatal_stays_fatal() {
-    let c = instance();
+    let c = stepping();
     // SAFETY: as above.
     unsafe {
-        assert_eq!(
-            entry::enter_initialization_mode::<Fragile>(c),
-            fmi2Status::OK
-        );
-        assert_eq!(
-            entry::exit_initialization_mode::<Fragile>(c),
-            fmi2Status::OK
-        );
         assert_eq!(
             entry::set_real::<Fragile>(c, [0].as_ptr(), 1, [20.0].as_ptr()),
             fmi2Status::OK
