@@ -5,9 +5,10 @@
 # crates/fmi_stress's `lifecycle-cycles`. Fails unless valgrind reports 0 errors and 0 bytes
 # definitely lost for each FMU; prints each LEAK SUMMARY.
 # Usage: bash tests/fuzz/valgrind_cycles.sh [CYCLES [FMU_NAME ...]]
-#   default: 100000 cycles of each of exo_controller, exo_plant_paper, exo_plant_rapier
-#   (about 25 min each for the controller and the paper plant, more for the Rapier plant, on one
-#   core); the test command runs 300 cycles of each (about 25 s in all).
+#   default: 100000 cycles of each of exo_controller, exo_plant_paper, exo_plant_rapier.
+#   CPU time under valgrind: about 14 ms per cycle for the controller, 12 ms for the paper plant,
+#   50 ms for the Rapier plant (10^5 cycles: 25, 20 and 85 CPU-minutes; measured 62 min wall for
+#   the controller on a loaded 2-core machine). The test command runs 300 cycles of each (~25 s).
 # Needs the FMUs: bash fmu/NAME/build.sh.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
