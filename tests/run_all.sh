@@ -30,6 +30,11 @@ target/py-venv/bin/python tests/python/pinocchio_golden.py --out target/golden/p
 export EXO_PINOCCHIO_GOLDEN="$PWD/target/golden/pinocchio-puma560-5dof.json"
 echo "== cargo test"
 cargo test --release --workspace --locked
+if ! command -v valgrind > /dev/null; then
+    echo "== installing valgrind from Debian's packages (the leak and fuzz checks need it)"
+    SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+    $SUDO apt-get update -qq && $SUDO apt-get install -y -qq valgrind
+fi
 echo "== leak check: 300 lifecycle cycles of each FMU under valgrind (10^5: bash tests/fuzz/valgrind_cycles.sh)"
 bash tests/fuzz/valgrind_cycles.sh 300
 echo "== the call-sequence fuzzer under valgrind: 3000 calls per FMU (more: bash tests/fuzz/valgrind_fuzz.sh)"
