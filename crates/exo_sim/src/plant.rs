@@ -1,5 +1,6 @@
 //! Plants: what the controller drives. The analytic plant integrates a closed-form model with RK4.
 
+use exo_control::ReferenceSample;
 use exo_model::{forward_dynamics, ArmDynamics, ArmState, JointVector};
 
 use crate::load::PlantLoad;
@@ -25,6 +26,13 @@ pub trait Plant {
 }
 
 /// A closed-form arm integrated with classical RK4, `substeps` per step, loaded by τ_d and τ_h.
+///
+/// Two caches make a control period cost 4 forward-dynamics solves instead of 5, with bit-identical
+/// results: the acceleration that [`Plant::acceleration`] computes at the current state is the
+/// first RK4 stage of the next [`Plant::step`] under the same torque, and the time-dependent part of
+/// the load (τ_d(t) and the human's intent x_d(t), three `sin`/`sin_cos` calls) is evaluated once
+/// per distinct stage time: t + h/2 serves two stages, and the end of a step is the next step's
+/// start.
 #[derive(Debug, Clone)]
 pub struct AnalyticPlant<A> {
     arm: A,
@@ -32,6 +40,27 @@ pub struct AnalyticPlant<A> {
     substeps: u32,
     state: ArmState,
     time_s: f64,
+    /// (τ, q̈) from the last [`Plant::acceleration`] at the current state and time, if any.
+    first_stage: Option<(JointVector, JointVector)>,
+    /// The load at the time the last step ended (the current time, unless `set_state` moved it).
+    end_load: Option<TimedLoad>,
+}
+
+/// The time-dependent half of the plant load at one instant (the rest depends on the state).
+#[derive(Debug, Clone, Copy)]
+struct TimedLoad {
+    time_s: f64,
+    /// τ_d(t) (N·m).
+    disturbance_nm: JointVector,
+    /// The human's intended x_d(t) (rad) and ẋ_d(t) (rad/s).
+    intent: ReferenceSample,
+}
+
+/// Bit-for-bit equality (unlike `==`, it tells −0 from +0), the condition for reusing a result.
+fn same_bits(a: &JointVector, b: &JointVector) -> bool {
+    a.iter()
+        .zip(b.iter())
+        .all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 impl<A: ArmDynamics> AnalyticPlant<A> {
@@ -43,6 +72,8 @@ impl<A: ArmDynamics> AnalyticPlant<A> {
             substeps: substeps.max(1),
             state: initial,
             time_s: 0.0,
+            first_stage: None,
+            end_load: None,
         }
     }
 
@@ -50,6 +81,8 @@ impl<A: ArmDynamics> AnalyticPlant<A> {
     pub fn set_state(&mut self, state: ArmState, time_s: f64) {
         self.state = state;
         self.time_s = time_s;
+        self.first_stage = None;
+        self.end_load = None;
     }
 
     /// The model being integrated.
@@ -58,16 +91,42 @@ impl<A: ArmDynamics> AnalyticPlant<A> {
     }
 
     #[inline]
+    fn timed_load(&self, t: f64) -> TimedLoad {
+        TimedLoad {
+            time_s: t,
+            disturbance_nm: self.load.disturbance.torque(t),
+            intent: self.load.human_intent.sample(t),
+        }
+    }
+
+    /// The load at the current time, from the end of the last step when it is that time.
+    #[inline]
+    fn current_load(&self) -> TimedLoad {
+        match self.end_load {
+            Some(load) if load.time_s.to_bits() == self.time_s.to_bits() => load,
+            _ => self.timed_load(self.time_s),
+        }
+    }
+
+    /// q̈ under `tau` and the load: the same sums as [`PlantLoad::torque`], with its time-dependent
+    /// part evaluated beforehand.
+    #[inline]
     fn qdd(
         &self,
-        t: f64,
+        load: &TimedLoad,
         q: &JointVector,
         qd: &JointVector,
         tau: &JointVector,
     ) -> Result<JointVector, SimError> {
-        let net = tau - self.load.torque(t, q, qd);
-        forward_dynamics(&self.arm, q, qd, &net)
-            .map_err(|reason| SimError::Plant { time_s: t, reason })
+        let interaction = self
+            .load
+            .interaction
+            .torque(q, qd, &load.intent.q, &load.intent.qd);
+        let net = tau - (load.disturbance_nm + interaction);
+        forward_dynamics(&self.arm, q, qd, &net).map_err(|reason| SimError::Plant {
+            time_s: load.time_s,
+            reason,
+        })
     }
 }
 
@@ -84,24 +143,150 @@ impl<A: ArmDynamics> Plant for AnalyticPlant<A> {
         let h = dt_s / f64::from(self.substeps);
         let (mut q, mut v) = (self.state.q, self.state.qd);
         let t0 = self.time_s;
+        let mut start_load = self.current_load();
+        let mut cached_a1 = match self.first_stage.take() {
+            Some((cached_tau, a1)) if same_bits(&cached_tau, tau) => Some(a1),
+            _ => None,
+        };
         for k in 0..self.substeps {
             let t = t0 + f64::from(k) * h;
-            let a1 = self.qdd(t, &q, &v, tau)?;
+            if start_load.time_s.to_bits() != t.to_bits() {
+                start_load = self.timed_load(t);
+            }
+            let mid_load = self.timed_load(t + h / 2.0);
+            let end_load = self.timed_load(t + h);
+            // The cached stage was evaluated at t0 itself; t0 + 0·h has other bits only for t0 = −0.
+            let a1 = match cached_a1.take() {
+                Some(a1) if t.to_bits() == t0.to_bits() => a1,
+                _ => self.qdd(&start_load, &q, &v, tau)?,
+            };
             let (q2, v2) = (q + v * (h / 2.0), v + a1 * (h / 2.0));
-            let a2 = self.qdd(t + h / 2.0, &q2, &v2, tau)?;
+            let a2 = self.qdd(&mid_load, &q2, &v2, tau)?;
             let (q3, v3) = (q + v2 * (h / 2.0), v + a2 * (h / 2.0));
-            let a3 = self.qdd(t + h / 2.0, &q3, &v3, tau)?;
+            let a3 = self.qdd(&mid_load, &q3, &v3, tau)?;
             let (q4, v4) = (q + v3 * h, v + a3 * h);
-            let a4 = self.qdd(t + h, &q4, &v4, tau)?;
+            let a4 = self.qdd(&end_load, &q4, &v4, tau)?;
             q += (v + (v2 + v3) * 2.0 + v4) * (h / 6.0);
             v += (a1 + (a2 + a3) * 2.0 + a4) * (h / 6.0);
+            start_load = end_load;
         }
         self.state = ArmState { q, qd: v };
         self.time_s = t0 + dt_s;
+        self.end_load = Some(start_load);
         Ok(())
     }
 
     fn acceleration(&mut self, tau: &JointVector) -> Result<JointVector, SimError> {
-        self.qdd(self.time_s, &self.state.q, &self.state.qd, tau)
+        let (q, qd) = (self.state.q, self.state.qd);
+        let qdd = self.qdd(&self.current_load(), &q, &qd, tau)?;
+        self.first_stage = Some((*tau, qdd));
+        Ok(qdd)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+
+    use exo_model::{ClosedFormArm, PaperConstants};
+
+    use super::*;
+    use crate::Scenario;
+
+    /// Scenario 4.1's plant (paper arm, τ_d and τ_h) with `substeps`, from a moving start.
+    fn plant(substeps: u32) -> AnalyticPlant<ClosedFormArm> {
+        let file = |path: &str| {
+            std::fs::read_to_string(format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+        };
+        let constants =
+            PaperConstants::from_toml_str(&file("models/constants/paper.toml")).unwrap();
+        let scenario =
+            Scenario::from_toml_str(&file("models/scenarios/4.1-fixed-time-tracking.toml"))
+                .unwrap();
+        let setup = scenario.build(&constants, &constants).unwrap();
+        let initial = ArmState {
+            q: JointVector::new(0.1, 0.2, 0.3, 0.4, 0.5),
+            qd: JointVector::new(0.3, -0.2, 0.1, 0.05, 0.4),
+        };
+        AnalyticPlant::new(*setup.plant.arm(), setup.plant.load, substeps, initial)
+    }
+
+    /// RK4 written out with `PlantLoad::torque` at every stage and no cache: the plain form the
+    /// cached plant must reproduce bit for bit.
+    fn reference_step(p: &AnalyticPlant<ClosedFormArm>, tau: &JointVector, dt_s: f64) -> ArmState {
+        let qdd = |t: f64, q: &JointVector, v: &JointVector| {
+            forward_dynamics(&p.arm, q, v, &(tau - p.load.torque(t, q, v))).unwrap()
+        };
+        let h = dt_s / f64::from(p.substeps);
+        let (mut q, mut v) = (p.state.q, p.state.qd);
+        for k in 0..p.substeps {
+            let t = p.time_s + f64::from(k) * h;
+            let a1 = qdd(t, &q, &v);
+            let (q2, v2) = (q + v * (h / 2.0), v + a1 * (h / 2.0));
+            let a2 = qdd(t + h / 2.0, &q2, &v2);
+            let (q3, v3) = (q + v2 * (h / 2.0), v + a2 * (h / 2.0));
+            let a3 = qdd(t + h / 2.0, &q3, &v3);
+            let (q4, v4) = (q + v3 * h, v + a3 * h);
+            let a4 = qdd(t + h, &q4, &v4);
+            q += (v + (v2 + v3) * 2.0 + v4) * (h / 6.0);
+            v += (a1 + (a2 + a3) * 2.0 + a4) * (h / 6.0);
+        }
+        ArmState { q, qd: v }
+    }
+
+    fn assert_same_bits(a: &ArmState, b: &ArmState, what: &str) {
+        assert!(
+            same_bits(&a.q, &b.q) && same_bits(&a.qd, &b.qd),
+            "{what}: {a:?} != {b:?}"
+        );
+    }
+
+    #[test]
+    fn cached_stages_give_the_uncached_result_bit_for_bit() {
+        for substeps in [1, 3] {
+            let mut p = plant(substeps);
+            for k in 0..50 {
+                let tau =
+                    JointVector::new(1.0, -30.0, -3.0, 0.1, 0.2) * (1.0 + 0.01 * f64::from(k));
+                // The loop's pattern (acceleration, then step with the same τ), a step without
+                // acceleration, and an acceleration under another τ than the step's (cache unused).
+                let asked = match k % 3 {
+                    0 => Some(tau),
+                    1 => None,
+                    _ => Some(tau * 0.5),
+                };
+                if let Some(asked) = asked {
+                    let expected = forward_dynamics(&p.arm, &p.state.q, &p.state.qd, &{
+                        asked - p.load.torque(p.time_s, &p.state.q, &p.state.qd)
+                    })
+                    .unwrap();
+                    let got = p.acceleration(&asked).unwrap();
+                    assert!(same_bits(&got, &expected), "acceleration at step {k}");
+                }
+                let expected = reference_step(&p, &tau, 1.25e-4);
+                p.step(&tau, 1.25e-4).unwrap();
+                assert_same_bits(
+                    &p.state,
+                    &expected,
+                    &format!("{substeps} substeps, step {k}"),
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn set_state_drops_the_cached_stage_and_load() {
+        let mut p = plant(1);
+        let tau = JointVector::new(1.0, -30.0, -3.0, 0.1, 0.2);
+        p.step(&tau, 1e-3).unwrap();
+        p.acceleration(&tau).unwrap();
+        let moved = ArmState {
+            q: JointVector::new(-0.3, 0.1, 0.7, 0.0, -0.2),
+            qd: JointVector::repeat(0.1),
+        };
+        p.set_state(moved, 2.5);
+        let expected = reference_step(&p, &tau, 1e-3);
+        p.step(&tau, 1e-3).unwrap();
+        assert_same_bits(&p.state, &expected, "after set_state");
     }
 }
