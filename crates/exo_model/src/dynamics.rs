@@ -1,6 +1,6 @@
 //! The interface every arm model offers, and the model-independent algorithms on top of it.
 
-use crate::{JointMatrix, JointVector, ModelError};
+use crate::{JointMatrix, JointVector, ModelError, N_JOINTS};
 
 /// The three terms of the equation of motion at one state, evaluated together so that the
 /// trigonometric work is shared.
@@ -40,13 +40,39 @@ pub trait ArmDynamics {
             gravity: self.gravity(q),
         }
     }
+
+    /// q̈ = M⁻¹ (τ_net − C q̇ − G) (see [`forward_dynamics`], which calls it). The default is
+    /// [`dense_forward_dynamics`]; a model that knows the zeros of its M overrides it with a solve
+    /// that skips them.
+    fn joint_acceleration(
+        &self,
+        q: &JointVector,
+        qd: &JointVector,
+        tau_net: &JointVector,
+    ) -> Result<JointVector, ModelError> {
+        dense_forward_dynamics(self, q, qd, tau_net)
+    }
 }
 
-/// Joint acceleration q̈ = M⁻¹ (τ_net − C q̇ − G), solved by Cholesky.
+/// Joint acceleration q̈ = M⁻¹ (τ_net − C q̇ − G), solved by Cholesky
+/// ([`ArmDynamics::joint_acceleration`]: the model's own solve if it has one, else [`MassCholesky`]).
 ///
 /// `tau_net` is the sum of every torque acting on the joints: for the paper's plant (eq. 1) it is
 /// τ − τ_d − τ_h.
+#[inline]
 pub fn forward_dynamics<A: ArmDynamics + ?Sized>(
+    arm: &A,
+    q: &JointVector,
+    qd: &JointVector,
+    tau_net: &JointVector,
+) -> Result<JointVector, ModelError> {
+    arm.joint_acceleration(q, qd, tau_net)
+}
+
+/// [`forward_dynamics`] from the terms and a dense Cholesky factorisation: the default of
+/// [`ArmDynamics::joint_acceleration`].
+#[inline]
+pub fn dense_forward_dynamics<A: ArmDynamics + ?Sized>(
     arm: &A,
     q: &JointVector,
     qd: &JointVector,
@@ -61,18 +87,149 @@ pub fn forward_dynamics<A: ArmDynamics + ?Sized>(
 }
 
 /// Solves M x = rhs by Cholesky; an error names the configuration if M is not positive definite.
+#[inline]
 pub(crate) fn solve_mass(
     mass: &JointMatrix,
     q: &JointVector,
     rhs: &JointVector,
 ) -> Result<JointVector, ModelError> {
-    match mass.cholesky() {
-        Some(chol) => Ok(chol.solve(rhs)),
+    match MassCholesky::new(mass) {
+        Some(factor) => Ok(factor.solve(rhs)),
         None => Err(ModelError::MassMatrixNotPositiveDefinite { q: (*q).into() }),
+    }
+}
+
+/// The Cholesky factor L of a joint-space matrix M = L Lᵀ (symmetric positive definite), for
+/// solving M x = b.
+///
+/// Written for the fixed size 5 (loops over constants, which the compiler unrolls) and keeping the
+/// reciprocals of the diagonal so that a solve divides nothing: about a fifth of the instructions of
+/// nalgebra's generic `Cholesky` at this size (callgrind, `docs/performance.md`). Same algorithm
+/// (Cholesky–Banachiewicz, row by row), so the results agree with nalgebra's to round-off.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MassCholesky {
+    /// L below the diagonal, row by row: `lower[i][j]` for j < i (the rest stays 0).
+    lower: [[f64; N_JOINTS]; N_JOINTS],
+    /// 1 / L_ii.
+    inv_diagonal: [f64; N_JOINTS],
+}
+
+impl MassCholesky {
+    /// Factors `mass` from its lower triangle (the upper one is not read). `None` unless every
+    /// pivot is finite and > 0, i.e. M is positive definite and finite (a NaN anywhere in the
+    /// lower triangle reaches a pivot).
+    #[inline]
+    pub fn new(mass: &JointMatrix) -> Option<Self> {
+        let mut lower = [[0.0; N_JOINTS]; N_JOINTS];
+        let mut inv_diagonal = [0.0; N_JOINTS];
+        for j in 0..N_JOINTS {
+            let mut pivot = mass[(j, j)];
+            for l in &lower[j][..j] {
+                pivot -= l * l;
+            }
+            if !(pivot > 0.0 && pivot.is_finite()) {
+                return None;
+            }
+            inv_diagonal[j] = 1.0 / pivot.sqrt();
+            for i in j + 1..N_JOINTS {
+                let mut sum = mass[(i, j)];
+                for (a, b) in lower[i][..j].iter().zip(&lower[j][..j]) {
+                    sum -= a * b;
+                }
+                lower[i][j] = sum * inv_diagonal[j];
+            }
+        }
+        Some(Self {
+            lower,
+            inv_diagonal,
+        })
+    }
+
+    /// x = M⁻¹ rhs: forward substitution with L, then back substitution with Lᵀ.
+    #[inline]
+    pub fn solve(&self, rhs: &JointVector) -> JointVector {
+        let (l, inv) = (&self.lower, &self.inv_diagonal);
+        let mut y = [0.0; N_JOINTS];
+        for i in 0..N_JOINTS {
+            let mut sum = rhs[i];
+            for k in 0..i {
+                sum -= l[i][k] * y[k];
+            }
+            y[i] = sum * inv[i];
+        }
+        let mut x = JointVector::zeros();
+        for i in (0..N_JOINTS).rev() {
+            let mut sum = y[i];
+            for k in i + 1..N_JOINTS {
+                sum -= l[k][i] * x[k];
+            }
+            x[i] = sum * inv[i];
+        }
+        x
     }
 }
 
 /// Kinetic energy ½ q̇ᵀ M(q) q̇ (J).
 pub fn kinetic_energy<A: ArmDynamics + ?Sized>(arm: &A, q: &JointVector, qd: &JointVector) -> f64 {
     0.5 * qd.dot(&(arm.mass_matrix(q) * qd))
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+
+    use rand::{Rng, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    use super::*;
+
+    /// A Aᵀ + δ I for a random A: symmetric positive definite, condition number up to ~1e4.
+    fn random_spd(rng: &mut Pcg64) -> JointMatrix {
+        let a = JointMatrix::from_fn(|_, _| rng.random_range(-1.0..1.0));
+        a * a.transpose() + JointMatrix::identity() * 1e-3
+    }
+
+    #[test]
+    fn factor_and_solve_agree_with_nalgebra_cholesky() {
+        let mut rng = Pcg64::seed_from_u64(8);
+        for _ in 0..500 {
+            let m = random_spd(&mut rng);
+            let b = JointVector::from_fn(|_, _| rng.random_range(-10.0..10.0));
+            let ours = MassCholesky::new(&m).unwrap();
+            let theirs = m.cholesky().unwrap();
+            let l = theirs.l();
+            for i in 0..N_JOINTS {
+                assert!((1.0 / ours.inv_diagonal[i] - l[(i, i)]).abs() <= 1e-12 * l[(i, i)]);
+                for j in 0..i {
+                    assert!((ours.lower[i][j] - l[(i, j)]).abs() <= 1e-11 * l.amax());
+                }
+            }
+            let (x, x_nalgebra) = (ours.solve(&b), theirs.solve(&b));
+            // Both solve the same system; each matches the other to the conditioning of M.
+            let scale = x_nalgebra.amax() * m.norm() * m.try_inverse().unwrap().norm();
+            assert!(
+                (x - x_nalgebra).amax() <= 1e-13 * scale,
+                "{x} vs {x_nalgebra}"
+            );
+            assert!((m * x - b).amax() <= 1e-12 * (m.amax() * x.amax() + b.amax()));
+        }
+    }
+
+    #[test]
+    fn indefinite_or_non_finite_matrices_are_refused() {
+        let mut rng = Pcg64::seed_from_u64(9);
+        let m = random_spd(&mut rng);
+        assert!(MassCholesky::new(&m).is_some());
+        for (i, j, value) in [
+            (2, 2, -1.0),
+            (4, 4, 0.0),
+            (3, 1, f64::NAN),
+            (0, 0, f64::INFINITY),
+            (4, 0, 1e3), // |M51| > sqrt(M11 M55): indefinite
+        ] {
+            let mut bad = m;
+            bad[(i, j)] = value;
+            assert!(MassCholesky::new(&bad).is_none(), "M[{i}][{j}] = {value}");
+        }
+    }
 }

@@ -11,13 +11,40 @@
 
 use crate::constants::{GravityConstants, InertiaConstants, PaperConstants};
 use crate::trig::Trig;
-use crate::{ArmDynamics, DynamicsTerms, JointMatrix, JointVector};
+use crate::{ArmDynamics, DynamicsTerms, JointMatrix, JointVector, ModelError};
 
 /// The corrected closed-form 5-DOF model (the "paper model").
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PaperArm {
     inertia: InertiaConstants,
     gravity: GravityConstants,
+    fixed: FixedEntries,
+}
+
+/// The entries of M that do not depend on q, computed once by the same expressions as before
+/// (so bit-identical), and 1/√M44, the pivot of joint 4 that nothing couples to.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct FixedEntries {
+    m33: f64,
+    m35: f64,
+    m44: f64,
+    m55: f64,
+    inv_sqrt_m44: f64,
+}
+
+/// The nine entries of M that can be non-zero (1-based names; M is symmetric, M14 = M15 = M24 =
+/// M25 = M34 = M45 = 0).
+#[derive(Debug, Clone, Copy)]
+struct MassEntries {
+    m11: f64,
+    m12: f64,
+    m13: f64,
+    m22: f64,
+    m23: f64,
+    m33: f64,
+    m35: f64,
+    m44: f64,
+    m55: f64,
 }
 
 /// The partial derivatives of M that make up C (paper names):
@@ -34,14 +61,24 @@ struct Partials {
 impl PaperArm {
     /// The model with a validated constant set.
     pub fn new(constants: &PaperConstants) -> Self {
+        let k = &constants.inertia_kg_m2;
+        let m44 = k.i22 + k.i23;
         Self {
-            inertia: constants.inertia_kg_m2,
+            inertia: *k,
             gravity: constants.gravity_nm,
+            fixed: FixedEntries {
+                m33: k.im3 + 2.0 * k.i10 + k.i20,
+                m35: k.i10 + k.i21,
+                m44,
+                m55: k.i24 + k.i21,
+                inv_sqrt_m44: 1.0 / m44.sqrt(),
+            },
         }
     }
 
-    fn mass_from_trig(&self, t: &Trig) -> JointMatrix {
-        let k = &self.inertia;
+    #[inline]
+    fn mass_entries(&self, t: &Trig) -> MassEntries {
+        let (k, f) = (&self.inertia, &self.fixed);
         let m11 = k.i1
             + k.i2
             + k.i3 * t.c2 * t.c2
@@ -59,10 +96,32 @@ impl PaperArm {
         let m12 = k.i13 * t.s2 + k.i15 * t.c2 + m13;
         let m22 = k.i18 + k.i19 + k.i20 + 2.0 * (k.i8 * t.s3 + k.i9 * t.c3 + k.i10 + k.i11 * t.s3);
         let m23 = k.i20 + k.i8 * t.s3 + k.i9 * t.c3 + 2.0 * k.i10 + k.i11 * t.s3;
-        let m33 = k.im3 + 2.0 * k.i10 + k.i20;
-        let m35 = k.i10 + k.i21;
-        let m44 = k.i22 + k.i23;
-        let m55 = k.i24 + k.i21;
+        MassEntries {
+            m11,
+            m12,
+            m13,
+            m22,
+            m23,
+            m33: f.m33,
+            m35: f.m35,
+            m44: f.m44,
+            m55: f.m55,
+        }
+    }
+
+    #[inline]
+    fn mass_from_trig(&self, t: &Trig) -> JointMatrix {
+        let MassEntries {
+            m11,
+            m12,
+            m13,
+            m22,
+            m23,
+            m33,
+            m35,
+            m44,
+            m55,
+        } = self.mass_entries(t);
         #[rustfmt::skip]
         let m = JointMatrix::new(
             m11, m12, m13, 0.0, 0.0,
@@ -74,6 +133,48 @@ impl PaperArm {
         m
     }
 
+    /// Solves M x = rhs with the Cholesky factor of M restricted to its non-zeros: the steps of
+    /// [`crate::MassCholesky`] in the same order with the products by structural zeros left out,
+    /// so the result is the same to the last bit (up to the sign of a zero). Joint 4 is decoupled
+    /// (its pivot is fixed), and L51 = L52 = 0 because M15 = M25 = 0 (no fill-in).
+    #[inline]
+    fn solve_sparse(
+        &self,
+        m: &MassEntries,
+        q: &JointVector,
+        rhs: &JointVector,
+    ) -> Result<JointVector, ModelError> {
+        let pivot = |p: f64| {
+            if p > 0.0 && p.is_finite() {
+                Ok(p)
+            } else {
+                Err(ModelError::MassMatrixNotPositiveDefinite { q: (*q).into() })
+            }
+        };
+        // 0-based: l10 = L21, l42 = L53, ...; inv_k = 1 / L_kk.
+        let inv0 = 1.0 / pivot(m.m11)?.sqrt();
+        let (l10, l20) = (m.m12 * inv0, m.m13 * inv0);
+        let inv1 = 1.0 / pivot(m.m22 - l10 * l10)?.sqrt();
+        let l21 = (m.m23 - l20 * l10) * inv1;
+        let inv2 = 1.0 / pivot(m.m33 - l20 * l20 - l21 * l21)?.sqrt();
+        let l42 = m.m35 * inv2;
+        pivot(m.m44)?;
+        let inv3 = self.fixed.inv_sqrt_m44;
+        let inv4 = 1.0 / pivot(m.m55 - l42 * l42)?.sqrt();
+
+        let y0 = rhs[0] * inv0;
+        let y1 = (rhs[1] - l10 * y0) * inv1;
+        let y2 = (rhs[2] - l20 * y0 - l21 * y1) * inv2;
+        let y4 = (rhs[4] - l42 * y2) * inv4;
+        let x4 = y4 * inv4;
+        let x3 = rhs[3] * inv3 * inv3;
+        let x2 = (y2 - l42 * x4) * inv2;
+        let x1 = (y1 - l21 * x2) * inv1;
+        let x0 = (y0 - l10 * x1 - l20 * x2) * inv0;
+        Ok(JointVector::new(x0, x1, x2, x3, x4))
+    }
+
+    #[inline]
     fn partials(&self, t: &Trig) -> Partials {
         let k = &self.inertia;
         let sc23 = t.s23 * t.c23;
@@ -99,6 +200,7 @@ impl PaperArm {
         Partials { c1, c3, c4, c5, c7 }
     }
 
+    #[inline]
     fn gravity_from_trig(&self, t: &Trig) -> JointVector {
         let g = &self.gravity;
         let g3 = g.g2 * t.s23 + g.g4 * t.c23 + g.g5 * t.s23;
@@ -107,6 +209,7 @@ impl PaperArm {
     }
 
     /// h = C q̇ from the partials, without forming C.
+    #[inline]
     fn velocity_torque_from(p: &Partials, qd: &JointVector) -> JointVector {
         let (qd1, qd2, qd3) = (qd[0], qd[1], qd[2]);
         JointVector::new(
@@ -151,12 +254,87 @@ impl ArmDynamics for PaperArm {
         Self::velocity_torque_from(&self.partials(&Trig::new(q)), qd)
     }
 
+    #[inline]
     fn terms(&self, q: &JointVector, qd: &JointVector) -> DynamicsTerms {
         let t = Trig::new(q);
         DynamicsTerms {
             mass: self.mass_from_trig(&t),
             velocity_torque: Self::velocity_torque_from(&self.partials(&t), qd),
             gravity: self.gravity_from_trig(&t),
+        }
+    }
+
+    /// The terms without forming the 5×5 M, then [`Self::solve_sparse`]: the same numbers as
+    /// [`crate::dense_forward_dynamics`] for a fraction of the work.
+    #[inline]
+    fn joint_acceleration(
+        &self,
+        q: &JointVector,
+        qd: &JointVector,
+        tau_net: &JointVector,
+    ) -> Result<JointVector, ModelError> {
+        let t = Trig::new(q);
+        let velocity_torque = Self::velocity_torque_from(&self.partials(&t), qd);
+        let rhs = tau_net - velocity_torque - self.gravity_from_trig(&t);
+        self.solve_sparse(&self.mass_entries(&t), q, &rhs)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+
+    use rand::{Rng, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    use super::*;
+    use crate::{dense_forward_dynamics, forward_dynamics};
+
+    fn paper() -> PaperArm {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../models/constants/paper.toml"
+        );
+        PaperArm::new(
+            &PaperConstants::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap(),
+        )
+    }
+
+    /// The sparse solve skips only products by structural zeros, so it must give the dense
+    /// Cholesky's numbers exactly, not just to a tolerance.
+    #[test]
+    fn sparse_forward_dynamics_equals_the_dense_solve_exactly() {
+        let arm = paper();
+        let mut rng = Pcg64::seed_from_u64(5);
+        for _ in 0..2000 {
+            let q = JointVector::from_fn(|_, _| rng.random_range(-3.2..3.2));
+            let qd = JointVector::from_fn(|_, _| rng.random_range(-5.0..5.0));
+            let tau = JointVector::from_fn(|_, _| rng.random_range(-50.0..50.0));
+            let sparse = forward_dynamics(&arm, &q, &qd, &tau).unwrap();
+            let dense = dense_forward_dynamics(&arm, &q, &qd, &tau).unwrap();
+            assert_eq!(sparse, dense, "q = {q}, qd = {qd}, tau = {tau}");
+        }
+    }
+
+    #[test]
+    fn sparse_solve_refuses_what_the_dense_solve_refuses() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../models/constants/paper.toml"
+        );
+        let good = PaperConstants::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let z = JointVector::zeros();
+        // One pivot of each kind made non-positive: M11 (first), M44 (the fixed one), M55 (last).
+        for spoil in [
+            (|k: &mut PaperConstants| k.inertia_kg_m2.i1 = -10.0) as fn(&mut PaperConstants),
+            |k| k.inertia_kg_m2.i22 = -10.0,
+            |k| k.inertia_kg_m2.i24 = -10.0,
+        ] {
+            let mut k = good.clone();
+            spoil(&mut k);
+            let arm = PaperArm::new(&k);
+            let dense = dense_forward_dynamics(&arm, &z, &z, &z).unwrap_err();
+            assert_eq!(forward_dynamics(&arm, &z, &z, &z).unwrap_err(), dense);
         }
     }
 }

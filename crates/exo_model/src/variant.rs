@@ -3,7 +3,9 @@
 use serde::Deserialize;
 
 use crate::PrintedAppendixArm;
-use crate::{ArmDynamics, DynamicsTerms, JointMatrix, JointVector, PaperArm, PaperConstants};
+use crate::{
+    ArmDynamics, DynamicsTerms, JointMatrix, JointVector, ModelError, PaperArm, PaperConstants,
+};
 
 /// Which reading of the appendix to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
@@ -64,10 +66,24 @@ impl ArmDynamics for ClosedFormArm {
         }
     }
 
+    #[inline]
     fn terms(&self, q: &JointVector, qd: &JointVector) -> DynamicsTerms {
         match self {
             Self::Corrected(a) => a.terms(q, qd),
             Self::AsPrinted(a) => a.terms(q, qd),
+        }
+    }
+
+    #[inline]
+    fn joint_acceleration(
+        &self,
+        q: &JointVector,
+        qd: &JointVector,
+        tau_net: &JointVector,
+    ) -> Result<JointVector, ModelError> {
+        match self {
+            Self::Corrected(a) => a.joint_acceleration(q, qd, tau_net),
+            Self::AsPrinted(a) => a.joint_acceleration(q, qd, tau_net),
         }
     }
 }
