@@ -55,6 +55,38 @@ def pick(table, fragment, source):
     return hits[0]
 
 
+# Inclusive callgrind rows behind the instruction counts: (label, function-name fragment, calls per
+# control period). The fragments are the symbols callgrind_annotate prints for the release build.
+CALLGRIND_ROWS = [
+    ("closed-loop period (everything)", "closed_loop::run_closed_loop_with [", 1),
+    ("controller + observer step", "FixedTimeController<A>::step [", 1),
+    ("  of which the sliding law (eqs 19-21)", "FixedTimeController<A>::sliding_law [", 1),
+    ("plant RK4 step (3 or 4 forward dynamics, loads)", "as exo_sim::plant::Plant>::step [", 1),
+    ("plant acceleration (recorded d; reused as RK4 stage 1)",
+     "as exo_sim::plant::Plant>::acceleration [", 1),
+    ("sin_cos (libm), all callers", "s_sincos.c:__sincos_fma [", 1),
+]
+
+
+def callgrind(results):
+    """(periods, [(label, instructions per period)]) from the callgrind run, or None."""
+    inclusive = results / "callgrind_inclusive.txt"
+    loop = results / "callgrind_loop.json"
+    if not (inclusive.exists() and loop.exists()):
+        return None
+    periods = load_json(loop)["steps"]
+    text = inclusive.read_text().splitlines()
+    rows = []
+    for label, fragment, _ in CALLGRIND_ROWS:
+        hits = [line for line in text if fragment in line]
+        if not hits:
+            rows.append((label, None))
+            continue
+        count = int(hits[0].split()[0].replace(",", ""))
+        rows.append((label, count / periods))
+    return periods, rows
+
+
 def median(values):
     return statistics.median(values)
 
@@ -211,6 +243,7 @@ def main():
          f"max |Δq| = {dq_system:.2e} rad", verdict(dq_system <= FMPY_TOL_RAD)),
     ]
     mc_failed = mc1["failed"] + mc2["failed"]
+    counts = callgrind(r)
 
     def table(header, body):
         lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
@@ -220,6 +253,17 @@ def main():
 
     perf_table = table(["measurement", "median", "ratio", "target", "verdict"], rows)
     check_table = table(["equivalence check", "measured", "verdict"], checks)
+    if counts is None:
+        count_section = "valgrind was not installed: no instruction counts."
+    else:
+        periods, count_rows = counts
+        count_section = (
+            f"callgrind (`valgrind --tool=callgrind`), release build, `time_loop loop --runs 1 "
+            f"--duration 1`: {periods} periods of 4.1. Inclusive instructions divided by the number "
+            f"of periods; unlike the times above they do not depend on other jobs on the machine.\n\n"
+            + table(["part of a control period", "instructions per period"],
+                    [(label, "not found" if n is None else f"{n:,.0f}")
+                     for label, n in count_rows]))
     print(perf_table)
     print()
     print(check_table)
@@ -244,6 +288,10 @@ Numbers are medians; ratios are the first column's median over the reference's.
 {perf_table}
 
 {check_table}
+
+## Instruction counts
+
+{count_section}
 
 ## What was measured
 
@@ -283,11 +331,16 @@ Numbers are medians; ratios are the first column's median over the reference's.
 
 ## Notes
 
-- The targets are the issue's. This harness only measures: no Rust code was tuned for it.
+- The targets are the issue's. Issue 8 tuned the closed-form model (sparse Cholesky solve, no 5×5
+  M in the forward dynamics), the odd-root powers (Newton steps instead of exp/ln) and the RK4
+  plant (the acceleration asked for d reused as stage 1, the time-dependent load once per stage
+  time). With the callgrind command above, at commit 563cf04 (before) a period took 14,748
+  instructions: controller step 6,335 (sliding law 4,550), plant step 6,361, plant acceleration
+  about 1,510 (one of five equal forward-dynamics calls then), sin_cos 2,678.
 - Per control period the native loop costs {native_med / steps * 1e9:.0f} ns (release) or
   {native_bench_s / steps * 1e9:.0f} ns (bench profile): one controller step, one RK4 plant step
-  (four forward-dynamics solves with τ_d, τ_h) and the plant acceleration for the recorded d, which
-  is computed even when nothing is recorded.
+  and the plant acceleration for the recorded d, which the plant reuses as the first RK4 stage:
+  four forward-dynamics solves with τ_d, τ_h in all, plus the controller's model terms.
 - The criterion figures come from short runs (`--warm-up-time 1 --measurement-time 3`); criterion's
   bencher output rounds to whole ns.
 - Other jobs on the machine, if any, show up as spread between runs (the ranges above) and as a

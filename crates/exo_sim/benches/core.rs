@@ -7,7 +7,11 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::Criterion;
-use exo_model::{forward_dynamics, ArmDynamics, ArmState, JointVector, PaperArm, PaperConstants};
+use exo_control::OddRoot;
+use exo_model::{
+    dense_forward_dynamics, forward_dynamics, ArmDynamics, ArmState, JointVector, MassCholesky,
+    PaperArm, PaperConstants,
+};
 use exo_sim::{ClosedLoopSetup, Plant, Scenario};
 
 fn repo(path: &str) -> String {
@@ -55,6 +59,37 @@ fn benches(c: &mut Criterion) {
     g.bench_function("forward_dynamics", |b| {
         b.iter(|| forward_dynamics(&arm, black_box(&q), black_box(&qd), black_box(&tau)).unwrap())
     });
+    g.bench_function("forward_dynamics, dense Cholesky", |b| {
+        b.iter(|| {
+            dense_forward_dynamics(&arm, black_box(&q), black_box(&qd), black_box(&tau)).unwrap()
+        })
+    });
+    let mass = arm.mass_matrix(&q);
+    g.bench_function("Cholesky factor + solve: MassCholesky", |b| {
+        b.iter(|| {
+            MassCholesky::new(black_box(&mass))
+                .unwrap()
+                .solve(black_box(&tau))
+        })
+    });
+    g.bench_function("Cholesky factor + solve: nalgebra", |b| {
+        b.iter(|| black_box(&mass).cholesky().unwrap().solve(black_box(&tau)))
+    });
+    g.finish();
+
+    // Independent roots of 8 magnitudes spread over 1e-12..1e2 (throughput, not latency).
+    let bases: [f64; 8] = std::array::from_fn(|i| 10f64.powf(-12.0 + 2.0 * i as f64) * 1.37);
+    let mut g = c.benchmark_group("odd roots, 8 per iteration");
+    for den in [3, 5] {
+        let root = OddRoot::new(den).unwrap();
+        g.bench_function(format!("OddRoot::root, degree {den}"), |b| {
+            b.iter(|| black_box(&bases).map(|x| root.root(x)))
+        });
+        let inv = 1.0 / den as f64;
+        g.bench_function(format!("exp(ln x / {den})"), |b| {
+            b.iter(|| black_box(&bases).map(|x| (x.ln() * inv).exp()))
+        });
+    }
     g.finish();
 
     let s = setup(None);
