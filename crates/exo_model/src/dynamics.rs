@@ -102,10 +102,10 @@ pub(crate) fn solve_mass(
 /// The Cholesky factor L of a joint-space matrix M = L Lᵀ (symmetric positive definite), for
 /// solving M x = b.
 ///
-/// Written for the fixed size 5 (loops over constants, which the compiler unrolls) and keeping the
-/// reciprocals of the diagonal so that a solve divides nothing: about a fifth of the instructions of
-/// nalgebra's generic `Cholesky` at this size (callgrind, `docs/performance.md`). Same algorithm
-/// (Cholesky–Banachiewicz, row by row), so the results agree with nalgebra's to round-off.
+/// Written for the fixed size 5 (loops over constants, which the compiler unrolls and inlines) and
+/// keeping the reciprocals of the diagonal so that a solve divides nothing; the `core` bench times
+/// it against nalgebra's generic `Cholesky`. Same algorithm (row by row), so the results agree with
+/// nalgebra's to round-off (tested).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MassCholesky {
     /// L below the diagonal, row by row: `lower[i][j]` for j < i (the rest stays 0).

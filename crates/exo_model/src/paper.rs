@@ -264,8 +264,9 @@ impl ArmDynamics for PaperArm {
         }
     }
 
-    /// The terms without forming the 5×5 M, then [`Self::solve_sparse`]: the same numbers as
-    /// [`crate::dense_forward_dynamics`] for a fraction of the work.
+    /// The terms without forming the 5×5 M, then a Cholesky solve that skips its structural zeros
+    /// (joint 4 is decoupled, M15 = M25 = 0 and L has no fill-in): the same numbers as
+    /// [`crate::dense_forward_dynamics`] (up to the sign of a zero; tested) for less work.
     #[inline]
     fn joint_acceleration(
         &self,
