@@ -63,8 +63,9 @@ if command -v valgrind >/dev/null && command -v callgrind_annotate >/dev/null; t
         "$time_loop" loop --runs 1 --duration 1 >"$results/callgrind_loop.json" 2>"$results/callgrind.log"
     # Run from the results folder: from the repository root, callgrind_annotate 3.19 shortens the
     # source paths and its inclusive totals come out lower (105 M instead of 118 M for the loop).
-    (cd "$results" && callgrind_annotate --inclusive=yes --threshold=100 callgrind.out \
-        >callgrind_inclusive.txt 2>/dev/null)
+    (cd "$results" && callgrind_annotate --auto=no --inclusive=yes --threshold=100 callgrind.out \
+        >callgrind_inclusive.txt 2>/dev/null &&
+        callgrind_annotate --auto=no --threshold=100 callgrind.out >callgrind_self.txt 2>/dev/null)
 else
     log "valgrind not found: no instruction counts"
 fi
