@@ -1,6 +1,8 @@
 //! The interface every arm model offers, and the model-independent algorithms on top of it.
 
-use crate::{JointMatrix, JointVector, ModelError, N_JOINTS};
+#[cfg(test)]
+use crate::N_JOINTS;
+use crate::{JointMatrix, JointVector, ModelError};
 
 /// The three terms of the equation of motion at one state, evaluated together so that the
 /// trigonometric work is shared.
@@ -55,7 +57,8 @@ pub trait ArmDynamics {
 }
 
 /// Joint acceleration q̈ = M⁻¹ (τ_net − C q̇ − G), solved by Cholesky
-/// ([`ArmDynamics::joint_acceleration`]: the model's own solve if it has one, else [`MassCholesky`]).
+/// ([`ArmDynamics::joint_acceleration`]: the model's own solve if it has one, else nalgebra's
+/// dense one).
 ///
 /// `tau_net` is the sum of every torque acting on the joints: for the paper's plant (eq. 1) it is
 /// τ − τ_d − τ_h.
@@ -93,33 +96,33 @@ pub(crate) fn solve_mass(
     q: &JointVector,
     rhs: &JointVector,
 ) -> Result<JointVector, ModelError> {
-    match MassCholesky::new(mass) {
-        Some(factor) => Ok(factor.solve(rhs)),
+    match mass.cholesky() {
+        Some(chol) => Ok(chol.solve(rhs)),
         None => Err(ModelError::MassMatrixNotPositiveDefinite { q: (*q).into() }),
     }
 }
 
-/// The Cholesky factor L of a joint-space matrix M = L Lᵀ (symmetric positive definite), for
-/// solving M x = b.
-///
-/// Written for the fixed size 5 (loops over constants, which the compiler unrolls and inlines) and
-/// keeping the reciprocals of the diagonal so that a solve divides nothing; the `core` bench times
-/// it against nalgebra's generic `Cholesky`. Same algorithm (row by row), so the results agree with
-/// nalgebra's to round-off (tested).
+/// The Cholesky factor L of a joint-space matrix M = L Lᵀ, written out for the fixed size 5: the
+/// test oracle of the paper arm's sparse solve, which takes the same steps in the same order
+/// without the products by structural zeros (so the two agree to the last bit). Not used for
+/// solving: nalgebra's `Cholesky` measured faster (`core` bench: 36 ns against 64 ns for factor and
+/// solve).
+#[cfg(test)]
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MassCholesky {
+pub(crate) struct MassCholesky {
     /// L below the diagonal, row by row: `lower[i][j]` for j < i (the rest stays 0).
     lower: [[f64; N_JOINTS]; N_JOINTS],
     /// 1 / L_ii.
     inv_diagonal: [f64; N_JOINTS],
 }
 
+#[cfg(test)]
 impl MassCholesky {
     /// Factors `mass` from its lower triangle (the upper one is not read). `None` unless every
     /// pivot is finite and > 0, i.e. M is positive definite and finite (a NaN anywhere in the
     /// lower triangle reaches a pivot).
     #[inline]
-    pub fn new(mass: &JointMatrix) -> Option<Self> {
+    pub(crate) fn new(mass: &JointMatrix) -> Option<Self> {
         let mut lower = [[0.0; N_JOINTS]; N_JOINTS];
         let mut inv_diagonal = [0.0; N_JOINTS];
         for j in 0..N_JOINTS {
@@ -147,7 +150,7 @@ impl MassCholesky {
 
     /// x = M⁻¹ rhs: forward substitution with L, then back substitution with Lᵀ.
     #[inline]
-    pub fn solve(&self, rhs: &JointVector) -> JointVector {
+    pub(crate) fn solve(&self, rhs: &JointVector) -> JointVector {
         let (l, inv) = (&self.lower, &self.inv_diagonal);
         let mut y = [0.0; N_JOINTS];
         for i in 0..N_JOINTS {

@@ -16,8 +16,7 @@
 //!   kept only so that users can see what the corrections change. Do not control with it.
 //! - [`ClosedFormArm`], [`ModelVariant`]: either variant, chosen at run time.
 //! - [`ArmDynamics`]: the trait both implement, and that the controller and the plants consume.
-//! - [`forward_dynamics`], [`kinetic_energy`]: model-independent helpers; [`MassCholesky`]: the
-//!   fixed-size Cholesky factor of M that the forward dynamics solve with.
+//! - [`forward_dynamics`], [`kinetic_energy`]: model-independent helpers.
 //!
 //! Everything here is allocation-free: joint quantities are stack-allocated nalgebra types.
 
@@ -31,7 +30,6 @@ mod variant;
 pub use constants::{GravityConstants, InertiaConstants, PaperConstants};
 pub use dynamics::{
     dense_forward_dynamics, forward_dynamics, kinetic_energy, ArmDynamics, DynamicsTerms,
-    MassCholesky,
 };
 pub use paper::PaperArm;
 pub use printed::PrintedAppendixArm;

@@ -134,8 +134,9 @@ impl PaperArm {
     }
 
     /// Solves M x = rhs with the Cholesky factor of M restricted to its non-zeros: the steps of
-    /// [`crate::MassCholesky`] in the same order with the products by structural zeros left out,
-    /// so the result is the same to the last bit (up to the sign of a zero). Joint 4 is decoupled
+    /// a dense row-by-row Cholesky in the same order with the products by structural zeros left
+    /// out, so the result is that of the dense one to the last bit (up to the sign of a zero; the
+    /// test oracle is `dynamics::MassCholesky`). Joint 4 is decoupled
     /// (its pivot is fixed), and L51 = L52 = 0 because M15 = M25 = 0 (no fill-in).
     #[inline]
     fn solve_sparse(
@@ -289,6 +290,7 @@ mod tests {
     use rand_pcg::Pcg64;
 
     use super::*;
+    use crate::dynamics::MassCholesky;
     use crate::{dense_forward_dynamics, forward_dynamics};
 
     fn paper() -> PaperArm {
@@ -312,8 +314,13 @@ mod tests {
             let qd = JointVector::from_fn(|_, _| rng.random_range(-5.0..5.0));
             let tau = JointVector::from_fn(|_, _| rng.random_range(-50.0..50.0));
             let sparse = forward_dynamics(&arm, &q, &qd, &tau).unwrap();
-            let dense = dense_forward_dynamics(&arm, &q, &qd, &tau).unwrap();
+            let terms = arm.terms(&q, &qd);
+            let rhs = tau - terms.velocity_torque - terms.gravity;
+            let dense = MassCholesky::new(&terms.mass).unwrap().solve(&rhs);
             assert_eq!(sparse, dense, "q = {q}, qd = {qd}, tau = {tau}");
+            // And nalgebra's dense solve (another operation order) to round-off.
+            let nalgebra = dense_forward_dynamics(&arm, &q, &qd, &tau).unwrap();
+            assert!((sparse - nalgebra).amax() <= 1e-12 * nalgebra.amax().max(1.0));
         }
     }
 

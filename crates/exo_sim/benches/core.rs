@@ -9,8 +9,8 @@ use std::time::{Duration, Instant};
 use criterion::Criterion;
 use exo_control::OddRoot;
 use exo_model::{
-    dense_forward_dynamics, forward_dynamics, ArmDynamics, ArmState, JointVector, MassCholesky,
-    PaperArm, PaperConstants,
+    dense_forward_dynamics, forward_dynamics, ArmDynamics, ArmState, JointVector, PaperArm,
+    PaperConstants,
 };
 use exo_sim::{ClosedLoopSetup, Plant, Scenario};
 
@@ -63,17 +63,6 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             dense_forward_dynamics(&arm, black_box(&q), black_box(&qd), black_box(&tau)).unwrap()
         })
-    });
-    let mass = arm.mass_matrix(&q);
-    g.bench_function("Cholesky factor + solve: MassCholesky", |b| {
-        b.iter(|| {
-            MassCholesky::new(black_box(&mass))
-                .unwrap()
-                .solve(black_box(&tau))
-        })
-    });
-    g.bench_function("Cholesky factor + solve: nalgebra", |b| {
-        b.iter(|| black_box(&mass).cholesky().unwrap().solve(black_box(&tau)))
     });
     g.finish();
 
