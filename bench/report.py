@@ -55,6 +55,50 @@ def pick(table, fragment, source):
     return hits[0]
 
 
+# Where a control period's instructions go: callgrind's self cost summed by the source file the
+# (possibly inlined) code was written in, so the table does not depend on what got inlined where.
+CALLGRIND_GROUPS = [
+    ("exo_control: power.rs (odd roots, integer powers)", ("exo_control/src/power.rs",)),
+    ("exo_control: controller.rs (sliding law, eq 21)", ("exo_control/src/controller.rs",)),
+    ("exo_control: observer.rs, reference.rs", ("exo_control/src/observer.rs",
+                                                "exo_control/src/reference.rs")),
+    ("exo_model (closed form, trig, Cholesky)", ("exo_model/src/",)),
+    ("exo_sim (loop, RK4 plant, loads)", ("exo_sim/src/",)),
+    ("libm (sin_cos, sin, pow, exp, ln)", ("/math/", "libm.so")),
+    ("nalgebra, Rust core/std, libc, other", ()),
+]
+
+
+def callgrind(results):
+    """(periods, per-period total, [(label, instructions per period)]) from the callgrind run, or
+    None if it did not run."""
+    inclusive = results / "callgrind_inclusive.txt"
+    self_cost = results / "callgrind_self.txt"
+    loop = results / "callgrind_loop.json"
+    if not (inclusive.exists() and self_cost.exists() and loop.exists()):
+        return None
+    periods = load_json(loop)["steps"]
+    total = None
+    for line in inclusive.read_text().splitlines():
+        if "closed_loop::run_closed_loop_with [" in line:
+            total = int(line.split()[0].replace(",", "")) / periods
+            break
+    # Self-cost lines look like "12,345 (1.23%)  /path/file.rs:function [binary]".
+    pattern = re.compile(r"^\s*([\d,]+) \(\s*[\d.]+%\)\s+(\S.*?):")
+    sums = [0] * len(CALLGRIND_GROUPS)
+    for line in self_cost.read_text().splitlines():
+        if "Auto-annotated source" in line:
+            break
+        m = pattern.match(line)
+        if not m or "PROGRAM TOTALS" in line:
+            continue
+        count, source = int(m.group(1).replace(",", "")), m.group(2)
+        group = next((i for i, (_, keys) in enumerate(CALLGRIND_GROUPS)
+                      if any(k in source for k in keys)), len(CALLGRIND_GROUPS) - 1)
+        sums[group] += count
+    return periods, total, [(label, n / periods) for (label, _), n in zip(CALLGRIND_GROUPS, sums)]
+
+
 def median(values):
     return statistics.median(values)
 
@@ -211,6 +255,7 @@ def main():
          f"max |Δq| = {dq_system:.2e} rad", verdict(dq_system <= FMPY_TOL_RAD)),
     ]
     mc_failed = mc1["failed"] + mc2["failed"]
+    counts = callgrind(r)
 
     def table(header, body):
         lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
@@ -220,6 +265,21 @@ def main():
 
     perf_table = table(["measurement", "median", "ratio", "target", "verdict"], rows)
     check_table = table(["equivalence check", "measured", "verdict"], checks)
+    if counts is None:
+        count_section = "valgrind was not installed: no instruction counts."
+    else:
+        periods, total, count_rows = counts
+        count_section = (
+            f"callgrind (`valgrind --tool=callgrind`), release build, `time_loop loop --runs 1 "
+            f"--duration 1`: {periods} periods of 4.1, "
+            + ("run_closed_loop_with not found" if total is None
+               else f"**{total:,.0f} instructions per control period**")
+            + " (inclusive, setup excluded). Unlike the times above, these counts do not depend "
+            f"on other jobs on the machine. By source file (self cost, inlined code counted where "
+            f"it was written; the whole program, setup included, divided by the periods):\n\n"
+            + table(["source", "instructions per period"],
+                    [(label, f"{n:,.0f}") for label, n in count_rows]))
+
     print(perf_table)
     print()
     print(check_table)
@@ -244,6 +304,10 @@ Numbers are medians; ratios are the first column's median over the reference's.
 {perf_table}
 
 {check_table}
+
+## Instruction counts
+
+{count_section}
 
 ## What was measured
 
@@ -283,11 +347,16 @@ Numbers are medians; ratios are the first column's median over the reference's.
 
 ## Notes
 
-- The targets are the issue's. This harness only measures: no Rust code was tuned for it.
+- The targets are the issue's. Issue 8 tuned the closed-form model (sparse Cholesky solve, no 5×5
+  M in the forward dynamics), the odd-root powers (Newton steps instead of exp/ln) and the RK4
+  plant (the acceleration asked for d reused as stage 1, the time-dependent load once per stage
+  time). With the callgrind command above, at commit 563cf04 (before) a period took 14,748
+  instructions: controller step 6,335 (sliding law 4,550), plant step 6,361, plant acceleration
+  about 1,510 (one of five equal forward-dynamics calls then), sin_cos 2,678.
 - Per control period the native loop costs {native_med / steps * 1e9:.0f} ns (release) or
   {native_bench_s / steps * 1e9:.0f} ns (bench profile): one controller step, one RK4 plant step
-  (four forward-dynamics solves with τ_d, τ_h) and the plant acceleration for the recorded d, which
-  is computed even when nothing is recorded.
+  and the plant acceleration for the recorded d, which the plant reuses as the first RK4 stage:
+  four forward-dynamics solves with τ_d, τ_h in all, plus the controller's model terms.
 - The criterion figures come from short runs (`--warm-up-time 1 --measurement-time 3`); criterion's
   bencher output rounds to whole ns.
 - Other jobs on the machine, if any, show up as spread between runs (the ranges above) and as a

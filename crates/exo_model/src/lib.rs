@@ -28,7 +28,9 @@ mod trig;
 mod variant;
 
 pub use constants::{GravityConstants, InertiaConstants, PaperConstants};
-pub use dynamics::{forward_dynamics, kinetic_energy, ArmDynamics, DynamicsTerms};
+pub use dynamics::{
+    dense_forward_dynamics, forward_dynamics, kinetic_energy, ArmDynamics, DynamicsTerms,
+};
 pub use paper::PaperArm;
 pub use printed::PrintedAppendixArm;
 pub use variant::{ClosedFormArm, ModelVariant};
