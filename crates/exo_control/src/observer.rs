@@ -32,9 +32,22 @@ pub enum DisturbanceObserver {
 #[inline]
 fn scaled_by_norm_power(s: &JointVector, norm: f64, alpha: f64) -> JointVector {
     if norm > 0.0 {
-        s / norm.powf(alpha)
+        s / power(norm, alpha)
     } else {
         JointVector::zeros()
+    }
+}
+
+/// x^α for x > 0, with the exponents the observers use most (½, 1) as sqrt and identity, which
+/// are exactly rounded and several times cheaper than `powf`.
+#[inline]
+fn power(x: f64, alpha: f64) -> f64 {
+    if alpha == 0.5 {
+        x.sqrt()
+    } else if alpha == 1.0 {
+        x
+    } else {
+        x.powf(alpha)
     }
 }
 
@@ -112,7 +125,7 @@ impl DisturbanceObserver {
         match self {
             Self::FixedTime(k) => {
                 scaled_by_norm_power(s_o, layered, 0.5) * k.lambda1
-                    + s_o * (k.lambda2 * norm.powf(k.p - 1.0))
+                    + s_o * (k.lambda2 * power(norm, k.p - 1.0))
                     + z
             }
             Self::FiniteTime(k) => {
