@@ -14,6 +14,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::load::{load_merged_table, load_scenario, LoadedScenario};
+use crate::plants::{rms, second_half};
 use crate::plots::{self, Panel, Series};
 use crate::sweep::write_atomically;
 
@@ -179,11 +180,6 @@ fn load(path: &Path) -> Result<Prepared> {
     })
 }
 
-fn rms(values: impl Iterator<Item = f64>) -> f64 {
-    let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v * v, n + 1));
-    (sum / n.max(1) as f64).sqrt()
-}
-
 fn run_on<P: Plant>(
     scenario: &Scenario,
     nominal: &exo_model::PaperConstants,
@@ -262,11 +258,11 @@ fn cell(
             let m =
                 RunMetrics::compute(&rec.samples, tolerances, prep.comparison.observer_tolerance);
             let end = rec.samples.last().map_or(0.0, |s| s.t_s);
-            let late: Vec<&Sample> = rec.samples.iter().filter(|s| s.t_s >= 0.5 * end).collect();
+            let late = second_half(&rec.samples);
             let span = (end - late.first().map_or(end, |s| s.t_s)).max(f64::MIN_POSITIVE);
             let tv = |f: &dyn Fn(&Sample) -> exo_model::JointVector| -> f64 {
                 late.windows(2)
-                    .map(|w| (f(w[1]) - f(w[0])).abs().sum())
+                    .map(|w| (f(&w[1]) - f(&w[0])).abs().sum())
                     .sum::<f64>()
                     / span
             };

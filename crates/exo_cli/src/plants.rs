@@ -82,13 +82,13 @@ pub struct PlantRun {
     pub fmu: Option<FmuOnPlant>,
 }
 
-fn second_half(samples: &[Sample]) -> &[Sample] {
+pub(crate) fn second_half(samples: &[Sample]) -> &[Sample] {
     let end = samples.last().map_or(0.0, |s| s.t_s);
     let k = samples.partition_point(|s| s.t_s < 0.5 * end);
     &samples[k..]
 }
 
-fn rms(values: impl Iterator<Item = f64>) -> f64 {
+pub(crate) fn rms(values: impl Iterator<Item = f64>) -> f64 {
     let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v * v, n + 1));
     if n == 0 {
         0.0
