@@ -6,36 +6,140 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use exo_model::{ArmDynamics, ArmState, JointVector, N_JOINTS};
+use exo_model::{ArmDynamics, ArmState, JointMatrix, JointVector, N_JOINTS};
 
 use crate::gains::NtsmcGains;
 use crate::law::{clip_to_limits, validate_limits};
 use crate::observer::{DisturbanceObserver, ObserverState};
-use crate::power::OddRoot;
+use crate::power::{odd_root, OddRoot};
 use crate::reference::ReferenceSample;
 use crate::variant::{LawVariant, SwitchingTerm};
 use crate::ControlError;
 
-/// The roots behind every power of eqs (19) and (21), and the constant ratios.
+/// The exponents of eqs (19) and (21).
 ///
 /// Each base (e1, e2, s and the bracket (a s^(m2/n2) + b s^(m3/n3))) needs one root of degree n1,
-/// n2, n3 or m1; every exponent is then an integer power of that root.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Roots {
-    /// Degree n1: powers of e2.
-    n1: OddRoot,
-    /// Degree n2: powers m2/n2 of e1 and s.
-    n2: OddRoot,
-    /// Degree n3: powers m3/n3 of e1 and s.
-    n3: OddRoot,
-    /// Degree m1: the outer power n1/m1.
-    m1: OddRoot,
+/// n2, n3 or m1; every exponent is then an integer power of that root. Two implementations: the
+/// gains' values read at run time ([`GainExponents`]), and Table 1's set as constants
+/// ([`TableOneExponents`]), for which the compiler folds the root degrees, the integer powers and
+/// their parities into straight-line code. Both run the same generic code, so they give the same
+/// bits (tested); the constant one takes 38 % fewer instructions per control step.
+trait Exponents: Copy {
+    fn m1(self) -> i64;
+    fn n1(self) -> i64;
+    fn m2(self) -> i64;
+    fn n2(self) -> i64;
+    fn m3(self) -> i64;
+    fn n3(self) -> i64;
     /// n1/m1.
-    n1_over_m1: f64,
+    fn n1_over_m1(self) -> f64 {
+        self.n1() as f64 / self.m1() as f64
+    }
     /// m2/n2.
-    m2_over_n2: f64,
+    fn m2_over_n2(self) -> f64 {
+        self.m2() as f64 / self.n2() as f64
+    }
     /// m3/n3.
+    fn m3_over_n3(self) -> f64 {
+        self.m3() as f64 / self.n3() as f64
+    }
+}
+
+/// The exponents of validated gains, with their ratios precomputed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct GainExponents {
+    m1: i64,
+    n1: i64,
+    m2: i64,
+    n2: i64,
+    m3: i64,
+    n3: i64,
+    n1_over_m1: f64,
+    m2_over_n2: f64,
     m3_over_n3: f64,
+}
+
+impl GainExponents {
+    /// The exponents of `g`; the root degrees n1, n2, n3 and m1 must be odd.
+    fn new(g: &NtsmcGains) -> Result<Self, ControlError> {
+        for den in [g.n1, g.n2, g.n3, g.m1] {
+            OddRoot::new(den)?;
+        }
+        Ok(Self {
+            m1: g.m1,
+            n1: g.n1,
+            m2: g.m2,
+            n2: g.n2,
+            m3: g.m3,
+            n3: g.n3,
+            n1_over_m1: g.n1 as f64 / g.m1 as f64,
+            m2_over_n2: g.m2 as f64 / g.n2 as f64,
+            m3_over_n3: g.m3 as f64 / g.n3 as f64,
+        })
+    }
+
+    /// Whether these are Table 1's m1/n1 = 5/3, m2/n2 = 7/5, m3/n3 = 9/5.
+    fn is_table_one(&self) -> bool {
+        let t = TableOneExponents;
+        (self.m1, self.n1, self.m2, self.n2, self.m3, self.n3)
+            == (t.m1(), t.n1(), t.m2(), t.n2(), t.m3(), t.n3())
+    }
+}
+
+impl Exponents for GainExponents {
+    fn m1(self) -> i64 {
+        self.m1
+    }
+    fn n1(self) -> i64 {
+        self.n1
+    }
+    fn m2(self) -> i64 {
+        self.m2
+    }
+    fn n2(self) -> i64 {
+        self.n2
+    }
+    fn m3(self) -> i64 {
+        self.m3
+    }
+    fn n3(self) -> i64 {
+        self.n3
+    }
+    fn n1_over_m1(self) -> f64 {
+        self.n1_over_m1
+    }
+    fn m2_over_n2(self) -> f64 {
+        self.m2_over_n2
+    }
+    fn m3_over_n3(self) -> f64 {
+        self.m3_over_n3
+    }
+}
+
+/// Table 1's exponents as compile-time constants (the ratios fold to the same correctly rounded
+/// quotients as [`GainExponents`]' run-time divisions).
+#[derive(Debug, Clone, Copy)]
+struct TableOneExponents;
+
+impl Exponents for TableOneExponents {
+    fn m1(self) -> i64 {
+        5
+    }
+    fn n1(self) -> i64 {
+        3
+    }
+    fn m2(self) -> i64 {
+        7
+    }
+    fn n2(self) -> i64 {
+        5
+    }
+    fn m3(self) -> i64 {
+        9
+    }
+    fn n3(self) -> i64 {
+        5
+    }
 }
 
 /// The fixed-time controller: nominal model, NTSMC gains and the observer that feeds it.
@@ -44,7 +148,9 @@ pub struct FixedTimeController<A> {
     nominal: A,
     gains: NtsmcGains,
     observer: DisturbanceObserver,
-    roots: Roots,
+    exponents: GainExponents,
+    /// Whether the exponents are Table 1's, run through [`TableOneExponents`]' constant path.
+    table_one: bool,
     torque_limits: Option<JointVector>,
     finite_time_surface: bool,
     variant: LawVariant,
@@ -77,13 +183,14 @@ pub struct ControllerData {
     pub e2_rate_model: JointVector,
     /// Super-twisting state ν (rad/s²); stays 0 for the other switching forms.
     pub twisting: JointVector,
-    /// Torque of the reaching term, M (n1/m1) φ(·)/· (a s^(m2/n2) + b s^(m3/n3))^(n1/m1), with the
-    /// sign it enters τ (N·m): a diagnostic of where peaks come from.
-    pub tau_reach: JointVector,
-    /// Torque of the switching term (−M k1 sgn s or its variant) (N·m).
-    pub tau_switching: JointVector,
-    /// Torque of the disturbance compensation, −M v_o (N·m).
-    pub tau_observer: JointVector,
+    /// The nominal inertia matrix M̂(q) at the measured state (kg·m²).
+    pub nominal_mass: JointMatrix,
+    /// Acceleration of the reaching term, −(n1/m1) φ(·)/· (a s^(m2/n2) + b s^(m3/n3))^(n1/m1),
+    /// with the sign it enters u (rad/s²); 0 for laws without it.
+    pub u_reach: JointVector,
+    /// Acceleration of the switching term (−k1 sgn s or its variant) (rad/s²); 0 for laws
+    /// without it.
+    pub u_switching: JointVector,
     /// Number of completed steps.
     pub steps: u64,
     /// Whether the outputs belong to the current sample (set by `evaluate`, cleared by `advance`).
@@ -98,6 +205,27 @@ impl ControllerData {
             ..Self::default()
         }
     }
+
+    /// The torques of the reaching term, the switching term and the disturbance compensation
+    /// (−M̂ v_o), in that order (N·m): a diagnostic of where peaks and chattering come from. Computed
+    /// on demand, so that a loop that does not record them does not pay three products by M̂.
+    #[inline]
+    pub fn torque_terms(&self) -> [JointVector; 3] {
+        let m = &self.nominal_mass;
+        [m * self.u_reach, m * self.u_switching, -(m * self.v_o)]
+    }
+}
+
+/// The per-joint part of eq (21): s and the parts of the feedback acceleration (rad/s²).
+#[derive(Debug, Clone, Copy, Default)]
+struct JointLaws {
+    s: JointVector,
+    /// The reaching term, with its sign in u.
+    reach: JointVector,
+    /// The switching term, with its sign in u.
+    switching: JointVector,
+    /// u without M⁻¹(C x2 + G) + ẍ_d − v_o.
+    feedback: JointVector,
 }
 
 /// φ(x)/x for x ≥ 0 (eq 20 divided by its argument), with its limit 0 at x = 0.
@@ -116,8 +244,9 @@ pub fn phi_over_argument(x: f64, eta: f64) -> f64 {
 }
 
 /// Checks the measurement and the reference, then evaluates the nominal model at the measured
-/// state and factors its mass matrix (shared by every law).
-#[inline]
+/// state and factors its mass matrix (shared by every law). Always inlined: returned by value, its
+/// 60-number result was copied twice per step (callgrind).
+#[inline(always)]
 pub(crate) fn nominal_terms<A: ArmDynamics>(
     nominal: &A,
     measured: &ArmState,
@@ -129,11 +258,23 @@ pub(crate) fn nominal_terms<A: ArmDynamics>(
     ),
     ControlError,
 > {
-    check_finite("q", &measured.q)?;
-    check_finite("qd", &measured.qd)?;
-    check_finite("q_d", &reference.q)?;
-    check_finite("qd_d", &reference.qd)?;
-    check_finite("qdd_d", &reference.qdd)?;
+    // One test for all 25 inputs (0·x is ±0 for a finite x, NaN otherwise); the named checks run only
+    // to say which input failed.
+    let inputs = [
+        &measured.q,
+        &measured.qd,
+        &reference.q,
+        &reference.qd,
+        &reference.qdd,
+    ];
+    let spread: f64 = inputs.iter().flat_map(|v| v.iter()).map(|x| 0.0 * x).sum();
+    if spread != 0.0 {
+        check_finite("q", &measured.q)?;
+        check_finite("qd", &measured.qd)?;
+        check_finite("q_d", &reference.q)?;
+        check_finite("qd_d", &reference.qd)?;
+        check_finite("qdd_d", &reference.qdd)?;
+    }
     let terms = nominal.terms(&measured.q, &measured.qd);
     let chol = terms.mass.cholesky().ok_or(ControlError::Model(
         exo_model::ModelError::MassMatrixNotPositiveDefinite {
@@ -162,21 +303,13 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         observer: DisturbanceObserver,
     ) -> Result<Self, ControlError> {
         gains.validate()?;
-        let g = &gains;
-        let roots = Roots {
-            n1: OddRoot::new(g.n1)?,
-            n2: OddRoot::new(g.n2)?,
-            n3: OddRoot::new(g.n3)?,
-            m1: OddRoot::new(g.m1)?,
-            n1_over_m1: g.n1 as f64 / g.m1 as f64,
-            m2_over_n2: g.m2 as f64 / g.n2 as f64,
-            m3_over_n3: g.m3 as f64 / g.n3 as f64,
-        };
+        let exponents = GainExponents::new(&gains)?;
         Ok(Self {
             nominal,
             gains,
             observer,
-            roots,
+            exponents,
+            table_one: exponents.is_table_one(),
             torque_limits: None,
             finite_time_surface: false,
             variant: LawVariant::default(),
@@ -246,45 +379,76 @@ impl<A: ArmDynamics> FixedTimeController<A> {
     /// −(n1/m1) φ(e2^(m1/n1−1)) e2^(1−m1/n1) (a s^(m2/n2) + b s^(m3/n3))^(n1/m1) − k1 sgn s
     /// (with the variant's φ and switching term; a super-twisting state ν = 0).
     pub fn sliding_law(&self, e1: &JointVector, e2: &JointVector) -> (JointVector, JointVector) {
-        let mut s = JointVector::zeros();
-        let mut feedback = JointVector::zeros();
-        for i in 0..e1.len() {
-            let (si, cancel, reach) = self.joint_law(e1[i], e2[i]);
-            s[i] = si;
-            feedback[i] =
-                -cancel - reach + self.variant.switching.acceleration(si, self.gains.k1, 0.0);
+        let laws = self.joint_laws(e1, e2, &JointVector::zeros());
+        (laws.s, laws.feedback)
+    }
+
+    /// The per-joint part of eq (21) for all joints, on the constant path for Table 1's exponents.
+    #[inline]
+    fn joint_laws(&self, e1: &JointVector, e2: &JointVector, twisting: &JointVector) -> JointLaws {
+        if self.table_one {
+            self.joint_laws_with(TableOneExponents, e1, e2, twisting)
+        } else {
+            self.joint_laws_with(self.exponents, e1, e2, twisting)
         }
-        (s, feedback)
+    }
+
+    #[inline(always)]
+    fn joint_laws_with<E: Exponents>(
+        &self,
+        x: E,
+        e1: &JointVector,
+        e2: &JointVector,
+        twisting: &JointVector,
+    ) -> JointLaws {
+        let mut laws = JointLaws::default();
+        for i in 0..N_JOINTS {
+            let (si, cancel, reach_i) = self.joint_law(x, e1[i], e2[i]);
+            let switch_i = self
+                .variant
+                .switching
+                .acceleration(si, self.gains.k1, twisting[i]);
+            laws.s[i] = si;
+            laws.reach[i] = -reach_i;
+            laws.switching[i] = switch_i;
+            laws.feedback[i] = -cancel - reach_i + switch_i;
+        }
+        laws
     }
 
     /// s and the magnitudes of the cancelling and reaching terms of eq (21) for one joint.
-    #[inline]
-    fn joint_law(&self, e1: f64, e2: f64) -> (f64, f64, f64) {
-        let (g, r) = (&self.gains, &self.roots);
+    #[inline(always)]
+    fn joint_law<E: Exponents>(&self, x: E, e1: f64, e2: f64) -> (f64, f64, f64) {
+        let g = &self.gains;
         let pow = OddRoot::power;
-        let root_e2 = r.n1.root(e2);
-        let root2_e1 = r.n2.root(e1);
-        let root3_e1 = if g.n3 == g.n2 {
+        let root_e2 = odd_root(x.n1(), e2);
+        let root2_e1 = odd_root(x.n2(), e1);
+        let root3_e1 = if x.n3() == x.n2() {
             root2_e1
         } else {
-            r.n3.root(e1)
+            odd_root(x.n3(), e1)
         };
-        let s =
-            pow(e2, root_e2, g.m1) + g.a * pow(e1, root2_e1, g.m2) + g.b * pow(e1, root3_e1, g.m3);
+        let s = pow(e2, root_e2, x.m1())
+            + g.a * pow(e1, root2_e1, x.m2())
+            + g.b * pow(e1, root3_e1, x.m3());
 
-        let surface_rate = g.a * r.m2_over_n2 * pow(e1, root2_e1, g.m2 - g.n2)
-            + g.b * r.m3_over_n3 * pow(e1, root3_e1, g.m3 - g.n3);
-        let cancel = r.n1_over_m1 * surface_rate * pow(e2, root_e2, 2 * g.n1 - g.m1);
+        let surface_rate = g.a * x.m2_over_n2() * pow(e1, root2_e1, x.m2() - x.n2())
+            + g.b * x.m3_over_n3() * pow(e1, root3_e1, x.m3() - x.n3());
+        let cancel = x.n1_over_m1() * surface_rate * pow(e2, root_e2, 2 * x.n1() - x.m1());
 
-        let root2_s = r.n2.root(s);
-        let root3_s = if g.n3 == g.n2 { root2_s } else { r.n3.root(s) };
-        let bracket = g.a * pow(s, root2_s, g.m2) + g.b * pow(s, root3_s, g.m3);
-        let outer = pow(bracket, r.m1.root(bracket), g.n1);
+        let root2_s = odd_root(x.n2(), s);
+        let root3_s = if x.n3() == x.n2() {
+            root2_s
+        } else {
+            odd_root(x.n3(), s)
+        };
+        let bracket = g.a * pow(s, root2_s, x.m2()) + g.b * pow(s, root3_s, x.m3());
+        let outer = pow(bracket, odd_root(x.m1(), bracket), x.n1());
         let phi = self
             .variant
             .phi
-            .over_argument(pow(e2, root_e2, g.m1 - g.n1), g.eta);
-        (s, cancel, r.n1_over_m1 * phi * outer)
+            .over_argument(pow(e2, root_e2, x.m1() - x.n1()), g.eta);
+        (s, cancel, x.n1_over_m1() * phi * outer)
     }
 
     /// Computes e1, e2, s, s_o, v_o, u and τ at the current sample from the measured state and the
@@ -305,22 +469,8 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         let (s_o, v_o) =
             self.observer
                 .output_layered(&data.observer, &e2, self.variant.observer_layer);
-        let mut s = JointVector::zeros();
-        let mut reach = JointVector::zeros();
-        let mut switching = JointVector::zeros();
-        let mut feedback = JointVector::zeros();
-        for i in 0..N_JOINTS {
-            let (si, cancel, reach_i) = self.joint_law(e1[i], e2[i]);
-            let switch_i = self
-                .variant
-                .switching
-                .acceleration(si, self.gains.k1, data.twisting[i]);
-            s[i] = si;
-            reach[i] = -reach_i;
-            switching[i] = switch_i;
-            feedback[i] = -cancel - reach_i + switch_i;
-        }
-        let u = drift + reference.qdd - v_o + feedback;
+        let laws = self.joint_laws(&e1, &e2, &data.twisting);
+        let u = drift + reference.qdd - v_o + laws.feedback;
         let tau_commanded = terms.mass * u;
         check_finite("tau", &tau_commanded)?;
         // Actuator limits: the observer must see the torque actually applied, or it would read the
@@ -333,14 +483,14 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         data.e2 = e2;
         data.s_o = s_o;
         data.v_o = v_o;
-        data.s = s;
+        data.s = laws.s;
         data.u = u_applied;
         data.tau = tau;
         data.tau_commanded = tau_commanded;
         data.e2_rate_model = u_applied - drift - reference.qdd;
-        data.tau_reach = terms.mass * reach;
-        data.tau_switching = terms.mass * switching;
-        data.tau_observer = -(terms.mass * v_o);
+        data.nominal_mass = terms.mass;
+        data.u_reach = laws.reach;
+        data.u_switching = laws.switching;
         data.evaluated = true;
         Ok(tau)
     }
@@ -370,5 +520,109 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         data.evaluated = false;
         data.steps += 1;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+
+    use exo_model::{PaperArm, PaperConstants};
+    use rand::{Rng, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    use super::*;
+    use crate::gains::FtdoGains;
+    use crate::variant::PhiForm;
+
+    fn controller(variant: LawVariant) -> FixedTimeController<PaperArm> {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../models/constants/paper.toml"
+        );
+        let constants =
+            PaperConstants::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        // Table 1, from the scenario file.
+        let scenario: toml::Table = toml::from_str(
+            &std::fs::read_to_string(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../models/scenarios/4.1-fixed-time-tracking.toml"
+            ))
+            .unwrap(),
+        )
+        .unwrap();
+        let gains: NtsmcGains = scenario["controller"].clone().try_into().unwrap();
+        let observer = DisturbanceObserver::FixedTime(FtdoGains {
+            lambda1: 20.0,
+            lambda2: 30.0,
+            p: 1.5,
+            g: 20.0,
+        });
+        FixedTimeController::new(PaperArm::new(&constants), gains, observer)
+            .unwrap()
+            .with_variant(variant)
+    }
+
+    /// Errors over 1e-12..1e3 in magnitude, of either sign, and exact zeros.
+    fn random_error(rng: &mut Pcg64) -> f64 {
+        if rng.random_bool(0.05) {
+            return 0.0;
+        }
+        let magnitude = 10f64.powf(rng.random_range(-12.0..3.0));
+        if rng.random_bool(0.5) {
+            magnitude
+        } else {
+            -magnitude
+        }
+    }
+
+    /// The constant path for Table 1 must be the run-time path with the exponents folded, so the
+    /// same bits, for every form of the law.
+    #[test]
+    fn table_one_constants_give_the_run_time_path_bit_for_bit() {
+        let variants = [
+            LawVariant::default(),
+            LawVariant {
+                switching: SwitchingTerm::SuperTwisting {
+                    k_sqrt: 1.5,
+                    k_int: 1.1,
+                },
+                phi: PhiForm::Smoothed { epsilon: 0.3 },
+                observer_layer: 0.01,
+            },
+        ];
+        let mut rng = Pcg64::seed_from_u64(31);
+        for variant in variants {
+            let fast = controller(variant);
+            assert!(fast.table_one, "Table 1's gains take the constant path");
+            let mut slow = fast.clone();
+            slow.table_one = false;
+            for _ in 0..20_000 {
+                let e1 = JointVector::from_fn(|_, _| random_error(&mut rng));
+                let e2 = JointVector::from_fn(|_, _| random_error(&mut rng));
+                let nu = JointVector::from_fn(|_, _| rng.random_range(-2.0..2.0));
+                let (a, b) = (
+                    fast.joint_laws(&e1, &e2, &nu),
+                    slow.joint_laws(&e1, &e2, &nu),
+                );
+                for (x, y) in [(a.s, b.s), (a.reach, b.reach), (a.switching, b.switching)]
+                    .into_iter()
+                    .chain([(a.feedback, b.feedback)])
+                {
+                    let bits = |v: JointVector| v.map(f64::to_bits);
+                    assert_eq!(bits(x), bits(y), "e1 = {e1}, e2 = {e2}");
+                }
+            }
+        }
+        // Other exponents take the run-time path.
+        let mut gains = *controller(LawVariant::default()).gains();
+        (gains.m2, gains.n2) = (11, 9);
+        let other = FixedTimeController::new(
+            *controller(LawVariant::default()).nominal(),
+            gains,
+            DisturbanceObserver::None,
+        )
+        .unwrap();
+        assert!(!other.table_one);
     }
 }

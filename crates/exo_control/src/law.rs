@@ -178,6 +178,7 @@ impl<A: ArmDynamics> JointController for BaselineController<A> {
             tau,
             tau_commanded,
             e2_rate_model: qdd_model - reference.qdd,
+            nominal_mass: terms.mass,
             evaluated: true,
             ..*data
         };

@@ -47,21 +47,17 @@ impl OddRootPower {
 }
 
 /// |x|^(1/den) for a fixed odd `den`: one root shared by every power x^(k/den) of the same base,
-/// so that a control step pays one transcendental call per base instead of one per exponent.
+/// so that a control step pays one root per base instead of one per exponent.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OddRoot {
     den: i64,
-    inv_den: f64,
 }
 
 impl OddRoot {
     /// The root of odd degree `den` ≥ 1.
     pub fn new(den: i64) -> Result<Self, ControlError> {
         OddRootPower::new(1, den)?;
-        Ok(Self {
-            den,
-            inv_den: 1.0 / den as f64,
-        })
+        Ok(Self { den })
     }
 
     /// The degree.
@@ -72,35 +68,17 @@ impl OddRoot {
     /// |x|^(1/den), to within 1 ulp (faithfully rounded; tested against double-double powers).
     #[inline(always)]
     pub fn root(&self, x: f64) -> f64 {
-        let m = x.abs();
-        if self.den == 1 || m == 0.0 {
-            return m;
-        }
-        // The bit-pattern guess needs a normal m, and m^(±1) must not overflow in the Newton
-        // steps: beyond 1e±300 (and for ∞, NaN) the root is exp(ln m / den).
-        if !(1e-300..=1e300).contains(&m) {
-            return (m.ln() * self.inv_den).exp();
-        }
-        // Newton steps instead of exp(ln m / den): no libm call, 18 % fewer instructions in the
-        // sliding law (callgrind; its wall time is unchanged, the roots' latency chain is as long),
-        // and more accurate: exp(ln m / den) is off by up to 14 ulp over 1e-14..1e4, ~300 near
-        // 1e-300.
-        match self.den {
-            3 => newton_root::<3>(m),
-            5 => newton_root::<5>(m),
-            7 => newton_root::<7>(m),
-            9 => newton_root::<9>(m),
-            _ => (m.ln() * self.inv_den).exp(),
-        }
+        odd_root(self.den, x)
     }
 
     /// x^(k/den) from `root` = |x|^(1/den): sign(x)^k · root^k (real odd-root power), k ≥ 0.
-    #[inline]
+    #[inline(always)]
     pub fn power(x: f64, root: f64, k: i64) -> f64 {
         let e = k.unsigned_abs();
         let mut magnitude = if e < 16 {
             // The products of exponentiation by squaring below, in the same order (so the same
-            // bits), without its loop: the exponents here are small (≤ 9) and fixed per call site.
+            // bits), without its loop. With k a compile-time constant the factors of 1 fold away
+            // (x · 1 is exact), leaving the bare products.
             let r2 = root * root;
             let r4 = r2 * r2;
             let r8 = r4 * r4;
@@ -118,6 +96,39 @@ impl OddRoot {
             magnitude
         }
     }
+}
+
+/// |x|^(1/den) for an odd `den` ≥ 1 (the body of [`OddRoot::root`]). Inlined, so that a
+/// compile-time `den` leaves only its own branch.
+#[inline(always)]
+pub(crate) fn odd_root(den: i64, x: f64) -> f64 {
+    let m = x.abs();
+    if den == 1 || m == 0.0 {
+        return m;
+    }
+    // The bit-pattern guess needs a normal m, and m^(±1) must not overflow in the Newton
+    // steps: beyond 1e±300 (and for ∞, NaN) the root is exp(ln m / den).
+    if !(1e-300..=1e300).contains(&m) {
+        return root_by_logarithm(den, m);
+    }
+    // Newton steps instead of exp(ln m / den): no libm call, 18 % fewer instructions in the
+    // sliding law (callgrind; its wall time is unchanged, the roots' latency chain is as long),
+    // and more accurate: exp(ln m / den) is off by up to 14 ulp over 1e-14..1e4, ~300 near
+    // 1e-300.
+    match den {
+        3 => newton_root::<3>(m),
+        5 => newton_root::<5>(m),
+        7 => newton_root::<7>(m),
+        9 => newton_root::<9>(m),
+        _ => root_by_logarithm(den, m),
+    }
+}
+
+/// exp(ln m / den): the rare path, kept out of line.
+#[cold]
+#[inline(never)]
+fn root_by_logarithm(den: i64, m: f64) -> f64 {
+    (m.ln() * (1.0 / den as f64)).exp()
 }
 
 /// r^n by squaring; with n a constant the compiler writes out the few multiplications.

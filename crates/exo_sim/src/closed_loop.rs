@@ -224,6 +224,7 @@ where
         for p in passive.iter_mut() {
             (p.s_o, p.v_o) = p.observer.output(&p.state, &data.e2);
         }
+        let [reach, switching, observer] = data.torque_terms();
         let flow = sink(
             &Sample {
                 t_s: t,
@@ -239,9 +240,9 @@ where
                 s: data.s,
                 s_o: data.s_o,
                 tau_terms: TorqueTerms {
-                    reach: data.tau_reach,
-                    switching: data.tau_switching,
-                    observer: data.tau_observer,
+                    reach,
+                    switching,
+                    observer,
                 },
             },
             passive,
