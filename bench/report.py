@@ -18,6 +18,8 @@ import time
 
 import numpy as np
 
+from callgrind import callgrind
+
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 DOC = ROOT / "docs/performance.md"
 
@@ -53,50 +55,6 @@ def pick(table, fragment, source):
         raise SystemExit(f"report: {source}: expected one benchmark matching {fragment!r}, "
                          f"found {len(hits)} in {sorted(table)}")
     return hits[0]
-
-
-# Where a control period's instructions go: callgrind's self cost summed by the source file the
-# (possibly inlined) code was written in, so the table does not depend on what got inlined where.
-CALLGRIND_GROUPS = [
-    ("exo_control: power.rs (odd roots, integer powers)", ("exo_control/src/power.rs",)),
-    ("exo_control: controller.rs (sliding law, eq 21)", ("exo_control/src/controller.rs",)),
-    ("exo_control: observer.rs, reference.rs", ("exo_control/src/observer.rs",
-                                                "exo_control/src/reference.rs")),
-    ("exo_model (closed form, trig, Cholesky)", ("exo_model/src/",)),
-    ("exo_sim (loop, RK4 plant, loads)", ("exo_sim/src/",)),
-    ("libm (sin_cos, sin, pow, exp, ln)", ("/math/", "libm.so")),
-    ("nalgebra, Rust core/std, libc, other", ()),
-]
-
-
-def callgrind(results):
-    """(periods, per-period total, [(label, instructions per period)]) from the callgrind run, or
-    None if it did not run."""
-    inclusive = results / "callgrind_inclusive.txt"
-    self_cost = results / "callgrind_self.txt"
-    loop = results / "callgrind_loop.json"
-    if not (inclusive.exists() and self_cost.exists() and loop.exists()):
-        return None
-    periods = load_json(loop)["steps"]
-    total = None
-    for line in inclusive.read_text().splitlines():
-        if "closed_loop::run_closed_loop_with [" in line:
-            total = int(line.split()[0].replace(",", "")) / periods
-            break
-    # Self-cost lines look like "12,345 (1.23%)  /path/file.rs:function [binary]".
-    pattern = re.compile(r"^\s*([\d,]+) \(\s*[\d.]+%\)\s+(\S.*?):")
-    sums = [0] * len(CALLGRIND_GROUPS)
-    for line in self_cost.read_text().splitlines():
-        if "Auto-annotated source" in line:
-            break
-        m = pattern.match(line)
-        if not m or "PROGRAM TOTALS" in line:
-            continue
-        count, source = int(m.group(1).replace(",", "")), m.group(2)
-        group = next((i for i, (_, keys) in enumerate(CALLGRIND_GROUPS)
-                      if any(k in source for k in keys)), len(CALLGRIND_GROUPS) - 1)
-        sums[group] += count
-    return periods, total, [(label, n / periods) for (label, _), n in zip(CALLGRIND_GROUPS, sums)]
 
 
 def median(values):
@@ -271,12 +229,11 @@ def main():
         periods, total, count_rows = counts
         count_section = (
             f"callgrind (`valgrind --tool=callgrind`), release build, `time_loop loop --runs 1 "
-            f"--duration 1`: {periods} periods of 4.1, "
-            + ("run_closed_loop_with not found" if total is None
-               else f"**{total:,.0f} instructions per control period**")
-            + " (inclusive, setup excluded). Unlike the times above, these counts do not depend "
-            f"on other jobs on the machine. By source file (self cost, inlined code counted where "
-            f"it was written; the whole program, setup included, divided by the periods):\n\n"
+            f"--duration 1` and `--duration 2` of 4.1: the difference of the two runs, "
+            f"{periods} periods, is **{total:,.0f} instructions per control period** (setup "
+            f"cancelled out). Unlike the times above, these counts do not depend on other jobs on "
+            f"the machine. By source file (self cost, inlined code counted where it was written; "
+            f"the same difference):\n\n"
             + table(["source", "instructions per period"],
                     [(label, f"{n:,.0f}") for label, n in count_rows]))
 

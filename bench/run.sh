@@ -6,7 +6,7 @@
 # measurement, prints the table of medians and ratios and writes docs/performance.md. It is kept out
 # of the test command (tests/run_all.sh). Intermediate results go to target/bench/.
 # With everything built it takes about 4 minutes on 2 cores (3 numpy runs of 10 s are 40 s of it;
-# the callgrind run of 1 s of 4.1, if valgrind is installed, about 2 s);
+# the callgrind runs of 1 s and 2 s of 4.1, if valgrind is installed, about 6 s);
 # from a clean clone add the release, FMU and bench builds (the bench profile alone, thin LTO, took
 # 4.5 minutes here) and the venv install (about 15 s).
 set -euo pipefail
@@ -57,15 +57,9 @@ cargo bench --locked -q -p exo_rigid --bench rigid -- "${criterion_args[@]}" >"$
 cargo bench --locked -q -p exo_rapier --bench rapier -- "${criterion_args[@]}" >"$results/criterion_rapier.txt"
 cargo bench --locked -q -p exo_controller --bench abi -- "${criterion_args[@]}" >"$results/criterion_abi.txt"
 
-log "instruction counts: callgrind on 1 s of 4.1 (8000 periods; independent of the machine's load)"
+log "instruction counts: callgrind on 1 s and 2 s of 4.1 (8000 and 16000 periods; independent of the machine's load)"
 if command -v valgrind >/dev/null && command -v callgrind_annotate >/dev/null; then
-    valgrind --tool=callgrind --callgrind-out-file="$results/callgrind.out" \
-        "$time_loop" loop --runs 1 --duration 1 >"$results/callgrind_loop.json" 2>"$results/callgrind.log"
-    # Run from the results folder: from the repository root, callgrind_annotate 3.19 shortens the
-    # source paths and its inclusive totals come out lower (105 M instead of 118 M for the loop).
-    (cd "$results" && callgrind_annotate --auto=no --inclusive=yes --threshold=100 callgrind.out \
-        >callgrind_inclusive.txt 2>/dev/null &&
-        callgrind_annotate --auto=no --threshold=100 callgrind.out >callgrind_self.txt 2>/dev/null)
+    bash bench/instructions.sh "$results" >"$results/instructions.txt"
 else
     log "valgrind not found: no instruction counts"
 fi
