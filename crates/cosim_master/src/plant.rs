@@ -43,7 +43,7 @@ impl FmuPlant {
         }
         let mut p = fmu.instantiate("plant")?;
         let init = &scenario.initial_state;
-        let (d, r) = (&scenario.disturbance, &scenario.reference);
+        let (d, r) = (&scenario.disturbance, scenario.reference.parameters());
         for i in 0..N_JOINTS {
             let joint = |base: &str| format!("{base}[{}]", i + 1);
             p.set_real_by_name(&joint("q0"), init.q_rad[i])?;

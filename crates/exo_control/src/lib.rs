@@ -41,7 +41,7 @@ pub use gains::{FtdoGains, FtoGains, NtsmcGains};
 pub use law::{BaselineController, BaselineGains, BaselineKind, ControlLaw, JointController};
 pub use observer::{DisturbanceObserver, ObserverConfig, ObserverKind, ObserverState};
 pub use power::{sgn, OddRoot, OddRootPower};
-pub use reference::{ReferenceSample, SinusoidReference};
+pub use reference::{ReferenceSample, SinusoidParameters, SinusoidReference};
 pub use variant::{LawVariant, PhiForm, PhiKind, SwitchingKind, SwitchingTerm, VariantConfig};
 
 /// Everything that can go wrong in this crate.

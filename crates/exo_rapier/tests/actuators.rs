@@ -14,6 +14,7 @@ mod common;
 use std::f64::consts::FRAC_PI_4;
 
 use common::{arm, bare, load, max_diff, run_pd, Pd, ARM_FILES, PD_DT_S, PD_STEPS};
+use exo_control::{SinusoidParameters, SinusoidReference};
 use exo_model::{ArmState, JointVector};
 use exo_rapier::{Actuator, RapierArm, ServoSetpoint, ServoSettings};
 use exo_rigid::{ArmDescription, RigidBodyModel};
@@ -425,7 +426,10 @@ struct LimitRun {
 fn press_joint_5(actuator: Actuator, limits: bool) -> LimitRun {
     let desc = load(ARM_FILES[0]);
     let mut pd = Pd::new(&desc);
-    pd.reference.amplitude_rad = 0.0;
+    pd.reference = SinusoidReference::new(SinusoidParameters {
+        amplitude_rad: 0.0,
+        ..*pd.reference.parameters()
+    });
     let mut plant = driven(&desc, 4, ArmState::default(), actuator);
     if limits {
         plant = plant.with_joint_limits(PUMA_RANGES_RAD).unwrap();

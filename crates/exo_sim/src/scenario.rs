@@ -463,7 +463,7 @@ impl Scenario {
         check_finite_array("initial_state.qd_rad_per_s", &init.qd_rad_per_s)?;
         check_finite_array("initial_state.observer_w", &init.observer_w)?;
         check_finite_array("initial_state.observer_z", &init.observer_z)?;
-        let r = &self.reference;
+        let r = self.reference.parameters();
         check_finite_array(
             "reference",
             &[

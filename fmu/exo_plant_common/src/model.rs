@@ -3,7 +3,7 @@
 
 use std::fmt::Debug;
 
-use exo_control::SinusoidReference;
+use exo_control::{SinusoidParameters, SinusoidReference};
 use exo_model::{ArmState, JointVector, N_JOINTS};
 use exo_sim::{InteractionTorque, Plant, PlantLoad, SimError, SinusoidDisturbance};
 use fmi2_export::description::{Grid, ModelDescription, Table, Type, Variable};
@@ -106,12 +106,12 @@ impl Parameters {
                 stiffness_nm_per_rad: self.stiffness,
                 damping_nm_s_per_rad: self.damping,
             },
-            human_intent: SinusoidReference {
+            human_intent: SinusoidReference::new(SinusoidParameters {
                 amplitude_rad,
                 angular_frequency_rad_per_s,
                 phase_step_rad,
                 offset_rad,
-            },
+            }),
         }
     }
 

@@ -5,7 +5,7 @@
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
-use exo_control::SinusoidReference;
+use exo_control::{SinusoidParameters, SinusoidReference};
 use exo_model::{ArmState, JointVector};
 use exo_rapier::{RapierArm, RapierSettings};
 use exo_rigid::{ArmDescription, RigidBodyModel};
@@ -115,10 +115,10 @@ impl Pd {
             kp: JointVector::from_fn(|i, _| 100.0 * m[(i, i)]),
             kd: JointVector::from_fn(|i, _| 20.0 * m[(i, i)]),
             // q_ref,i = 0.5 sin(t + iπ/5): the paper's reference at half its amplitude.
-            reference: SinusoidReference {
+            reference: SinusoidReference::new(SinusoidParameters {
                 amplitude_rad: 0.5,
-                ..SinusoidReference::paper()
-            },
+                ..SinusoidParameters::paper()
+            }),
         }
     }
 
