@@ -1,5 +1,6 @@
 //! The interface every arm model offers, and the model-independent algorithms on top of it.
 
+use crate::trig::Trig;
 #[cfg(test)]
 use crate::N_JOINTS;
 use crate::{JointMatrix, JointVector, ModelError};
@@ -14,6 +15,46 @@ pub struct DynamicsTerms {
     pub velocity_torque: JointVector,
     /// Gravity torque G(q) (N·m): the torque that holds the arm still.
     pub gravity: JointVector,
+}
+
+/// What a model precomputes at one configuration q₀ to evaluate its dynamics at nearby
+/// configurations for less (an RK4 step's later stages are within |q̇|·h of its first): made by
+/// [`ArmDynamics::anchor`], used by [`ArmDynamics::joint_acceleration_near`]. For the corrected
+/// closed-form arm it holds the sines and cosines at q₀; for other models, only q₀.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConfigurationAnchor {
+    q: JointVector,
+    trig: Option<Trig>,
+}
+
+impl ConfigurationAnchor {
+    /// An anchor at `q` with nothing precomputed (what [`ArmDynamics::anchor`] gives by default).
+    pub fn bare(q: &JointVector) -> Self {
+        Self { q: *q, trig: None }
+    }
+
+    /// An anchor at `q` with the closed form's sines and cosines.
+    #[inline]
+    pub(crate) fn with_trig(q: &JointVector) -> Self {
+        Self {
+            q: *q,
+            trig: Some(Trig::new(q)),
+        }
+    }
+
+    /// The configuration q₀ it was made at (rad).
+    pub fn configuration(&self) -> &JointVector {
+        &self.q
+    }
+
+    /// The closed form's sines and cosines at `q`: rotated from the anchor's where it has them.
+    #[inline]
+    pub(crate) fn trig_at(&self, q: &JointVector) -> Trig {
+        match &self.trig {
+            Some(trig) => trig.near(&self.q, q),
+            None => Trig::new(q),
+        }
+    }
 }
 
 /// Joint-space rigid-body dynamics `M(q) q̈ + C(q, q̇) q̇ + G(q) = τ_net`.
@@ -53,6 +94,27 @@ pub trait ArmDynamics {
         tau_net: &JointVector,
     ) -> Result<JointVector, ModelError> {
         dense_forward_dynamics(self, q, qd, tau_net)
+    }
+
+    /// The [`ConfigurationAnchor`] at `q` for [`ArmDynamics::joint_acceleration_near`]. The
+    /// default precomputes nothing.
+    fn anchor(&self, q: &JointVector) -> ConfigurationAnchor {
+        ConfigurationAnchor::bare(q)
+    }
+
+    /// [`ArmDynamics::joint_acceleration`] at a `q` near the configuration of `anchor` (any `q`
+    /// is allowed; far from the anchor it only saves nothing). A model that overrides it gives the
+    /// same bits at the anchor itself and agrees to within a few ulp elsewhere; the default
+    /// ignores the anchor.
+    fn joint_acceleration_near(
+        &self,
+        anchor: &ConfigurationAnchor,
+        q: &JointVector,
+        qd: &JointVector,
+        tau_net: &JointVector,
+    ) -> Result<JointVector, ModelError> {
+        let _ = anchor;
+        self.joint_acceleration(q, qd, tau_net)
     }
 }
 

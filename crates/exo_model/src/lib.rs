@@ -29,7 +29,8 @@ mod variant;
 
 pub use constants::{GravityConstants, InertiaConstants, PaperConstants};
 pub use dynamics::{
-    dense_forward_dynamics, forward_dynamics, kinetic_energy, ArmDynamics, DynamicsTerms,
+    dense_forward_dynamics, forward_dynamics, kinetic_energy, ArmDynamics, ConfigurationAnchor,
+    DynamicsTerms,
 };
 pub use paper::PaperArm;
 pub use printed::PrintedAppendixArm;

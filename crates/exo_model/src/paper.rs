@@ -11,7 +11,9 @@
 
 use crate::constants::{GravityConstants, InertiaConstants, PaperConstants};
 use crate::trig::Trig;
-use crate::{ArmDynamics, DynamicsTerms, JointMatrix, JointVector, ModelError};
+use crate::{
+    ArmDynamics, ConfigurationAnchor, DynamicsTerms, JointMatrix, JointVector, ModelError,
+};
 
 /// The corrected closed-form 5-DOF model (the "paper model").
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -209,6 +211,20 @@ impl PaperArm {
         JointVector::new(0.0, g2, g3, 0.0, g.g5 * t.s23)
     }
 
+    /// q̈ = M⁻¹ (τ_net − C q̇ − G) from the sines and cosines at `q`.
+    #[inline]
+    fn acceleration_from_trig(
+        &self,
+        t: &Trig,
+        q: &JointVector,
+        qd: &JointVector,
+        tau_net: &JointVector,
+    ) -> Result<JointVector, ModelError> {
+        let velocity_torque = Self::velocity_torque_from(&self.partials(t), qd);
+        let rhs = tau_net - velocity_torque - self.gravity_from_trig(t);
+        self.solve_sparse(&self.mass_entries(t), q, &rhs)
+    }
+
     /// h = C q̇ from the partials, without forming C.
     #[inline]
     fn velocity_torque_from(p: &Partials, qd: &JointVector) -> JointVector {
@@ -275,10 +291,27 @@ impl ArmDynamics for PaperArm {
         qd: &JointVector,
         tau_net: &JointVector,
     ) -> Result<JointVector, ModelError> {
-        let t = Trig::new(q);
-        let velocity_torque = Self::velocity_torque_from(&self.partials(&t), qd);
-        let rhs = tau_net - velocity_torque - self.gravity_from_trig(&t);
-        self.solve_sparse(&self.mass_entries(&t), q, &rhs)
+        self.acceleration_from_trig(&Trig::new(q), q, qd, tau_net)
+    }
+
+    /// The sines and cosines precomputed, for [`ArmDynamics::joint_acceleration_near`].
+    #[inline]
+    fn anchor(&self, q: &JointVector) -> ConfigurationAnchor {
+        ConfigurationAnchor::with_trig(q)
+    }
+
+    /// [`ArmDynamics::joint_acceleration`] with the sines and cosines rotated from the anchor's
+    /// by the few-term series of a small angle instead of `sin_cos`, where a joint moved by at
+    /// most 2⁻⁵ rad (tested against the plain path).
+    #[inline]
+    fn joint_acceleration_near(
+        &self,
+        anchor: &ConfigurationAnchor,
+        q: &JointVector,
+        qd: &JointVector,
+        tau_net: &JointVector,
+    ) -> Result<JointVector, ModelError> {
+        self.acceleration_from_trig(&anchor.trig_at(q), q, qd, tau_net)
     }
 }
 
@@ -291,7 +324,7 @@ mod tests {
 
     use super::*;
     use crate::dynamics::MassCholesky;
-    use crate::{dense_forward_dynamics, forward_dynamics};
+    use crate::{dense_forward_dynamics, forward_dynamics, ClosedFormArm, ModelVariant};
 
     fn paper() -> PaperArm {
         let path = concat!(
@@ -321,6 +354,64 @@ mod tests {
             // And nalgebra's dense solve (another operation order) to round-off.
             let nalgebra = dense_forward_dynamics(&arm, &q, &qd, &tau).unwrap();
             assert!((sparse - nalgebra).amax() <= 1e-12 * nalgebra.amax().max(1.0));
+        }
+    }
+
+    fn bits(v: &JointVector) -> [u64; 5] {
+        [v[0], v[1], v[2], v[3], v[4]].map(f64::to_bits)
+    }
+
+    /// The anchored path against the plain one over random states and moves: within 4 ε of the
+    /// largest component (nalgebra's dense solve, another order of the same operations, differs
+    /// from the sparse one by 2.5 ε on these states); the plain bits at the anchor itself and when
+    /// every moved joint went beyond the rotation bound (its `sin_cos` fallback).
+    #[test]
+    fn forward_dynamics_near_an_anchor_is_the_plain_one_to_round_off() {
+        let arm = ClosedFormArm::Corrected(paper());
+        let mut rng = Pcg64::seed_from_u64(6);
+        let bound = crate::trig::MAX_ROTATION_RAD;
+        for i in 0..20_000 {
+            let anchor_q = JointVector::from_fn(|_, _| rng.random_range(-3.2..3.2));
+            let qd = JointVector::from_fn(|_, _| rng.random_range(-5.0..5.0));
+            let tau = JointVector::from_fn(|_, _| rng.random_range(-50.0..50.0));
+            let anchor = arm.anchor(&anchor_q);
+            let at_anchor = arm.joint_acceleration_near(&anchor, &anchor_q, &qd, &tau);
+            let plain = forward_dynamics(&arm, &anchor_q, &qd, &tau);
+            assert_eq!(bits(&at_anchor.unwrap()), bits(&plain.unwrap()));
+
+            // Moves from 10⁻¹² rad to twice the bound: rotated, or sin_cos past the bound.
+            let scale = 2.0 * bound * 10f64.powf(rng.random_range(-11.0..0.0));
+            let q = anchor_q + JointVector::from_fn(|_, _| rng.random_range(-scale..scale));
+            let near = arm.joint_acceleration_near(&anchor, &q, &qd, &tau).unwrap();
+            let plain = forward_dynamics(&arm, &q, &qd, &tau).unwrap();
+            let beyond = |j: usize| (q[j] - anchor_q[j]).abs() > bound;
+            if beyond(1) && beyond(2) {
+                assert_eq!(bits(&near), bits(&plain), "{anchor_q} -> {q}");
+            }
+            assert!(
+                (near - plain).amax() <= 4.0 * f64::EPSILON * plain.amax(),
+                "{i}: {anchor_q} -> {q}: {near} vs {plain}"
+            );
+        }
+    }
+
+    /// Models without an anchored path (the printed one) ignore the anchor: plain bits anywhere.
+    #[test]
+    fn the_default_anchor_changes_nothing() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../models/constants/paper.toml"
+        );
+        let k = PaperConstants::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let arm = ClosedFormArm::new(ModelVariant::AsPrinted, &k);
+        let mut rng = Pcg64::seed_from_u64(7);
+        for _ in 0..1000 {
+            let anchor_q = JointVector::from_fn(|_, _| rng.random_range(-3.2..3.2));
+            let q = anchor_q + JointVector::from_fn(|_, _| rng.random_range(-1e-3..1e-3));
+            let (qd, tau) = (JointVector::repeat(0.5), JointVector::repeat(3.0));
+            let near = arm.joint_acceleration_near(&arm.anchor(&anchor_q), &q, &qd, &tau);
+            let plain = forward_dynamics(&arm, &q, &qd, &tau);
+            assert_eq!(bits(&near.unwrap()), bits(&plain.unwrap()));
         }
     }
 

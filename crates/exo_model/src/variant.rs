@@ -4,7 +4,8 @@ use serde::Deserialize;
 
 use crate::PrintedAppendixArm;
 use crate::{
-    ArmDynamics, DynamicsTerms, JointMatrix, JointVector, ModelError, PaperArm, PaperConstants,
+    ArmDynamics, ConfigurationAnchor, DynamicsTerms, JointMatrix, JointVector, ModelError,
+    PaperArm, PaperConstants,
 };
 
 /// Which reading of the appendix to use.
@@ -84,6 +85,28 @@ impl ArmDynamics for ClosedFormArm {
         match self {
             Self::Corrected(a) => a.joint_acceleration(q, qd, tau_net),
             Self::AsPrinted(a) => a.joint_acceleration(q, qd, tau_net),
+        }
+    }
+
+    #[inline]
+    fn anchor(&self, q: &JointVector) -> ConfigurationAnchor {
+        match self {
+            Self::Corrected(a) => a.anchor(q),
+            Self::AsPrinted(a) => a.anchor(q),
+        }
+    }
+
+    #[inline]
+    fn joint_acceleration_near(
+        &self,
+        anchor: &ConfigurationAnchor,
+        q: &JointVector,
+        qd: &JointVector,
+        tau_net: &JointVector,
+    ) -> Result<JointVector, ModelError> {
+        match self {
+            Self::Corrected(a) => a.joint_acceleration_near(anchor, q, qd, tau_net),
+            Self::AsPrinted(a) => a.joint_acceleration_near(anchor, q, qd, tau_net),
         }
     }
 }

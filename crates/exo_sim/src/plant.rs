@@ -1,7 +1,7 @@
 //! Plants: what the controller drives. The analytic plant integrates a closed-form model with RK4.
 
 use exo_control::ReferenceSample;
-use exo_model::{forward_dynamics, ArmDynamics, ArmState, JointVector};
+use exo_model::{ArmDynamics, ArmState, ConfigurationAnchor, JointVector};
 
 use crate::load::PlantLoad;
 use crate::SimError;
@@ -27,12 +27,14 @@ pub trait Plant {
 
 /// A closed-form arm integrated with classical RK4, `substeps` per step, loaded by τ_d and τ_h.
 ///
-/// Two caches make a control period cost 4 forward-dynamics solves instead of 5, with bit-identical
-/// results: the acceleration that [`Plant::acceleration`] computes at the current state is the
-/// first RK4 stage of the next [`Plant::step`] under the same torque, and the time-dependent part of
-/// the load (τ_d(t) and the human's intent x_d(t), three `sin`/`sin_cos` calls) is evaluated once
-/// per distinct stage time: t + h/2 serves two stages, and the end of a step is the next step's
-/// start.
+/// The stages of a substep are evaluated near its start with [`ArmDynamics::joint_acceleration_near`]
+/// (the paper arm rotates the start's sines and cosines instead of calling `sin_cos` again).
+/// Three caches make a control period cost 4 forward-dynamics solves instead of 5, with
+/// bit-identical results: the acceleration that [`Plant::acceleration`] computes at the current
+/// state is the first RK4 stage of the next [`Plant::step`] under the same torque, its anchor is
+/// that of the step's first substep, and the time-dependent part of the load (τ_d(t) and the
+/// human's intent x_d(t), two `sin`/`sin_cos` calls) is evaluated once per distinct stage time:
+/// t + h/2 serves two stages, and the end of a step is the next step's start.
 #[derive(Debug, Clone)]
 pub struct AnalyticPlant<A> {
     arm: A,
@@ -42,6 +44,8 @@ pub struct AnalyticPlant<A> {
     time_s: f64,
     /// (τ, q̈) from the last [`Plant::acceleration`] at the current state and time, if any.
     first_stage: Option<(JointVector, JointVector)>,
+    /// The anchor at the current state from the last [`Plant::acceleration`], if any.
+    state_anchor: Option<ConfigurationAnchor>,
     /// The load at the time the last step ended (the current time, unless `set_state` moved it).
     end_load: Option<TimedLoad>,
 }
@@ -73,6 +77,7 @@ impl<A: ArmDynamics> AnalyticPlant<A> {
             state: initial,
             time_s: 0.0,
             first_stage: None,
+            state_anchor: None,
             end_load: None,
         }
     }
@@ -82,6 +87,7 @@ impl<A: ArmDynamics> AnalyticPlant<A> {
         self.state = state;
         self.time_s = time_s;
         self.first_stage = None;
+        self.state_anchor = None;
         self.end_load = None;
     }
 
@@ -108,12 +114,13 @@ impl<A: ArmDynamics> AnalyticPlant<A> {
         }
     }
 
-    /// q̈ under `tau` and the load: the same sums as [`PlantLoad::torque`], with its time-dependent
-    /// part evaluated beforehand.
+    /// q̈ under `tau` and the load, near `anchor`: the same sums as [`PlantLoad::torque`], with its
+    /// time-dependent part evaluated beforehand.
     #[inline]
     fn qdd(
         &self,
         load: &TimedLoad,
+        anchor: &ConfigurationAnchor,
         q: &JointVector,
         qd: &JointVector,
         tau: &JointVector,
@@ -123,10 +130,12 @@ impl<A: ArmDynamics> AnalyticPlant<A> {
             .interaction
             .torque(q, qd, &load.intent.q, &load.intent.qd);
         let net = tau - (load.disturbance_nm + interaction);
-        forward_dynamics(&self.arm, q, qd, &net).map_err(|reason| SimError::Plant {
-            time_s: load.time_s,
-            reason,
-        })
+        self.arm
+            .joint_acceleration_near(anchor, q, qd, &net)
+            .map_err(|reason| SimError::Plant {
+                time_s: load.time_s,
+                reason,
+            })
     }
 }
 
@@ -148,6 +157,7 @@ impl<A: ArmDynamics> Plant for AnalyticPlant<A> {
             Some((cached_tau, a1)) if same_bits(&cached_tau, tau) => Some(a1),
             _ => None,
         };
+        let mut cached_anchor = self.state_anchor.take();
         for k in 0..self.substeps {
             let t = t0 + f64::from(k) * h;
             if start_load.time_s.to_bits() != t.to_bits() {
@@ -155,17 +165,21 @@ impl<A: ArmDynamics> Plant for AnalyticPlant<A> {
             }
             let mid_load = self.timed_load(t + h / 2.0);
             let end_load = self.timed_load(t + h);
+            let anchor = match cached_anchor.take() {
+                Some(anchor) if same_bits(anchor.configuration(), &q) => anchor,
+                _ => self.arm.anchor(&q),
+            };
             // The cached stage was evaluated at t0 itself; t0 + 0·h has other bits only for t0 = −0.
             let a1 = match cached_a1.take() {
                 Some(a1) if t.to_bits() == t0.to_bits() => a1,
-                _ => self.qdd(&start_load, &q, &v, tau)?,
+                _ => self.qdd(&start_load, &anchor, &q, &v, tau)?,
             };
             let (q2, v2) = (q + v * (h / 2.0), v + a1 * (h / 2.0));
-            let a2 = self.qdd(&mid_load, &q2, &v2, tau)?;
+            let a2 = self.qdd(&mid_load, &anchor, &q2, &v2, tau)?;
             let (q3, v3) = (q + v2 * (h / 2.0), v + a2 * (h / 2.0));
-            let a3 = self.qdd(&mid_load, &q3, &v3, tau)?;
+            let a3 = self.qdd(&mid_load, &anchor, &q3, &v3, tau)?;
             let (q4, v4) = (q + v3 * h, v + a3 * h);
-            let a4 = self.qdd(&end_load, &q4, &v4, tau)?;
+            let a4 = self.qdd(&end_load, &anchor, &q4, &v4, tau)?;
             q += (v + (v2 + v3) * 2.0 + v4) * (h / 6.0);
             v += (a1 + (a2 + a3) * 2.0 + a4) * (h / 6.0);
             start_load = end_load;
@@ -178,8 +192,10 @@ impl<A: ArmDynamics> Plant for AnalyticPlant<A> {
 
     fn acceleration(&mut self, tau: &JointVector) -> Result<JointVector, SimError> {
         let (q, qd) = (self.state.q, self.state.qd);
-        let qdd = self.qdd(&self.current_load(), &q, &qd, tau)?;
+        let anchor = self.arm.anchor(&q);
+        let qdd = self.qdd(&self.current_load(), &anchor, &q, &qd, tau)?;
         self.first_stage = Some((*tau, qdd));
+        self.state_anchor = Some(anchor);
         Ok(qdd)
     }
 }
@@ -188,7 +204,7 @@ impl<A: ArmDynamics> Plant for AnalyticPlant<A> {
 mod tests {
     #![allow(clippy::unwrap_used)]
 
-    use exo_model::{ClosedFormArm, PaperConstants};
+    use exo_model::{forward_dynamics, ClosedFormArm, PaperConstants};
 
     use super::*;
     use crate::Scenario;
@@ -211,16 +227,18 @@ mod tests {
         AnalyticPlant::new(*setup.plant.arm(), setup.plant.load, substeps, initial)
     }
 
-    /// RK4 written out with `PlantLoad::torque` at every stage and no cache: the plain form the
-    /// cached plant must reproduce bit for bit.
+    /// RK4 written out with `PlantLoad::torque` at every stage, each substep's stages near its
+    /// start, and no cache: the plain form the cached plant must reproduce bit for bit.
     fn reference_step(p: &AnalyticPlant<ClosedFormArm>, tau: &JointVector, dt_s: f64) -> ArmState {
-        let qdd = |t: f64, q: &JointVector, v: &JointVector| {
-            forward_dynamics(&p.arm, q, v, &(tau - p.load.torque(t, q, v))).unwrap()
-        };
         let h = dt_s / f64::from(p.substeps);
         let (mut q, mut v) = (p.state.q, p.state.qd);
         for k in 0..p.substeps {
             let t = p.time_s + f64::from(k) * h;
+            let anchor = p.arm.anchor(&q);
+            let qdd = |t: f64, q: &JointVector, v: &JointVector| {
+                let net = tau - p.load.torque(t, q, v);
+                p.arm.joint_acceleration_near(&anchor, q, v, &net).unwrap()
+            };
             let a1 = qdd(t, &q, &v);
             let (q2, v2) = (q + v * (h / 2.0), v + a1 * (h / 2.0));
             let a2 = qdd(t + h / 2.0, &q2, &v2);
@@ -272,6 +290,45 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The anchored stages change RK4 only at round-off: against RK4 with the plain forward
+    /// dynamics at every stage over 0.5 s of 4.1's plant under a varying torque.
+    #[test]
+    fn anchored_stages_follow_plain_rk4_to_round_off() {
+        let plain_step = |p: &AnalyticPlant<ClosedFormArm>, state: &ArmState, t: f64, tau| {
+            let qdd = |t: f64, q: &JointVector, v: &JointVector| {
+                forward_dynamics(&p.arm, q, v, &(tau - p.load.torque(t, q, v))).unwrap()
+            };
+            let h = 1.25e-4;
+            let (q, v) = (state.q, state.qd);
+            let a1 = qdd(t, &q, &v);
+            let (q2, v2) = (q + v * (h / 2.0), v + a1 * (h / 2.0));
+            let a2 = qdd(t + h / 2.0, &q2, &v2);
+            let (q3, v3) = (q + v2 * (h / 2.0), v + a2 * (h / 2.0));
+            let a3 = qdd(t + h / 2.0, &q3, &v3);
+            let (q4, v4) = (q + v3 * h, v + a3 * h);
+            let a4 = qdd(t + h, &q4, &v4);
+            ArmState {
+                q: q + (v + (v2 + v3) * 2.0 + v4) * (h / 6.0),
+                qd: v + (a1 + (a2 + a3) * 2.0 + a4) * (h / 6.0),
+            }
+        };
+        let mut p = plant(1);
+        let mut plain = p.state;
+        let mut worst = 0.0f64;
+        for k in 0..4000 {
+            let phase = f64::from(k) * 2e-3;
+            let tau = JointVector::new(5.0, -30.0, -3.0, 0.1, 0.2) * (1.0 + phase.sin());
+            plain = plain_step(&p, &plain, p.time_s, tau);
+            p.acceleration(&tau).unwrap();
+            p.step(&tau, 1.25e-4).unwrap();
+            let scale = plain.q.amax() + plain.qd.amax();
+            worst =
+                worst.max(((p.state.q - plain.q).amax() + (p.state.qd - plain.qd).amax()) / scale);
+        }
+        assert!(p.state.qd.amax() > 1.0, "the arm moved: {:?}", p.state);
+        assert!(worst < 1e-14, "{worst}");
     }
 
     #[test]
