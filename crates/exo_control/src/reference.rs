@@ -66,7 +66,7 @@ impl SinusoidReference {
     pub fn new(parameters: SinusoidParameters) -> Self {
         Self {
             parameters,
-            phase_step_sin_cos: parameters.phase_step_rad.sin_cos(),
+            phase_step_sin_cos: libm::sincos(parameters.phase_step_rad),
         }
     }
 
@@ -85,8 +85,9 @@ impl SinusoidReference {
     pub fn sample(&self, t: f64) -> ReferenceSample {
         let p = &self.parameters;
         let (a, w) = (p.amplitude_rad, p.angular_frequency_rad_per_s);
-        // One sin_cos call: the joint angles ωt + iφ follow by rotating through φ, joint by joint.
-        let (mut s, mut c) = (w * t).sin_cos();
+        // One sincos call (libm's, as in exo_model's Trig: cheaper than glibc's, the same on every
+        // platform): the joint angles ωt + iφ follow by rotating through φ, joint by joint.
+        let (mut s, mut c) = libm::sincos(w * t);
         let (sp, cp) = self.phase_step_sin_cos;
         let mut out = ReferenceSample::default();
         for i in 0..N_JOINTS {
@@ -111,8 +112,8 @@ mod tests {
     /// The sampling as it was before φ's rotation was cached (sin φ, cos φ at every call).
     fn uncached_sample(p: &SinusoidParameters, t: f64) -> ReferenceSample {
         let (a, w) = (p.amplitude_rad, p.angular_frequency_rad_per_s);
-        let (mut s, mut c) = (w * t).sin_cos();
-        let (sp, cp) = p.phase_step_rad.sin_cos();
+        let (mut s, mut c) = libm::sincos(w * t);
+        let (sp, cp) = libm::sincos(p.phase_step_rad);
         let mut out = ReferenceSample::default();
         for i in 0..N_JOINTS {
             (s, c) = (s * cp + c * sp, c * cp - s * sp);

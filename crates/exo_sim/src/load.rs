@@ -16,10 +16,10 @@ pub struct SinusoidDisturbance {
 }
 
 impl SinusoidDisturbance {
-    /// τ_d(t) (N·m).
+    /// τ_d(t) (N·m). `libm::sin` like the rest of the loop's trigonometry (exo_model's Trig).
     #[inline]
     pub fn torque(&self, t_s: f64) -> JointVector {
-        JointVector::from(self.amplitude_nm) * (self.angular_frequency_rad_per_s * t_s).sin()
+        JointVector::from(self.amplitude_nm) * libm::sin(self.angular_frequency_rad_per_s * t_s)
     }
 }
 
