@@ -161,6 +161,8 @@ impl RapierArm {
         let g = desc.gravity_m_s2;
         world.gravity = Vector::new(g.x, g.y, g.z);
         world.integration_parameters.num_solver_iterations = settings.num_solver_iterations;
+        // No colliders, so nothing to sweep: CCD off skips its per-step fast-body checks.
+        world.integration_parameters.max_ccd_substeps = 0;
         let base = world.insert_body(RigidBodyBuilder::fixed());
 
         let mut bodies = [base; N_JOINTS];
