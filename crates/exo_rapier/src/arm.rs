@@ -70,6 +70,8 @@ pub struct RapierArm {
     /// The same arm in closed form, for [`Plant::acceleration`].
     model: RigidBodyModel<N_JOINTS>,
     load: PlantLoad,
+    /// τ_d and τ_h have zero gains: the load is exactly zero, so the step does not evaluate it.
+    load_is_zero: bool,
     settings: RapierSettings,
     actuator: Actuator,
     /// Per-joint [lower, upper] enforced by Rapier, if any.
@@ -280,6 +282,9 @@ impl RapierArm {
             links,
             joint_names,
             model,
+            load_is_zero: load.disturbance.amplitude_nm.iter().all(|a| *a == 0.0)
+                && load.interaction.stiffness_nm_per_rad == 0.0
+                && load.interaction.damping_nm_s_per_rad == 0.0,
             load,
             settings,
             actuator: Actuator::Torque,
@@ -510,7 +515,11 @@ impl RapierArm {
                 dt_s,
             });
         }
-        let load = self.load.torque(self.time_s, &self.state.q, &self.state.qd);
+        let load = if self.load_is_zero {
+            JointVector::zeros()
+        } else {
+            self.load.torque(self.time_s, &self.state.q, &self.state.qd)
+        };
         for (source_name, v) in [("commanded torque", tau), ("plant load", &load)] {
             if let Some(i) = v.iter().position(|x| !x.is_finite()) {
                 return Err(RapierError::NonFiniteTorque {
