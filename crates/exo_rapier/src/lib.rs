@@ -3,7 +3,7 @@
 //!
 //! ```text
 //!   ArmDescription ──► RapierArm::new ──► PhysicsWorld: fixed base + 5 dynamic link bodies,
-//!   (exo_rigid)          │                 multibody joints, no colliders, damping 0, armature
+//!   (exo_rigid)          │                 multibody joints, no colliders (CCD off), damping 0, armature
 //!                        └──► RigidBodyModel<5> (same description; used by `acceleration`)
 //!
 //!   step(τ, dt):  τ_load = (τ_d + τ_h)(t_k, q_k, q̇_k)       evaluated once: zero-order hold
