@@ -304,12 +304,31 @@ Numbers are medians; ratios are the first column's median over the reference's.
 
 ## Notes
 
-- The targets are the issue's. Issue 8 tuned the closed-form model (sparse Cholesky solve, no 5×5
-  M in the forward dynamics), the odd-root powers (Newton steps instead of exp/ln) and the RK4
-  plant (the acceleration asked for d reused as stage 1, the time-dependent load once per stage
-  time). With the callgrind command above, at commit 563cf04 (before) a period took 14,748
-  instructions: controller step 6,335 (sliding law 4,550), plant step 6,361, plant acceleration
-  about 1,510 (one of five equal forward-dynamics calls then), sin_cos 2,678.
+- The targets are the issue's. Instructions per control period (the callgrind method above,
+  release build), pass by pass:
+
+  | commit | change | instructions per period |
+  |---|---|---|
+  | 563cf04 | before any tuning (whole run / 8000) | 14,748 |
+  | da3d600 | sparse Cholesky solve in the plant, Newton odd roots, RK4 stage-1 and load caches, sqrt in the FTDO | 11,109 |
+  | 46afc8a | Table 1's exponents as compile-time constants, torque parts on demand, one finiteness test | 9,189 |
+  | e85b4eb | reference phase rotation precomputed; RK4 stages 2-4 rotate stage 1's sines and cosines; `libm::sincos` | 8,226 |
+
+  Tried and dropped: the paper arm's sparse Cholesky factor for the controller's M̂ in place of
+  nalgebra's dense one (no gain: +43 per period, the returned factor costs its copies).
+- What remains, per period: 20 odd roots and ~50 integer powers in the sliding law
+  (~1,700 instructions; the roots of e1, e2, s and the bracket depend on each other, so they are
+  also a latency chain), four forward-dynamics evaluations in the RK4 plant and one model
+  evaluation in the controller (~2,000 in exo_model, ~900 in libm for 2 + 2 `sincos` of q and
+  the reference and the load's `sin`), and five 5-pivot Cholesky factorisations (a `sqrt` and a
+  division per pivot, in a dependency chain). The 1000× real-time target means 125 ns per period
+  at T = 1.25e-4 s; one RK4 step of the closed-form plant alone (four forward-dynamics solves)
+  measures more than that in the `plant step` row above, so the target cannot be met with RK4 at
+  the default step, however the controller is tuned.
+- The Rapier step: `docs/performance-rapier.md` profiles it (`bash bench/rapier_profile.sh`). The
+  dense LU is 2-3 % of a step; Rapier's generic mass-matrix assembly (47-62 %) and its forward
+  kinematics (~18 % at 1 iteration) dominate, and our wrapper is 2.6 %. The 2× MuJoCo target is not
+  reachable from this side of Rapier's API.
 - Per control period the native loop costs {native_med / steps * 1e9:.0f} ns (release) or
   {native_bench_s / steps * 1e9:.0f} ns (bench profile): one controller step, one RK4 plant step
   and the plant acceleration for the recorded d, which the plant reuses as the first RK4 stage:
