@@ -229,6 +229,12 @@ struct JointLaws {
     feedback: JointVector,
 }
 
+/// One value per joint.
+#[inline(always)]
+fn per_joint(f: impl Fn(usize) -> f64) -> [f64; N_JOINTS] {
+    std::array::from_fn(f)
+}
+
 /// φ(x)/x for x ≥ 0 (eq 20 divided by its argument), with its limit 0 at x = 0.
 ///
 /// This is the product φ(e2^(m1/n1−1)) · e2^(1−m1/n1) of eq (21): computing it as one function
@@ -394,6 +400,10 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         }
     }
 
+    /// The law in phases across the joints: each phase's roots are independent of each other, so
+    /// placing them side by side lets the processor overlap their latency chains (a root's Newton
+    /// steps depend on each other; the roots of s depend on those of e1 and e2). Each joint's
+    /// arithmetic is the same as one joint at a time, so are the bits.
     #[inline(always)]
     fn joint_laws_with<E: Exponents>(
         &self,
@@ -402,54 +412,51 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         e2: &JointVector,
         twisting: &JointVector,
     ) -> JointLaws {
+        let g = &self.gains;
+        let pow = OddRoot::power;
+        let root_e2 = per_joint(|i| odd_root(x.n1(), e2[i]));
+        let root2_e1 = per_joint(|i| odd_root(x.n2(), e1[i]));
+        let root3_e1 = if x.n3() == x.n2() {
+            root2_e1
+        } else {
+            per_joint(|i| odd_root(x.n3(), e1[i]))
+        };
+        let s = per_joint(|i| {
+            pow(e2[i], root_e2[i], x.m1())
+                + g.a * pow(e1[i], root2_e1[i], x.m2())
+                + g.b * pow(e1[i], root3_e1[i], x.m3())
+        });
+
+        let root2_s = per_joint(|i| odd_root(x.n2(), s[i]));
+        let root3_s = if x.n3() == x.n2() {
+            root2_s
+        } else {
+            per_joint(|i| odd_root(x.n3(), s[i]))
+        };
+        let bracket = per_joint(|i| {
+            g.a * pow(s[i], root2_s[i], x.m2()) + g.b * pow(s[i], root3_s[i], x.m3())
+        });
+        let root_bracket = per_joint(|i| odd_root(x.m1(), bracket[i]));
+
         let mut laws = JointLaws::default();
         for i in 0..N_JOINTS {
-            let (si, cancel, reach_i) = self.joint_law(x, e1[i], e2[i]);
-            let switch_i = self
+            let surface_rate = g.a * x.m2_over_n2() * pow(e1[i], root2_e1[i], x.m2() - x.n2())
+                + g.b * x.m3_over_n3() * pow(e1[i], root3_e1[i], x.m3() - x.n3());
+            let cancel =
+                x.n1_over_m1() * surface_rate * pow(e2[i], root_e2[i], 2 * x.n1() - x.m1());
+            let outer = pow(bracket[i], root_bracket[i], x.n1());
+            let phi = self
                 .variant
-                .switching
-                .acceleration(si, self.gains.k1, twisting[i]);
-            laws.s[i] = si;
+                .phi
+                .over_argument(pow(e2[i], root_e2[i], x.m1() - x.n1()), g.eta);
+            let reach_i = x.n1_over_m1() * phi * outer;
+            let switch_i = self.variant.switching.acceleration(s[i], g.k1, twisting[i]);
+            laws.s[i] = s[i];
             laws.reach[i] = -reach_i;
             laws.switching[i] = switch_i;
             laws.feedback[i] = -cancel - reach_i + switch_i;
         }
         laws
-    }
-
-    /// s and the magnitudes of the cancelling and reaching terms of eq (21) for one joint.
-    #[inline(always)]
-    fn joint_law<E: Exponents>(&self, x: E, e1: f64, e2: f64) -> (f64, f64, f64) {
-        let g = &self.gains;
-        let pow = OddRoot::power;
-        let root_e2 = odd_root(x.n1(), e2);
-        let root2_e1 = odd_root(x.n2(), e1);
-        let root3_e1 = if x.n3() == x.n2() {
-            root2_e1
-        } else {
-            odd_root(x.n3(), e1)
-        };
-        let s = pow(e2, root_e2, x.m1())
-            + g.a * pow(e1, root2_e1, x.m2())
-            + g.b * pow(e1, root3_e1, x.m3());
-
-        let surface_rate = g.a * x.m2_over_n2() * pow(e1, root2_e1, x.m2() - x.n2())
-            + g.b * x.m3_over_n3() * pow(e1, root3_e1, x.m3() - x.n3());
-        let cancel = x.n1_over_m1() * surface_rate * pow(e2, root_e2, 2 * x.n1() - x.m1());
-
-        let root2_s = odd_root(x.n2(), s);
-        let root3_s = if x.n3() == x.n2() {
-            root2_s
-        } else {
-            odd_root(x.n3(), s)
-        };
-        let bracket = g.a * pow(s, root2_s, x.m2()) + g.b * pow(s, root3_s, x.m3());
-        let outer = pow(bracket, odd_root(x.m1(), bracket), x.n1());
-        let phi = self
-            .variant
-            .phi
-            .over_argument(pow(e2, root_e2, x.m1() - x.n1()), g.eta);
-        (s, cancel, x.n1_over_m1() * phi * outer)
     }
 
     /// Computes e1, e2, s, s_o, v_o, u and τ at the current sample from the measured state and the
