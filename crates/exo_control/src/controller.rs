@@ -468,16 +468,19 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         measured: &ArmState,
         reference: &ReferenceSample,
     ) -> Result<JointVector, ControlError> {
+        // The sliding law before the model: their latency chains (the odd roots; the Cholesky
+        // pivots) are independent, and the processor overlaps the second with the first only as
+        // far as its reorder window reaches (4 % off the 4.1 loop). On a non-finite input the law
+        // computes NaNs and `nominal_terms` then names the input.
+        let e1 = measured.q - reference.q;
+        let e2 = measured.qd - reference.qd;
+        let laws = self.joint_laws(&e1, &e2, &data.twisting);
         let (terms, chol) = nominal_terms(&self.nominal, measured, reference)?;
         // M⁻¹ (C x2 + G): the acceleration the nominal model predicts with τ = 0, negated.
         let drift = chol.solve(&(terms.velocity_torque + terms.gravity));
-
-        let e1 = measured.q - reference.q;
-        let e2 = measured.qd - reference.qd;
         let (s_o, v_o) =
             self.observer
                 .output_layered(&data.observer, &e2, self.variant.observer_layer);
-        let laws = self.joint_laws(&e1, &e2, &data.twisting);
         let u = drift + reference.qdd - v_o + laws.feedback;
         let tau_commanded = terms.mass * u;
         check_finite("tau", &tau_commanded)?;
