@@ -53,6 +53,9 @@ pub struct ControllerFmu {
     inputs: Inputs,
     /// Built from the parameters at the end of initialization (or on first use during it).
     controller: Option<FixedTimeController<ClosedFormArm>>,
+    /// The paper's reference for `use_internal_reference`, built once: building it takes the
+    /// sines and cosines of the joints' phases (five `sincos`).
+    internal_reference: SinusoidReference,
     data: ControllerData,
     start_time_s: f64,
     time_s: f64,
@@ -143,6 +146,7 @@ impl ControllerFmu {
             parameters,
             inputs,
             controller: None,
+            internal_reference: SinusoidReference::paper(),
             data,
             start_time_s: 0.0,
             time_s: 0.0,
@@ -290,7 +294,7 @@ impl ControllerFmu {
 
     fn reference(&self) -> ReferenceSample {
         if self.parameters.use_internal_reference {
-            SinusoidReference::paper().sample(self.time_s)
+            self.internal_reference.sample(self.time_s)
         } else {
             ReferenceSample {
                 q: self.inputs.q_ref,
@@ -593,6 +597,7 @@ impl CoSimulationModel for ControllerFmu {
             parameters: p,
             inputs: i,
             controller,
+            internal_reference: self.internal_reference,
             data: d,
             start_time_s: start,
             time_s: time,
