@@ -238,13 +238,15 @@ fn per_joint(f: impl Fn(usize) -> f64) -> [f64; N_JOINTS] {
 /// φ(x)/x for x ≥ 0 (eq 20 divided by its argument), with its limit 0 at x = 0.
 ///
 /// This is the product φ(e2^(m1/n1−1)) · e2^(1−m1/n1) of eq (21): computing it as one function
-/// removes the 0 · ∞ at e2 = 0 that the separate factors would produce.
+/// removes the 0 · ∞ at e2 = 0 that the separate factors would produce. `libm::sin`, like the
+/// model's trigonometry: glibc picks its `sin` by the processor (an FMA build or an SSE2 one),
+/// and the controller's bits should not depend on the host.
 #[inline]
 pub fn phi_over_argument(x: f64, eta: f64) -> f64 {
     if x > eta {
         1.0 / x
     } else if x > 0.0 {
-        (FRAC_PI_2 * (x / eta) * (x / eta)).sin() / x
+        libm::sin(FRAC_PI_2 * (x / eta) * (x / eta)) / x
     } else {
         0.0
     }
