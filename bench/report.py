@@ -106,6 +106,10 @@ def main():
     # The numpy loop is timed over numpy_duration_s; scaled per control period if shorter.
     numpy_med = median(numpy_s) * steps / numpy_steps
     rtf = duration_s / native_med
+    # One ratio per round (a numpy run and the native runs right after it): on a shared machine
+    # their spread shows how much of the median ratio is the machine.
+    round_ratios = [median(n["loop_s"]) * steps / numpy_steps / median(c["loop_s"])
+                    for n, c in zip(numpy_runs, native_runs)]
 
     trajectory = np.load(r / "numpy_trajectory.npy")
     ours = np.loadtxt(args.reproduce_csv, delimiter=",", skiprows=1, usecols=(0, 1, 2, 3, 4, 5),
@@ -276,6 +280,9 @@ Numbers are medians; ratios are the first column's median over the reference's.
   and RK4 plant written with per-joint numpy arrays in a per-period Python loop (it stores q each
   period into a preallocated array): {len(numpy_s)} runs of {numpy_duration_s:g} s
   ({spread(numpy_s, 1, ' s')}), alternating with the native runs (3 native runs per numpy run).
+  The ratio round by round (one numpy run over the median of the native runs after it):
+  {', '.join(f'{x:.0f}×' for x in round_ratios)}. The spread is the machine's: on a shared VM the
+  same binary's time moves by tens of percent from one minute to the next.
   The numpy trajectory equals `exofmu reproduce`'s to the last bits only because the reference
   is computed as `reference.rs` does (sin/cos of ωt, then a rotation per joint): the observer
   starts on s_o = 0, where v_o ∝ s_o/‖s_o‖^½ turns a 1e-16 difference in ẋ_d into 1e-8, and a
@@ -313,11 +320,26 @@ Numbers are medians; ratios are the first column's median over the reference's.
   | da3d600 | sparse Cholesky solve in the plant, Newton odd roots, RK4 stage-1 and load caches, sqrt in the FTDO | 11,109 |
   | 46afc8a | Table 1's exponents as compile-time constants, torque parts on demand, one finiteness test | 9,189 |
   | e85b4eb | reference phase rotation precomputed; RK4 stages 2-4 rotate stage 1's sines and cosines; `libm::sincos` | 8,226 |
+  | 1627bc2 | the sliding law in phases across the joints, and before the model (for wall time; same bits) | 8,078 |
+  | 10f43cd | `libm::sin` in the law's φ (the same on every host; glibc's depends on the processor) | 8,017 |
 
   Tried and dropped: the paper arm's sparse Cholesky factor for the controller's M̂ in place of
   nalgebra's dense one (no gain: +43 per period, the returned factor costs its copies).
+- The last pass is about wall time, not instructions. A root's Newton steps depend on each other
+  and the roots of s wait for those of e1 and e2, so the law is a latency chain; computed one joint
+  at a time, the processor overlapped little of one joint's chain with the next's. The law now
+  computes each level of roots for all five joints side by side, and runs before the nominal model
+  (whose Cholesky pivots are the other chain). Same bits, 1 % fewer instructions, and the criterion
+  controller step went from 825 to 619 ns on this machine (same session, alternating builds).
+  Tried and dropped: an LDLᵀ solve in the plant (a division per pivot instead of a `sqrt` and a
+  division; no measurable change, and other bits); `#[inline(always)]` on the plant's stage
+  function (no measurable change). A build for x86-64-v3 (AVX2, FMA; `-C target-cpu=x86-64-v3`)
+  gives the same bits and a 7 % faster loop (median of 15 runs, 110.3 → 102.6 ms), mostly from
+  VEX's three-operand form, which removes the register copies (a third of the law's instructions
+  are `movapd`). The shipped build stays on baseline x86-64 so that the FMU loads on any x86-64
+  host; runtime dispatch would be the way to get both.
 - What remains, per period: 20 odd roots and ~50 integer powers in the sliding law
-  (~1,700 instructions; the roots of e1, e2, s and the bracket depend on each other, so they are
+  (~1,500 instructions; the roots of e1, e2, s and the bracket depend on each other, so they are
   also a latency chain), four forward-dynamics evaluations in the RK4 plant and one model
   evaluation in the controller (~2,000 in exo_model, ~900 in libm for 2 + 2 `sincos` of q and
   the reference and the load's `sin`), and five 5-pivot Cholesky factorisations (a `sqrt` and a
