@@ -39,7 +39,9 @@ fn scaled_by_norm_power(s: &JointVector, norm: f64, alpha: f64) -> JointVector {
 }
 
 /// x^α for x > 0, with the exponents the observers use most (½, 1) as sqrt and identity, which
-/// are exactly rounded and several times cheaper than `powf`.
+/// are exactly rounded and several times cheaper than a power. Other exponents use `libm::pow`:
+/// glibc's `pow`, like its `sin`, is chosen by the processor at load time, and the observer's bits
+/// should not depend on the host.
 #[inline]
 fn power(x: f64, alpha: f64) -> f64 {
     if alpha == 0.5 {
@@ -47,7 +49,7 @@ fn power(x: f64, alpha: f64) -> f64 {
     } else if alpha == 1.0 {
         x
     } else {
-        x.powf(alpha)
+        libm::pow(x, alpha)
     }
 }
 
