@@ -334,9 +334,9 @@ Numbers are medians; ratios are the first column's median over the reference's.
   Tried and dropped: an LDLᵀ solve in the plant (a division per pivot instead of a `sqrt` and a
   division; no measurable change, and other bits); `#[inline(always)]` on the plant's stage
   function (no measurable change). A build for x86-64-v3 (AVX2, FMA; `-C target-cpu=x86-64-v3`)
-  gives the same bits and a 7 % faster loop (median of 15 runs, 110.3 → 102.6 ms), mostly from
-  VEX's three-operand form, which removes the register copies (a third of the law's instructions
-  are `movapd`). The shipped build stays on baseline x86-64 so that the FMU loads on any x86-64
+  gives the same bits and a 7 % faster loop (median of 15 runs, 110.3 → 102.6 ms); part of it is
+  likely VEX's three-operand form, which removes register-to-register copies (`movapd`: 892 of the
+  10,499 instructions of the compiled `evaluate`). The shipped build stays on baseline x86-64 so that the FMU loads on any x86-64
   host; runtime dispatch would be the way to get both.
 - What remains, per period: 20 odd roots and ~50 integer powers in the sliding law
   (~1,500 instructions; the roots of e1, e2, s and the bracket depend on each other, so they are
