@@ -239,17 +239,30 @@ mod tests {
                 let net = tau - p.load.torque(t, q, v);
                 p.arm.joint_acceleration_near(&anchor, q, v, &net).unwrap()
             };
-            let a1 = qdd(t, &q, &v);
-            let (q2, v2) = (q + v * (h / 2.0), v + a1 * (h / 2.0));
-            let a2 = qdd(t + h / 2.0, &q2, &v2);
-            let (q3, v3) = (q + v2 * (h / 2.0), v + a2 * (h / 2.0));
-            let a3 = qdd(t + h / 2.0, &q3, &v3);
-            let (q4, v4) = (q + v3 * h, v + a3 * h);
-            let a4 = qdd(t + h, &q4, &v4);
-            q += (v + (v2 + v3) * 2.0 + v4) * (h / 6.0);
-            v += (a1 + (a2 + a3) * 2.0 + a4) * (h / 6.0);
+            ArmState { q, qd: v } = plain_rk4(qdd, &ArmState { q, qd: v }, t, h);
         }
         ArmState { q, qd: v }
+    }
+
+    /// One classical RK4 step of (q, q̇) under `qdd(t, q, q̇)`, in the plant's order of operations.
+    fn plain_rk4(
+        qdd: impl Fn(f64, &JointVector, &JointVector) -> JointVector,
+        state: &ArmState,
+        t: f64,
+        h: f64,
+    ) -> ArmState {
+        let (q, v) = (state.q, state.qd);
+        let a1 = qdd(t, &q, &v);
+        let (q2, v2) = (q + v * (h / 2.0), v + a1 * (h / 2.0));
+        let a2 = qdd(t + h / 2.0, &q2, &v2);
+        let (q3, v3) = (q + v2 * (h / 2.0), v + a2 * (h / 2.0));
+        let a3 = qdd(t + h / 2.0, &q3, &v3);
+        let (q4, v4) = (q + v3 * h, v + a3 * h);
+        let a4 = qdd(t + h, &q4, &v4);
+        ArmState {
+            q: q + (v + (v2 + v3) * 2.0 + v4) * (h / 6.0),
+            qd: v + (a1 + (a2 + a3) * 2.0 + a4) * (h / 6.0),
+        }
     }
 
     fn assert_same_bits(a: &ArmState, b: &ArmState, what: &str) {
@@ -300,19 +313,7 @@ mod tests {
             let qdd = |t: f64, q: &JointVector, v: &JointVector| {
                 forward_dynamics(&p.arm, q, v, &(tau - p.load.torque(t, q, v))).unwrap()
             };
-            let h = 1.25e-4;
-            let (q, v) = (state.q, state.qd);
-            let a1 = qdd(t, &q, &v);
-            let (q2, v2) = (q + v * (h / 2.0), v + a1 * (h / 2.0));
-            let a2 = qdd(t + h / 2.0, &q2, &v2);
-            let (q3, v3) = (q + v2 * (h / 2.0), v + a2 * (h / 2.0));
-            let a3 = qdd(t + h / 2.0, &q3, &v3);
-            let (q4, v4) = (q + v3 * h, v + a3 * h);
-            let a4 = qdd(t + h, &q4, &v4);
-            ArmState {
-                q: q + (v + (v2 + v3) * 2.0 + v4) * (h / 6.0),
-                qd: v + (a1 + (a2 + a3) * 2.0 + a4) * (h / 6.0),
-            }
+            plain_rk4(qdd, state, t, 1.25e-4)
         };
         let mut p = plant(1);
         let mut plain = p.state;
