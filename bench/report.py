@@ -1,5 +1,6 @@
 """Reads the measurements bench/run.sh left in a results folder, checks the equivalences, prints
-the table of medians and ratios and writes docs/performance.md.
+the table of medians and ratios and writes docs/performance.md, and the raw measurements to
+docs/performance/bench.json.
 
     python bench/report.py RESULTS_DIR --reproduce-csv CSV --system-csv CSV --started EPOCH_S
 
@@ -22,6 +23,7 @@ from callgrind import callgrind
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 DOC = ROOT / "docs/performance.md"
+RAW = ROOT / "docs/performance/bench.json"
 
 # Targets of the issue.
 CONTROLLER_STEP_US = 0.3
@@ -252,7 +254,9 @@ def main():
     doc = f"""# Performance
 
 Written by `bash bench/run.sh` (the harness in `bench/`; not part of `bash tests/run_all.sh`).
-Numbers are medians; ratios are the first column's median over the reference's.
+Numbers are medians; ratios are the first column's median over the reference's. These are
+measurements of one day on one machine (below), not results the test command reproduces; the
+raw measurements are in `docs/performance/bench.json`.
 
 - Machine: {m['model']}, {m['cpus']} CPUs ({m['sockets']} socket(s) × {m['cores_per_socket']}
   core(s) × {m['threads_per_core']} thread(s)); load average before the run: {args.load_before}.
@@ -329,8 +333,11 @@ Numbers are medians; ratios are the first column's median over the reference's.
   and the roots of s wait for those of e1 and e2, so the law is a latency chain; computed one joint
   at a time, the processor overlapped little of one joint's chain with the next's. The law now
   computes each level of roots for all five joints side by side, and runs before the nominal model
-  (whose Cholesky pivots are the other chain). Same bits, 1 % fewer instructions, and the criterion
-  controller step went from 825 to 619 ns on this machine (same session, alternating builds).
+  (whose Cholesky pivots are the other chain). Same bits, 1.8
+  <!-- from: 100 * (1 - table("docs/performance.md", "1627bc2", 2) / table("docs/performance.md", "e85b4eb", 2)) -->
+  % fewer instructions (8,226 → 8,078; the next row's 8,017 is a later change), and the criterion
+  controller step went from 825 to 619 ns on this machine (same session, alternating builds; those
+  two timings were not kept).
   Tried and dropped: an LDLᵀ solve in the plant (a division per pivot instead of a `sqrt` and a
   division; no measurable change, and other bits); `#[inline(always)]` on the plant's stage
   function (no measurable change). A build for x86-64-v3 (AVX2, FMA; `-C target-cpu=x86-64-v3`)
@@ -348,9 +355,13 @@ Numbers are medians; ratios are the first column's median over the reference's.
   measures more than that in the `plant step` row above, so the target cannot be met with RK4 at
   the default step, however the controller is tuned.
 - The Rapier step: `docs/performance-rapier.md` profiles it (`bash bench/rapier_profile.sh`). The
-  dense LU is 2-3 % of a step; Rapier's generic mass-matrix assembly (47-62 %) and its forward
-  kinematics (~18 % at 1 iteration) dominate, and our wrapper is 2.6 %. The 2× MuJoCo target is not
-  reachable from this side of Rapier's API.
+  dense LU is 2.3 <!-- from: table("docs/performance-rapier.md", "dense LU of both", 2) -->–3.1
+  <!-- from: table("docs/performance-rapier.md", "dense LU of both", 4) --> % of a step; Rapier's
+  generic mass-matrix assembly (47.1 <!-- from: table("docs/performance-rapier.md", "mass matrix M and", 2) -->–62.2
+  <!-- from: table("docs/performance-rapier.md", "mass matrix M and", 4) --> %) and its forward
+  kinematics (18.0 <!-- from: table("docs/performance-rapier.md", "forward kinematics after each", 2) + table("docs/performance-rapier.md", "forward kinematics at step start", 2) -->
+  % at 1 iteration) dominate, and our wrapper is 2.6 <!-- from: table("docs/performance-rapier.md", "exo_rapier wrapper", 2) --> %.
+  The 2× MuJoCo target is not reachable from this side of Rapier's API.
 - Per control period the native loop costs {native_med / steps * 1e9:.0f} ns (release) or
   {native_bench_s / steps * 1e9:.0f} ns (bench profile): one controller step, one RK4 plant step
   and the plant acceleration for the recorded d, which the plant reuses as the first RK4 stage:
@@ -361,6 +372,31 @@ Numbers are medians; ratios are the first column's median over the reference's.
   Monte Carlo scaling below 2× (here {mc2['runs_per_s'] / mc1['runs_per_s']:.2f}×).
 """
     DOC.write_text(doc)
+    # The raw measurements behind the tables, so that figures quoted elsewhere can be checked
+    # against them (tests/docs/check_docs.py) and a later run can be compared with this one.
+    raw = {
+        "date": today,
+        "command": "bash bench/run.sh",
+        "machine": m,
+        "load_before": args.load_before,
+        "native_loop_s": native_s,
+        "numpy_loop_s": numpy_s,
+        "numpy_round_ratios": round_ratios,
+        "numpy_max_dq_rad": {"first_second": dq_1s, "whole_run": dq_all},
+        "mujoco": mj,
+        "criterion_ns": {"core": core, "rigid": rigid, "rapier": rapier, "abi": abi},
+        "fmpy_loop_s": fmpy_s,
+        "system_run_s": system_s,
+        "fmu_max_dq_rad": {"fmpy": dq_fmpy, "system": dq_system},
+        "monte_carlo": {"threads_1": mc1, "threads_2": mc2},
+        "callgrind": None if counts is None else {
+            "periods": counts[0], "per_period": counts[1],
+            "by_source": {label: n for label, n in counts[2]}},
+        "table": [dict(zip(["measurement", "median", "ratio", "target", "verdict"], row))
+                  for row in rows],
+    }
+    RAW.parent.mkdir(exist_ok=True)
+    RAW.write_text(json.dumps(raw, indent=1) + "\n")
     print(f"\nwrote {DOC.relative_to(ROOT)} ({elapsed_s / 60:.1f} min since bench/run.sh started)")
     if not (numpy_ok and mj_ok and fmpy_ok):
         raise SystemExit("report: an equivalence check failed (see the table)")
