@@ -250,6 +250,8 @@ def main():
     m = machine()
     elapsed_s = time.time() - args.started
     today = datetime.date.today().isoformat()
+    commit = subprocess.run(["git", "describe", "--always", "--dirty", "--abbrev=12"], cwd=ROOT,
+                            capture_output=True, text=True, check=False).stdout.strip() or "unknown"
     spread = lambda xs, scale=1.0, unit="": f"{min(xs) * scale:.3g}–{max(xs) * scale:.3g}{unit}"  # noqa: E731
     doc = f"""# Performance
 
@@ -260,7 +262,7 @@ raw measurements are in `docs/performance/bench.json`.
 
 - Machine: {m['model']}, {m['cpus']} CPUs ({m['sockets']} socket(s) × {m['cores_per_socket']}
   core(s) × {m['threads_per_core']} thread(s)); load average before the run: {args.load_before}.
-- Date: {today}. Command: `bash bench/run.sh`, which took {elapsed_s / 60:.1f} min
+- Date: {today}, commit `{commit}`. Command: `bash bench/run.sh`, which took {elapsed_s / 60:.1f} min
   (including the builds it needed).
 - Rust: `rustc` release profile for the loop timings (`time_loop` example, `exofmu`), bench profile
   (thin LTO, 1 codegen unit) for the criterion figures. Python {platform.python_version()},
@@ -376,6 +378,7 @@ raw measurements are in `docs/performance/bench.json`.
     # against them (tests/docs/check_docs.py) and a later run can be compared with this one.
     raw = {
         "date": today,
+        "commit": commit,
         "command": "bash bench/run.sh",
         "machine": m,
         "load_before": args.load_before,

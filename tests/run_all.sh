@@ -11,6 +11,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# --- docs check (issue 28): every marked number in README.md, ARCHITECTURE.md and docs/ against its
+# data, and each generated folder's inputs against provenance.json; the checker's own tests first.
+echo "== docs check: marked figures against their data (tests/docs/check_docs.py)"
+python3 tests/docs/test_check_docs.py -q
+python3 tests/docs/check_docs.py
+# --- end of docs check
 echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy (warnings are errors)"

@@ -20,7 +20,7 @@ The expression is Python syntax, evaluated without `eval`, with these functions:
                           first markdown table row whose label contains `row` (is `row` without
                           its "=" if it starts with "="), after the first line containing `after`
     src(path, regex)      the number captured by the regex's first group in a source file
-    abs, min, max, round, log10; + - * / ** and comparisons
+    abs, len, min, max, round, log10; + - * / ** and comparisons
 
 A folder with a `provenance.json` (written by `check_docs.py stamp`) records the command and
 commit that made its data and a SHA-256 of every input (campaign file, scenarios, crate
@@ -79,7 +79,8 @@ class Evaluator:
         if key not in self.cache:
             self.cache[key] = json_mod.loads(self._text(rel))
         value = self.cache[key]
-        for seg in [s for s in pointer.split("/") if s != ""]:
+        # Segments split on "/", except inside a [key=value] filter.
+        for seg in re.findall(r"\[[^\]]*\]|[^/\[]+", pointer):
             if seg.startswith("[") and seg.endswith("]"):
                 conds = dict(kv.split("=", 1) for kv in seg[1:-1].split("&"))
                 if not isinstance(value, list):
@@ -147,7 +148,7 @@ class Evaluator:
             raise DocError(f"{rel}: {regex!r} not found")
         return float(m.group(1).replace("_", ""))
 
-    FUNCS = {"abs": abs, "min": min, "max": max, "round": round, "log10": math.log10}
+    FUNCS = {"abs": abs, "len": len, "min": min, "max": max, "round": round, "log10": math.log10}
     BINOPS = {
         ast.Add: lambda a, b: a + b,
         ast.Sub: lambda a, b: a - b,
@@ -192,8 +193,10 @@ class Evaluator:
             left = self._eval(node.left, names)
             for op, right_node in zip(node.ops, node.comparators):
                 right = self._eval(right_node, names)
-                if type(op) not in self.CMPOPS or left is None or right is None:
-                    return False
+                if type(op) not in self.CMPOPS:
+                    raise DocError(f"unsupported comparison {type(op).__name__}")
+                if (left is None or right is None) and not isinstance(op, (ast.Eq, ast.NotEq)):
+                    return False  # an empty CSV cell is never below or above a number
                 if not self.CMPOPS[type(op)](left, right):
                     return False
                 left = right
@@ -258,6 +261,8 @@ def check_text(ev, text, name, write):
     number before it on its line, or on the line before if the marker starts its line."""
     errors, out, pos, seen = [], [], 0, 0
     for mk in MARKER.finditer(text):
+        if text[mk.start() - 1 : mk.start()] == "`":
+            continue  # a marker quoted in code (`<!-- from: ... -->`) is documentation, not a marker
         seen += 1
         kind, expr = mk.group(1), mk.group(2)
         where = f"{name}:{text.count(chr(10), 0, mk.start()) + 1}"
@@ -349,10 +354,11 @@ def check_provenance(root, prov_path):
 
 
 def stamp(root, folder, command, inputs, docs):
-    commit = subprocess.run(
-        ["git", "describe", "--always", "--dirty", "--abbrev=12"],
-        cwd=root, capture_output=True, text=True, check=False,
-    ).stdout.strip() or "unknown"
+    git = lambda *a: subprocess.run(["git", *a], cwd=root, capture_output=True, text=True, check=False)  # noqa: E731
+    commit = git("rev-parse", "--short=12", "HEAD").stdout.strip() or "unknown"
+    # Only the inputs matter: the regenerated data itself is always uncommitted when it is stamped.
+    if git("status", "--porcelain", "--", *inputs).stdout.strip():
+        commit += " with uncommitted changes to its inputs"
     prov = {
         "command": command,
         "commit": commit,

@@ -26,7 +26,8 @@ fn worst(rows: &[&JobResult], f: impl Fn(&JobResult) -> Option<f64>) -> Worst {
         unsettled: 0,
     };
     for r in rows {
-        match f(r) {
+        // A failed run has no settling time, whatever its row says.
+        match r.error.is_none().then(|| f(r)).flatten() {
             Some(t) if w.max_s.is_none_or(|m| t > m) => {
                 w.max_s = Some(t);
                 w.run = Some(r.run);
@@ -36,6 +37,35 @@ fn worst(rows: &[&JobResult], f: impl Fn(&JobResult) -> Option<f64>) -> Worst {
         }
     }
     w
+}
+
+/// The runs of one controller that a report reproduces as scenario files.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WorstRuns<'a> {
+    /// The run that settled last: the largest tracking settling time among runs that settled
+    /// (the run of [`ControllerSummary::tracking`]). Failed and unsettled runs are never it.
+    pub slowest_settled: Option<&'a JobResult>,
+    /// The run with the smallest |e1(0)| among those that failed or never settled, if any.
+    pub first_unsettled: Option<&'a JobResult>,
+}
+
+impl<'a> WorstRuns<'a> {
+    /// Picks them among the rows of the controller `label`.
+    pub fn pick(rows: &'a [JobResult], label: &str) -> Self {
+        let mine: Vec<&JobResult> = rows.iter().filter(|r| r.controller == label).collect();
+        let slowest = worst(&mine, |r| r.tracking_settle_s);
+        let settled = |r: &JobResult| r.error.is_none() && r.tracking_settle_s.is_some();
+        Self {
+            slowest_settled: slowest
+                .run
+                .and_then(|run| mine.iter().copied().find(|r| r.run == run)),
+            first_unsettled: mine
+                .iter()
+                .copied()
+                .filter(|r| !settled(r))
+                .min_by(|a, b| a.e1_norm_rad.total_cmp(&b.e1_norm_rad)),
+        }
+    }
 }
 
 /// One controller's results.
@@ -238,5 +268,75 @@ impl CampaignSummary {
             }
         }
         md
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(run: usize, e1: f64, settle: Option<f64>, error: Option<&str>) -> JobResult {
+        JobResult {
+            campaign: "c".into(),
+            run,
+            controller: "law".into(),
+            e1_norm_rad: e1,
+            e2_norm_rad_per_s: 0.0,
+            observer_error_norm: 0.0,
+            disturbance_scale: 1.0,
+            control_period_s: 1e-3,
+            refinements: 0,
+            converged: true,
+            tracking_settle_s: settle,
+            surface_settle_s: settle,
+            observer_settle_s: settle,
+            stopped_at_s: Some(1.0),
+            peak_abs_tau_nm: None,
+            peak_abs_qd_rad_per_s: None,
+            max_abs_d_rate: None,
+            wall_time_s: 0.0,
+            error: error.map(str::to_owned),
+        }
+    }
+
+    // practical-sweep's case: run 192 diverged early; the slowest settled run is 128. The old
+    // writer ranked an unsettled run as infinitely slow and named the failed run "the slowest".
+    #[test]
+    fn the_slowest_run_is_a_settled_one_and_failures_are_named_as_such() {
+        let rows = vec![
+            row(0, 1.0, Some(2.0), None),
+            row(128, 900.0, Some(7.918), None),
+            row(192, 5000.0, None, Some("diverged at t = 0.083 s")),
+            row(7, 3000.0, None, None),
+            row(16, 1100.0, Some(7.5), None),
+            JobResult {
+                controller: "other".into(),
+                ..row(3, 1.0, Some(9.0), None)
+            },
+        ];
+        let picked = WorstRuns::pick(&rows, "law");
+        assert_eq!(picked.slowest_settled.map(|r| r.run), Some(128));
+        assert_eq!(picked.first_unsettled.map(|r| r.run), Some(7));
+        let w = worst(
+            &rows
+                .iter()
+                .filter(|r| r.controller == "law")
+                .collect::<Vec<_>>(),
+            |r| r.tracking_settle_s,
+        );
+        assert_eq!((w.max_s, w.run, w.unsettled), (Some(7.918), Some(128), 2));
+        // A failed row that still carries a settling time (a hand-edited CSV) is not "settled".
+        let odd = vec![
+            row(1, 1.0, Some(1.0), None),
+            row(2, 2.0, Some(9.0), Some("failed")),
+        ];
+        let picked = WorstRuns::pick(&odd, "law");
+        assert_eq!(picked.slowest_settled.map(|r| r.run), Some(1));
+        assert_eq!(picked.first_unsettled.map(|r| r.run), Some(2));
+        // Nothing settled: no slowest run, and the first failure is the smallest error's.
+        let none = vec![row(5, 9.0, None, Some("a")), row(6, 2.0, None, Some("b"))];
+        let picked = WorstRuns::pick(&none, "law");
+        assert!(picked.slowest_settled.is_none());
+        assert_eq!(picked.first_unsettled.map(|r| r.run), Some(6));
     }
 }

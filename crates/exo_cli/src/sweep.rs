@@ -8,7 +8,7 @@ use std::sync::Mutex;
 use anyhow::{bail, Context, Result};
 use exo_campaign::{
     merge, overlay, read_csv, run_jobs, shard_jobs, write_csv, Campaign, CampaignSummary,
-    JobResult, Shard,
+    JobResult, Shard, WorstRuns,
 };
 use plotters::prelude::*;
 
@@ -242,7 +242,7 @@ fn report(loaded: &LoadedCampaign, rows: &[JobResult], out: &Path) -> Result<()>
     let mut md = summary.to_markdown(c);
     let worst = write_worst_cases(loaded, rows, &summary, &out.join("worst"))?;
     if !worst.is_empty() {
-        md.push_str("\nThe slowest runs, as scenario files that reproduce them (`exofmu reproduce --scenario FILE`):\n\n");
+        md.push_str("\nPer controller, the slowest run that settled and the first (smallest |e1(0)|) that did not, as scenario files that reproduce them (`exofmu reproduce --scenario FILE`):\n\n");
         for (label, path) in &worst {
             md.push_str(&format!("- {label}: `{}`\n", path.display()));
         }
@@ -259,7 +259,8 @@ fn report(loaded: &LoadedCampaign, rows: &[JobResult], out: &Path) -> Result<()>
     Ok(())
 }
 
-/// Writes, per controller, the slowest run (or one that never settled) as a scenario file.
+/// Writes, per controller, the slowest run that settled and the first that did not (failed or
+/// never settled) as scenario files; returns each file with what it reproduces.
 fn write_worst_cases(
     loaded: &LoadedCampaign,
     rows: &[JobResult],
@@ -277,49 +278,70 @@ fn write_worst_cases(
     .context("cannot resolve the base scenario's path")?;
     let mut written = Vec::new();
     for (spec, s) in c.controllers.iter().zip(&summary.controllers) {
-        let mine = rows.iter().filter(|r| r.controller == spec.label);
-        // An unsettled run is the worst; otherwise the largest tracking settling time.
-        let worst = mine.max_by(|a, b| {
-            let key = |r: &JobResult| r.tracking_settle_s.unwrap_or(f64::INFINITY);
-            key(a).total_cmp(&key(b))
-        });
-        let Some(row) = worst else { continue };
-        let draw = c.draw(row.run);
-        let mut table = overlay(c, &loaded.base.scenario, &draw, spec, row.control_period_s);
-        // Relative to the written file, so that the folder can move with the repository.
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        let here = std::fs::canonicalize(dir)
-            .with_context(|| format!("cannot resolve {}", dir.display()))?;
-        let base = pathdiff::diff_paths(&base_path, &here).unwrap_or_else(|| base_path.clone());
-        table.insert(
-            "base".into(),
-            toml::Value::String(base.to_string_lossy().into_owned()),
-        );
-        table.insert(
-            "id".into(),
-            toml::Value::String(format!("{}-run{}", c.name, row.run)),
-        );
-        table.insert(
-            "title".into(),
-            toml::Value::String(format!(
-                "{}: run {} of campaign {} ({}), the slowest of its {} runs",
-                spec.label, row.run, c.name, row.campaign, s.runs
-            )),
-        );
-        let path = dir.join(format!(
-            "{}-run{}.toml",
-            crate::csv_out::slug(&spec.label),
-            row.run
-        ));
-        let text = format!(
-            "# Written by `exofmu sweep` from {}: reproduces run {} of {}.\n{}",
-            loaded.path.display(),
-            row.run,
-            spec.label,
-            toml::to_string(&table)?
-        );
-        write_atomically(&path, text.as_bytes())?;
-        written.push((spec.label.clone(), path));
+        // The slowest run that settled, and (if any) the first run that did not: a failed run is
+        // never reported as the slowest.
+        let picked = WorstRuns::pick(rows, &spec.label);
+        let cases = [
+            picked.slowest_settled.map(|r| {
+                let t = r.tracking_settle_s.unwrap_or(f64::NAN);
+                (
+                    r,
+                    "",
+                    format!("the slowest to settle of its {} runs, {t:.4} s", s.runs),
+                )
+            }),
+            picked.first_unsettled.map(|r| {
+                let what = match &r.error {
+                    Some(e) => format!("failed ({e})"),
+                    None => "did not settle".to_owned(),
+                };
+                let e1 = r.e1_norm_rad;
+                (
+                    r,
+                    "unsettled-",
+                    format!("the first of its runs that {what}, at |e1(0)| = {e1:.3e} rad"),
+                )
+            }),
+        ];
+        for (row, prefix, why) in cases.into_iter().flatten() {
+            let draw = c.draw(row.run);
+            let mut table = overlay(c, &loaded.base.scenario, &draw, spec, row.control_period_s);
+            // Relative to the written file, so that the folder can move with the repository.
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("cannot create {}", dir.display()))?;
+            let here = std::fs::canonicalize(dir)
+                .with_context(|| format!("cannot resolve {}", dir.display()))?;
+            let base = pathdiff::diff_paths(&base_path, &here).unwrap_or_else(|| base_path.clone());
+            table.insert(
+                "base".into(),
+                toml::Value::String(base.to_string_lossy().into_owned()),
+            );
+            table.insert(
+                "id".into(),
+                toml::Value::String(format!("{}-run{}", c.name, row.run)),
+            );
+            table.insert(
+                "title".into(),
+                toml::Value::String(format!(
+                    "{}: run {} of campaign {} ({}), {why}",
+                    spec.label, row.run, c.name, row.campaign
+                )),
+            );
+            let path = dir.join(format!(
+                "{}-{prefix}run{}.toml",
+                crate::csv_out::slug(&spec.label),
+                row.run
+            ));
+            let text = format!(
+                "# Written by `exofmu sweep` from {}: reproduces run {} of {}.\n{}",
+                loaded.path.display(),
+                row.run,
+                spec.label,
+                toml::to_string(&table)?
+            );
+            write_atomically(&path, text.as_bytes())?;
+            written.push((format!("{}, run {}: {why}", spec.label, row.run), path));
+        }
     }
     Ok(written)
 }

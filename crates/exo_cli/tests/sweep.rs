@@ -165,7 +165,10 @@ fn sweep_settling_times_match_a_full_offline_recomputation_and_shards_merge_to_t
     let file = std::fs::read_dir(&worst_dir)
         .unwrap()
         .map(|e| e.unwrap().path())
-        .find(|p| p.file_name().unwrap().to_string_lossy().starts_with("ftdo"))
+        .find(|p| {
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            name.starts_with("ftdo") && !name.contains("unsettled")
+        })
         .unwrap();
     let mut worst: toml::Table = toml::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
     let base_path = worst.remove("base").unwrap();
@@ -190,7 +193,13 @@ fn sweep_settling_times_match_a_full_offline_recomputation_and_shards_merge_to_t
         .iter()
         .find(|r| r.run == run && r.controller == "FTDO + NTSMC")
         .unwrap();
-    assert_eq!(row.tracking_settle_s.unwrap_or(f64::INFINITY), paper_max);
+    // The slowest run that settled: never a failed one (whose time would be "infinite").
+    let slowest_settled = all
+        .iter()
+        .filter(|r| r.controller == "FTDO + NTSMC" && r.error.is_none())
+        .filter_map(|r| r.tracking_settle_s)
+        .fold(0.0, f64::max);
+    assert_eq!(row.tracking_settle_s, Some(slowest_settled));
     let [tracking, _, _] = offline_settling(&Scenario::from_table(t).unwrap(), true, &campaign);
     assert_eq!(tracking, row.tracking_settle_s);
 

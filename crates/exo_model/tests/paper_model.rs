@@ -177,6 +177,11 @@ fn printed_coriolis_matrix_is_not_skew() {
     assert!((n + n.transpose()).amax() > 0.1);
 }
 
+/// The figures ARCHITECTURE.md quotes (tests/docs/check_docs.py reads them from these lines): a
+/// bound on the corrected model's drift, and the printed model's growth to its printed digit.
+const CORRECTED_DRIFT_BOUND: f64 = 5e-14;
+const PRINTED_GROWTH: f64 = 22.6;
+
 /// Relative kinetic-energy drift of the unforced, gravity-free arm over 10 s, RK4 at 1e-4 s,
 /// from model.md's state q0 = [.1 .2 .3 .4 .5], q̇0 = [1 −1.5 2 1 −1].
 fn energy_drift<A: ArmDynamics>(arm: &A) -> f64 {
@@ -208,10 +213,11 @@ fn energy_drift<A: ArmDynamics>(arm: &A) -> f64 {
 fn corrected_model_conserves_kinetic_energy() {
     let drift = energy_drift(&paper());
     eprintln!("corrected model: max |KE − KE0| / KE0 = {drift:e}");
-    assert!(drift < 1e-8, "energy drift {drift:e}");
+    assert!(drift < CORRECTED_DRIFT_BOUND, "energy drift {drift:e}");
 }
 
-/// model.md §6 reports that the printed M and C let the kinetic energy grow ~23-fold in 10 s.
+/// model.md §6 reports that the printed M and C let the kinetic energy grow ~23-fold in 10 s; the
+/// documented figure is checked to its printed digit.
 #[test]
 fn printed_model_creates_energy() {
     let drift = energy_drift(&PrintedAppendixArm::new(&constants("paper")));
@@ -219,6 +225,10 @@ fn printed_model_creates_energy() {
     assert!(
         drift > 1.0,
         "the printed model should visibly violate energy conservation"
+    );
+    assert!(
+        (drift - PRINTED_GROWTH).abs() <= 0.05,
+        "max |KE − KE0| / KE0 = {drift:.3}, documented as {PRINTED_GROWTH}"
     );
 }
 

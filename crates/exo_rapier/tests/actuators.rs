@@ -110,6 +110,10 @@ fn run_open_loop(plant: &mut impl Plant, torques: &[JointVector]) -> Vec<JointVe
     out
 }
 
+/// The factor README.md and `exo_rapier`'s docs quote (tests/docs/check_docs.py reads this line),
+/// checked to its printed digits for both arm files at 1 and 4 iterations.
+const MOTOR_OVER_TORQUE_ERROR: f64 = 1.84;
+
 #[test]
 fn open_loop_the_motor_path_is_less_accurate_than_the_torque_path() {
     // 1 s: beyond about 2 s the open-loop arm drifts off chaotically and the error says nothing.
@@ -160,6 +164,13 @@ fn open_loop_the_motor_path_is_less_accurate_than_the_torque_path() {
         }
     }
     println!("factors motor/torque: {factors:.2?}");
+    for f in &factors {
+        assert_eq!(
+            format!("{f:.2}"),
+            format!("{MOTOR_OVER_TORQUE_ERROR:.2}"),
+            "documented factor"
+        );
+    }
 }
 
 /// A PD 5× stiffer than [`Pd`]: from rest its torque is several times the PUMA limits on every

@@ -222,6 +222,18 @@ fn agreement(rigid: &RigidBodyModel<5>, cf: &PaperArm, samples: usize) -> (f64, 
     (lo, hi, dg)
 }
 
+/// The ranges ARCHITECTURE.md quotes (tests/docs/check_docs.py reads these lines), checked to
+/// their printed digit.
+const ARMSTRONG_EIG: [f64; 2] = [0.9917, 1.0083];
+const PAPER_EIG: [f64; 2] = [0.9391, 1.0560];
+
+fn same_to_4_digits(measured: [f64; 2], documented: [f64; 2]) -> bool {
+    measured
+        .iter()
+        .zip(documented)
+        .all(|(m, d)| format!("{m:.4}") == format!("{d:.4}"))
+}
+
 /// Bounds from shared/design/model.md §7 (2000 random q ∈ [−π, π]⁵): case B (calibrated table vs
 /// Armstrong constants) eig ∈ [0.992, 1.008], max ΔG 0.076 N·m; case D (joint 1 reversed vs the
 /// paper constants) eig ∈ [0.939, 1.056], max ΔG 0.084 N·m.
@@ -234,11 +246,13 @@ fn rigid_arm_agrees_with_the_closed_form_as_model_md_says() {
     );
     println!("Armstrong: eig(M_cf^-1 M_rb) in [{lo:.4}, {hi:.4}], max |dG| = {dg:.4} N m");
     assert!(lo >= 0.99 && hi <= 1.01, "[{lo}, {hi}]");
+    assert!(same_to_4_digits([lo, hi], ARMSTRONG_EIG), "[{lo}, {hi}]");
     assert!(dg <= 0.08, "{dg}");
 
     let (lo, hi, dg) = agreement(&arm("puma560-5dof-paper"), &closed_form("paper"), 2000);
     println!("paper (joint 1 reversed): eig in [{lo:.4}, {hi:.4}], max |dG| = {dg:.4} N m");
     assert!(lo >= 0.93 && hi <= 1.06, "[{lo}, {hi}]");
+    assert!(same_to_4_digits([lo, hi], PAPER_EIG), "[{lo}, {hi}]");
     assert!(dg <= 0.09, "{dg}");
     // Not reversing joint 1 breaks the agreement (model.md case C: [0.680, 1.479]).
     let (lo, hi, _) = agreement(&arm("puma560-5dof-armstrong"), &closed_form("paper"), 500);

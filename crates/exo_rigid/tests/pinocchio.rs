@@ -41,6 +41,10 @@ struct State {
     qdd: [f64; 5],
 }
 
+/// The agreement ARCHITECTURE.md and README.md quote (tests/docs/check_docs.py reads this line),
+/// asserted for M, G, C q̇, RNEA and C.
+const DOCUMENTED_REL_AGREEMENT: f64 = 1e-13;
+
 fn repo(path: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../..")
@@ -121,7 +125,7 @@ fn crba_rnea_gravity_and_coriolis_agree_with_pinocchio() {
             let tol = if name.starts_with("forward") {
                 1e-10
             } else {
-                1e-12
+                DOCUMENTED_REL_AGREEMENT
             };
             assert!(
                 *w <= tol,
