@@ -134,7 +134,7 @@ class Evaluator:
         for ln in lines[start:]:
             if not ln.strip().startswith("|"):
                 continue
-            cells = [c.strip() for c in ln.strip().strip("|").split("|")]
+            cells = [c.strip() for c in re.split(r"(?<!\\)\|", ln.strip().strip("|"))]
             if (cells[0] == row[1:]) if row.startswith("=") else (row in cells[0]):
                 m = NUMBER.search(cells[col])
                 if m is None:

@@ -95,6 +95,22 @@ class CheckDocs(unittest.TestCase):
             )
             self.assertEqual(f.check()[0], [])
 
+    def test_table_cells_and_markers_on_the_next_line(self):
+        doc = (
+            "| what | value | ratio |\n|---|---|---|\n"
+            "| max \\|Δq\\| of the run | 9.52 µs | 3.53× |\n"
+            "| · sub | 1,213 | 1.4 |\n| · · sub | 7 | 0 |\n\n"
+            "It is 9.52\n"
+            '<!-- from: table("README.md", "Δq", 1) --> µs, 3.53× <!-- from: table("README.md", "Δq", 2) -->, '
+            '1,213 <!-- from: table("README.md", "=· sub", 1) --> and 7 <!-- from: table("README.md", "· · sub", 1) -->; '
+            'wrong: 3.54 <!-- from: table("README.md", "Δq", 2) -->\n'
+        )
+        with Fixture(doc) as f:
+            errors, markers = f.check()
+            self.assertEqual(markers, 5)
+            self.assertEqual(len(errors), 1, errors)
+            self.assertIn("3.54 is printed as the data", errors[0])
+
     def test_stale_data_fails(self):
         with Fixture("nothing marked\n") as f:
             (f.root / "docs" / "s.md").write_text("# generated\n")
