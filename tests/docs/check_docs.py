@@ -343,8 +343,8 @@ def check_provenance(root, prov_path):
         if now != digest:
             errors.append(
                 f"{rel_dir}: its data is older than `{rel}` (changed since it was made): "
-                f"regenerate with `{prov['command']}`, then `python3 tests/docs/check_docs.py stamp ...` "
-                f"(see docs/regenerate.sh)"
+                f"regenerate it with `bash docs/regenerate.sh {rel_dir.name}` (runs `{prov['command']}` "
+                f"and stamps the folder)"
             )
     for doc in prov.get("docs", []):
         text = (root / doc).read_text(encoding="utf-8")
