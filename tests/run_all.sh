@@ -41,3 +41,7 @@ echo "== the call-sequence fuzzer under valgrind: 3000 calls per FMU (more: bash
 bash tests/fuzz/valgrind_fuzz.sh 3000
 echo "== controller FMU in fmpy (pinned venv in target/py-venv)"
 bash tests/python/run.sh
+# --- platforms (issue 18): every platform's binary of the three FMUs -------------------------
+echo "== platforms: cross-builds into target/fmu-all, darwin64 symbols, fmpy, Wine and qemu closed loops"
+bash tests/platforms/run.sh
+# --- end platforms ---------------------------------------------------------------------------

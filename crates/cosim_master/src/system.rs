@@ -152,6 +152,14 @@ impl std::fmt::Display for Connection {
     }
 }
 
+/// The SSD component type of an FMU. SSP 1.0 makes it the default, but OMSimulator's importer
+/// drops components without it (silently, simulating an empty system), so it is written out.
+pub const FMU_COMPONENT_TYPE: &str = "application/x-fmu-sharedlibrary";
+
+/// The namespace of OMSimulator's SSD annotations (`oms:`), as its own export writes it.
+const OMS_NAMESPACE: &str =
+    "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd";
+
 /// A fixed-step system of Co-Simulation FMUs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SystemSpec {
@@ -385,14 +393,15 @@ impl SystemSpec {
         );
         let _ = writeln!(
             x,
-            r#"    xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations">"#
+            r#"    xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations""#
         );
+        let _ = writeln!(x, r#"    xmlns:oms="{OMS_NAMESPACE}">"#);
         let _ = writeln!(x, r#"  <ssd:System name="{}">"#, esc(&self.name));
         let _ = writeln!(x, "    <ssd:Elements>");
         for c in &self.components {
             let _ = writeln!(
                 x,
-                r#"      <ssd:Component name="{}" source="{}">"#,
+                r#"      <ssd:Component name="{}" type="{FMU_COMPONENT_TYPE}" source="{}">"#,
                 esc(&c.name),
                 esc(&c.source)
             );
@@ -460,6 +469,13 @@ impl SystemSpec {
             }
             let _ = writeln!(x, "    </ssd:Connections>");
         }
+        // The step again in the form OMSimulator writes and reads (its SSD export: the system's
+        // org.openmodelica annotation); without it OMSimulator steps at its default 1e-3 s.
+        let _ = writeln!(
+            x,
+            r#"    <ssd:Annotations><ssc:Annotation type="org.openmodelica"><oms:Annotations><oms:SimulationInformation><oms:FixedStepMaster description="oms-ma" stepSize="{}"/></oms:SimulationInformation></oms:Annotations></ssc:Annotation></ssd:Annotations>"#,
+            self.step_s
+        );
         let _ = writeln!(x, "  </ssd:System>");
         let _ = writeln!(
             x,
@@ -600,6 +616,14 @@ impl SystemSpec {
         for c in system.elements.map(|e| e.components).unwrap_or_default() {
             let cname = required(c.name, "ssd:Component", "name")?;
             let source = required(c.source, "ssd:Component", "source")?;
+            // SSP 1.0's default type is an FMU; any other (a nested SSP, a model) is not run here.
+            if let Some(ty) = c.component_type.filter(|t| t != FMU_COMPONENT_TYPE) {
+                return Err(malformed(
+                    "ssd:Component",
+                    Some("type"),
+                    format!("`{ty}` of component `{cname}`: only `{FMU_COMPONENT_TYPE}` (an FMU) can be run"),
+                ));
+            }
             for k in c.connectors.map(|k| k.connectors).unwrap_or_default() {
                 let kname = required(k.name, "ssd:Connector", "name")?;
                 let ty =
@@ -940,6 +964,8 @@ mod raw {
         pub name: Option<String>,
         #[serde(rename = "@source")]
         pub source: Option<String>,
+        #[serde(rename = "@type")]
+        pub component_type: Option<String>,
         #[serde(rename = "ssd:Connectors", alias = "Connectors")]
         pub connectors: Option<Connectors>,
         #[serde(rename = "ssd:ParameterBindings", alias = "ParameterBindings")]
@@ -1125,6 +1151,41 @@ mod tests {
         assert!(osp.contains(r#"<InitialValue variable="use_internal_reference"><Boolean value="true"/></InitialValue>"#), "{osp}");
         assert!(osp.contains(r#"<VariableConnection><Variable simulator="controller" name="tau[1]"/><Variable simulator="plant" name="tau[1]"/></VariableConnection>"#), "{osp}");
         assert_eq!(osp.matches("<VariableConnection>").count(), 15);
+    }
+
+    #[test]
+    fn the_ssd_names_the_component_type_and_carries_the_step_for_omsimulator() {
+        let ssd = closed_loop("c.fmu", "p.fmu", 1.25e-4, 1.0).to_ssd_xml();
+        for name in ["controller", "plant"] {
+            let tag =
+                format!(r#"<ssd:Component name="{name}" type="application/x-fmu-sharedlibrary""#);
+            assert!(ssd.contains(&tag), "{ssd}");
+        }
+        // OMSimulator's step (its own export's form) and the OSP one, both h.
+        assert!(
+            ssd.contains(r#"<oms:FixedStepMaster description="oms-ma" stepSize="0.000125"/>"#),
+            "{ssd}"
+        );
+        assert!(ssd.contains(r#"baseStepSize="0.000125""#), "{ssd}");
+        assert!(ssd.contains(r#"xmlns:oms="https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd""#));
+        // SSP's default (no type) still reads; another type is refused by name.
+        let untyped = ssd.replace(r#" type="application/x-fmu-sharedlibrary""#, "");
+        assert_eq!(
+            SystemSpec::from_ssd(&untyped, "x.ssd")
+                .unwrap()
+                .components
+                .len(),
+            2
+        );
+        let e = err(&ssd.replacen(
+            r#"type="application/x-fmu-sharedlibrary""#,
+            r#"type="application/x-ssp-package""#,
+            1,
+        ));
+        assert!(
+            e.contains("`application/x-ssp-package` of component `controller`: only `application/x-fmu-sharedlibrary`"),
+            "{e}"
+        );
     }
 
     fn err(ssd: &str) -> String {

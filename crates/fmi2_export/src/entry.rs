@@ -424,6 +424,16 @@ pub unsafe fn terminate<M: CoSimulationModel>(c: fmi2Component) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
         with_instance::<M>(c, "fmi2Terminate", mask::TERMINATE, |inst| {
+            if inst.state == ModelState::TERMINATED {
+                // A host that cleans up after an fmi2Error terminates every FMU (OMSimulator
+                // does, and then aborts when one refuses): nothing is left to do, so say so.
+                inst.logger.log(
+                    fmi2Status::Warning,
+                    "logStatusWarning",
+                    "fmi2Terminate: already in state Terminated (after fmi2Terminate or an fmi2Error); nothing to do",
+                );
+                return Ok(fmi2Status::Warning);
+            }
             inst.state = ModelState::TERMINATED;
             inst.logger.event("terminated");
             ok()

@@ -89,8 +89,11 @@ pub mod mask {
     pub const CANCEL_STEP: S = BUSY;
     /// `fmi2Get*Status`.
     pub const STATUS: S = DONE.or(BUSY).or(FAIL).or(TERM);
-    /// `fmi2Terminate`.
-    pub const TERMINATE: S = DONE.or(FAIL);
+    /// `fmi2Terminate`. Terminated too, unlike the Reference-FMUs' mask (StepComplete,
+    /// StepFailed): there a second fmi2Terminate (a host's cleanup after an fmi2Error) is an
+    /// fmi2Warning no-op with a log line instead of an fmi2Error, which makes OMSimulator's
+    /// cleanup abort the process (double free).
+    pub const TERMINATE: S = DONE.or(FAIL).or(TERM);
     /// `fmi2Reset`, FMU-state functions.
     pub const ANY_BUT_BUSY: S = INST.or(INIT).or(DONE).or(FAIL).or(CANC).or(TERM);
     /// `fmi2SetDebugLogging`.

@@ -5,8 +5,14 @@ use std::path::PathBuf;
 /// The folder a `file:` URI names, or `None` if it is not a local `file:` URI.
 ///
 /// Accepts `file:///p`, `file:////p` (OMSimulator), `file:/p`, `file://localhost/p` and
-/// percent-encoding (`%20`); a trailing slash is ignored.
+/// percent-encoding (`%20`); a trailing slash is ignored. On Windows `file:///C:/p` names
+/// `C:/p` (without the leading slash, which Windows would read as the current drive's root).
 pub fn resource_folder(uri: &str) -> Option<PathBuf> {
+    resource_folder_on(uri, cfg!(windows))
+}
+
+/// [`resource_folder`] as on Windows (`windows`) or on a Unix host.
+fn resource_folder_on(uri: &str, windows: bool) -> Option<PathBuf> {
     let rest = uri
         .strip_prefix("file:")
         .or_else(|| uri.strip_prefix("FILE:"))?;
@@ -23,6 +29,15 @@ pub fn resource_folder(uri: &str) -> Option<PathBuf> {
         rest
     };
     let decoded = percent_decode(rest)?;
+    if windows {
+        let path = decoded.trim_start_matches('/');
+        let drive = path.as_bytes();
+        if drive.len() >= 2 && drive[0].is_ascii_alphabetic() && drive[1] == b':' {
+            let kept = path.trim_end_matches('/');
+            // `C:` alone is the drive's current folder, `C:/` its root.
+            return Some(PathBuf::from(if kept.len() == 2 { path } else { kept }));
+        }
+    }
     // Collapse the extra leading slashes of `file:////p`.
     let trimmed = format!("/{}", decoded.trim_start_matches('/'));
     let trimmed = if trimmed.len() > 1 {
@@ -52,7 +67,7 @@ fn percent_decode(text: &str) -> Option<String> {
 
 #[cfg(test)]
 mod tests {
-    use super::resource_folder;
+    use super::{resource_folder, resource_folder_on};
     use std::path::PathBuf;
 
     #[test]
@@ -76,5 +91,34 @@ mod tests {
         assert_eq!(resource_folder("file://server/share"), None);
         assert_eq!(resource_folder("file:///bad%2"), None);
         assert_eq!(resource_folder("/tmp/plain/path"), None);
+    }
+
+    #[test]
+    fn a_windows_drive_letter_loses_the_leading_slash_on_windows_only() {
+        for uri in [
+            "file:///C:/Users/a%20b/resources",
+            "file:///C:/Users/a b/resources/",
+            "file:/C:/Users/a%20b/resources",
+            "file://localhost/C:/Users/a%20b/resources",
+        ] {
+            assert_eq!(
+                resource_folder_on(uri, true),
+                Some(PathBuf::from("C:/Users/a b/resources")),
+                "{uri}"
+            );
+        }
+        assert_eq!(
+            resource_folder_on("file:///Z:/", true),
+            Some(PathBuf::from("Z:/"))
+        );
+        assert_eq!(
+            resource_folder_on("file:///C:/x", false),
+            Some(PathBuf::from("/C:/x"))
+        );
+        // Without a drive letter Windows reads the same form as Unix does.
+        assert_eq!(
+            resource_folder_on("file:///tmp/r", true),
+            Some(PathBuf::from("/tmp/r"))
+        );
     }
 }

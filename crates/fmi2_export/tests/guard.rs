@@ -172,11 +172,16 @@ fn a_panic_in_the_model_is_an_error_status_and_terminates_the_instance() {
             entry::get_real::<Fragile>(c, [0].as_ptr(), 1, x.as_mut_ptr()),
             fmi2Status::OK
         );
-        assert_eq!(
-            entry::terminate::<Fragile>(c),
-            fmi2Status::Error,
-            "Terminate after an error is refused, not a crash"
-        );
+        // Terminate after an error (a host's cleanup) is a no-op with a warning, not a refusal:
+        // OMSimulator aborts its process when an FMU refuses it.
+        for _ in 0..2 {
+            assert_eq!(entry::terminate::<Fragile>(c), fmi2Status::Warning);
+            assert_eq!(
+                entry::do_step::<Fragile>(c, 0.5, 0.5, fmi2True),
+                fmi2Status::Error,
+                "still Terminated"
+            );
+        }
         assert_eq!(entry::reset::<Fragile>(c), fmi2Status::OK);
         assert_eq!(
             entry::enter_initialization_mode::<Fragile>(c),

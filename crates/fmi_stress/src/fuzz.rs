@@ -200,7 +200,10 @@ fn allowed(func: Func, phase: Phase) -> bool {
         Func::SetDebugLogging => any_but_fatal,
         Func::SetupExperiment | Func::EnterInit => phase == Instantiated,
         Func::ExitInit => phase == Initializing,
-        Func::Terminate => matches!(phase, StepComplete | StepFailed),
+        // The standard's StepComplete and StepFailed, plus Terminated: the project's FMUs accept a
+        // second fmi2Terminate (a host's cleanup after an error) as a no-op with a warning
+        // (crates/fmi2_export/src/state.rs, mask::TERMINATE).
+        Func::Terminate => matches!(phase, StepComplete | StepFailed | Terminated),
         Func::Reset
         | Func::GetFmuState
         | Func::SetFmuState

@@ -419,3 +419,50 @@ fn torque_limits_clip_the_output() {
     free(free_run);
     free(c);
 }
+
+/// Where the gains are validated (fmu/README.md, ARCHITECTURE.md): when the controller is first
+/// needed, at the first fmi2GetReal of an output in initialization mode, or at
+/// fmi2ExitInitializationMode if the host reads nothing there. Then a second fmi2Terminate (a
+/// host's cleanup after the error) is a warning no-op.
+#[test]
+fn gains_are_validated_at_the_first_output_read_or_at_exit_initialization() {
+    for read_in_initialization in [true, false] {
+        let c = instantiate_with(&description::guid());
+        assert!(!c.is_null());
+        assert_eq!(
+            set(c, &[vr("k1")], &[-1.0]),
+            fmi2Status::OK,
+            "stored, not yet checked"
+        );
+        // SAFETY: live instance.
+        unsafe {
+            assert_eq!(
+                fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
+                fmi2Status::OK
+            );
+            assert_eq!(fmi2EnterInitializationMode(c), fmi2Status::OK);
+        }
+        if read_in_initialization {
+            assert_eq!(
+                get(c, &joints("tau")),
+                Err(fmi2Status::Error),
+                "first output read"
+            );
+        } else {
+            // SAFETY: live instance.
+            let status = unsafe { fmi2ExitInitializationMode(c) };
+            assert_eq!(status, fmi2Status::Error, "exit initialization");
+        }
+        for _ in 0..2 {
+            // SAFETY: live instance.
+            let status = unsafe { fmi2Terminate(c) };
+            assert_eq!(
+                status,
+                fmi2Status::Warning,
+                "terminate after the error: a no-op"
+            );
+        }
+        assert_eq!(step(c, 0.0), fmi2Status::Error, "still terminated");
+        free(c);
+    }
+}

@@ -1,5 +1,5 @@
 //! Packs `target/fmu/exo_controller.fmu` from the built cdylib:
-//! `package-exo-controller <path to libexo_controller.so> <output folder>`.
+//! `package-exo-controller OUT_DIR PLATFORM=LIBRARY...`.
 
 use std::process::ExitCode;
 

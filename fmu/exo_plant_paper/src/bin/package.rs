@@ -1,5 +1,5 @@
 //! Packs `target/fmu/exo_plant_paper.fmu` from the built cdylib:
-//! `package-exo-plant-paper <path to libexo_plant_paper.so> <output folder>`.
+//! `package-exo-plant-paper OUT_DIR PLATFORM=LIBRARY...`.
 
 use std::process::ExitCode;
 

@@ -1,6 +1,6 @@
 //! Packs `target/fmu/exo_plant_rapier.fmu` from the built cdylib, with the arm files of
 //! `models/arms/` in `resources/`:
-//! `package-exo-plant-rapier <path to libexo_plant_rapier.so> <output folder>`.
+//! `package-exo-plant-rapier OUT_DIR PLATFORM=LIBRARY...`.
 
 use std::path::PathBuf;
 use std::process::ExitCode;

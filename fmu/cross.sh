@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Cross-builds the three FMUs on this Linux x86-64 machine and packs one deterministic archive per
+# model with every platform: target/fmu-all/{exo_controller,exo_plant_paper,exo_plant_rapier}.fmu
+# holding binaries/linux64/*.so (the binary of target/fmu/, which fmu/build.sh builds and the tests
+# load), binaries/win64/*.dll (Rust's x86_64-pc-windows-gnu, linked by Debian's mingw-w64),
+# binaries/darwin64/*.dylib (one universal Mach-O: x86_64-apple-darwin + aarch64-apple-darwin,
+# linked by zig, joined by llvm-lipo) and binaries/aarch64-linux/*.so (aarch64-unknown-linux-gnu,
+# glibc >= 2.17, linked by zig; FMI 2.0 has no name for this platform, see fmu/README.md).
+# Needs tests/platforms/setup.sh's installs and the three target/fmu/*.fmu builds first.
+# Usage: bash fmu/cross.sh (prints each target's build time).
+#
+# The cross builds go to their own target folder (target/cross) with debug info off, so they
+# neither invalidate nor share the release build (which keeps line tables for profiling). The
+# profile's options do not change results: rustc never contracts a*b+c into an FMA and the
+# trigonometry is libm's, so every platform computes the same IEEE operations (checked bit for
+# bit against linux64 by tests/platforms/run.sh, under Wine and qemu).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+models=(exo_controller exo_plant_paper exo_plant_rapier)
+packages=()
+for m in "${models[@]}"; do packages+=(-p "$m"); done
+export PATH="$PWD/target/platforms-venv/bin:$PATH"
+export CARGO_TARGET_DIR="$PWD/target/cross" CARGO_PROFILE_RELEASE_DEBUG=false
+command -v cargo-zigbuild >/dev/null ||
+    { echo "fmu/cross.sh: cargo-zigbuild missing: run bash tests/platforms/setup.sh" >&2; exit 1; }
+for m in "${models[@]}"; do
+    [[ -f "target/fmu/stripped/lib$m.so" ]] ||
+        { echo "fmu/cross.sh: target/fmu/stripped/lib$m.so missing: run bash fmu/$m/build.sh" >&2; exit 1; }
+done
+
+build() { # target, cargo subcommand, strip setting
+    local start=$SECONDS
+    CARGO_PROFILE_RELEASE_STRIP="$3" cargo "$2" --release --locked --lib --target "$1" "${packages[@]}"
+    echo "fmu/cross.sh: $1 built in $((SECONDS - start)) s"
+}
+# Debug info is stripped at link time on the ELF and PE targets; a Mach-O carries none (it stays
+# in the object files) and must not be changed after zig's linker signed it (arm64 macOS loads
+# only signed code), so the darwin builds are not stripped.
+build x86_64-pc-windows-gnu build debuginfo
+build aarch64-unknown-linux-gnu.2.17 zigbuild debuginfo
+build x86_64-apple-darwin zigbuild none
+build aarch64-apple-darwin zigbuild none
+
+out=target/cross/universal
+mkdir -p "$out" target/fmu-all
+for m in "${models[@]}"; do
+    llvm-lipo-14 -create -output "$out/lib$m.dylib" \
+        "target/cross/x86_64-apple-darwin/release/lib$m.dylib" \
+        "target/cross/aarch64-apple-darwin/release/lib$m.dylib"
+    cargo run --release --locked -q -p "$m" --bin "package-${m//_/-}" -- target/fmu-all \
+        "linux64=target/fmu/stripped/lib$m.so" \
+        "win64=target/cross/x86_64-pc-windows-gnu/release/$m.dll" \
+        "darwin64=$out/lib$m.dylib" \
+        "aarch64-linux=target/cross/aarch64-unknown-linux-gnu/release/lib$m.so"
+done
