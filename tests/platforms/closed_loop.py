@@ -158,32 +158,53 @@ def compare(a: Path, b: Path) -> dict:
             "first": first, "max_dq": max_dq}
 
 
+def compare_with_master(host_csv: Path, master_csv: Path) -> tuple[int, int]:
+    """The C host's linux64 run against `exofmu system run` (the project's master, decimal CSV in
+    Rust's shortest round-trip form): (values compared, values that differ)."""
+    header, rows = read_bits(host_csv)
+    with open(master_csv) as f:
+        mh = f.readline().strip().split(",")
+        master = [line.strip().split(",") for line in f if line.strip()]
+    if len(master) != len(rows):
+        return 0, max(len(master), len(rows))
+    cols = [(i, mh.index(name)) for i, name in enumerate(header) if name in mh]
+    if len(cols) != len(header) - 1:
+        return 0, len(header)
+    differ = sum(as_float(r[i]) != float(m[j]) for r, m in zip(rows, master) for i, j in cols)
+    return len(rows) * len(cols), differ
+
+
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--fmus", type=Path, required=True, help="folder of the multi-platform .fmu files")
     ap.add_argument("--work", type=Path, required=True)
     ap.add_argument("--hosts", type=Path, required=True)
     ap.add_argument("--stop-time", type=float, default=10.0)
+    ap.add_argument("--rapier-stop-time", type=float, default=3.0,
+                    help="the Rapier loop's length (qemu runs it about 60 times slower than native)")
     ap.add_argument("--step", type=float, default=1.25e-4)
     ap.add_argument("--platforms", default="linux64,win64,aarch64-linux")
+    ap.add_argument("--master-csv", type=Path, default=None,
+                    help="`exofmu system run` of the paper loop over --stop-time: compared with linux64")
     ap.add_argument("--reference-fmus", default="",
                     help="shared/reference-fmus: its fmi2/ (linux64) and fmi2-win64/ FMUs")
     args = ap.parse_args()
-    steps = round(args.stop_time / args.step)
     platforms = args.platforms.split(",")
     if platforms[0] != "linux64":
         raise SystemExit("closed_loop.py: the first platform must be linux64 (the baseline)")
     failures = []
     ctrl = Model(args.fmus / "exo_controller.fmu", args.work / "fmu" / "exo_controller")
-    print(f"closed loop of scenario 4.1: h = {args.step} s, {steps} steps, t = 0 .. {steps * args.step} s")
-    for plant_name in ("exo_plant_paper", "exo_plant_rapier"):
+    print(f"closed loop of scenario 4.1: h = {args.step} s")
+    for plant_name, stop in (("exo_plant_paper", args.stop_time), ("exo_plant_rapier", args.rapier_stop_time)):
         plant = Model(args.fmus / f"{plant_name}.fmu", args.work / "fmu" / plant_name)
+        n = round(stop / args.step)
+        print(f"  {plant_name}: {n} steps, t = 0 .. {n * args.step:g} s")
         base = None
         for platform in platforms:
             label = f"controller+{plant_name}"
             try:
                 out, wall = run_host(platform, args.hosts,
-                                     closed_loop_spec(ctrl, plant, platform, args.step, steps),
+                                     closed_loop_spec(ctrl, plant, platform, args.step, n),
                                      args.work / "runs", label)
             except RuntimeError as e:
                 failures.append(str(e))
@@ -192,6 +213,11 @@ def main() -> int:
             if base is None:
                 base = out
                 print(f"  {label:32} {platform:14} baseline ({wall:.1f} s wall)")
+                if plant_name == "exo_plant_paper" and args.master_csv is not None:
+                    n_values, differ = compare_with_master(out, args.master_csv)
+                    if differ or not n_values:
+                        failures.append(f"{label}: the C host's linux64 run differs from the project's master in {differ} values")
+                    print(f"  {label:32} {'':14} against `exofmu system run`: {differ} of {n_values} values differ")
                 continue
             c = compare(base, out)
             if not c["same_shape"] or c["differing"]:

@@ -8,14 +8,17 @@
 #  4. fmpy info and fmpy validate on each archive (the pinned target/py-venv);
 #  5. runs scenario 4.1's closed loop, controller + paper plant and controller + Rapier plant, with
 #     the linux64 binaries natively, the win64 ones under Wine and the aarch64 ones under qemu-user,
-#     and compares each run with linux64 bit for bit; the third-party Reference FMUs' linux64 and
+#     and compares each run with linux64 bit for bit (and linux64 with the project's master,
+#     `exofmu system run`); the third-party Reference FMUs' linux64 and
 #     win64 binaries go through the same host (closed_loop.py);
 #  6. the README's fmpy loop (fmpy_closed_loop.py) against the C host's linux64 run, bit for bit.
 # Needs target/fmu/*.fmu (fmu/<name>/build.sh) first. Usage: bash tests/platforms/run.sh
-# [STOP_TIME_S] (default 10, the scenario's length).
+# [STOP_TIME_S [RAPIER_STOP_TIME_S]] (defaults 10, the scenario's length, and 3: qemu runs the Rapier
+# loop about 60 times slower than native).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 stop="${1:-10}"
+rapier_stop="${2:-3}"
 start=$SECONDS
 bash tests/platforms/setup.sh
 echo "== platforms: cross-builds (fmu/cross.sh)"
@@ -24,7 +27,7 @@ echo "platforms: cross-builds and packing took $((SECONDS - start)) s with the i
 
 work=target/platforms
 hosts="$work/hosts"
-rm -rf "$work/extracted" "$work/runs" "$work/fmu" "$work/ref"
+rm -rf "$work/extracted" "$work/runs" "$work/fmu" "$work/ref" "$work/system"
 mkdir -p "$hosts" "$work/extracted"
 gcc -O2 -std=c11 -Wall -Wextra -Werror -o "$hosts/cosim_host" tests/platforms/cosim_host.c -ldl
 x86_64-w64-mingw32-gcc -O2 -std=c11 -Wall -Wextra -Werror -o "$hosts/cosim_host.exe" tests/platforms/cosim_host.c
@@ -72,10 +75,16 @@ elif [[ ! -d "$reference_fmus/fmi2-win64" || ! -d "$reference_fmus/fmi2" ]]; the
     echo "FAIL: the Reference FMUs are not in $reference_fmus (fmi2/, fmi2-win64/); set EXO_REFERENCE_FMUS=DIR, or =none to leave them out"
     exit 1
 fi
+echo "== platforms: the project's master on the same loop (exofmu system export/run, linux64)"
+cargo run --release --locked -q -p exo_cli -- system export --plant paper --out "$work/system" \
+    --stop-time "$stop"
+cargo run --release --locked -q -p exo_cli -- system run "$work/system/closed_loop.ssp" \
+    --output "$work/system/run.csv"
 echo "== platforms: scenario 4.1's closed loop on every platform that runs here, against linux64"
 export WINEPREFIX="$PWD/$work/wine" WINEDEBUG=-all
 python3 tests/platforms/closed_loop.py --fmus target/fmu-all --work "$work" --hosts "$hosts" \
-    --stop-time "$stop" --reference-fmus "$reference_fmus"
+    --stop-time "$stop" --rapier-stop-time "$rapier_stop" --reference-fmus "$reference_fmus" \
+    --master-csv "$work/system/run.csv"
 echo "== platforms: the README's fmpy closed loop on the multi-platform archives, against the C host"
 target/py-venv/bin/python tests/platforms/fmpy_closed_loop.py target/fmu-all --stop-time "$stop" \
     --expect "$work/runs/controller+exo_plant_paper.linux64.csv"

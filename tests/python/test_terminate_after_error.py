@@ -31,6 +31,7 @@ def test_terminate_after_a_bad_tunable_gain_is_a_warning_no_op(tmp_path):
     slave = new_slave(md, extract(str(path), unzipdir=str(tmp_path / "u")), "controller")
     log = LogCapture()
     start(slave, md, log)
+    slave.setDebugLogging(True, [])  # warnings are logged with debug logging on (errors always)
     for k in range(10):
         slave.doStep(k * CONTROL_PERIOD_S, CONTROL_PERIOD_S)
     # k1 is tunable; k1 = -1 breaks k1 > 0: fmi2Error, and the instance is Terminated.
