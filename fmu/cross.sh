@@ -4,7 +4,7 @@
 # holding binaries/linux64/*.so (the binary of target/fmu/, which fmu/build.sh builds and the tests
 # load), binaries/win64/*.dll (Rust's x86_64-pc-windows-gnu, linked by Debian's mingw-w64),
 # binaries/darwin64/*.dylib (one universal Mach-O: x86_64-apple-darwin + aarch64-apple-darwin,
-# linked by zig, joined by llvm-lipo) and binaries/aarch64-linux/*.so (aarch64-unknown-linux-gnu,
+# linked by ld64.lld, joined by llvm-lipo) and binaries/aarch64-linux/*.so (aarch64-unknown-linux-gnu,
 # glibc >= 2.17, linked by zig; FMI 2.0 has no name for this platform, see fmu/README.md).
 # Needs tests/platforms/setup.sh's installs and the three target/fmu/*.fmu builds first.
 # Usage: bash fmu/cross.sh (prints each target's build time).
@@ -33,13 +33,38 @@ build() { # target, cargo subcommand, strip setting
     CARGO_PROFILE_RELEASE_STRIP="$3" cargo "$2" --release --locked --lib --target "$1" "${packages[@]}"
     echo "fmu/cross.sh: $1 built in $((SECONDS - start)) s"
 }
-# Debug info is stripped at link time on the ELF and PE targets; a Mach-O carries none (it stays
-# in the object files) and must not be changed after zig's linker signed it (arm64 macOS loads
-# only signed code), so the darwin builds are not stripped.
+# Debug info is stripped at link time on the ELF and PE targets.
 build x86_64-pc-windows-gnu build debuginfo
 build aarch64-unknown-linux-gnu.2.17 zigbuild debuginfo
-build x86_64-apple-darwin zigbuild none
-build aarch64-apple-darwin zigbuild none
+
+# macOS: linked by LLVM's ld64.lld (Debian's lld-14), not by zig. zig's Mach-O linker ignores
+# -exported_symbols_list (cargo-zigbuild drops it: rust-cross/cargo-zigbuild#171, #273), so a
+# zig-linked dylib exported ~2700 Rust-internal symbols beside the 44 fmi2*; ld64.lld honours
+# rustc's list. It links against the libSystem stub that zig ships, with its arm64e targets
+# renamed arm64 (lld 14 does not match an arm64 link against arm64e; libc and libm are libSystem
+# on macOS). ld64.lld signs the arm64 slice ad hoc (arm64 macOS loads only signed code), so the
+# dylibs are not changed after the link (no strip: a Mach-O keeps its debug info in the object
+# files anyway). `cargo rustc` gives the link flags to the FMU crate only (one crate a call).
+zig_lib="$(target/platforms-venv/bin/python -c 'import ziglang, os; print(os.path.dirname(ziglang.__file__))')/lib"
+sdk=target/cross/sdk
+mkdir -p "$sdk"
+for lib in libSystem libc libm; do
+    sed 's/arm64e\.x1-/arm64-/g; s/arm64e-/arm64-/g' "$zig_lib/libc/darwin/libSystem.tbd" >"$sdk/$lib.tbd"
+done
+# The libc crate asks for -liconv on macOS; nothing calls it, so an empty stub satisfies the
+# link and -dead_strip_dylibs leaves it out of the dylib (check_darwin.sh fails if it stays).
+printf '%s\n' '--- !tapi-tbd' 'tbd-version: 4' 'targets: [ x86_64-macos, arm64-macos ]' \
+    "install-name: '/usr/lib/libiconv.2.dylib'" '...' >"$sdk/libiconv.tbd"
+for target in x86_64-apple-darwin aarch64-apple-darwin; do
+    start=$SECONDS
+    for m in "${models[@]}"; do
+        CARGO_PROFILE_RELEASE_STRIP=none cargo rustc --release --locked --lib --target "$target" \
+            -p "$m" -- -C linker="$(command -v ld64.lld-14)" -C linker-flavor=ld64.lld \
+            -C link-arg=-L"$PWD/$sdk" -C link-arg=-dead_strip_dylibs \
+            -C link-arg=-install_name -C link-arg="@rpath/$m.dylib"
+    done
+    echo "fmu/cross.sh: $target built in $((SECONDS - start)) s"
+done
 
 out=target/cross/universal
 mkdir -p "$out" target/fmu-all

@@ -16,14 +16,15 @@ for fmu in "$dir"/*/; do
     want="$(llvm-nm-14 -D --defined-only --format=just-symbols "$so" | grep '^fmi2' | sort)"
     n_want="$(wc -l <<<"$want")"
     [[ "$n_want" == 44 ]] || { echo "FAIL $m: linux64 exports $n_want fmi2* functions, not 44"; fail=1; }
-    archs="$(llvm-lipo-14 -archs "$dylib")"
+    archs="$(llvm-lipo-14 -archs "$dylib" | xargs)"
     [[ "$archs" == "x86_64 arm64" ]] || { echo "FAIL $m: architectures '$archs', want 'x86_64 arm64'"; fail=1; }
     for arch in x86_64 arm64; do
         header="$(llvm-objdump-14 --macho --private-header --arch="$arch" "$dylib")"
         cpu="$(awk '/MH_MAGIC_64/ {print $2, $5}' <<<"$header")"
         exported="$(llvm-nm-14 --arch="$arch" -g --defined-only --format=just-symbols "$dylib" | sed 's/^_//' | sort)"
         undefined="$(llvm-nm-14 --arch="$arch" -u --format=just-symbols "$dylib" | wc -l)"
-        libs="$(llvm-objdump-14 --macho --dylibs-used --arch="$arch" "$dylib" | tail -n +2 | awk '{print $1}' | sort -u | tr '\n' ' ')"
+        # The libraries it loads (the first entry of --dylibs-used is its own install name).
+        libs="$(llvm-objdump-14 --macho --dylibs-used --arch="$arch" "$dylib" | tail -n +2 | awk '{print $1}' | grep -vx "@rpath/$m.dylib" | sort -u | tr '\n' ' ')"
         signed="$(llvm-objdump-14 --macho --private-headers --arch="$arch" "$dylib" | grep -c LC_CODE_SIGNATURE || true)"
         status=ok
         [[ "$exported" == "$want" ]] || { status=FAIL; diff <(echo "$want") <(echo "$exported") | head -5; }

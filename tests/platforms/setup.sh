@@ -3,14 +3,15 @@
 # machine: the four rustup targets, Debian's mingw-w64 (links the Windows DLL, builds the test
 # host and the test-only bcryptprimitives.dll stub), wine (runs the win64 binaries), qemu-user and
 # the arm64 cross libc (run the aarch64 Linux binaries), llvm (llvm-lipo for the universal macOS
-# library, llvm-nm/llvm-objdump for its symbol check), and the pinned venv with zig and
+# library, llvm-nm/llvm-objdump for its symbol check), lld-14 (ld64.lld links the macOS dylibs),
+# and the pinned venv with zig and
 # cargo-zigbuild (target/platforms-venv, tests/platforms/requirements.txt). A piece that cannot be
 # installed stops the script with the installer's error and the name of the piece.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
 targets=(x86_64-pc-windows-gnu x86_64-apple-darwin aarch64-apple-darwin aarch64-unknown-linux-gnu)
-packages=(gcc-mingw-w64-x86-64 wine wine64 qemu-user libc6-arm64-cross llvm)
+packages=(gcc-mingw-w64-x86-64 wine wine64 qemu-user libc6-arm64-cross llvm lld-14)
 
 missing_targets=()
 installed="$(rustup target list --installed)"
@@ -40,7 +41,7 @@ bash tests/python/setup_venv.sh target/platforms-venv tests/platforms/requiremen
     { echo "platforms/setup: FAILED: the pinned venv target/platforms-venv" >&2; exit 1; }
 
 # What the scripts call, found (a package can install without the file they expect).
-for tool in x86_64-w64-mingw32-gcc /usr/lib/wine/wine64 qemu-aarch64 llvm-lipo-14 llvm-nm-14 \
+for tool in x86_64-w64-mingw32-gcc /usr/lib/wine/wine64 qemu-aarch64 llvm-lipo-14 llvm-nm-14 ld64.lld-14 \
     llvm-objdump-14 target/platforms-venv/bin/cargo-zigbuild /usr/aarch64-linux-gnu/lib/ld-linux-aarch64.so.1; do
     command -v "$tool" >/dev/null || [[ -x "$tool" || -f "$tool" ]] ||
         { echo "platforms/setup: FAILED: $tool is missing after the installs" >&2; exit 1; }
