@@ -28,6 +28,14 @@ WINE = "/usr/lib/wine/wine64"
 QEMU = ["qemu-aarch64", "-L", "/usr/aarch64-linux-gnu"]
 
 
+# Where bit-identity is not reached, measured and explained (fmu/README.md): the Rapier plant's
+# own trigonometry (rapier3d/parry/nalgebra call acos, asin, atan2, cos, sin through Rust's std)
+# goes to the platform's C library, msvcrt on Windows, glibc on Linux, which round some results
+# differently; the project's own code uses libm. Measured over 3 s: first difference at step
+# 10253 (qd[2]), max |dq| 5.4e-20 rad. Everything else must be bit for bit.
+TOLERANCE_RAD = {("exo_plant_rapier", "win64"): 1e-12}
+
+
 class Model:
     """An extracted FMU: its folder, GUID, model identifier and the value references by name."""
 
@@ -220,9 +228,12 @@ def main() -> int:
                     print(f"  {label:32} {'':14} against `exofmu system run`: {differ} of {n_values} values differ")
                 continue
             c = compare(base, out)
-            if not c["same_shape"] or c["differing"]:
+            tolerance = TOLERANCE_RAD.get((plant_name, platform), 0.0)
+            if not c["same_shape"] or (c["differing"] and not c["max_dq"] <= tolerance):
                 failures.append(f"{label} on {platform} differs from linux64: {c}")
-                verdict = f"DIFFERS: {c['differing']} of {c.get('values')} values, max |dq| = {c['max_dq']:.3e} rad, first at {c.get('first')}"
+            if c["same_shape"] and c["differing"]:
+                verdict = (f"{'differs within ' + format(tolerance, 'g') + ' rad (C library trig)' if c['max_dq'] <= tolerance else 'DIFFERS'}: "
+                           f"{c['differing']} of {c.get('values')} values, max |dq| = {c['max_dq']:.3e} rad, first at {c.get('first')}")
             else:
                 verdict = f"bit-identical to linux64 ({c['values']} values), max |dq| = 0"
             print(f"  {label:32} {platform:14} {verdict} ({wall:.1f} s wall)")
@@ -265,7 +276,7 @@ def main() -> int:
     if failures:
         print("FAILED:\n  " + "\n  ".join(failures))
         return 1
-    print("every platform's run equals linux64 bit for bit")
+    print("every platform's run equals linux64 bit for bit, but where TOLERANCE_RAD says otherwise")
     return 0
 
 
