@@ -67,14 +67,17 @@ for target in x86_64-apple-darwin aarch64-apple-darwin; do
 done
 
 out=target/cross/universal
-mkdir -p "$out" target/fmu-all
+mkdir -p "$out" target/fmu-all target/cross/stripped
 for m in "${models[@]}"; do
+    # The PE keeps a COFF symbol table no host reads (a quarter of the Rapier DLL); the exports stay.
+    x86_64-w64-mingw32-strip --strip-all -o "target/cross/stripped/$m.dll" \
+        "target/cross/x86_64-pc-windows-gnu/release/$m.dll"
     llvm-lipo-14 -create -output "$out/lib$m.dylib" \
         "target/cross/x86_64-apple-darwin/release/lib$m.dylib" \
         "target/cross/aarch64-apple-darwin/release/lib$m.dylib"
     cargo run --release --locked -q -p "$m" --bin "package-${m//_/-}" -- target/fmu-all \
         "linux64=target/fmu/stripped/lib$m.so" \
-        "win64=target/cross/x86_64-pc-windows-gnu/release/$m.dll" \
+        "win64=target/cross/stripped/$m.dll" \
         "darwin64=$out/lib$m.dylib" \
         "aarch64-linux=target/cross/aarch64-unknown-linux-gnu/release/lib$m.so"
 done
