@@ -67,7 +67,8 @@ done
 
 # The third-party Reference FMUs (linux64 and win64 builds, see their README); EXO_REFERENCE_FMUS=none
 # leaves them out with a message (for machines without them, e.g. the GitHub workflow).
-reference_fmus="${EXO_REFERENCE_FMUS:-/work/shared/reference-fmus}"
+# shared/ lies beside the checkout (as on the developers' machines and in CI).
+reference_fmus="${EXO_REFERENCE_FMUS:-$(cd .. && pwd)/shared/reference-fmus}"
 if [[ "$reference_fmus" == none ]]; then
     echo "platforms: EXO_REFERENCE_FMUS=none: the Reference FMUs' win64/linux64 comparison is NOT run"
     reference_fmus=""
