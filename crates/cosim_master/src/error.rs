@@ -9,7 +9,7 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum CosimError {
     /// The controller FMU of [`crate::FmuController`] refused a call or lacks a variable.
-    #[error("controller FMU: {0}")]
+    #[error("controller FMU")]
     Fmu(#[from] fmi2_import::Fmi2Error),
     /// The scenario cannot be expressed with the FMU's parameters.
     #[error("scenario `{scenario}` cannot run in the controller FMU: {reason}")]
@@ -103,6 +103,10 @@ pub enum CosimError {
         reason: String,
     },
 
+    /// The run would exceed the caller's budget (steps, CSV bytes, memory).
+    #[error(transparent)]
+    OverBudget(exo_sim::SimError),
+
     // ----- files -------------------------------------------------------------------------------
     /// A system structure file is not what the format requires.
     #[error("{file}: <{element}>{}: {reason}", attribute.as_ref().map(|a| format!(" attribute `{a}`")).unwrap_or_default())]
@@ -117,7 +121,7 @@ pub enum CosimError {
         reason: String,
     },
     /// A file system operation failed.
-    #[error("cannot {action} {path}: {source}")]
+    #[error("cannot {action} {path}")]
     Io {
         /// What was attempted.
         action: &'static str,
@@ -137,7 +141,7 @@ pub enum CosimError {
 
     // ----- running -----------------------------------------------------------------------------
     /// A component's FMU could not be loaded.
-    #[error("component `{component}`: cannot load {path}: {source}")]
+    #[error("component `{component}`: cannot load {path}")]
     LoadFmu {
         /// The component.
         component: String,
@@ -147,7 +151,7 @@ pub enum CosimError {
         source: Box<fmi2_import::Fmi2Error>,
     },
     /// A component's FMU refused a call; the importer's error carries the FMU's last message.
-    #[error("component `{component}`{}: {source}", time_s.map(|t| format!(" at t = {t} s")).unwrap_or_default())]
+    #[error("component `{component}`{}", time_s.map(|t| format!(" at t = {t} s")).unwrap_or_default())]
     Component {
         /// The component.
         component: String,

@@ -25,6 +25,8 @@ use std::path::Path;
 
 use fmi2_import::{CanGet, CanSet, Causality, DataType, Fmu, Instance, Stepping};
 
+use exo_sim::{Budget, Limit};
+
 use crate::system::{Connection, SystemSpec, Value, ValueType};
 use crate::CosimError;
 
@@ -607,6 +609,38 @@ fn exchange<S: CanGet + CanSet>(
     Ok(())
 }
 
+impl Master {
+    /// Refuses a run that would exceed `budget`: steps × components against the step limit, the
+    /// CSV of [`run_with`] (every output at every point) against the CSV limit, and the in-memory
+    /// [`Trace`] of [`simulate_with`] against the memory limit. `spec` names the keys.
+    pub fn check_budget(&self, spec: &SystemSpec, budget: &Budget) -> Result<(), CosimError> {
+        let keys = "DefaultExperiment startTime, stopTime, step size";
+        let values = format!("{} s, {} s, {} s", spec.start_s, spec.stop_s, spec.step_s);
+        let rows = self.steps as f64 + 1.0;
+        let columns = self.columns.len() as f64 + 1.0;
+        let over = CosimError::OverBudget;
+        budget
+            .check(
+                Limit::Steps,
+                self.steps as f64 * self.instances.len() as f64,
+                keys,
+                &values,
+            )
+            .map_err(over)?;
+        budget
+            .check(
+                Limit::Csv,
+                rows * columns * exo_sim::CSV_BYTES_PER_VALUE,
+                keys,
+                &values,
+            )
+            .map_err(over)?;
+        budget
+            .check(Limit::Memory, rows * columns * 8.0, keys, &values)
+            .map_err(over)
+    }
+}
+
 /// Runs the system in memory (FMUs from `dir/<source>`), [`Scheme::Ordered`].
 pub fn simulate(spec: &SystemSpec, dir: &Path) -> Result<Trace, CosimError> {
     simulate_with(spec, dir, Scheme::Ordered)
@@ -656,7 +690,27 @@ pub fn run_with(
     out_csv: &Path,
     scheme: Scheme,
 ) -> Result<RunSummary, CosimError> {
+    let unlimited = Budget {
+        max_steps: f64::INFINITY,
+        max_memory_bytes: f64::INFINITY,
+        max_csv_bytes: f64::INFINITY,
+        max_runs: f64::INFINITY,
+    };
+    run_budgeted(spec, dir, out_csv, scheme, &unlimited, |_, _| {})
+}
+
+/// As [`run_with`], refusing a run over `budget` ([`Master::check_budget`]) before the first
+/// step, and calling `progress(k, N)` after each communication point k of N.
+pub fn run_budgeted(
+    spec: &SystemSpec,
+    dir: &Path,
+    out_csv: &Path,
+    scheme: Scheme,
+    budget: &Budget,
+    mut progress: impl FnMut(u64, u64),
+) -> Result<RunSummary, CosimError> {
     let master = Master::with_scheme(spec, dir, scheme)?;
+    master.check_budget(spec, budget)?;
     let columns = master.columns().to_vec();
     let steps = master.steps();
     let io = |source| CosimError::Io {
@@ -674,7 +728,10 @@ pub fn run_with(
         .chain(columns.iter().map(|c| csv_field(c)))
         .collect();
     writeln!(w, "{}", header.join(",")).map_err(io)?;
+    let mut k = 0;
     master.run(|t, row| {
+        progress(k, steps);
+        k += 1;
         write!(w, "{t}").map_err(io)?;
         for v in row {
             write!(w, ",{v}").map_err(io)?;

@@ -2,7 +2,7 @@
 //! controllers to compare.
 
 use exo_model::{JointVector, N_JOINTS};
-use exo_sim::LawKind;
+use exo_sim::{Budget, LawKind, Limit};
 use rand::{Rng, SeedableRng};
 use rand_distr::StandardNormal;
 use rand_pcg::Pcg64Mcg;
@@ -291,6 +291,15 @@ impl Campaign {
         positive("settling.observer_tolerance", s.observer_tolerance)?;
         positive("settling.hold_s", s.hold_s)?;
         positive("step.initial_period_s", self.step.initial_period_s)?;
+        if (self.duration_s / self.step.initial_period_s).round() < 1.0 {
+            return Err(bad(
+                "step.initial_period_s",
+                format!(
+                    "must not be longer than duration_s = {} (got {})",
+                    self.duration_s, self.step.initial_period_s
+                ),
+            ));
+        }
         positive("step.relative_tolerance", self.step.relative_tolerance)?;
         if self.step.max_refinements > 10 {
             return Err(bad(
@@ -321,6 +330,43 @@ impl Campaign {
             }
         }
         Ok(())
+    }
+
+    /// The most `jobs` jobs (draws × controllers) can cost: every job refined to the last halving
+    /// (runs stop once settled, so this is an upper bound), each period stepping the base scenario's
+    /// `plant_substeps`. Refuses a campaign over `budget`, naming the keys.
+    pub fn check_budget(
+        &self,
+        jobs: usize,
+        plant_substeps: u32,
+        budget: &Budget,
+    ) -> Result<(), CampaignError> {
+        let attempts = f64::from(self.step.max_refinements) + 1.0;
+        let runs = jobs as f64 * attempts;
+        let over = CampaignError::OverBudget;
+        budget
+            .check(
+                Limit::Runs,
+                runs,
+                "runs × controllers × (step.max_refinements + 1)",
+                &format!("{} × {} × {attempts}", self.runs, self.controllers.len()),
+            )
+            .map_err(over)?;
+        let periods = (self.duration_s / self.step.initial_period_s).round();
+        // Periods of the halvings: P (1 + 2 + ... + 2^R) = P (2^(R+1) − 1).
+        let refined = periods * (2f64.powf(attempts) - 1.0);
+        let steps = jobs as f64 * refined * f64::from(plant_substeps);
+        budget
+            .check(
+                Limit::Steps,
+                steps,
+                "runs, duration_s, step.initial_period_s, step.max_refinements (jobs of this shard)",
+                &format!(
+                    "{} runs ({jobs} jobs), {} s, {} s, {}",
+                    self.runs, self.duration_s, self.step.initial_period_s, self.step.max_refinements
+                ),
+            )
+            .map_err(over)
     }
 
     /// The draw of run `run`: reproducible from (seed, run) alone, so shards need no coordination.

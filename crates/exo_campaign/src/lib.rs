@@ -49,9 +49,13 @@ pub enum CampaignError {
         /// The rule.
         rule: String,
     },
-    /// A job's scenario is invalid.
+    /// A job's scenario is invalid. The cause is part of the message and not also a `source()`
+    /// (a chain printer would repeat it), so a row's `error` text from `to_string()` is complete.
     #[error("job scenario: {0}")]
-    Scenario(#[from] exo_sim::SimError),
+    Scenario(exo_sim::SimError),
+    /// The campaign would cost more than the caller's budget.
+    #[error(transparent)]
+    OverBudget(exo_sim::SimError),
     /// Shards do not fit together.
     #[error("merge: {0}")]
     Merge(String),
@@ -63,6 +67,12 @@ pub enum CampaignError {
         /// What failed.
         message: String,
     },
+}
+
+impl From<exo_sim::SimError> for CampaignError {
+    fn from(e: exo_sim::SimError) -> Self {
+        Self::Scenario(e)
+    }
 }
 
 /// Writes rows as CSV (a header, then one line per row).

@@ -9,11 +9,14 @@ use exo_campaign::ControllerSpec;
 use exo_model::{ClosedFormArm, N_JOINTS};
 use exo_rapier::{RapierArm, RapierSettings};
 use exo_rigid::{ArmDescription, RigidBodyModel};
-use exo_sim::{merge_toml, AnalyticPlant, Plant, Recording, RunMetrics, Sample, Scenario};
+use exo_sim::{
+    merge_toml, AnalyticPlant, Budget, Limit, Plant, Recording, RunMetrics, Sample, Scenario,
+};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::load::{load_merged_table, load_scenario, LoadedScenario};
+use crate::models::{load_arm, ModelFile};
 use crate::plants::{rms, second_half};
 use crate::plots::{self, Panel, Series};
 use crate::sweep::write_atomically;
@@ -129,36 +132,37 @@ struct Prepared {
     rigid: RigidBodyModel<N_JOINTS>,
 }
 
-fn load(path: &Path) -> Result<Prepared> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read comparison file {}", path.display()))?;
+fn load(path: &ModelFile) -> Result<Prepared> {
+    let text = path.read()?;
     let comparison: Comparison =
-        toml::from_str(&text).with_context(|| format!("comparison file {}", path.display()))?;
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let base_path = dir.join(&comparison.base_scenario);
-    let base = load_scenario(&base_path)
-        .with_context(|| format!("comparison file {}: key `base_scenario`", path.display()))?;
+        toml::from_str(&text).with_context(|| format!("comparison file {path}"))?;
+    let context = |key: &str| format!("comparison file {path}: key `{key}`");
+    let base_path = path
+        .resolve(&comparison.base_scenario)
+        .with_context(|| context("base_scenario"))?;
+    let base = load_scenario(&base_path).with_context(|| context("base_scenario"))?;
     let base_table = load_merged_table(&base_path)?;
-    let arm_path = dir.join(&comparison.rigid_arm);
-    let arm = ArmDescription::load(&arm_path)
-        .with_context(|| format!("comparison file {}: key `rigid_arm`", path.display()))?;
+    let arm_path = path
+        .resolve(&comparison.rigid_arm)
+        .with_context(|| context("rigid_arm"))?;
+    let arm = load_arm(&arm_path).with_context(|| context("rigid_arm"))?;
     let rigid = RigidBodyModel::<N_JOINTS>::new(&arm)?;
     if !(comparison.observer_tolerance.is_finite() && comparison.observer_tolerance > 0.0) {
         bail!(
             "comparison file {}: key `observer_tolerance` must be finite and > 0",
-            path.display()
+            path
         );
     }
     if !(1..=N_JOINTS).contains(&comparison.figure_joint) {
         bail!(
             "comparison file {}: key `figure_joint` must be 1..={N_JOINTS}",
-            path.display()
+            path
         );
     }
     if comparison.controllers.is_empty() || comparison.conditions.is_empty() {
         bail!(
             "comparison file {}: needs at least one [[controllers]] and one [[conditions]]",
-            path.display()
+            path
         );
     }
     for (i, c) in comparison.conditions.iter().enumerate() {
@@ -166,7 +170,7 @@ fn load(path: &Path) -> Result<Prepared> {
             if !(f.is_finite() && f > 0.0) {
                 bail!(
                     "comparison file {}: key `conditions[{i}].plant_inertia_scale` must be finite and > 0 (got {f})",
-                    path.display()
+                    path
                 );
             }
         }
@@ -189,6 +193,73 @@ fn run_on<P: Plant>(
     Ok(setup.run()?)
 }
 
+/// The scenario of one (condition, controller) cell: the base, the condition's overlay, the
+/// controller's.
+fn cell_scenario(
+    prep: &Prepared,
+    condition: &Condition,
+    spec: &ControllerSpec,
+) -> Result<Scenario> {
+    let mut table = prep.base_table.clone();
+    merge_toml(&mut table, condition.overlay.clone());
+    merge_toml(&mut table, spec.scenario_overlay());
+    Ok(Scenario::from_table(table)?)
+}
+
+/// Steps of one cell's run (Rapier conditions step the comparison's iterations per period) and
+/// the bytes of its recording; `None` when its scenario is invalid (the cell reports that).
+fn cell_cost(prep: &Prepared, condition: &Condition, spec: &ControllerSpec) -> Option<(f64, f64)> {
+    let sc = cell_scenario(prep, condition, spec).ok()?;
+    let per_period = match condition.plant {
+        PlantChoice::Rapier => prep.comparison.rapier_solver_iterations as f64,
+        PlantChoice::Paper | PlantChoice::Rigid => f64::from(sc.simulation.plant_substeps),
+    };
+    let c = sc.cost_at(sc.simulation.control_period_s, per_period);
+    Some((c.steps, c.memory_bytes))
+}
+
+/// Refuses a comparison over `budget`: its runs, the steps of every cell together (the error
+/// names the costliest cell), and the recordings held at once (the first condition's are kept for
+/// the figure, one more per worker thread).
+fn check_budget(prep: &Prepared, path: &ModelFile, budget: &Budget) -> Result<()> {
+    let c = &prep.comparison;
+    let runs = c.conditions.len() as f64 * c.controllers.len() as f64;
+    budget.check(
+        Limit::Runs,
+        runs,
+        &format!("comparison file {path}: [[conditions]] × [[controllers]]"),
+        &format!("{} × {}", c.conditions.len(), c.controllers.len()),
+    )?;
+    let (mut steps, mut kept, mut largest) = (0.0, 0.0, 0.0_f64);
+    let mut costliest = (0.0, "", "");
+    for (i, condition) in c.conditions.iter().enumerate() {
+        for spec in &c.controllers {
+            let Some((s, m)) = cell_cost(prep, condition, spec) else {
+                continue;
+            };
+            steps += s;
+            largest = largest.max(m);
+            if i == 0 {
+                kept += m;
+            }
+            if s > costliest.0 {
+                costliest = (s, condition.label.as_str(), spec.label.as_str());
+            }
+        }
+    }
+    let keys = format!(
+        "comparison file {path}: duration_s, simulation.control_period_s, plant sub-steps of every cell"
+    );
+    let values = format!(
+        "costliest cell `{}` × `{}` with {:.3e} steps",
+        costliest.1, costliest.2, costliest.0
+    );
+    budget.check(Limit::Steps, steps, &keys, &values)?;
+    let memory = kept + rayon::current_num_threads() as f64 * largest;
+    budget.check(Limit::Memory, memory, &keys, &values)?;
+    Ok(())
+}
+
 fn cell(
     prep: &Prepared,
     condition: &Condition,
@@ -197,10 +268,7 @@ fn cell(
     let started = Instant::now();
     let mut limits: Option<[f64; N_JOINTS]> = None;
     let result = (|| -> Result<Recording> {
-        let mut table = prep.base_table.clone();
-        merge_toml(&mut table, condition.overlay.clone());
-        merge_toml(&mut table, spec.scenario_overlay());
-        let scenario = Scenario::from_table(table)?;
+        let scenario = cell_scenario(prep, condition, spec)?;
         limits = scenario.actuator.as_ref().map(|a| a.torque_limits_nm);
         let b = &prep.base;
         let plant_constants = match condition.plant_inertia_scale {
@@ -344,7 +412,7 @@ fn fmt_opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
     v.map_or_else(|| "—".to_owned(), f)
 }
 
-fn markdown(prep: &Prepared, cells: &[Cell], file: &Path) -> String {
+fn markdown(prep: &Prepared, cells: &[Cell], file: &ModelFile) -> String {
     let c = &prep.comparison;
     let mut md = format!(
         "# {}\n\n{}\n\nWritten by `exofmu compare {}`. Each cell is one run of the base scenario \
@@ -354,7 +422,7 @@ fn markdown(prep: &Prepared, cells: &[Cell], file: &Path) -> String {
          joints.\n\n",
         c.title,
         c.description.trim(),
-        file.display(),
+        file,
         c.base_scenario,
         prep.base.scenario.metrics.tracking_tolerances_rad,
     );
@@ -459,8 +527,9 @@ fn markdown(prep: &Prepared, cells: &[Cell], file: &Path) -> String {
 
 /// Runs every (condition, controller) pair in parallel and writes `README.md`, `cells.json` and
 /// the plots into `out`.
-pub fn run(file: &Path, out: &Path, force: bool) -> Result<()> {
+pub fn run(file: &ModelFile, out: &Path, force: bool, budget: &Budget) -> Result<()> {
     let prep = load(file)?;
+    check_budget(&prep, file, budget)?;
     let target = out.join("README.md");
     if target.exists() && !force {
         bail!("{} exists: pass --force to overwrite it", target.display());
@@ -471,14 +540,18 @@ pub fn run(file: &Path, out: &Path, force: bool) -> Result<()> {
         .flat_map(|i| (0..c.controllers.len()).map(move |j| (i, j)))
         .collect();
     let started = Instant::now();
+    let progress = crate::progress::Progress::new(pairs.len() as u64, "runs");
+    progress.stage(c.name.clone());
     let results: Vec<(Cell, Option<Recording>)> = pairs
         .par_iter()
         .map(|&(i, j)| {
             let (cell, rec) = cell(&prep, &c.conditions[i], &c.controllers[j]);
+            progress.advance(1);
             // Keep only the first condition's recordings (the tracking figure).
             (cell, if i == 0 { rec } else { None })
         })
         .collect();
+    progress.finish();
     eprintln!(
         "{} runs in {:.1} s on {} threads",
         results.len(),

@@ -137,11 +137,14 @@ fn agrees(a: &ConvergenceRow, finest: &ConvergenceRow) -> bool {
 /// Runs the study around the scenario's own period.
 pub fn study(loaded: &LoadedScenario) -> Result<ConvergenceStudy> {
     let t0 = loaded.scenario.simulation.control_period_s;
-    let period_rows: Vec<ConvergenceRow> = [8.0, 4.0, 2.0, 1.0, 0.5, 0.25]
+    let period_rows: Vec<ConvergenceRow> = crate::cost::STUDY_PERIOD_FACTORS
         .iter()
         .map(|f| row(loaded, t0 * f, 1))
         .collect();
-    let substep_rows = [1, 2, 4].iter().map(|&n| row(loaded, t0, n)).collect();
+    let substep_rows = crate::cost::STUDY_SUBSTEPS
+        .iter()
+        .map(|&n| row(loaded, t0, n))
+        .collect();
     let largest_converged_period_s = period_rows.last().and_then(|finest| {
         // Largest period from which every finer period also agrees with the finest one.
         let mut best = None;

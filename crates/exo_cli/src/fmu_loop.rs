@@ -1,7 +1,7 @@
 //! Scenario 4.1 again, with the controller inside the FMU (loaded by `fmi2_import`, stepped by
 //! `cosim_master`), compared with the native run.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
@@ -11,8 +11,21 @@ use serde::Serialize;
 
 use crate::run::RunOutcome;
 
-/// Where `bash fmu/exo_controller/build.sh` writes the controller FMU.
-pub const DEFAULT_FMU: &str = "target/fmu/exo_controller.fmu";
+/// The controller FMU built by `build.rs` from `fmu/exo_controller` (the nested release build and
+/// the crate's own packager, as `bash fmu/exo_controller/build.sh` makes it).
+pub const CONTROLLER_FMU: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/exo_controller.fmu"));
+
+/// The file name the embedded controller FMU is written under.
+pub const CONTROLLER_FMU_NAME: &str = "exo_controller.fmu";
+
+/// Writes the embedded controller FMU into `dir` and returns its path.
+pub fn write_controller_fmu(dir: &Path) -> Result<PathBuf> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let path = dir.join(CONTROLLER_FMU_NAME);
+    std::fs::write(&path, CONTROLLER_FMU)
+        .with_context(|| format!("writing the controller FMU {}", path.display()))?;
+    Ok(path)
+}
 
 /// The FMU-in-the-loop run against the native one.
 #[derive(Debug, Clone, Serialize)]
@@ -33,8 +46,9 @@ pub struct FmuComparison {
     pub real_time_factor: f64,
 }
 
-/// Runs `native`'s scenario with the controller FMU at `fmu_path` and compares.
-pub fn compare(native: &RunOutcome, fmu_path: &Path) -> Result<FmuComparison> {
+/// Runs `native`'s scenario with the controller FMU at `fmu_path` (shown as `shown` in the
+/// results) and compares.
+pub fn compare(native: &RunOutcome, fmu_path: &Path, shown: &str) -> Result<FmuComparison> {
     let sc = &native.loaded.scenario;
     let fmu = fmi2_import::Fmu::from_file(fmu_path)
         .with_context(|| format!("loading the controller FMU {}", fmu_path.display()))?;
@@ -66,7 +80,7 @@ pub fn compare(native: &RunOutcome, fmu_path: &Path) -> Result<FmuComparison> {
         .fold(0.0, f64::max);
     let max_abs_q_diff_rad = pairs.map(|(a, b)| (a.q - b.q).amax()).fold(0.0, f64::max);
     Ok(FmuComparison {
-        fmu: fmu_path.display().to_string(),
+        fmu: shown.to_owned(),
         samples: recording.samples.len(),
         bit_identical,
         max_abs_tau_diff_nm,
@@ -80,10 +94,7 @@ pub fn compare(native: &RunOutcome, fmu_path: &Path) -> Result<FmuComparison> {
 pub fn markdown(c: Option<&FmuComparison>) -> String {
     let mut md = String::from("\n## Controller FMU in the loop (scenario 4.1)\n\n");
     match c {
-        None => md.push_str(&format!(
-            "Not run: no controller FMU at `{DEFAULT_FMU}` (build it with `bash fmu/exo_controller/build.sh`, \
-             or pass `--controller-fmu FILE`).\n"
-        )),
+        None => md.push_str("Not run: no scenario with id `4.1` among the scenarios run.\n"),
         Some(c) => md.push_str(&format!(
             "`{}` loaded by `fmi2_import`, stepped by `cosim_master` against the same analytic plant: {} samples, \
              {}; max |Δτ| = {:e} N·m, max |Δq| = {:e} rad; loop wall time {:.3} s ({:.0}x real time; \

@@ -1,17 +1,23 @@
 //! `exofmu`: reproduces the simulations of section 4 of Zhang et al. (2020) and runs scenarios.
 //!
-//! `exofmu reproduce` runs every scenario in `models/scenarios/`, and writes per scenario a CSV time
-//! series, PNG figures equivalent to the paper's Figs 4-12 and the metrics, then a summary that
-//! puts each claim of the paper beside the measured value, and a step-size convergence study.
+//! `exofmu reproduce` runs every scenario of `models/scenarios/` (compiled into the binary), and
+//! writes per scenario a CSV time series, PNG figures equivalent to the paper's Figs 4-12 and the
+//! metrics, then a summary that puts each claim of the paper beside the measured value, a
+//! step-size convergence study, and scenario 4.1 with the controller FMU (also compiled in) on
+//! three plants.
 
 mod compare;
 mod convergence;
+mod cost;
 mod csv_out;
+mod errors;
 mod figures;
 mod fmu_loop;
 mod load;
+mod models;
 mod plants;
 mod plots;
+mod progress;
 mod run;
 mod simulate;
 mod summary;
@@ -24,33 +30,102 @@ use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use serde_json::json;
 
+use crate::models::ModelFile;
+
+const AFTER_HELP: &str = "\
+Files: a path on the command line is relative to the current folder; a path inside a file (`base`, \
+the constant files, `urdf`, a campaign's `base_scenario`) is relative to that file. \
+`embedded:models/...` names a file compiled into exofmu (`exofmu scenarios list`).
+
+Budgets: before anything runs, each command estimates its steps (control periods x plant \
+sub-steps, of every run), the recordings it holds in memory, the CSV it writes and the runs of a \
+campaign, and refuses to start beyond --max-steps, --max-memory-mib, --max-csv-mib or --max-runs, \
+naming the keys, the estimate and the limit.
+
+Exit status: 0 success; 1 a run failed (divergence, an FMU error); 2 bad usage or bad input (a \
+file, a key, a value, a budget).";
+
 #[derive(Parser)]
 #[command(
     name = "exofmu",
     version,
-    about = "Fixed-time exoskeleton control: reproduce the paper, run scenarios"
+    about = "Fixed-time exoskeleton control: reproduce the paper, run scenarios",
+    after_help = AFTER_HELP
 )]
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    #[command(flatten)]
+    budget: BudgetArgs,
+}
+
+/// The limits of one command (see `exo_sim::Budget`).
+#[derive(clap::Args)]
+struct BudgetArgs {
+    /// Most integration steps of the whole command (control periods x plant sub-steps, summed
+    /// over its runs).
+    #[arg(long, global = true, default_value_t = exo_sim::Budget::default().max_steps)]
+    max_steps: f64,
+    /// Most MiB of recordings held in memory at once.
+    #[arg(long, global = true, default_value_t = exo_sim::Budget::default().max_memory_bytes / MIB)]
+    max_memory_mib: f64,
+    /// Most MiB of CSV written.
+    #[arg(long, global = true, default_value_t = exo_sim::Budget::default().max_csv_bytes / MIB)]
+    max_csv_mib: f64,
+    /// Most closed-loop runs of a campaign or comparison (step refinements included).
+    #[arg(long, global = true, default_value_t = exo_sim::Budget::default().max_runs)]
+    max_runs: f64,
+}
+
+const MIB: f64 = 1024.0 * 1024.0;
+
+impl BudgetArgs {
+    fn budget(&self) -> Result<exo_sim::Budget> {
+        for (flag, v) in [
+            ("--max-steps", self.max_steps),
+            ("--max-memory-mib", self.max_memory_mib),
+            ("--max-csv-mib", self.max_csv_mib),
+            ("--max-runs", self.max_runs),
+        ] {
+            if v.is_nan() || v < 0.0 {
+                anyhow::bail!("{flag} must be a number ≥ 0 (inf for no limit), got {v}");
+            }
+        }
+        Ok(exo_sim::Budget {
+            max_steps: self.max_steps,
+            max_memory_bytes: self.max_memory_mib * MIB,
+            max_csv_bytes: self.max_csv_mib * MIB,
+            max_runs: self.max_runs,
+        })
+    }
 }
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run the paper's scenarios: CSV, figures, metrics, claims summary and convergence study.
+    /// Run the paper's scenarios: CSV, figures, metrics, claims summary, convergence study, the
+    /// controller FMU in the loop and scenario 4.1 on three plants.
     Reproduce {
-        /// Folder of scenario files (every *.toml in it is run).
-        #[arg(long, default_value = "models/scenarios")]
-        scenarios: PathBuf,
-        /// Run only these scenario files instead of the folder (repeatable).
+        /// Folder of scenario files (every *.toml in it is run) [default: the embedded
+        /// models/scenarios].
+        #[arg(long)]
+        scenarios: Option<PathBuf>,
+        /// Run only these scenario files instead of the folder (repeatable; a path or
+        /// `embedded:models/scenarios/NAME.toml`).
         #[arg(long = "scenario")]
-        scenario_files: Vec<PathBuf>,
+        scenario_files: Vec<String>,
         /// Output folder.
         #[arg(long, default_value = "out")]
         out: PathBuf,
         #[command(flatten)]
         options: ReproduceOptions,
     },
+    /// The model files compiled into exofmu (scenarios, constants, arms, campaigns): list them,
+    /// print one, or write one with the files it names, to edit.
+    #[command(subcommand)]
+    Scenarios(ScenariosCommand),
+    /// The controller FMU compiled into exofmu.
+    #[command(subcommand)]
+    Fmu(FmuCommand),
     /// Run any FMI 2.0 Co-Simulation FMU with inputs from CSV and outputs to CSV (like `fmpy simulate`).
     Simulate {
         /// The `.fmu` file.
@@ -83,8 +158,9 @@ enum Command {
     /// Baselines and robustness: every controller of a comparison file under every condition;
     /// writes README.md (the tables), cells.json and plots.
     Compare {
-        /// The comparison file (`models/campaigns/robustness.toml`).
-        file: PathBuf,
+        /// The comparison file (`models/campaigns/robustness.toml`, or
+        /// `embedded:models/campaigns/robustness.toml`).
+        file: String,
         /// Output folder.
         #[arg(long, default_value_os_t = compare::default_out())]
         out: PathBuf,
@@ -97,9 +173,9 @@ enum Command {
     Sweep(SweepCommand),
     /// Only the step-size convergence study of one scenario.
     Convergence {
-        /// The scenario file.
+        /// The scenario file (a path or `embedded:models/scenarios/NAME.toml`).
         #[arg(long)]
-        scenario: PathBuf,
+        scenario: String,
         /// Output folder.
         #[arg(long, default_value = "out")]
         out: PathBuf,
@@ -111,8 +187,8 @@ enum SweepCommand {
     /// Run a campaign (or one shard of it) in parallel; the whole campaign also writes
     /// summary.md, summary.json, settling.png and the slowest runs as scenario files.
     Run {
-        /// The campaign file (`models/campaigns/*.toml`).
-        campaign: PathBuf,
+        /// The campaign file (`models/campaigns/*.toml`, or `embedded:models/campaigns/NAME.toml`).
+        campaign: String,
         /// Output folder.
         #[arg(long, default_value = "out/sweep")]
         out: PathBuf,
@@ -132,7 +208,7 @@ enum SweepCommand {
     /// Merge shard CSVs into runs.csv and write the summary and the plot.
     Merge {
         /// The campaign file the shards ran.
-        campaign: PathBuf,
+        campaign: String,
         /// The shard CSVs.
         #[arg(required = true)]
         shards: Vec<PathBuf>,
@@ -142,6 +218,39 @@ enum SweepCommand {
         /// Overwrite an earlier runs.csv.
         #[arg(long)]
         force: bool,
+    },
+}
+
+#[derive(Subcommand)]
+enum ScenariosCommand {
+    /// Every embedded file, with the id and title of each scenario.
+    List,
+    /// Print one embedded file (by path, file name, name without `.toml`, or scenario id).
+    Show {
+        /// e.g. `4.1`, `4.1-torque-limited`, `models/constants/paper.toml`.
+        name: String,
+    },
+    /// Write one embedded file and every file it names (its `base` chain, constant files, arm
+    /// file, URDF) into a folder, in the layout of `models/`, so that it can be edited and run.
+    Write {
+        /// e.g. `4.1`, `4.1-torque-limited`, `robustness`.
+        name: String,
+        /// Output folder (gets `scenarios/`, `constants/`, ... below it).
+        #[arg(long, default_value = "models")]
+        out: PathBuf,
+        /// Overwrite files that exist.
+        #[arg(long)]
+        force: bool,
+    },
+}
+
+#[derive(Subcommand)]
+enum FmuCommand {
+    /// Write the controller FMU (exo_controller.fmu, the one `reproduce` runs) into a folder.
+    Export {
+        /// Output folder.
+        #[arg(long, default_value = ".")]
+        out: PathBuf,
     },
 }
 
@@ -215,13 +324,13 @@ struct ReproduceOptions {
     /// Skip the step-size convergence study.
     #[arg(long)]
     skip_convergence: bool,
-    /// Controller FMU for the FMU-in-the-loop run of scenario 4.1 [default:
-    /// target/fmu/exo_controller.fmu when it exists; build it with `bash fmu/exo_controller/build.sh`].
+    /// Controller FMU for the FMU-in-the-loop runs of scenario 4.1 [default: the embedded one,
+    /// written to OUT/fmu/exo_controller.fmu].
     #[arg(long)]
     controller_fmu: Option<PathBuf>,
     /// Arm file of the rigid-body and Rapier plants that scenario 4.1 is also run on.
-    #[arg(long, default_value = "models/arms/puma560-5dof-paper.toml")]
-    rigid_arm: PathBuf,
+    #[arg(long, default_value = models::DEFAULT_ARM)]
+    rigid_arm: String,
     /// Rapier substeps (`num_solver_iterations`) per control period.
     #[arg(long, default_value_t = 4)]
     rapier_iterations: usize,
@@ -233,7 +342,12 @@ struct ReproduceOptions {
 /// Runs the main job into `OUT.partial`, then swaps it in: an interrupted run never leaves a
 /// half-written `OUT` that looks complete, and the results of the previous run are kept (one
 /// generation) in `OUT.previous` instead of being overwritten.
-fn reproduce(files: &[PathBuf], out: &Path, options: ReproduceOptions) -> Result<()> {
+fn reproduce(
+    files: &[ModelFile],
+    out: &Path,
+    options: ReproduceOptions,
+    budget: &exo_sim::Budget,
+) -> Result<()> {
     let Some(name) = out.file_name() else {
         anyhow::bail!(
             "--out {}: needs a folder name (not `.` or `/`)",
@@ -250,7 +364,7 @@ fn reproduce(files: &[PathBuf], out: &Path, options: ReproduceOptions) -> Result
         std::fs::remove_dir_all(&staging)
             .with_context(|| format!("removing the unfinished {}", staging.display()))?;
     }
-    reproduce_into(files, &staging, options)?;
+    reproduce_into(files, &staging, options, budget)?;
     if out.exists() {
         if previous.exists() {
             std::fs::remove_dir_all(&previous)
@@ -272,7 +386,12 @@ fn reproduce(files: &[PathBuf], out: &Path, options: ReproduceOptions) -> Result
 }
 
 /// The main job, writing into `out` (the staging folder).
-fn reproduce_into(files: &[PathBuf], out: &Path, options: ReproduceOptions) -> Result<()> {
+fn reproduce_into(
+    files: &[ModelFile],
+    out: &Path,
+    options: ReproduceOptions,
+    budget: &exo_sim::Budget,
+) -> Result<()> {
     let ReproduceOptions {
         csv_period_s,
         skip_convergence,
@@ -286,21 +405,51 @@ fn reproduce_into(files: &[PathBuf], out: &Path, options: ReproduceOptions) -> R
     let rapier = exo_rapier::RapierSettings {
         num_solver_iterations: options.rapier_iterations,
     };
+    let rigid_arm = ModelFile::parse(&options.rigid_arm).context("--rigid-arm")?;
     if !options.skip_plants {
         rapier.validate().context("--rapier-iterations")?;
-        exo_rigid::ArmDescription::load(&options.rigid_arm)
-            .with_context(|| format!("--rigid-arm {}", options.rigid_arm.display()))?;
+        models::load_arm(&rigid_arm).with_context(|| format!("--rigid-arm {rigid_arm}"))?;
     }
     let loaded: Vec<load::LoadedScenario> = files
         .iter()
-        .map(|f| load::load_scenario(f))
+        .map(load::load_scenario)
         .collect::<Result<_>>()?;
+    // Everything is estimated before anything runs or is written.
+    let plan = cost::reproduce_plan(
+        &loaded,
+        csv_period_s,
+        skip_convergence,
+        (!options.skip_plants).then_some(options.rapier_iterations),
+        budget,
+    )?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    // The embedded controller FMU goes into the output folder: the results name a file that is
+    // there (`fmu/exo_controller.fmu`), whichever folder the command ran from.
+    let (fmu_path, fmu_shown) = match controller_fmu {
+        Some(p) => {
+            let shown = p.display().to_string();
+            (p, shown)
+        }
+        None => {
+            let dir = out.join("fmu");
+            let path = fmu_loop::write_controller_fmu(&dir)?;
+            let shown = format!("fmu/{}", fmu_loop::CONTROLLER_FMU_NAME);
+            (path, shown)
+        }
+    };
+    let progress = progress::Progress::new(progress::units(plan.steps()), "steps");
+    let stage = |label: &str| {
+        progress.stage(label);
+    };
+    let done = |label: &str| progress.advance(progress::units(plan.steps_of(label)));
     let mut outcomes = Vec::new();
     let mut runs_json = Vec::new();
     for l in loaded {
         let sc = l.scenario.clone();
+        let label = cost::run_label(&sc.id);
+        stage(&label);
         let outcome = run::run(l)?;
+        done(&label);
         let dir = out.join(&sc.id);
         std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
         let stride = ((csv_period_s / sc.simulation.control_period_s).round() as usize).max(1);
@@ -310,7 +459,7 @@ fn reproduce_into(files: &[PathBuf], out: &Path, options: ReproduceOptions) -> R
         let run_json = json!({
             "id": sc.id,
             "title": sc.title,
-            "file": outcome.loaded.path,
+            "file": outcome.loaded.path.to_string(),
             "control_period_s": sc.simulation.control_period_s,
             "plant_substeps": sc.simulation.plant_substeps,
             "duration_s": sc.duration_s,
@@ -326,7 +475,7 @@ fn reproduce_into(files: &[PathBuf], out: &Path, options: ReproduceOptions) -> R
             })),
         });
         write_json(&dir.join("metrics.json"), &run_json)?;
-        println!(
+        progress.println(&format!(
             "scenario {:<4} {:>7} steps in {:.3} s ({:.0}x real time) -> {} ({} figures)",
             sc.id,
             outcome.recording.samples.len() - 1,
@@ -334,21 +483,19 @@ fn reproduce_into(files: &[PathBuf], out: &Path, options: ReproduceOptions) -> R
             real_time_factor,
             dir.display(),
             figures.len()
-        );
+        ));
         runs_json.push(run_json);
         outcomes.push(outcome);
     }
 
     let claims = summary::claims(&outcomes);
-    let fmu_path = controller_fmu.or_else(|| {
-        let default = PathBuf::from(fmu_loop::DEFAULT_FMU);
-        default.is_file().then_some(default)
-    });
     let scenario_4_1 = outcomes.iter().find(|o| o.loaded.scenario.id == "4.1");
-    let fmu_comparison = match (scenario_4_1, &fmu_path) {
-        (Some(native), Some(path)) => {
-            let c = fmu_loop::compare(native, path)?;
-            println!(
+    let fmu_comparison = match scenario_4_1 {
+        Some(native) => {
+            stage(cost::FMU_LABEL);
+            let c = fmu_loop::compare(native, &fmu_path, &fmu_shown)?;
+            done(cost::FMU_LABEL);
+            progress.println(&format!(
                 "scenario 4.1 with the controller FMU in the loop: {} ({:.3} s, {:.0}x real time)",
                 if c.bit_identical {
                     "bit-identical to the native run".to_owned()
@@ -357,23 +504,25 @@ fn reproduce_into(files: &[PathBuf], out: &Path, options: ReproduceOptions) -> R
                 },
                 c.loop_wall_time_s,
                 c.real_time_factor
-            );
+            ));
             Some(c)
         }
-        _ => None,
+        None => None,
     };
     let plant_runs = match scenario_4_1 {
         Some(o) if !options.skip_plants => {
             let dir = out.join("plants");
             std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
             let plant_options = plants::PlantOptions {
-                arm_file: &options.rigid_arm,
+                arm_file: &rigid_arm,
                 rapier,
-                controller_fmu: fmu_path.as_deref(),
+                controller_fmu: Some(&fmu_path),
             };
+            stage(cost::PLANTS_LABEL);
             let runs = plants::compare(&o.loaded, &plant_options, &dir)?;
+            done(cost::PLANTS_LABEL);
             for r in &runs {
-                println!(
+                progress.println(&format!(
                     "scenario 4.1 on the {:<24} settles (1e-3 rad) at {}, RMS e1 {:.2e} rad, mismatch share {:.1} %, {:.0}x real time{}",
                     r.plant,
                     r.tracking_settle_s
@@ -387,7 +536,7 @@ fn reproduce_into(files: &[PathBuf], out: &Path, options: ReproduceOptions) -> R
                         ", FMU {}",
                         if f.bit_identical { "bit-identical".to_owned() } else { format!("max Δτ {:e}", f.max_abs_tau_diff_nm) }
                     ))
-                );
+                ));
             }
             Some(runs)
         }
@@ -405,8 +554,9 @@ fn reproduce_into(files: &[PathBuf], out: &Path, options: ReproduceOptions) -> R
     let actuator_runs = if options.skip_plants || actuator_scenarios.is_empty() {
         None
     } else {
-        let runs =
-            plants::actuator_modes(&actuator_scenarios, &options.rigid_arm, &out.join("plants"))?;
+        stage(cost::ACTUATORS_LABEL);
+        let runs = plants::actuator_modes(&actuator_scenarios, &rigid_arm, &out.join("plants"))?;
+        done(cost::ACTUATORS_LABEL);
         for run in &runs {
             let what = run.metrics.as_ref().map_or_else(
                 || run.failure.clone().unwrap_or_default(),
@@ -422,28 +572,32 @@ fn reproduce_into(files: &[PathBuf], out: &Path, options: ReproduceOptions) -> R
                     )
                 },
             );
-            println!(
+            progress.println(&format!(
                 "scenario {:<18} on the Rapier arm, {:<18} {what}",
                 run.scenario, run.actuator
-            );
+            ));
         }
         Some(runs)
     };
     let mut convergence = Vec::new();
     if !skip_convergence {
         for o in &outcomes {
+            let label = cost::study_label(&o.loaded.scenario.id);
+            stage(&label);
             let study = convergence_outputs(&o.loaded, &out.join(&o.loaded.scenario.id))?;
-            println!(
+            done(&label);
+            progress.println(&format!(
                 "convergence {:<4} default T = {:e} s, largest converged T = {}",
                 study.scenario,
                 study.default_period_s,
                 study
                     .largest_converged_period_s
                     .map_or_else(|| "none".to_owned(), |t| format!("{t:e} s"))
-            );
+            ));
             convergence.push(study);
         }
     }
+    progress.finish();
     let mut md = String::from(
         "# Reproduction of Zhang et al. (2020), section 4\n\nEach claim of the paper beside the value measured \
          by `exofmu reproduce`. Per-scenario CSV, figures and metrics are in the folders named after the \
@@ -504,18 +658,25 @@ fn reproduce_into(files: &[PathBuf], out: &Path, options: ReproduceOptions) -> R
 }
 
 fn main() -> std::process::ExitCode {
-    match run_command(Cli::parse().command) {
+    let cli = Cli::parse();
+    let result = cli
+        .budget
+        .budget()
+        .and_then(|budget| run_command(cli.command, &budget));
+    match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
-            std::process::ExitCode::FAILURE
+            eprintln!("error: {}", errors::one_line(&e));
+            std::process::ExitCode::from(errors::exit_code(&e))
         }
     }
 }
 
-fn run_command(command: Command) -> Result<()> {
+fn run_command(command: Command, budget: &exo_sim::Budget) -> Result<()> {
     match command {
-        Command::Compare { file, out, force } => compare::run(&file, &out, force),
+        Command::Compare { file, out, force } => {
+            compare::run(&ModelFile::parse(&file)?, &out, force, budget)
+        }
         Command::Sweep(SweepCommand::Run {
             campaign,
             out,
@@ -534,7 +695,7 @@ fn run_command(command: Command) -> Result<()> {
                     .build_global()
                     .context("cannot start the worker threads")?;
             }
-            let loaded = sweep::load_campaign(&campaign)?;
+            let loaded = sweep::load_campaign(&ModelFile::parse(&campaign)?)?;
             sweep::run(
                 &loaded,
                 &sweep::SweepArgs {
@@ -543,6 +704,7 @@ fn run_command(command: Command) -> Result<()> {
                     resume,
                     force,
                 },
+                budget,
             )
         }
         Command::Sweep(SweepCommand::Merge {
@@ -551,7 +713,7 @@ fn run_command(command: Command) -> Result<()> {
             out,
             force,
         }) => {
-            let loaded = sweep::load_campaign(&campaign)?;
+            let loaded = sweep::load_campaign(&ModelFile::parse(&campaign)?)?;
             sweep::merge_files(&loaded, &shards, &out, force)
         }
         Command::Reproduce {
@@ -560,12 +722,33 @@ fn run_command(command: Command) -> Result<()> {
             out,
             options,
         } => {
-            let files = if scenario_files.is_empty() {
-                load::scenario_files(&scenarios)?
-            } else {
-                scenario_files
+            let files = match (scenario_files.is_empty(), scenarios) {
+                (false, _) => scenario_files
+                    .iter()
+                    .map(|f| ModelFile::parse(f))
+                    .collect::<Result<_>>()?,
+                (true, Some(dir)) => load::scenario_files(&dir)?,
+                (true, None) => models::default_scenarios(),
             };
-            reproduce(&files, &out, options)
+            reproduce(&files, &out, options, budget)
+        }
+        Command::Scenarios(ScenariosCommand::List) => {
+            print!("{}", models::listing());
+            Ok(())
+        }
+        Command::Scenarios(ScenariosCommand::Show { name }) => {
+            print!("{}", models::find(&name)?.read()?);
+            Ok(())
+        }
+        Command::Scenarios(ScenariosCommand::Write { name, out, force }) => {
+            for path in models::write_out(&models::find(&name)?, &out, force)? {
+                println!("{}", path.display());
+            }
+            Ok(())
+        }
+        Command::Fmu(FmuCommand::Export { out }) => {
+            println!("{}", fmu_loop::write_controller_fmu(&out)?.display());
+            Ok(())
         }
         Command::Simulate {
             fmu,
@@ -585,6 +768,7 @@ fn run_command(command: Command) -> Result<()> {
             output,
             start_values: start,
             outputs,
+            budget: *budget,
         }),
         Command::System(SystemCommand::Export {
             out,
@@ -592,7 +776,7 @@ fn run_command(command: Command) -> Result<()> {
             fmu_dir,
             step,
             stop_time,
-        }) => system::export(&out, &fmu_dir, plant, step, stop_time),
+        }) => system::export(&out, &fmu_dir, plant, step, stop_time, budget),
         Command::System(SystemCommand::Run {
             file,
             output,
@@ -602,10 +786,20 @@ fn run_command(command: Command) -> Result<()> {
                 std::fs::create_dir_all(dir)
                     .with_context(|| format!("creating {}", dir.display()))?;
             }
-            system::run(&file, &output, jacobi)
+            system::run(&file, &output, jacobi, budget)
         }
         Command::Convergence { scenario, out } => {
-            let loaded = load::load_scenario(&scenario)?;
+            let loaded = load::load_scenario(&ModelFile::parse(&scenario)?)?;
+            let (steps, memory) = cost::study_cost(&loaded.scenario);
+            let (keys, values) = (
+                "duration_s, simulation.control_period_s",
+                format!(
+                    "{} s, {} s",
+                    loaded.scenario.duration_s, loaded.scenario.simulation.control_period_s
+                ),
+            );
+            budget.check(exo_sim::Limit::Steps, steps, keys, &values)?;
+            budget.check(exo_sim::Limit::Memory, memory, keys, &values)?;
             std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
             let study = convergence_outputs(&loaded, &out)?;
             print!("{}", convergence::markdown(&study));

@@ -13,7 +13,7 @@ use anyhow::{Context, Result};
 use cosim_master::FmuController;
 use exo_model::{forward_dynamics, ArmDynamics, ClosedFormArm, JointVector, N_JOINTS};
 use exo_rapier::{RapierArm, RapierSettings};
-use exo_rigid::{ArmDescription, RigidBodyModel};
+use exo_rigid::RigidBodyModel;
 use exo_sim::{
     run_sampled_loop, AnalyticPlant, Plant, RapierActuatorKind, RapierConfig, Recording,
     RunMetrics, Sample, ServoSetpointKind, SimError,
@@ -21,12 +21,13 @@ use exo_sim::{
 use serde::Serialize;
 
 use crate::load::LoadedScenario;
+use crate::models::{load_arm, ModelFile};
 use crate::plots::{self, Panel, Series};
 
 /// What the comparison needs besides the scenario.
 pub struct PlantOptions<'a> {
     /// Arm file of the rigid-body arm (joint 1 reversed to match the paper constants).
-    pub arm_file: &'a Path,
+    pub arm_file: &'a ModelFile,
     /// Rapier substeps per control period.
     pub rapier: RapierSettings,
     /// The controller FMU, if any.
@@ -230,8 +231,8 @@ pub fn compare(
     out: &Path,
 ) -> Result<Vec<PlantRun>> {
     let sc = &loaded.scenario;
-    let desc = ArmDescription::load(options.arm_file)
-        .with_context(|| format!("rigid arm {}", options.arm_file.display()))?;
+    let desc =
+        load_arm(options.arm_file).with_context(|| format!("rigid arm {}", options.arm_file))?;
     let rigid = RigidBodyModel::<N_JOINTS>::new(&desc)?;
     let paper = ClosedFormArm::new(sc.model.plant_variant, &loaded.plant_constants);
     let fmu = options
@@ -441,7 +442,7 @@ impl Plant for Recorded {
 /// controller's setpoints is left out: with the scenario's 50 rad/s servo it cannot realise the
 /// controller's torque (its k_d·T is about 1 % of M) and 4.1 diverges at 5.3 s; it is a scenario
 /// option (`setpoint = "controller"`), tested in `exo_rapier/tests/actuators.rs`.
-const MODES: [(&str, RapierActuatorKind, ServoSetpointKind); 3] = [
+pub const MODES: [(&str, RapierActuatorKind, ServoSetpointKind); 3] = [
     (
         "torque",
         RapierActuatorKind::Torque,
@@ -465,12 +466,11 @@ const MODES: [(&str, RapierActuatorKind, ServoSetpointKind); 3] = [
 /// skipped when no `[rapier.servo]` table is found.
 pub fn actuator_modes(
     scenarios: &[&LoadedScenario],
-    arm_file: &Path,
+    arm_file: &ModelFile,
     out: &Path,
 ) -> Result<Vec<ActuatorRun>> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    let desc = ArmDescription::load(arm_file)
-        .with_context(|| format!("rigid arm {}", arm_file.display()))?;
+    let desc = load_arm(arm_file).with_context(|| format!("rigid arm {arm_file}"))?;
     let shared = scenarios
         .iter()
         .find_map(|l| l.scenario.rapier.clone())

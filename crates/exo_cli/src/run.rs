@@ -46,7 +46,7 @@ pub struct PassiveMetrics {
 /// Runs one scenario.
 pub fn run(loaded: LoadedScenario) -> Result<RunOutcome> {
     let sc = &loaded.scenario;
-    let context = || format!("scenario {} ({})", sc.id, loaded.path.display());
+    let context = || format!("scenario {} ({})", sc.id, loaded.path);
     let mut setup = sc
         .build(&loaded.plant_constants, &loaded.nominal_constants)
         .with_context(context)?;

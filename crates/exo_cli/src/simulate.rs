@@ -24,6 +24,8 @@ pub struct SimulateArgs {
     pub start_values: Vec<(String, String)>,
     /// Variables to record (default: every output).
     pub outputs: Vec<String>,
+    /// The limits of the run.
+    pub budget: exo_sim::Budget,
 }
 
 /// Inputs as a table: times and one column per input variable.
@@ -229,6 +231,19 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
             })
             .collect::<Result<_>>()?
     };
+    let (keys, values) = (
+        "--start-time, --stop-time, --step",
+        format!("{t0} s, {t1} s, {h} s"),
+    );
+    args.budget
+        .check(exo_sim::Limit::Steps, steps, keys, &values)?;
+    let csv_bytes = (steps + 1.0) * (outputs.len() as f64 + 1.0) * exo_sim::CSV_BYTES_PER_VALUE;
+    args.budget.check(
+        exo_sim::Limit::Csv,
+        csv_bytes,
+        &format!("{keys}, --outputs"),
+        &format!("{values}, {} variables", outputs.len()),
+    )?;
     let inputs = match &args.input {
         Some(path) => Some(read_inputs(&fmu, path)?),
         None => None,

@@ -13,12 +13,13 @@ use exo_campaign::{
 use plotters::prelude::*;
 
 use crate::load::{load_merged_table, load_scenario, LoadedScenario};
+use crate::models::ModelFile;
 use crate::plots::COLORS;
 
 /// A campaign file with its base scenario.
 pub struct LoadedCampaign {
     /// The campaign file.
-    pub path: PathBuf,
+    pub path: ModelFile,
     /// The campaign.
     pub campaign: Campaign,
     /// The base scenario, loaded and checked.
@@ -28,18 +29,18 @@ pub struct LoadedCampaign {
 }
 
 /// Reads and checks a campaign file and its base scenario.
-pub fn load_campaign(path: &Path) -> Result<LoadedCampaign> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read campaign file {}", path.display()))?;
-    let campaign = Campaign::from_toml_str(&text)
-        .with_context(|| format!("campaign file {}", path.display()))?;
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let base_path = dir.join(&campaign.base_scenario);
-    let base = load_scenario(&base_path)
-        .with_context(|| format!("campaign file {}: key `base_scenario`", path.display()))?;
+pub fn load_campaign(path: &ModelFile) -> Result<LoadedCampaign> {
+    let text = path.read()?;
+    let campaign =
+        Campaign::from_toml_str(&text).with_context(|| format!("campaign file {path}"))?;
+    let context = || format!("campaign file {path}: key `base_scenario`");
+    let base_path = path
+        .resolve(&campaign.base_scenario)
+        .with_context(context)?;
+    let base = load_scenario(&base_path).with_context(context)?;
     let base_table = load_merged_table(&base_path)?;
     Ok(LoadedCampaign {
-        path: path.to_owned(),
+        path: path.clone(),
         campaign,
         base,
         base_table,
@@ -85,7 +86,16 @@ pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<()> {
 }
 
 /// Runs one shard; with the whole campaign (1/1) also writes the summary and the plot.
-pub fn run(loaded: &LoadedCampaign, args: &SweepArgs) -> Result<()> {
+pub fn run(loaded: &LoadedCampaign, args: &SweepArgs, budget: &exo_sim::Budget) -> Result<()> {
+    let c = &loaded.campaign;
+    // The shard's jobs, before they are listed or anything is written.
+    let shard_runs = c.runs / args.shard.count + usize::from(c.runs % args.shard.count != 0);
+    c.check_budget(
+        shard_runs.saturating_mul(c.controllers.len()),
+        loaded.base.scenario.simulation.plant_substeps,
+        budget,
+    )
+    .with_context(|| format!("campaign file {}", loaded.path))?;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     let final_csv = shard_file(&args.out, args.shard);
@@ -122,7 +132,6 @@ pub fn run(loaded: &LoadedCampaign, args: &SweepArgs) -> Result<()> {
         .iter()
         .map(|r| (r.run, r.controller.clone()))
         .collect();
-    let c = &loaded.campaign;
     let jobs = shard_jobs(c, args.shard, &done);
     // Rewrite the partial file with the rows kept (drops a truncated tail), then append.
     let mut text = Vec::new();
@@ -141,13 +150,7 @@ pub fn run(loaded: &LoadedCampaign, args: &SweepArgs) -> Result<()> {
             .has_headers(done_rows.is_empty())
             .from_writer(file),
     );
-    let bar = indicatif::ProgressBar::new(jobs.len() as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:40}] {pos}/{len} jobs, eta {eta} {msg}",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
+    let bar = crate::progress::Progress::new(jobs.len() as u64, "jobs");
     let write_error: Mutex<Option<String>> = Mutex::new(None);
     let constants = (&loaded.base.plant_constants, &loaded.base.nominal_constants);
     eprintln!(
@@ -174,10 +177,10 @@ pub fn run(loaded: &LoadedCampaign, args: &SweepArgs) -> Result<()> {
                     }
                 }
             }
-            bar.inc(1);
+            bar.advance(1);
         },
     );
-    bar.finish_and_clear();
+    bar.finish();
     if let Some(e) = write_error.into_inner().ok().flatten() {
         bail!("cannot append to {}: {e}", partial.display());
     }
@@ -267,14 +270,12 @@ fn write_worst_cases(
     dir: &Path,
 ) -> Result<Vec<(String, PathBuf)>> {
     let c = &loaded.campaign;
-    let base_path = std::fs::canonicalize(
-        loaded
-            .path
-            .parent()
-            .unwrap_or(Path::new("."))
-            .join(&c.base_scenario),
-    )
-    .context("cannot resolve the base scenario's path")?;
+    let base_path = match &loaded.base.path {
+        ModelFile::Disk(p) => {
+            Some(std::fs::canonicalize(p).context("cannot resolve the base scenario's path")?)
+        }
+        ModelFile::Embedded(_) => None,
+    };
     let mut written = Vec::new();
     for (spec, s) in c.controllers.iter().zip(&summary.controllers) {
         let mine = rows.iter().filter(|r| r.controller == spec.label);
@@ -290,11 +291,14 @@ fn write_worst_cases(
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
         let here = std::fs::canonicalize(dir)
             .with_context(|| format!("cannot resolve {}", dir.display()))?;
-        let base = pathdiff::diff_paths(&base_path, &here).unwrap_or_else(|| base_path.clone());
-        table.insert(
-            "base".into(),
-            toml::Value::String(base.to_string_lossy().into_owned()),
-        );
+        let base = match &base_path {
+            Some(p) => pathdiff::diff_paths(p, &here)
+                .unwrap_or_else(|| p.clone())
+                .to_string_lossy()
+                .into_owned(),
+            None => loaded.base.path.to_string(),
+        };
+        table.insert("base".into(), toml::Value::String(base));
         table.insert(
             "id".into(),
             toml::Value::String(format!("{}-run{}", c.name, row.run)),
@@ -313,7 +317,7 @@ fn write_worst_cases(
         ));
         let text = format!(
             "# Written by `exofmu sweep` from {}: reproduces run {} of {}.\n{}",
-            loaded.path.display(),
+            loaded.path,
             row.run,
             spec.label,
             toml::to_string(&table)?

@@ -33,8 +33,17 @@ pub fn export(
     plant: PlantChoice,
     step_s: f64,
     stop_s: f64,
+    budget: &exo_sim::Budget,
 ) -> Result<()> {
     let spec = closed_loop("exo_controller.fmu", plant.fmu(), step_s, stop_s);
+    // The run the files describe, checked now rather than in another host.
+    let steps = spec.grid_steps().context("--step, --stop-time")?;
+    budget.check(
+        exo_sim::Limit::Steps,
+        steps as f64 * spec.components.len() as f64,
+        "--stop-time, --step",
+        &format!("{stop_s} s, {step_s} s"),
+    )?;
     for c in &spec.components {
         let path = fmu_dir.join(&c.source);
         if !path.is_file() {
@@ -59,28 +68,40 @@ pub fn export(
 
 /// Runs a `.ssp` archive or a `SystemStructure.ssd` (FMUs beside it) and writes every output at
 /// every step to `out_csv`.
-pub fn run(file: &Path, out_csv: &Path, jacobi: bool) -> Result<()> {
+pub fn run(file: &Path, out_csv: &Path, jacobi: bool, budget: &exo_sim::Budget) -> Result<()> {
     let scheme = if jacobi {
         Scheme::Jacobi
     } else {
         Scheme::Ordered
     };
     let context = || format!("running the system {}", file.display());
+    let progress = crate::progress::Progress::new(0, "steps");
+    progress.stage(file.display().to_string());
+    let mut on_step = |k: u64, n: u64| {
+        // Every 1024th point: the bar costs nothing beside the FMUs.
+        if k % 1024 == 0 || k == n {
+            progress.set_length(n);
+            progress.set(k);
+        }
+    };
     let summary = match file.extension().and_then(|e| e.to_str()) {
         Some("ssp") => {
             let ssp = SystemSpec::from_ssp_file(file).with_context(context)?;
-            master::run_with(&ssp.spec, ssp.dir(), out_csv, scheme).with_context(context)?
+            master::run_budgeted(&ssp.spec, ssp.dir(), out_csv, scheme, budget, &mut on_step)
+                .with_context(context)?
         }
         Some("ssd") => {
             let spec = SystemSpec::from_ssd_file(file).with_context(context)?;
             let dir: PathBuf = file.parent().unwrap_or(Path::new(".")).to_owned();
-            master::run_with(&spec, &dir, out_csv, scheme).with_context(context)?
+            master::run_budgeted(&spec, &dir, out_csv, scheme, budget, &mut on_step)
+                .with_context(context)?
         }
         _ => bail!(
             "{}: expected a .ssp archive or a .ssd file (OSP files are for libcosim)",
             file.display()
         ),
     };
+    progress.finish();
     println!(
         "{} steps, {} columns -> {}",
         summary.steps,

@@ -5,17 +5,18 @@
 
 mod common;
 
-use common::{exofmu, repo, stderr};
+use common::{exofmu, exofmu_in, repo, stderr};
 
 use std::path::{Path, PathBuf};
 
+/// The main job from a folder that is not the repository: everything it needs is compiled in.
 #[test]
 fn reproduce_writes_csv_figures_and_a_summary_of_every_claim() {
     let tmp = tempfile::tempdir().unwrap();
+    let o = exofmu_in(tmp.path(), &["reproduce", "--out", "out"]);
+    assert!(o.status.success(), "reproduce failed: {}", stderr(&o));
     let out = tmp.path().join("out");
     let out = out.as_path();
-    let o = exofmu(&["reproduce", "--out", out.to_str().unwrap()]);
-    assert!(o.status.success(), "reproduce failed: {}", stderr(&o));
 
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
@@ -75,12 +76,11 @@ fn reproduce_writes_csv_figures_and_a_summary_of_every_claim() {
         );
     }
 
-    // The test command builds the controller FMU first, so the FMU-in-the-loop run must be there.
+    // The controller FMU is compiled in and written beside the results.
     let fmu = &summary["fmu_in_the_loop"];
-    assert!(
-        fmu.is_object(),
-        "no FMU-in-the-loop run: build target/fmu/exo_controller.fmu with `bash fmu/exo_controller/build.sh`"
-    );
+    assert!(fmu.is_object(), "no FMU-in-the-loop run");
+    assert_eq!(fmu["fmu"], "fmu/exo_controller.fmu");
+    assert!(out.join("fmu/exo_controller.fmu").is_file());
     assert_eq!(fmu["bit_identical"], true, "{fmu}");
     assert_eq!(fmu["max_abs_tau_diff_nm"], 0.0);
     assert!(md.contains("Controller FMU in the loop"));
@@ -103,6 +103,11 @@ fn reproduce_writes_csv_figures_and_a_summary_of_every_claim() {
         assert!((0.01..0.3).contains(&share), "{p}");
     }
     assert!(md.contains("Scenario 4.1 on three plants"));
+    let plants_md = std::fs::read_to_string(out.join("plants/plants.md")).unwrap();
+    assert!(
+        !plants_md.contains("not run") && !md.contains("Not run"),
+        "{plants_md}"
+    );
 
     // 4.1 and 4.1-torque-limited on the Rapier arm with each actuator.
     let actuators = summary["rapier_actuators"]

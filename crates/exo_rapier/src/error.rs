@@ -14,8 +14,10 @@ pub enum RapierError {
         rule: String,
     },
     /// The analytic companion model could not be built (wrong joint count, ...).
+    /// The cause is part of the message and not also a `source()` (a chain printer would repeat
+    /// it), so `to_string()` is complete where the error becomes a plant message.
     #[error("arm description: {0}")]
-    Description(#[from] exo_rigid::RigidError),
+    Description(exo_rigid::RigidError),
     /// Rapier refused the arm or did not end up with one DOF per joint.
     #[error("building the Rapier multibody at joint `{joint}`: {reason}")]
     Build {
@@ -91,6 +93,12 @@ pub enum RapierError {
 /// How the plant's errors appear to the simulation loop: a non-finite state is
 /// [`SimError::Diverged`] (quantity `q` or `qd`, 1-based joint, limit ±∞), as the loop reports it for
 /// the analytic plant; everything else is [`SimError::PlantEngine`] with this error's message.
+impl From<exo_rigid::RigidError> for RapierError {
+    fn from(e: exo_rigid::RigidError) -> Self {
+        Self::Description(e)
+    }
+}
+
 impl From<RapierError> for SimError {
     fn from(e: RapierError) -> Self {
         match e {

@@ -18,6 +18,7 @@
 //!
 //! The loop allocates nothing per step (the recording is preallocated).
 
+mod budget;
 mod closed_loop;
 mod load;
 mod metrics;
@@ -26,6 +27,7 @@ mod sampled;
 mod scenario;
 mod sensor;
 
+pub use budget::{Budget, Limit, RunCost, CSV_BYTES_PER_VALUE, CSV_VALUES_PER_ROW};
 pub use closed_loop::{
     run_closed_loop, run_closed_loop_until, run_closed_loop_with, LoopSettings, PassiveObserver,
     PassiveTrace, Recording, Sample, TorqueTerms,
@@ -106,6 +108,20 @@ pub enum SimError {
         key: String,
         /// The rule.
         rule: String,
+    },
+    /// A run would cost more than the command's budget (steps, memory, CSV bytes, runs).
+    #[error("{keys} = {values}: {estimate}, over the budget of {limit} (raise it with {flag})")]
+    OverBudget {
+        /// The keys that set the cost.
+        keys: String,
+        /// Their values.
+        values: String,
+        /// The estimate with its unit.
+        estimate: String,
+        /// The limit.
+        limit: String,
+        /// The flag that raises the limit.
+        flag: &'static str,
     },
     /// The scenario is not valid TOML or has a missing or unknown key (the message names it).
     #[error("scenario: {message}")]

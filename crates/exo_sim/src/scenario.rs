@@ -453,6 +453,15 @@ impl Scenario {
                 ),
             ));
         }
+        if periods.round() < 1.0 {
+            return Err(invalid(
+                "simulation.control_period_s",
+                &format!(
+                    "must not be longer than duration_s = {} (got {})",
+                    self.duration_s, sim.control_period_s
+                ),
+            ));
+        }
         if sim.plant_substeps == 0 {
             return Err(invalid("simulation.plant_substeps", "must be ≥ 1"));
         }

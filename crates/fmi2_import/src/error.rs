@@ -14,7 +14,7 @@ use std::path::PathBuf;
 pub enum Fmi2Error {
     // ----- archive -----------------------------------------------------------------------------
     /// A file system operation failed.
-    #[error("cannot {action} {path}: {source}")]
+    #[error("cannot {action} {path}")]
     Io {
         /// What was attempted ("open", "create", "write", …).
         action: &'static str,
@@ -24,7 +24,7 @@ pub enum Fmi2Error {
         source: std::io::Error,
     },
     /// The archive is not a readable zip file, or an entry cannot be read.
-    #[error("{archive}: not a readable zip archive{}: {source}", entry.as_ref().map(|e| format!(" (entry {e:?})")).unwrap_or_default())]
+    #[error("{archive}: not a readable zip archive{}", entry.as_ref().map(|e| format!(" (entry {e:?})")).unwrap_or_default())]
     Zip {
         /// The `.fmu` file.
         archive: PathBuf,
@@ -116,7 +116,7 @@ pub enum Fmi2Error {
 
     // ----- model description -------------------------------------------------------------------
     /// `modelDescription.xml` is not well-formed XML or does not have the expected structure.
-    #[error("{file}: malformed XML: {source}")]
+    #[error("{file}: malformed XML")]
     MalformedXml {
         /// The file (for an FMU, `<archive.fmu>/modelDescription.xml`).
         file: PathBuf,
@@ -251,7 +251,7 @@ pub enum Fmi2Error {
 
     // ----- binary ------------------------------------------------------------------------------
     /// The binary cannot be loaded.
-    #[error("cannot load {path}: {source}")]
+    #[error("cannot load {path}")]
     LoadLibrary {
         /// The shared library.
         path: PathBuf,

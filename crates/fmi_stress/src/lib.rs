@@ -30,12 +30,25 @@ pub use raw::FmuUnderTest;
 
 use std::path::PathBuf;
 
+/// `e` and its causes on one line (`a: b: c`): the error types keep each cause out of their own
+/// message and return it as `source()`, so `{e}` alone would drop it.
+pub fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        text.push_str(": ");
+        text.push_str(&c.to_string());
+        cause = c.source();
+    }
+    text
+}
+
 /// Everything that can go wrong in a stress driver (not in the FMU: the FMU's failures are
 /// findings, reported as [`StressError::Violations`]).
 #[derive(Debug, thiserror::Error)]
 pub enum StressError {
     /// The `.fmu` could not be imported (missing file, refused archive, ...).
-    #[error("importing {path}: {source}")]
+    #[error("importing {path}")]
     Import {
         /// The `.fmu`.
         path: PathBuf,
@@ -43,7 +56,7 @@ pub enum StressError {
         source: fmi2_import::Fmi2Error,
     },
     /// The binary could not be opened a second time.
-    #[error("dlopen {path}: {source}")]
+    #[error("dlopen {path}")]
     Load {
         /// The shared library.
         path: PathBuf,

@@ -20,3 +20,12 @@ pub fn exofmu(args: &[&str]) -> Output {
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
+
+/// Runs `exofmu` in `dir` (another folder than the repository).
+pub fn exofmu_in(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_exofmu"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}

@@ -25,7 +25,10 @@ fn main() -> ExitCode {
         let fmu = match FmuUnderTest::open(&built_fmu(name)) {
             Ok(f) => f,
             Err(e) => {
-                eprintln!("{name}: {e} (build it with `bash fmu/{name}/build.sh`)");
+                eprintln!(
+                    "{name}: {} (build it with `bash fmu/{name}/build.sh`)",
+                    fmi_stress::error_chain(&e)
+                );
                 return ExitCode::from(2);
             }
         };

@@ -22,7 +22,7 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("{name}: {e}");
+            eprintln!("{name}: {}", fmi_stress::error_chain(&e));
             ExitCode::FAILURE
         }
     }

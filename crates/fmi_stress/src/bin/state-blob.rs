@@ -9,16 +9,16 @@ use fmi2_import::Fmu;
 use fmi_stress::{built_fmu, states};
 
 fn run(mode: &str, name: &str, blob: &str, trace: &str) -> Result<(), String> {
-    let fmu = Fmu::from_file(built_fmu(name)).map_err(|e| e.to_string())?;
+    let fmu = Fmu::from_file(built_fmu(name)).map_err(|e| fmi_stress::error_chain(&e))?;
     let steps = match mode {
         "save" => {
-            let (bytes, steps) = states::save(&fmu).map_err(|e| e.to_string())?;
+            let (bytes, steps) = states::save(&fmu).map_err(|e| fmi_stress::error_chain(&e))?;
             std::fs::write(blob, bytes).map_err(|e| format!("writing {blob}: {e}"))?;
             steps
         }
         "restore" => {
             let bytes = std::fs::read(blob).map_err(|e| format!("reading {blob}: {e}"))?;
-            states::restore(&fmu, &bytes).map_err(|e| e.to_string())?
+            states::restore(&fmu, &bytes).map_err(|e| fmi_stress::error_chain(&e))?
         }
         other => return Err(format!("mode {other:?} is neither save nor restore")),
     };
