@@ -30,6 +30,36 @@ target/py-venv/bin/python tests/python/pinocchio_golden.py --out target/golden/p
 export EXO_PINOCCHIO_GOLDEN="$PWD/target/golden/pinocchio-puma560-5dof.json"
 echo "== cargo test"
 cargo test --release --workspace --locked
+# ---- issue 22: exofmu as an installed tool --------------------------------------------------------
+# `cargo install` (reusing the release build above) into target/install, `exofmu reproduce` from an
+# empty folder, and the README's main command in the repository: the two summary.json must be the
+# same but for wall times (the FMU rows included: the controller FMU is compiled into exofmu).
+echo "== installed exofmu: reproduce from an empty folder = the README command in the repository"
+CARGO_TARGET_DIR="$PWD/target" cargo install --locked --quiet --path crates/exo_cli --root target/install
+rm -rf target/reproduce && mkdir -p target/reproduce/empty-folder
+(cd target/reproduce/empty-folder && ../../install/bin/exofmu reproduce --out installed > ../installed.log)
+cargo run --release --locked -q -p exo_cli -- reproduce --out target/reproduce/repo > target/reproduce/repo.log
+target/py-venv/bin/python - target/reproduce/repo/summary.json \
+    target/reproduce/empty-folder/installed/summary.json <<'PY'
+import json, sys
+TIMES = {"wall_time_s", "loop_wall_time_s", "real_time_factor"}
+def strip(v):
+    if isinstance(v, dict):
+        return {k: strip(x) for k, x in v.items() if k not in TIMES}
+    if isinstance(v, list):
+        return [strip(x) for x in v]
+    return v
+repo, installed = (strip(json.load(open(p))) for p in sys.argv[1:3])
+assert installed["fmu_in_the_loop"] and installed["plants"], "no FMU-in-the-loop rows"
+assert all(p["fmu"]["bit_identical"] for p in installed["plants"]), "an FMU row differs from native"
+if repo != installed:
+    sys.exit("the installed exofmu's summary.json differs from the repository's")
+print("same summary.json (wall times aside), FMU rows included")
+PY
+if grep -q "not run" target/reproduce/empty-folder/installed/plants/plants.md; then
+    echo "plants.md has a row that was not run" >&2; exit 1
+fi
+# ---- end of issue 22 ---------------------------------------------------------------------------------
 if ! command -v valgrind > /dev/null; then
     echo "== installing valgrind from Debian's packages (the leak and fuzz checks need it)"
     SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"

@@ -332,9 +332,11 @@ impl Campaign {
         Ok(())
     }
 
-    /// The most `jobs` jobs (draws × controllers) can cost: every job refined to the last halving
-    /// (runs stop once settled, so this is an upper bound), each period stepping the base scenario's
-    /// `plant_substeps`. Refuses a campaign over `budget`, naming the keys.
+    /// Refuses a campaign over `budget`, naming the keys: its runs (draws × controllers ×
+    /// attempts, the whole campaign) against the run limit, and the most steps `jobs` jobs (one
+    /// shard's draws × controllers) can take against the step limit: every job refined to the last
+    /// halving (jobs stop once settled, so this is an upper bound), each period stepping the base
+    /// scenario's `plant_substeps`.
     pub fn check_budget(
         &self,
         jobs: usize,
@@ -342,7 +344,9 @@ impl Campaign {
         budget: &Budget,
     ) -> Result<(), CampaignError> {
         let attempts = f64::from(self.step.max_refinements) + 1.0;
-        let runs = jobs as f64 * attempts;
+        // The whole campaign's runs, whatever the shard: listing a shard's jobs goes over every
+        // draw.
+        let runs = self.runs as f64 * self.controllers.len() as f64 * attempts;
         let over = CampaignError::OverBudget;
         budget
             .check(
@@ -389,5 +393,79 @@ impl Campaign {
     /// merging and resuming refuse rows of a different or edited campaign.
     pub fn fingerprint(&self) -> String {
         self.fingerprint.clone()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn campaign(runs: usize, refinements: u32) -> Campaign {
+        let text = include_str!("../../../models/campaigns/ci-small.toml")
+            .replace("runs = 6", &format!("runs = {runs}"))
+            .replace(
+                "max_refinements = 1",
+                &format!("max_refinements = {refinements}"),
+            );
+        Campaign::from_toml_str(&text).expect("valid campaign")
+    }
+
+    fn budget(max_runs: f64, max_steps: f64) -> Budget {
+        Budget {
+            max_runs,
+            max_steps,
+            ..Budget::default()
+        }
+    }
+
+    /// ci-small: 3 controllers, 10 s at 5e-4 s (2e4 periods), one sub-step.
+    #[test]
+    fn runs_and_steps_are_held_to_the_limit_and_refused_one_beyond() {
+        let c = campaign(6, 1);
+        let jobs = 6 * 3;
+        // 6 × 3 × 2 attempts = 36 runs.
+        assert!(c
+            .check_budget(jobs, 1, &budget(36.0, f64::INFINITY))
+            .is_ok());
+        let e = c
+            .check_budget(jobs, 1, &budget(35.0, f64::INFINITY))
+            .expect_err("over");
+        assert_eq!(
+            e.to_string(),
+            "runs × controllers × (step.max_refinements + 1) = 6 × 3 × 2: 3.600e1 runs, over the \
+             budget of 3.500e1 (raise it with --max-runs)"
+        );
+        // 18 jobs × 2e4 × (1 + 2) periods = 1.08e6 steps; with 4 sub-steps 4.32e6.
+        assert!(c.check_budget(jobs, 1, &budget(1e6, 1.08e6)).is_ok());
+        assert!(c.check_budget(jobs, 1, &budget(1e6, 1.08e6 - 1.0)).is_err());
+        assert!(c.check_budget(jobs, 4, &budget(1e6, 4.32e6)).is_ok());
+        assert!(c.check_budget(jobs, 4, &budget(1e6, 4.32e6 - 1.0)).is_err());
+        // The largest count and refinement still refuse cleanly.
+        let huge = campaign(i64::MAX as usize, 10);
+        assert!(huge
+            .check_budget(usize::MAX, u32::MAX, &Budget::default())
+            .is_err());
+    }
+
+    #[test]
+    fn the_period_must_fit_the_run_and_refinements_are_at_most_ten() {
+        let text = include_str!("../../../models/campaigns/ci-small.toml");
+        assert!(Campaign::from_toml_str(
+            &text.replace("max_refinements = 1", "max_refinements = 10")
+        )
+        .is_ok());
+        let e =
+            Campaign::from_toml_str(&text.replace("max_refinements = 1", "max_refinements = 11"))
+                .expect_err("11");
+        assert!(e.to_string().contains("step.max_refinements"), "{e}");
+        let e = Campaign::from_toml_str(&text.replace("duration_s = 10.0", "duration_s = 1e-4"))
+            .expect_err("shorter than a period");
+        assert!(e.to_string().contains("step.initial_period_s"), "{e}");
+        assert!(
+            Campaign::from_toml_str(&text.replace("duration_s = 10.0", "duration_s = 5e-4"))
+                .is_ok()
+        );
+        let e = Campaign::from_toml_str(&text.replace("runs = 6", "runs = 0")).expect_err("0");
+        assert!(e.to_string().contains("`runs`"), "{e}");
     }
 }

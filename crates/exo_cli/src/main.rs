@@ -79,6 +79,9 @@ struct BudgetArgs {
 
 const MIB: f64 = 1024.0 * 1024.0;
 
+/// Most worker threads of `sweep run --threads`.
+const MAX_THREADS: usize = 1024;
+
 impl BudgetArgs {
     fn budget(&self) -> Result<exo_sim::Budget> {
         for (flag, v) in [
@@ -437,6 +440,13 @@ fn reproduce_into(
             (path, shown)
         }
     };
+    println!(
+        "{} scenarios: {:.3e} integration steps, {:.0} MiB of recordings at most, {:.0} MiB of CSV (estimated)",
+        loaded.len(),
+        plan.steps(),
+        plan.memory_bytes / MIB,
+        plan.csv_bytes / MIB
+    );
     let progress = progress::Progress::new(progress::units(plan.steps()), "steps");
     let stage = |label: &str| {
         progress.stage(label);
@@ -687,8 +697,9 @@ fn run_command(command: Command, budget: &exo_sim::Budget) -> Result<()> {
         }) => {
             let shard = exo_campaign::Shard::parse(&shard)?;
             if let Some(n) = threads {
-                if n == 0 {
-                    anyhow::bail!("--threads must be ≥ 1");
+                // Each worker is an OS thread with its own stack: a typo must not spawn millions.
+                if !(1..=MAX_THREADS).contains(&n) {
+                    anyhow::bail!("--threads must be 1..={MAX_THREADS}, got {n}");
                 }
                 rayon::ThreadPoolBuilder::new()
                     .num_threads(n)

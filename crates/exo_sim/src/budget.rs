@@ -15,8 +15,10 @@ pub const CSV_BYTES_PER_VALUE: f64 = 25.0;
 /// each).
 pub const CSV_VALUES_PER_ROW: f64 = 56.0;
 
-/// The limits of one command. [`Budget::default`] admits the paper's runs many times over and
-/// refuses what would not finish in about an hour on one core or not fit in memory.
+/// The limits of one command. [`Budget::default`] admits the paper's runs many times over (the
+/// whole `reproduce` is 6.8e6 steps, the fixed-time sweep at most 5.0e8) and refuses what would
+/// take more than about half an hour of the closed-form loop (1.7 µs per step) or not fit in
+/// memory.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Budget {
     /// Integration steps of every run of the command together: control periods × plant sub-steps
@@ -33,7 +35,7 @@ pub struct Budget {
 impl Default for Budget {
     fn default() -> Self {
         Self {
-            max_steps: 2e9,
+            max_steps: 1e9,
             max_memory_bytes: 4.0 * GIB,
             max_csv_bytes: 4.0 * GIB,
             max_runs: 1e6,
@@ -185,7 +187,7 @@ mod tests {
             .expect_err("over");
         assert_eq!(
             e.to_string(),
-            "duration_s = 1e9 s: 2.000e9 steps, over the budget of 2.000e9 (raise it with --max-steps)"
+            "duration_s = 1e9 s: 1.000e9 steps, over the budget of 1.000e9 (raise it with --max-steps)"
         );
         assert!(b.check(Limit::Runs, f64::NAN, "k", "v").is_err());
         assert!(b.check(Limit::Csv, f64::INFINITY, "k", "v").is_err());
