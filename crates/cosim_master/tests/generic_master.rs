@@ -153,9 +153,16 @@ fn connection(from: (&str, &str), to: (&str, &str)) -> Connection {
     }
 }
 
+/// The error and its causes, `a: b: c` (each cause is its `source()`, not part of the message).
 fn error_of(spec: &SystemSpec) -> String {
     let e = master::simulate(spec, &fmu_dir()).unwrap_err();
-    e.to_string()
+    let mut text = e.to_string();
+    let mut cause = std::error::Error::source(&e);
+    while let Some(c) = cause {
+        text.push_str(&format!(": {c}"));
+        cause = c.source();
+    }
+    text
 }
 
 #[test]

@@ -133,7 +133,16 @@ fn a_plant_fmu_error_stops_the_run_with_its_message() {
     sc.simulation.max_abs_q_rad = 0.15; // q[5] starts at 0.5 rad: the first step is beyond it
     let plant_fmu = fmu("exo_plant_paper");
     let err = match FmuPlant::for_scenario(&plant_fmu, &sc, &k.name) {
-        Err(e) => e.to_string(),
+        // The message and its causes (each cause is a `source()`, not part of the message).
+        Err(e) => {
+            let mut text = e.to_string();
+            let mut cause = std::error::Error::source(&e);
+            while let Some(c) = cause {
+                text.push_str(&format!(": {c}"));
+                cause = c.source();
+            }
+            text
+        }
         Ok(mut plant) => {
             let setup = sc.build(&k, &k).unwrap();
             let controller_fmu = fmu("exo_controller");
