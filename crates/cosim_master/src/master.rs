@@ -615,7 +615,12 @@ impl Master {
     /// [`Trace`] of [`simulate_with`] against the memory limit. `spec` names the keys.
     pub fn check_budget(&self, spec: &SystemSpec, budget: &Budget) -> Result<(), CosimError> {
         let keys = "DefaultExperiment startTime, stopTime, step size";
-        let values = format!("{} s, {} s, {} s", spec.start_s, spec.stop_s, spec.step_s);
+        let values = format!(
+            "{} s, {} s, {} s",
+            exo_sim::show(spec.start_s),
+            exo_sim::show(spec.stop_s),
+            exo_sim::show(spec.step_s)
+        );
         let rows = self.steps as f64 + 1.0;
         let columns = self.columns.len() as f64 + 1.0;
         let over = CosimError::OverBudget;

@@ -273,7 +273,10 @@ impl Campaign {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(bad(key, format!("must be finite and > 0 (got {v})")))
+                Err(bad(
+                    key,
+                    format!("must be finite and > 0 (got {})", exo_sim::show(v)),
+                ))
             }
         };
         if self.runs == 0 {
@@ -367,7 +370,10 @@ impl Campaign {
                 "runs, duration_s, step.initial_period_s, step.max_refinements (jobs of this shard)",
                 &format!(
                     "{} runs ({jobs} jobs), {} s, {} s, {}",
-                    self.runs, self.duration_s, self.step.initial_period_s, self.step.max_refinements
+                    self.runs,
+                    exo_sim::show(self.duration_s),
+                    exo_sim::show(self.step.initial_period_s),
+                    self.step.max_refinements
                 ),
             )
             .map_err(over)

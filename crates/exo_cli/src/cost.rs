@@ -2,7 +2,7 @@
 //! run, and checked against the command's budget.
 
 use anyhow::Result;
-use exo_sim::{Budget, Limit, Scenario};
+use exo_sim::{show, Budget, Limit, Scenario};
 
 use crate::load::LoadedScenario;
 use crate::plants;
@@ -58,7 +58,9 @@ fn keys(loaded: &LoadedScenario) -> (String, String) {
         ),
         format!(
             "{} s, {} s, {}",
-            sc.duration_s, sc.simulation.control_period_s, sc.simulation.plant_substeps
+            show(sc.duration_s),
+            show(sc.simulation.control_period_s),
+            sc.simulation.plant_substeps
         ),
     )
 }
@@ -163,7 +165,7 @@ pub fn reproduce_plan(
             Limit::Csv,
             csv,
             &format!("{k}, --csv-period-s"),
-            &format!("{v}, {csv_period_s} s"),
+            &format!("{v}, {} s", show(csv_period_s)),
         )?;
         plan.stages.append(&mut stages);
         held += run.memory_bytes;

@@ -806,7 +806,8 @@ fn run_command(command: Command, budget: &exo_sim::Budget) -> Result<()> {
                 "duration_s, simulation.control_period_s",
                 format!(
                     "{} s, {} s",
-                    loaded.scenario.duration_s, loaded.scenario.simulation.control_period_s
+                    exo_sim::show(loaded.scenario.duration_s),
+                    exo_sim::show(loaded.scenario.simulation.control_period_s)
                 ),
             );
             budget.check(exo_sim::Limit::Steps, steps, keys, &values)?;

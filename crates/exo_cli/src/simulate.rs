@@ -233,7 +233,12 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
     };
     let (keys, values) = (
         "--start-time, --stop-time, --step",
-        format!("{t0} s, {t1} s, {h} s"),
+        format!(
+            "{} s, {} s, {} s",
+            exo_sim::show(t0),
+            exo_sim::show(t1),
+            exo_sim::show(h)
+        ),
     );
     args.budget
         .check(exo_sim::Limit::Steps, steps, keys, &values)?;

@@ -42,7 +42,7 @@ pub fn export(
         exo_sim::Limit::Steps,
         steps as f64 * spec.components.len() as f64,
         "--stop-time, --step",
-        &format!("{stop_s} s, {step_s} s"),
+        &format!("{} s, {} s", exo_sim::show(stop_s), exo_sim::show(step_s)),
     )?;
     for c in &spec.components {
         let path = fmu_dir.join(&c.source);

@@ -15,6 +15,16 @@ pub const CSV_BYTES_PER_VALUE: f64 = 25.0;
 /// each).
 pub const CSV_VALUES_PER_ROW: f64 = 56.0;
 
+/// A value as a message shows it: plain between 1e-4 and 1e9, in exponent form beyond (so that
+/// 1e300 is not 301 digits).
+pub fn show(v: f64) -> String {
+    if v == 0.0 || (1e-4..1e9).contains(&v.abs()) || !v.is_finite() {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 /// The limits of one command. [`Budget::default`] admits the paper's runs many times over (the
 /// whole `reproduce` is 6.8e6 steps, the fixed-time sweep at most 5.0e8) and refuses what would
 /// take more than about half an hour of the closed-form loop (1.7 µs per step) or not fit in
@@ -131,7 +141,9 @@ impl RunCost {
             "duration_s, simulation.control_period_s, simulation.plant_substeps",
             format!(
                 "{} s, {} s, {}",
-                sc.duration_s, sc.simulation.control_period_s, sc.simulation.plant_substeps
+                show(sc.duration_s),
+                show(sc.simulation.control_period_s),
+                sc.simulation.plant_substeps
             ),
         )
     }

@@ -27,7 +27,7 @@ mod sampled;
 mod scenario;
 mod sensor;
 
-pub use budget::{Budget, Limit, RunCost, CSV_BYTES_PER_VALUE, CSV_VALUES_PER_ROW};
+pub use budget::{show, Budget, Limit, RunCost, CSV_BYTES_PER_VALUE, CSV_VALUES_PER_ROW};
 pub use closed_loop::{
     run_closed_loop, run_closed_loop_until, run_closed_loop_with, LoopSettings, PassiveObserver,
     PassiveTrace, Recording, Sample, TorqueTerms,

@@ -402,7 +402,10 @@ fn check_positive(key: &str, v: f64) -> Result<(), SimError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(invalid(key, &format!("must be finite and > 0 (got {v})")))
+        Err(invalid(
+            key,
+            &format!("must be finite and > 0 (got {})", crate::show(v)),
+        ))
     }
 }
 
@@ -449,7 +452,7 @@ impl Scenario {
                 "simulation.control_period_s",
                 &format!(
                     "must divide duration_s = {} into whole periods",
-                    self.duration_s
+                    crate::show(self.duration_s)
                 ),
             ));
         }
@@ -458,7 +461,8 @@ impl Scenario {
                 "simulation.control_period_s",
                 &format!(
                     "must not be longer than duration_s = {} (got {})",
-                    self.duration_s, sim.control_period_s
+                    crate::show(self.duration_s),
+                    crate::show(sim.control_period_s)
                 ),
             ));
         }

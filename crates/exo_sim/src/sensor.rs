@@ -41,7 +41,7 @@ impl SensorConfig {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(SimError::InvalidScenario {
                     key: key.to_owned(),
-                    rule: format!("must be finite and ≥ 0 (got {v})"),
+                    rule: format!("must be finite and ≥ 0 (got {})", crate::show(v)),
                 });
             }
         }
