@@ -322,10 +322,11 @@ def test_pythonfmu_fmu_is_accepted_and_validate_problems_are_recorded(
 
 def test_pythonfmu_fmu_needs_libpython_preloaded(plant_fmu, tmp_path):
     """Without LD_PRELOAD the Rust process cannot even load the binary (see pythonfmu_env); the
-    importer reports that as an error (exit 1), not a crash."""
+    importer reports that as an error, not a crash: exit 2, an FMU that cannot be loaded is bad
+    input (exit 1 is for a run that failed)."""
     env = {k: v for k, v in os.environ.items() if k != "LD_PRELOAD"}
     p, _, cmd = run_exofmu(plant_fmu, tmp_path, PLANT_STOP, PLANT_H, {}, env=env)
-    assert p.returncode == 1, f"{cmd}: exit {p.returncode}\n{p.stderr}"
+    assert p.returncode == 2, f"{cmd}: exit {p.returncode}\n{p.stderr}"
     assert "undefined symbol: _Py" in p.stderr, p.stderr
 
 
