@@ -15,10 +15,24 @@
   Not in URDF, and so in the arm files beside this one (puma560-5dof-*.toml): the motor inertias
   (armature) and the direction of joint 1.
   Joint limits are the PUMA 560's, for information: no plant of this project enforces them.
+  Visuals (drawing only, `exofmu view`): cylinders and boxes sized from the link lengths and offsets
+  above (a2 = 0.4318 upper arm, d4 = 0.4331 forearm, d2 = 0.2435 shoulder offset, d3 = -0.0934 elbow
+  offset), a 0.6 m pedestal, and a 0.0562 m flange on link 6. No consumer reads them for dynamics.
   World z is up; zero pose: upper arm along +x, forearm vertical.
 -->
 <robot name="puma560_5dof">
-  <link name="base_link"/>
+  <link name="base_link">
+    <visual>
+      <origin xyz="0 0 -0.3350" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.1" length="0.6"/></geometry>
+      <material name="grey"><color rgba="0.55 0.57 0.6 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.6600" rpy="0 0 0"/>
+      <geometry><box size="0.4 0.4 0.06"/></geometry>
+      <material name="dark"><color rgba="0.3 0.3 0.32 1"/></material>
+    </visual>
+  </link>
 
   <link name="link1">
     <inertial>
@@ -26,6 +40,16 @@
       <mass value="0.001"/>
       <inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.0005" iyz="0" izz="0.001"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.11" length="0.07"/></geometry>
+      <material name="grey"><color rgba="0.55 0.57 0.6 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0.1218 0" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.08" length="0.2435"/></geometry>
+      <material name="grey"><color rgba="0.55 0.57 0.6 1"/></material>
+    </visual>
   </link>
   <link name="link2">
     <inertial>
@@ -33,6 +57,21 @@
       <mass value="17.4"/>
       <inertia ixx="0.35186" ixy="0" ixz="0" iyy="0.524" iyz="0" izz="0.54089"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.1" length="0.2"/></geometry>
+      <material name="blue"><color rgba="0.25 0.45 0.8 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.2159 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.065" length="0.4318"/></geometry>
+      <material name="blue"><color rgba="0.25 0.45 0.8 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.4318 0 -0.0467" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.07" length="0.0934"/></geometry>
+      <material name="blue"><color rgba="0.25 0.45 0.8 1"/></material>
+    </visual>
   </link>
   <link name="link3">
     <inertial>
@@ -40,6 +79,16 @@
       <mass value="4.8"/>
       <inertia ixx="0.06988" ixy="0" ixz="0" iyy="0.01638" iyz="0" izz="0.08526"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.07" length="0.12"/></geometry>
+      <material name="orange"><color rgba="0.9 0.55 0.2 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.0203 -0.2166 0" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.045" length="0.4331"/></geometry>
+      <material name="orange"><color rgba="0.9 0.55 0.2 1"/></material>
+    </visual>
   </link>
   <link name="link4">
     <inertial>
@@ -47,6 +96,11 @@
       <mass value="0.82"/>
       <inertia ixx="1.8e-3" ixy="0" ixz="0" iyy="1.8e-3" iyz="0" izz="1.3e-3"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.045" length="0.08"/></geometry>
+      <material name="dark"><color rgba="0.3 0.3 0.32 1"/></material>
+    </visual>
   </link>
   <link name="link5">
     <inertial>
@@ -54,6 +108,11 @@
       <mass value="0.34"/>
       <inertia ixx="0.3e-3" ixy="0" ixz="0" iyy="0.3e-3" iyz="0" izz="0.4e-3"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.038" length="0.07"/></geometry>
+      <material name="grey"><color rgba="0.55 0.57 0.6 1"/></material>
+    </visual>
   </link>
   <link name="link6">
     <inertial>
@@ -61,6 +120,11 @@
       <mass value="0.09"/>
       <inertia ixx="0.15e-3" ixy="0" ixz="0" iyy="0.15e-3" iyz="0" izz="0.04e-3"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0.0281" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.03" length="0.0562"/></geometry>
+      <material name="orange"><color rgba="0.9 0.55 0.2 1"/></material>
+    </visual>
   </link>
 
   <!-- alpha0 = 0, a0 = 0, d1 = 0 -->

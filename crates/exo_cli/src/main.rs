@@ -17,6 +17,7 @@ mod simulate;
 mod summary;
 mod sweep;
 mod system;
+mod view;
 
 use std::path::{Path, PathBuf};
 
@@ -50,6 +51,20 @@ enum Command {
         out: PathBuf,
         #[command(flatten)]
         options: ReproduceOptions,
+        /// Also write a 3D viewer page (`view.html`) into every scenario folder.
+        #[arg(long)]
+        view: bool,
+    },
+    /// A self-contained 3D viewer page of one run folder (`out/<scenario id>`): RUN/view.html.
+    View {
+        /// The run folder (with `timeseries.csv`).
+        run: PathBuf,
+        /// Arm file that poses the recorded q(t).
+        #[arg(long, default_value = "models/arms/puma560-5dof-paper.toml")]
+        arm: PathBuf,
+        /// Page to write [default: RUN/view.html].
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Run any FMI 2.0 Co-Simulation FMU with inputs from CSV and outputs to CSV (like `fmpy simulate`).
     Simulate {
@@ -559,13 +574,24 @@ fn run_command(command: Command) -> Result<()> {
             scenario_files,
             out,
             options,
+            view,
         } => {
             let files = if scenario_files.is_empty() {
                 load::scenario_files(&scenarios)?
             } else {
                 scenario_files
             };
-            reproduce(&files, &out, options)
+            let arm = options.rigid_arm.clone();
+            reproduce(&files, &out, options)?;
+            if view {
+                view::write_pages(&out, &arm)?;
+            }
+            Ok(())
+        }
+        Command::View { run, arm, out } => {
+            let page = view::write_page(&run, &arm, out.as_deref())?;
+            println!("page {}", page.display());
+            Ok(())
         }
         Command::Simulate {
             fmu,

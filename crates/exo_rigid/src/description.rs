@@ -50,6 +50,64 @@ pub struct BodyDescription {
     pub armature: f64,
 }
 
+/// A shape of a link's `<visual>`: drawing only, no part of the dynamics.
+#[derive(Debug, Clone, PartialEq)]
+pub enum VisualShape {
+    /// A box centred on its origin, edge lengths (m).
+    Box {
+        /// Edge lengths along x, y, z (m).
+        size_m: [f64; 3],
+    },
+    /// A cylinder centred on its origin, axis along z.
+    Cylinder {
+        /// Radius (m).
+        radius_m: f64,
+        /// Length along z (m).
+        length_m: f64,
+    },
+    /// A sphere centred on its origin.
+    Sphere {
+        /// Radius (m).
+        radius_m: f64,
+    },
+    /// A capsule centred on its origin, axis along z (length of the cylindrical part).
+    Capsule {
+        /// Radius (m).
+        radius_m: f64,
+        /// Length of the cylindrical part along z (m).
+        length_m: f64,
+    },
+    /// A mesh file, named but not read (the viewer draws primitives only and says so).
+    Mesh {
+        /// The URDF's `filename`.
+        filename: String,
+    },
+}
+
+/// One `<visual>` of a link.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkVisual {
+    /// Pose of the shape in the link frame.
+    pub origin: Isometry3<f64>,
+    /// The shape.
+    pub shape: VisualShape,
+    /// Colour (red, green, blue, alpha in 0..1) if the visual has a `<material><color>`.
+    pub rgba: Option<[f64; 4]>,
+}
+
+/// Where a URDF link sits: in which moving body (fixed joints fold links into bodies) and where.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkPlacement {
+    /// URDF link name.
+    pub link: String,
+    /// Index of the body it moves with in [`ArmDescription::bodies`]; `None` for the fixed base.
+    pub body: Option<usize>,
+    /// Pose of the link frame in that body's frame (in the world frame when `body` is `None`).
+    pub pose_in_body: Isometry3<f64>,
+    /// Its `<visual>` shapes.
+    pub visuals: Vec<LinkVisual>,
+}
+
 /// A validated arm: bodies in depth-first order from the fixed base, and gravity.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ArmDescription {
@@ -57,6 +115,8 @@ pub struct ArmDescription {
     pub name: String,
     /// The moving bodies, one per movable joint, parents first.
     pub bodies: Vec<BodyDescription>,
+    /// Every URDF link, in the order the tree is walked from the root: its body and its visuals.
+    pub links: Vec<LinkPlacement>,
     /// World gravity (m/s²).
     pub gravity_m_s2: Vector3<f64>,
 }
@@ -92,6 +152,23 @@ impl ArmDescription {
     /// Number of movable joints.
     pub fn dof(&self) -> usize {
         self.bodies.len()
+    }
+
+    /// World pose of every link in [`Self::links`], given the world pose of every body (from
+    /// [`crate::RigidBodyModel::body_poses`]); `None` if `body_poses` does not have one per body.
+    pub fn link_poses(&self, body_poses: &[Isometry3<f64>]) -> Option<Vec<Isometry3<f64>>> {
+        if body_poses.len() != self.bodies.len() {
+            return None;
+        }
+        Some(
+            self.links
+                .iter()
+                .map(|l| {
+                    l.body
+                        .map_or(l.pose_in_body, |b| body_poses[b] * l.pose_in_body)
+                })
+                .collect(),
+        )
     }
 
     /// The joint names in coordinate order.

@@ -29,7 +29,9 @@ mod spatial;
 mod urdf;
 
 pub use arm_file::{ArmFile, JointOptions};
-pub use description::{ArmDescription, BodyDescription, JointKind, LinkInertia};
+pub use description::{
+    ArmDescription, BodyDescription, JointKind, LinkInertia, LinkPlacement, LinkVisual, VisualShape,
+};
 pub use model::RigidBodyModel;
 
 /// Everything that can go wrong in this crate.

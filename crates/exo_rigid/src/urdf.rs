@@ -3,9 +3,12 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
-use urdf_rs::{JointType, Pose, Robot};
+use urdf_rs::{Geometry, JointType, Pose, Robot};
 
-use crate::{ArmDescription, ArmFile, BodyDescription, JointKind, LinkInertia, RigidError};
+use crate::{
+    ArmDescription, ArmFile, BodyDescription, JointKind, LinkInertia, LinkPlacement, LinkVisual,
+    RigidError, VisualShape,
+};
 
 pub(crate) fn build(
     text: &str,
@@ -24,6 +27,7 @@ pub(crate) fn build(
     check_arm_file_joints(&robot, options)?;
 
     let mut bodies: Vec<BodyDescription> = Vec::new();
+    let mut links: Vec<LinkPlacement> = Vec::new();
     // (link, body it is welded into, pose of the link frame in that body's frame)
     let mut stack = vec![(tree.root, None::<usize>, Isometry3::identity())];
     while let Some((link, body, link_pose)) = stack.pop() {
@@ -33,6 +37,12 @@ pub(crate) fn build(
                 bodies[b].inertia = merged;
             }
         }
+        links.push(LinkPlacement {
+            link: robot.links[link].name.clone(),
+            body,
+            pose_in_body: link_pose,
+            visuals: link_visuals(&robot.links[link])?,
+        });
         // Reverse so that the stack pops children in document order.
         for &j in tree.children[link].iter().rev() {
             let joint = &robot.joints[j];
@@ -82,6 +92,7 @@ pub(crate) fn build(
     Ok(ArmDescription {
         name: robot.name.clone(),
         bodies,
+        links,
         gravity_m_s2: gravity,
     })
 }
@@ -271,6 +282,55 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Option<LinkInertia>, RigidError>
             Ok(Some(inertia))
         }
     }
+}
+
+/// The link's `<visual>` shapes in the link frame (drawing only: never part of the dynamics).
+fn link_visuals(link: &urdf_rs::Link) -> Result<Vec<LinkVisual>, RigidError> {
+    link.visual
+        .iter()
+        .map(|v| {
+            let origin =
+                isometry(&v.origin, "visual origin").map_err(|r| link_error(&link.name, r))?;
+            let shape = match &v.geometry {
+                Geometry::Box { size } => VisualShape::Box { size_m: size.0 },
+                Geometry::Cylinder { radius, length } => VisualShape::Cylinder {
+                    radius_m: *radius,
+                    length_m: *length,
+                },
+                Geometry::Sphere { radius } => VisualShape::Sphere { radius_m: *radius },
+                Geometry::Capsule { radius, length } => VisualShape::Capsule {
+                    radius_m: *radius,
+                    length_m: *length,
+                },
+                Geometry::Mesh { filename, .. } => VisualShape::Mesh {
+                    filename: filename.clone(),
+                },
+            };
+            let sizes: Vec<f64> = match &shape {
+                VisualShape::Box { size_m } => size_m.to_vec(),
+                VisualShape::Cylinder { radius_m, length_m }
+                | VisualShape::Capsule { radius_m, length_m } => vec![*radius_m, *length_m],
+                VisualShape::Sphere { radius_m } => vec![*radius_m],
+                VisualShape::Mesh { .. } => Vec::new(),
+            };
+            if !sizes.iter().all(|x| x.is_finite() && *x > 0.0) {
+                return Err(link_error(
+                    &link.name,
+                    format!("visual sizes must be finite and > 0, found {sizes:?}"),
+                ));
+            }
+            let rgba = v
+                .material
+                .as_ref()
+                .and_then(|m| m.color.as_ref())
+                .map(|c| c.rgba.0);
+            Ok(LinkVisual {
+                origin,
+                shape,
+                rgba,
+            })
+        })
+        .collect()
 }
 
 fn link_error(link: &str, rule: String) -> RigidError {

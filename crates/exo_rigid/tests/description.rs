@@ -273,16 +273,17 @@ fn the_links_must_form_one_tree() {
     let two_roots = edited("<child link=\"link3\"/>", "<child link=\"link2\"/>");
     structure(build(&two_roots, &o), "is the child of both");
     let extra_root = edited(
-        "<link name=\"base_link\"/>",
-        "<link name=\"base_link\"/>\n  <link name=\"loose\"/>",
+        "<link name=\"base_link\">",
+        "<link name=\"loose\"/>\n  <link name=\"base_link\">",
     );
     structure(build(&extra_root, &o), "exactly one root link");
     // Two links joined both ways: each has one parent, base_link stays the only root.
     let cycle = edited(
-        "<link name=\"base_link\"/>",
-        "<link name=\"base_link\"/>\n  <link name=\"a\"/>\n  <link name=\"b\"/>\n  \
+        "<link name=\"base_link\">",
+        "<link name=\"a\"/>\n  <link name=\"b\"/>\n  \
          <joint name=\"ab\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>\n  \
-         <joint name=\"ba\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint>",
+         <joint name=\"ba\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint>\n  \
+         <link name=\"base_link\">",
     );
     structure(build(&cycle, &o), "cycle");
     let duplicate = edited("<link name=\"link6\">", "<link name=\"link5\">");
@@ -298,6 +299,69 @@ fn missing_files_are_named() {
     let err = ArmDescription::load(Path::new("/nonexistent/arm.toml")).unwrap_err();
     assert!(
         matches!(&err, RigidError::Io { path, .. } if path == "/nonexistent/arm.toml"),
+        "{err}"
+    );
+}
+
+#[test]
+fn links_place_every_urdf_link_with_its_visuals() {
+    use exo_rigid::{RigidBodyModel, VisualShape};
+    use nalgebra::{SVector, Vector3};
+    let arm = build(&urdf_text(), &plain_options()).unwrap();
+    let names: Vec<&str> = arm.links.iter().map(|l| l.link.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "base_link",
+            "link1",
+            "link2",
+            "link3",
+            "link4",
+            "link5",
+            "link6"
+        ]
+    );
+    // The base is fixed; link6 is welded into body 4 (link5) by the fixed joint, rotated +pi/2 about x.
+    assert_eq!(arm.links[0].body, None);
+    assert_eq!(arm.links[6].body, Some(4));
+    let welded = arm.links[6].pose_in_body;
+    assert!((welded.rotation * Vector3::z() - Vector3::new(0.0, -1.0, 0.0)).norm() < 1e-15);
+    // The upper arm's visual cylinder spans a2 = 0.4318 m along link2's x.
+    let upper_arm = &arm.links[2].visuals[1];
+    assert_eq!(
+        upper_arm.shape,
+        VisualShape::Cylinder {
+            radius_m: 0.065,
+            length_m: 0.4318
+        }
+    );
+    assert!((upper_arm.origin.translation.vector - Vector3::new(0.2159, 0.0, 0.0)).norm() < 1e-15);
+    assert!(upper_arm.rgba.is_some());
+    assert!(arm.links.iter().all(|l| !l.visuals.is_empty()));
+    // At q = 0 the wrist (link6's origin) is at (a2 + a3, d2 + d3, -d4) for this chain: the
+    // forearm hangs along -z... composed from the joint origins, independent of link_poses.
+    let model = RigidBodyModel::<5>::new(&arm).unwrap();
+    let poses = arm
+        .link_poses(&model.body_poses(&SVector::zeros()))
+        .unwrap();
+    let wrist = poses[6].translation.vector;
+    let expected = Vector3::new(0.4318 - 0.0203, 0.2435 - 0.0934, 0.4331);
+    assert!(
+        (wrist - expected).norm() < 1e-12,
+        "wrist at q = 0: {wrist:?}, expected {expected:?}"
+    );
+    assert!(arm.link_poses(&[]).is_none());
+}
+
+#[test]
+fn visuals_with_bad_sizes_are_refused_and_named() {
+    let text = edited(
+        r#"<cylinder radius="0.065" length="0.4318"/>"#,
+        r#"<cylinder radius="0.065" length="-1"/>"#,
+    );
+    let err = build(&text, &plain_options()).unwrap_err();
+    assert!(
+        matches!(&err, RigidError::InvalidLink { link, rule } if link == "link2" && rule.contains("visual sizes")),
         "{err}"
     );
 }
