@@ -47,3 +47,7 @@ echo "== the call-sequence fuzzer under valgrind: 3000 calls per FMU (more: bash
 bash tests/fuzz/valgrind_fuzz.sh 3000
 echo "== controller FMU in fmpy (pinned venv in target/py-venv)"
 bash tests/python/run.sh
+# ---- 3D viewer (issue 25): the page in headless chromium (tests/view/; installs chromium) ----
+echo "== 3D viewer: exofmu view of 4.1 in headless chromium (poses against exo_rigid's FK, screenshots)"
+bash tests/view/run.sh
+# ---- end of the 3D viewer block ----

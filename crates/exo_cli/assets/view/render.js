@@ -133,6 +133,15 @@ function render() {
     }
   });
   renderer.render(scene, camera);
+  // Where the end effector is drawn (page pixels): the screenshot test looks there.
+  const box = renderer.domElement.getBoundingClientRect();
+  const onPage = (m) => {
+    const v = m.position.clone().project(camera);
+    return [box.left + (v.x + 1) / 2 * box.width, box.top + (1 - v.y) / 2 * box.height];
+  };
+  view.screen = { ee: onPage(eeMarker), ref: onPage(refMarker),
+    scene: [box.left, box.top, box.width, box.height] };
+  document.body.dataset.screen = JSON.stringify(view.screen);
 }
 view.listeners.push(render);
 window.addEventListener("resize", render);

@@ -178,7 +178,13 @@
 
   // --- URL hash: #t=1&span=1 sets the time and the plot span; #fk=0,0.5,1 writes the poses at
   // those times into <pre id="fk-dump"> (for `chromium --dump-dom`, the browser test). ----------
+  // #frame=WxH fixes the page's size in CSS pixels (the same layout in every browser window).
   const hash = new URLSearchParams(location.hash.slice(1));
+  if (hash.has("frame")) {
+    const [fw, fh] = hash.get("frame").split("x").map(Number);
+    const app = document.getElementById("app");
+    app.style.width = fw + "px"; app.style.height = fh + "px";
+  }
   if (hash.has("span")) spanSelect.value = hash.get("span");
   if (hash.has("fk")) {
     const out = hash.get("fk").split(",").map(Number).map((t) => {
