@@ -281,8 +281,7 @@ pub fn write_page(run_dir: &Path, arm_file: &Path, out: Option<&Path>) -> Result
     notes.insert(
         0,
         format!(
-            "arm {} · {} of {} CSV rows (all before {DETAIL_S} s) · three.js {THREE_VERSION} (MIT)",
-            arm_file.display(),
+            "{} of {} CSV rows (all before {DETAIL_S} s) · three.js {THREE_VERSION} (MIT)",
             main.t_s.len(),
             main.rows_in_csv
         ),
