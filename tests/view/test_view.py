@@ -42,7 +42,7 @@ def check(name, ok, detail):
     print(f"{'ok  ' if ok else 'FAIL'} {name}: {detail}")
 
 
-def chromium(url, *extra):
+def chromium(url, *extra, budget_ms=10000):
     if not shutil_which("chromium"):
         raise SystemExit("error: `chromium` is not installed: run `bash tests/view/install.sh`")
     profile = tempfile.mkdtemp(prefix="exofmu-chromium-")
@@ -52,7 +52,7 @@ def chromium(url, *extra):
         "--disable-sync", f"--user-data-dir={profile}",
         # Software WebGL: without a GPU the canvas is blank otherwise.
         "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-        "--virtual-time-budget=10000", "--hide-scrollbars",
+        f"--virtual-time-budget={budget_ms}", "--hide-scrollbars",
         f"--window-size={WINDOW[0]},{WINDOW[1]}", *extra, url,
     ]
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
@@ -224,6 +224,21 @@ def test_screenshots(page, out_dir):
           f"25×25 px patch at ({ex:.0f}, {ey:.0f})")
 
 
+def test_playing(page):
+    """The clock that play drives: 20 steps of 50 ms of wall time at 1×, 20 times slower while
+    t < 0.1 s with slow motion on (the default), at full speed with it off."""
+    expected = {"slow": 20 * 0.050 * 0.05, "normal": 20 * 0.050}
+    clocks = {}
+    for name, fragment in (("slow", "advance=20,50"), ("normal", "advance=20,50&slow=0")):
+        dom = chromium(page_url(page, fragment), "--dump-dom")
+        m = re.search(r'data-time="([^"]+)"', dom)
+        clocks[name] = float(m.group(1)) if m else None
+    ok = all(clocks[k] is not None and abs(clocks[k] - expected[k]) < 1e-9 for k in expected)
+    check("play's clock and slow motion", ok,
+          f"after 20 × 50 ms: t = {clocks['slow']} s with slow motion (expected {expected['slow']:g}), "
+          f"{clocks['normal']} s without (expected {expected['normal']:g})")
+
+
 def main():
     if len(sys.argv) != 3:
         raise SystemExit(__doc__)
@@ -232,6 +247,7 @@ def main():
         raise SystemExit(f"error: no page {page}: write it with `exofmu view {run_dir}`")
     test_forward_kinematics(run_dir, page)
     test_screenshots(page, os.path.dirname(os.path.abspath(page)))
+    test_playing(page)
     failed = results.count(False)
     print(f"{len(results) - failed} passed, {failed} failed")
     sys.exit(1 if failed else 0)

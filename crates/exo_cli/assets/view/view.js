@@ -156,14 +156,18 @@
   spanSelect.addEventListener("change", drawPlots);
   window.addEventListener("resize", drawPlots);
   let playing = false, last = null;
+  /// Moves the clock on by `wallMs` of wall time at the chosen speed, 20 times slower while
+  /// t < 0.1 s if slow motion is on; at most 0.1 s of wall time per call (a hidden tab or a
+  /// stalled frame does not skip ahead); back to 0 at the end.
+  view.advance = function (wallMs) {
+    let rate = Number(speed.value);
+    if (slow.checked && view.time < 0.1) rate *= 0.05;
+    const t = view.time + rate * Math.min(wallMs, 100) / 1000;
+    view.setTime(t >= tEnd ? 0 : t);
+  };
   function tick(now) {
     if (!playing) return;
-    if (last !== null) {
-      let rate = Number(speed.value);
-      if (slow.checked && view.time < 0.1) rate *= 0.05;
-      const t = view.time + rate * (now - last) / 1000;
-      view.setTime(t >= tEnd ? 0 : t);
-    }
+    if (last !== null) view.advance(now - last);
     last = now;
     requestAnimationFrame(tick);
   }
@@ -194,4 +198,12 @@
     document.getElementById("fk-dump").textContent = JSON.stringify(out);
   }
   view.setTime(hash.has("t") ? Number(hash.get("t")) : 0);
+  // #advance=N,MS steps the clock N times by MS of wall time (#slow=0: without slow motion), as
+  // playing does frame by frame: the browser test checks the speeds.
+  if (hash.get("slow") === "0") slow.checked = false;
+  if (hash.has("advance")) {
+    const [n, ms] = hash.get("advance").split(",").map(Number);
+    for (let i = 0; i < n; i++) view.advance(ms);
+    clock.dataset.time = String(view.time);
+  }
 })();
