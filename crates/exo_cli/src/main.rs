@@ -23,6 +23,7 @@ mod simulate;
 mod summary;
 mod sweep;
 mod system;
+mod view;
 
 use std::path::{Path, PathBuf};
 
@@ -121,6 +122,20 @@ enum Command {
         out: PathBuf,
         #[command(flatten)]
         options: ReproduceOptions,
+        /// Also write a 3D viewer page (`view.html`) into every scenario folder.
+        #[arg(long)]
+        view: bool,
+    },
+    /// A self-contained 3D viewer page of one run folder (`out/<scenario id>`): RUN/view.html.
+    View {
+        /// The run folder (with `timeseries.csv`).
+        run: PathBuf,
+        /// Arm file that poses the recorded q(t) (a path, or `embedded:models/...`).
+        #[arg(long, default_value = models::DEFAULT_ARM)]
+        arm: String,
+        /// Page to write [default: RUN/view.html].
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// The model files compiled into exofmu (scenarios, constants, arms, campaigns): list them,
     /// print one, or write one with the files it names, to edit.
@@ -732,6 +747,7 @@ fn run_command(command: Command, budget: &exo_sim::Budget) -> Result<()> {
             scenario_files,
             out,
             options,
+            view,
         } => {
             let files = match (scenario_files.is_empty(), scenarios) {
                 (false, _) => scenario_files
@@ -741,7 +757,12 @@ fn run_command(command: Command, budget: &exo_sim::Budget) -> Result<()> {
                 (true, Some(dir)) => load::scenario_files(&dir)?,
                 (true, None) => models::default_scenarios(),
             };
-            reproduce(&files, &out, options, budget)
+            let arm = ModelFile::parse(&options.rigid_arm).context("--rigid-arm")?;
+            reproduce(&files, &out, options, budget)?;
+            if view {
+                view::write_pages(&out, &arm)?;
+            }
+            Ok(())
         }
         Command::Scenarios(ScenariosCommand::List) => {
             print!("{}", models::listing());
@@ -759,6 +780,12 @@ fn run_command(command: Command, budget: &exo_sim::Budget) -> Result<()> {
         }
         Command::Fmu(FmuCommand::Export { out }) => {
             println!("{}", fmu_loop::write_controller_fmu(&out)?.display());
+            Ok(())
+        }
+        Command::View { run, arm, out } => {
+            let arm = ModelFile::parse(&arm).context("--arm")?;
+            let page = view::write_page(&run, &arm, out.as_deref())?;
+            println!("page {}", page.display());
             Ok(())
         }
         Command::Simulate {
