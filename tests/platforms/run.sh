@@ -67,8 +67,14 @@ done
 
 # The third-party Reference FMUs (linux64 and win64 builds, see their README); EXO_REFERENCE_FMUS=none
 # leaves them out with a message (for machines without them, e.g. the GitHub workflow).
-# shared/ lies beside the checkout (as on the developers' machines and in CI).
-reference_fmus="${EXO_REFERENCE_FMUS:-$(cd .. && pwd)/shared/reference-fmus}"
+# shared/ lies beside the checkout (in CI and on the developers' machines, /work/shared there).
+reference_fmus="${EXO_REFERENCE_FMUS:-}"
+if [[ -z "$reference_fmus" ]]; then
+    for candidate in "$(cd .. && pwd)/shared/reference-fmus" /work/shared/reference-fmus; do
+        [[ -d "$candidate" ]] && { reference_fmus="$candidate"; break; }
+    done
+    reference_fmus="${reference_fmus:-$(cd .. && pwd)/shared/reference-fmus}"
+fi
 if [[ "$reference_fmus" == none ]]; then
     echo "platforms: EXO_REFERENCE_FMUS=none: the Reference FMUs' win64/linux64 comparison is NOT run"
     reference_fmus=""

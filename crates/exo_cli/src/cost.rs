@@ -110,7 +110,7 @@ pub fn reproduce_plan(
         let stride = (csv_period_s / sc.simulation.control_period_s)
             .round()
             .max(1.0);
-        let csv = sc.csv_bytes(stride);
+        let mut csv = sc.csv_bytes(stride);
         let mut steps = run.steps;
         let mut extra: f64 = 0.0;
         let mut stages = vec![Stage {
@@ -134,6 +134,8 @@ pub fn reproduce_plan(
                 });
                 steps += plant_steps;
                 extra = extra.max(6.0 * run.memory_bytes);
+                // Each plant's time series, at the scenario's CSV rows.
+                csv += plants::PLANT_FOLDERS.len() as f64 * sc.csv_bytes(stride);
             }
         }
         if plants_iterations.is_some() && plants::ACTUATOR_SCENARIOS.contains(&sc.id.as_str()) {

@@ -542,6 +542,9 @@ fn reproduce_into(
                 arm_file: &rigid_arm,
                 rapier,
                 controller_fmu: Some(&fmu_path),
+                csv_stride: ((options.csv_period_s / o.loaded.scenario.simulation.control_period_s)
+                    .round() as usize)
+                    .max(1),
             };
             stage(cost::PLANTS_LABEL);
             let runs = plants::compare(&o.loaded, &plant_options, &dir)?;

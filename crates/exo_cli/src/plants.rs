@@ -32,7 +32,13 @@ pub struct PlantOptions<'a> {
     pub rapier: RapierSettings,
     /// The controller FMU, if any.
     pub controller_fmu: Option<&'a Path>,
+    /// Every how many control periods a row of each plant's `timeseries.csv` is written.
+    pub csv_stride: usize,
 }
+
+/// The folders of the three plants' time series, `OUT/plants/<scenario id>/<folder>/`, in the
+/// order [`compare`] runs them (what `exofmu view` overlays on `OUT/<scenario id>/`).
+pub const PLANT_FOLDERS: [&str; 3] = ["paper", "rigid", "rapier"];
 
 /// The FMU run on one plant against the native run on it.
 #[derive(Debug, Clone, Serialize)]
@@ -223,8 +229,8 @@ impl Bench<'_> {
     }
 }
 
-/// Runs scenario `loaded` on the three plants and writes `plants.md`, `plants.json` and
-/// `tracking.png` into `out`.
+/// Runs scenario `loaded` on the three plants and writes `plants.md`, `plants.json`,
+/// `tracking.png` and each plant's `<scenario id>/<folder>/timeseries.csv` into `out`.
 pub fn compare(
     loaded: &LoadedScenario,
     options: &PlantOptions,
@@ -277,6 +283,11 @@ pub fn compare(
     .into_iter()
     .unzip();
 
+    for (folder, recording) in PLANT_FOLDERS.iter().zip(&recordings) {
+        let dir = out.join(&sc.id).join(folder);
+        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        crate::csv_out::write(&dir.join("timeseries.csv"), recording, options.csv_stride)?;
+    }
     std::fs::write(out.join("plants.md"), markdown(&runs, sc.duration_s))
         .with_context(|| format!("writing {}", out.join("plants.md").display()))?;
     let json = serde_json::to_string_pretty(&runs).context("serialising plants.json")?;

@@ -224,9 +224,14 @@ fn samples_json(name: &str, colour: &str, s: &Samples) -> Value {
 /// Other plants' runs of the same scenario, if the output folder has them:
 /// `<run>/../plants/<plant>/timeseries.csv`, by plant name.
 fn plant_runs(run_dir: &Path) -> Result<Vec<(String, PathBuf)>> {
-    let Some(plants) = run_dir.parent().map(|p| p.join("plants")) else {
+    // `reproduce` writes the plants' runs of scenario ID under OUT/plants/ID/, beside OUT/ID.
+    let run_dir = run_dir
+        .canonicalize()
+        .unwrap_or_else(|_| run_dir.to_path_buf());
+    let (Some(out), Some(id)) = (run_dir.parent(), run_dir.file_name()) else {
         return Ok(Vec::new());
     };
+    let plants = out.join("plants").join(id);
     let Ok(entries) = std::fs::read_dir(&plants) else {
         return Ok(Vec::new());
     };
@@ -404,7 +409,9 @@ mod tests {
     fn plants_beside_the_run_are_overlaid() {
         let tmp = tempfile::tempdir().unwrap();
         write_run(&tmp.path().join("4.1"), 50, 1e-3);
-        write_run(&tmp.path().join("plants/rapier"), 50, 1e-3);
+        write_run(&tmp.path().join("plants/4.1/rapier"), 50, 1e-3);
+        // Plants of another scenario are not overlaid.
+        write_run(&tmp.path().join("plants/4.2/paper"), 50, 1e-3);
         let page = write_page(
             &tmp.path().join("4.1"),
             &repo_arm("models/arms/puma560-5dof-paper.toml"),
@@ -413,6 +420,7 @@ mod tests {
         .unwrap();
         let text = std::fs::read_to_string(page).unwrap();
         assert!(text.contains("\"name\":\"plant rapier\""));
+        assert!(!text.contains("\"name\":\"plant paper\""));
     }
 
     #[test]

@@ -102,6 +102,32 @@ fn reproduce_writes_csv_figures_and_a_summary_of_every_claim() {
         let share = p["mismatch_share"].as_f64().unwrap();
         assert!((0.01..0.3).contains(&share), "{p}");
     }
+    // Each plant's time series, for `exofmu view` to overlay on out/4.1.
+    for plant in ["paper", "rigid", "rapier"] {
+        let csv = std::fs::read_to_string(out.join(format!("plants/4.1/{plant}/timeseries.csv")))
+            .unwrap();
+        let native = std::fs::read_to_string(out.join("4.1/timeseries.csv")).unwrap();
+        assert_eq!(
+            csv.lines().next(),
+            native.lines().next(),
+            "{plant}: same columns"
+        );
+        assert_eq!(
+            csv.lines().count(),
+            native.lines().count(),
+            "{plant}: same rows"
+        );
+    }
+    // ... and the viewer page of 4.1 overlays them; 4.2's has no plants to overlay.
+    for (id, overlaid) in [("4.1", true), ("4.2", false)] {
+        let o = exofmu_in(tmp.path(), &["view", &format!("out/{id}")]);
+        assert!(o.status.success(), "view {id} failed: {}", stderr(&o));
+        let page = std::fs::read_to_string(out.join(format!("{id}/view.html"))).unwrap();
+        for plant in ["paper", "rigid", "rapier"] {
+            let name = format!("\"name\":\"plant {plant}\"");
+            assert_eq!(page.contains(&name), overlaid, "{id}: {plant}");
+        }
+    }
     assert!(md.contains("Scenario 4.1 on three plants"));
     let plants_md = std::fs::read_to_string(out.join("plants/plants.md")).unwrap();
     assert!(
