@@ -5,7 +5,7 @@
 # deterministic zip with the generated modelDescription.xml, documentation/index.html, any
 # resources and the binary in the folder of the host's target triple (linux64/.so on x86-64
 # Linux, win64/.dll on Windows, darwin64/.dylib on macOS, aarch64-linux/.so on ARM Linux: the
-# packager's platform table, crates/fmi2_export/src/package.rs). The archive with every platform,
+# packager's platform table, crates/fmi_export/src/package.rs). The archive with every platform,
 # cross-built from Linux, is fmu/cross.sh's.
 # Usage: bash fmu/build.sh NAME (each fmu/NAME/build.sh calls this).
 set -euo pipefail

@@ -36,7 +36,7 @@ jobs:
           bash fmu/exo_plant_paper/build.sh
           bash fmu/exo_plant_rapier/build.sh
       - name: Rust tests of the FMU crates (they load target/fmu/*.fmu)
-        run: cargo test --release --locked -p exo_controller -p exo_plant_paper -p exo_plant_rapier -p fmi2_export
+        run: cargo test --release --locked -p exo_controller -p exo_plant_paper -p exo_plant_rapier -p fmi_export
       - name: fmpy validate, info and a closed loop on the native binaries
         run: |
           python -m pip install fmpy==0.3.32

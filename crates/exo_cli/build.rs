@@ -65,8 +65,8 @@ fn main() {
         "fmu/exo_controller",
         "crates/exo_model",
         "crates/exo_control",
-        "crates/fmi2_export",
-        "crates/fmi2_ffi",
+        "crates/fmi_export",
+        "crates/fmi_ffi",
     ] {
         println!(
             "cargo:rerun-if-changed={}",

@@ -1,4 +1,4 @@
-"""fmi2Discard from fmi2DoStep: `exofmu simulate` (crates/fmi2_import, Fmi2Error::Discard) against
+"""fmi2Discard from fmi2DoStep: `exofmu simulate` (crates/fmi_import, Fmi2Error::Discard) against
 fmpy 0.3.32, on tests/python/plants/Discarding.py built by pythonfmu 0.7.0 (like the plant of
 test_foreign_fmu.py, whose build environment and helpers this module reuses).
 

@@ -1,4 +1,4 @@
-"""`exofmu simulate` (the project's FMU importer, crates/fmi2_import) against fmpy 0.3.32.
+"""`exofmu simulate` (the project's FMU importer, crates/fmi_import) against fmpy 0.3.32.
 
 (a) a foreign FMU: tests/python/plants/MassSpringDamper.py built by pythonfmu 0.7.0 in the test
 session; fmpy's validate_fmu problems for it are recorded, not failed on; (b) the same FMU run by

@@ -10,7 +10,7 @@ use std::path::PathBuf;
 pub enum CosimError {
     /// The controller FMU of [`crate::FmuController`] refused a call or lacks a variable.
     #[error("controller FMU")]
-    Fmu(#[from] fmi2_import::Fmi2Error),
+    Fmu(#[from] fmi_import::Fmi2Error),
     /// The scenario cannot be expressed with the FMU's parameters.
     #[error("scenario `{scenario}` cannot run in the controller FMU: {reason}")]
     Unsupported {
@@ -148,7 +148,7 @@ pub enum CosimError {
         /// The FMU file.
         path: PathBuf,
         /// The importer's error (boxed: it is large).
-        source: Box<fmi2_import::Fmi2Error>,
+        source: Box<fmi_import::Fmi2Error>,
     },
     /// A component's FMU refused a call; the importer's error carries the FMU's last message.
     #[error("component `{component}`{}", time_s.map(|t| format!(" at t = {t} s")).unwrap_or_default())]
@@ -158,6 +158,6 @@ pub enum CosimError {
         /// The communication point, once stepping.
         time_s: Option<f64>,
         /// The importer's error (function, status, FMU message; boxed: it is large).
-        source: Box<fmi2_import::Fmi2Error>,
+        source: Box<fmi_import::Fmi2Error>,
     },
 }

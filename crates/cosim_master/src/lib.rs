@@ -1,4 +1,4 @@
-//! Co-simulation masters: a controller FMU, loaded by `fmi2_import`, in the sampled-data loop of
+//! Co-simulation masters: a controller FMU, loaded by `fmi_import`, in the sampled-data loop of
 //! `exo_sim` ([`FmuController`]) with a native plant or a plant FMU ([`FmuPlant`], so the loop's
 //! recorder and metrics are the native simulator's); and a generic fixed-step master for a
 //! system of FMUs ([`master`]) described by a [`SystemSpec`] that is written to and read from the
@@ -16,7 +16,7 @@
 use exo_control::{ObserverKind, SinusoidReference};
 use exo_model::{ArmState, JointVector, N_JOINTS};
 use exo_sim::{ControllerOutput, SampledController, Scenario, SimError};
-use fmi2_import::{Fmu, Instance, Stepping};
+use fmi_import::{Fmu, Instance, Stepping};
 
 mod error;
 pub mod master;
@@ -192,7 +192,7 @@ impl FmuController {
     }
 }
 
-fn external(time_s: f64, e: &fmi2_import::Fmi2Error) -> SimError {
+fn external(time_s: f64, e: &fmi_import::Fmi2Error) -> SimError {
     SimError::External {
         time_s,
         message: e.to_string(),

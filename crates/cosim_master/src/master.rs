@@ -1,4 +1,4 @@
-//! A generic fixed-step master: any [`SystemSpec`] of Co-Simulation FMUs through `fmi2_import`.
+//! A generic fixed-step master: any [`SystemSpec`] of Co-Simulation FMUs through `fmi_import`.
 //!
 //! ```text
 //! load every FMU ─► check connections (component, variable, output → input, type) ─► order them
@@ -16,14 +16,14 @@
 //! step), so the result is the native one bit for bit when the FMUs compute what the native
 //! code does. A cycle of feedthrough outputs (an algebraic loop) has no such order and is
 //! refused with [`CosimError::AlgebraicLoop`]; dependencies come from `<ModelStructure>`
-//! ([`fmi2_import::Unknown::dependencies`]: absent = depends on every input). The time grid is
+//! ([`fmi_import::Unknown::dependencies`]: absent = depends on every input). The time grid is
 //! `start + k·h`, never a running sum. The first FMU error stops the run, naming the component
 //! and the time, with the FMU's own message.
 
 use std::io::Write as _;
 use std::path::Path;
 
-use fmi2_import::{CanGet, CanSet, Causality, DataType, Fmu, Instance, Stepping};
+use fmi_import::{CanGet, CanSet, Causality, DataType, Fmu, Instance, Stepping};
 
 use exo_sim::{Budget, Limit};
 
@@ -484,7 +484,7 @@ enum Held {
 fn component_error(
     name: &str,
     time_s: Option<f64>,
-) -> impl Fn(fmi2_import::Fmi2Error) -> CosimError + Copy + '_ {
+) -> impl Fn(fmi_import::Fmi2Error) -> CosimError + Copy + '_ {
     move |source| CosimError::Component {
         component: name.to_owned(),
         time_s,
@@ -492,7 +492,7 @@ fn component_error(
     }
 }
 
-fn get<S: CanGet>(inst: &mut Instance<S>, l: &Link) -> fmi2_import::Result<Held> {
+fn get<S: CanGet>(inst: &mut Instance<S>, l: &Link) -> fmi_import::Result<Held> {
     Ok(match l.ty {
         ValueType::Real => {
             let mut v = [0.0];
@@ -512,7 +512,7 @@ fn get<S: CanGet>(inst: &mut Instance<S>, l: &Link) -> fmi2_import::Result<Held>
     })
 }
 
-fn set<S: CanSet>(inst: &mut Instance<S>, l: &Link, v: Held) -> fmi2_import::Result<()> {
+fn set<S: CanSet>(inst: &mut Instance<S>, l: &Link, v: Held) -> fmi_import::Result<()> {
     match v {
         Held::Real(x) => inst.set_real(&[l.to_vr], &[x]),
         Held::Integer(x) => inst.set_integer(&[l.to_vr], &[x]),

@@ -3,7 +3,7 @@
 
 use exo_model::{ArmState, JointVector, ModelVariant, N_JOINTS};
 use exo_sim::{Plant, Scenario, SimError};
-use fmi2_import::{Fmu, Instance, Stepping};
+use fmi_import::{Fmu, Instance, Stepping};
 
 use crate::{joints, CosimError};
 
@@ -18,7 +18,7 @@ pub struct FmuPlant {
     time_s: f64,
 }
 
-fn plant_error(time_s: f64, e: &fmi2_import::Fmi2Error) -> SimError {
+fn plant_error(time_s: f64, e: &fmi_import::Fmi2Error) -> SimError {
     SimError::PlantEngine {
         time_s,
         message: e.to_string(),

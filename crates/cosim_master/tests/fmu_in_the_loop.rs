@@ -26,13 +26,13 @@ fn scenario(overrides: &str) -> (Scenario, PaperConstants) {
     (Scenario::from_table(table).unwrap(), k)
 }
 
-fn controller_fmu() -> fmi2_import::Fmu {
+fn controller_fmu() -> fmi_import::Fmu {
     let path = format!("{}/target/fmu/exo_controller.fmu", root());
     assert!(
         std::path::Path::new(&path).is_file(),
         "{path} is missing: build it with `bash fmu/exo_controller/build.sh` (the test command does)"
     );
-    fmi2_import::Fmu::from_file(&path).unwrap()
+    fmi_import::Fmu::from_file(&path).unwrap()
 }
 
 fn compare(overrides: &str) {

@@ -31,14 +31,14 @@ fn scenario(duration_s: f64) -> (Scenario, PaperConstants) {
     (Scenario::from_table(table).unwrap(), k)
 }
 
-fn fmu(name: &str) -> fmi2_import::Fmu {
+fn fmu(name: &str) -> fmi_import::Fmu {
     let path = root().join(format!("target/fmu/{name}.fmu"));
     assert!(
         path.is_file(),
         "{} is missing: build it with `bash fmu/{name}/build.sh` (the test command does)",
         path.display()
     );
-    fmi2_import::Fmu::from_file(&path).unwrap()
+    fmi_import::Fmu::from_file(&path).unwrap()
 }
 
 /// `cosim` against the native closed loop (`native`) and the native sampled loop (`sampled`).

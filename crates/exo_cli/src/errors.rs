@@ -3,7 +3,7 @@
 
 use cosim_master::CosimError;
 use exo_sim::SimError;
-use fmi2_import::Fmi2Error;
+use fmi_import::Fmi2Error;
 
 /// Exit status of a run that failed: divergence, a non-finite torque, an FMU error.
 pub const RUN_FAILED: u8 = 1;

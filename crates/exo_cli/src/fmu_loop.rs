@@ -1,4 +1,4 @@
-//! Scenario 4.1 again, with the controller inside the FMU (loaded by `fmi2_import`, stepped by
+//! Scenario 4.1 again, with the controller inside the FMU (loaded by `fmi_import`, stepped by
 //! `cosim_master`), compared with the native run.
 
 use std::path::{Path, PathBuf};
@@ -50,7 +50,7 @@ pub struct FmuComparison {
 /// results) and compares.
 pub fn compare(native: &RunOutcome, fmu_path: &Path, shown: &str) -> Result<FmuComparison> {
     let sc = &native.loaded.scenario;
-    let fmu = fmi2_import::Fmu::from_file(fmu_path)
+    let fmu = fmi_import::Fmu::from_file(fmu_path)
         .with_context(|| format!("loading the controller FMU {}", fmu_path.display()))?;
     let mut controller =
         FmuController::for_scenario(&fmu, sc, &native.loaded.nominal_constants.name)?;
@@ -96,7 +96,7 @@ pub fn markdown(c: Option<&FmuComparison>) -> String {
     match c {
         None => md.push_str("Not run: no scenario with id `4.1` among the scenarios run.\n"),
         Some(c) => md.push_str(&format!(
-            "`{}` loaded by `fmi2_import`, stepped by `cosim_master` against the same analytic plant: {} samples, \
+            "`{}` loaded by `fmi_import`, stepped by `cosim_master` against the same analytic plant: {} samples, \
              {}; max |Δτ| = {:e} N·m, max |Δq| = {:e} rad; loop wall time {:.3} s ({:.0}x real time; \
              the native run's time is in the Runs table).\n",
             c.fmu,

@@ -169,7 +169,7 @@ fn summarise<A: ArmDynamics>(
 struct Bench<'a> {
     loaded: &'a LoadedScenario,
     nominal: ClosedFormArm,
-    fmu: Option<&'a fmi2_import::Fmu>,
+    fmu: Option<&'a fmi_import::Fmu>,
 }
 
 impl Bench<'_> {
@@ -244,7 +244,7 @@ pub fn compare(
     let fmu = options
         .controller_fmu
         .map(|p| {
-            fmi2_import::Fmu::from_file(p)
+            fmi_import::Fmu::from_file(p)
                 .with_context(|| format!("loading the controller FMU {}", p.display()))
         })
         .transpose()?;

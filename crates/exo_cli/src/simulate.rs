@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-use fmi2_import::{Causality, DataType, Fmu, Instance, ScalarVariable, Stepping};
+use fmi_import::{Causality, DataType, Fmu, Instance, ScalarVariable, Stepping};
 
 /// What to run.
 pub struct SimulateArgs {
@@ -146,8 +146,8 @@ macro_rules! setter {
         }
     };
 }
-setter!(fmi2_import::Instantiated);
-setter!(fmi2_import::Initializing);
+setter!(fmi_import::Instantiated);
+setter!(fmi_import::Initializing);
 setter!(Stepping);
 
 fn apply_inputs(instance: &mut impl Setter, inputs: &Inputs, t: f64) -> Result<()> {
@@ -256,7 +256,7 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
 
     // Debug logging on, so that an FMU's own explanation reaches the error (pythonfmu, for one,
     // logs nothing otherwise); the importer keeps only its last messages.
-    let options = fmi2_import::InstanceOptions {
+    let options = fmi_import::InstanceOptions {
         visible: false,
         logging_on: true,
     };

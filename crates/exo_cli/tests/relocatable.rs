@@ -90,7 +90,7 @@ fn the_embedded_scenarios_are_listed_shown_and_written_out_to_edit() {
     // The FMU export is the FMU reproduce runs.
     let o = exofmu_in(d, &["fmu", "export", "--out", "f"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let fmu = fmi2_import::Fmu::from_file(d.join("f/exo_controller.fmu")).unwrap();
+    let fmu = fmi_import::Fmu::from_file(d.join("f/exo_controller.fmu")).unwrap();
     assert_eq!(
         fmu.description().co_simulation.model_identifier,
         "exo_controller"

@@ -1,8 +1,8 @@
-//! The controller FMU closing the loop around a plant FMU, through `fmi2_import` (safe API), in
+//! The controller FMU closing the loop around a plant FMU, through `fmi_import` (safe API), in
 //! the order of the native loop: read the plant's q, q̇, give them to the controller, read τ, give
 //! it to the plant, step both. For the thread and torque-limit checks.
 
-use fmi2_import::{Fmi2Error, Fmu, Instance, Stepping};
+use fmi_import::{Fmi2Error, Fmu, Instance, Stepping};
 
 use crate::fuzz::STEP_S;
 

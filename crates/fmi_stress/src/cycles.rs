@@ -8,7 +8,7 @@
 use std::ffi::CString;
 use std::ptr::null_mut;
 
-use fmi2_ffi::{fmi2Byte, fmi2FMUstate, fmi2False, fmi2True};
+use fmi_ffi::fmi2::{fmi2Byte, fmi2FMUstate, fmi2False, fmi2True};
 
 use crate::fuzz::STEP_S;
 use crate::raw::{check, FmuUnderTest, LogCounters};
@@ -32,7 +32,7 @@ pub fn run(fmu: &FmuUnderTest, cycles: u64) -> Result<(), StressError> {
     let reals: Vec<u32> = fmu
         .variables
         .iter()
-        .filter(|v| v.data_type == fmi2_import::DataType::Real)
+        .filter(|v| v.data_type == fmi_import::DataType::Real)
         .map(|v| v.vr)
         .collect();
     let values = vec![0.01; inputs.len()];

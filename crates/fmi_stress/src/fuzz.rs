@@ -9,7 +9,7 @@
 //! bit-flipped and extended serialized states, and too-small buffers.
 //!
 //! The driver models the FMI 2.0 Co-Simulation state machine of every instance itself (the
-//! standard's table, written here independently of `fmi2_export::mask`) and checks each call:
+//! standard's table, written here independently of `fmi_export::mask`) and checks each call:
 //! - the status is one of 0..=5 and never `fmi2Pending` (steps are synchronous);
 //! - a call in the wrong state, with a NULL component or a NULL required pointer, an unknown
 //!   value reference, a non-finite Real, a bad step or communication point, or a foreign or
@@ -33,8 +33,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use fmi2_ffi::*;
-use fmi2_import::DataType;
+use fmi_ffi::fmi2::*;
+use fmi_import::DataType;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
@@ -202,7 +202,7 @@ fn allowed(func: Func, phase: Phase) -> bool {
         Func::ExitInit => phase == Initializing,
         // The standard's StepComplete and StepFailed, plus Terminated: the project's FMUs accept a
         // second fmi2Terminate (a host's cleanup after an error) as a no-op with a warning
-        // (crates/fmi2_export/src/state.rs, mask::TERMINATE).
+        // (crates/fmi_export/src/state.rs, mask::TERMINATE).
         Func::Terminate => matches!(phase, StepComplete | StepFailed | Terminated),
         Func::Reset
         | Func::GetFmuState

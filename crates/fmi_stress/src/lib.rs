@@ -1,8 +1,8 @@
 //! The reliability campaign at the FMU boundary (issue 9): the three built FMUs
 //! (`target/fmu/*.fmu`) driven through their raw C symbols, the way a careless or hostile host
-//! would, not through `fmi2_import`'s safe wrapper (which refuses bad calls itself).
+//! would, not through `fmi_import`'s safe wrapper (which refuses bad calls itself).
 //!
-//! - [`raw`]: [`FmuUnderTest`] unpacks a `.fmu` with `fmi2_import` (for its checks and its
+//! - [`raw`]: [`FmuUnderTest`] unpacks a `.fmu` with `fmi_import` (for its checks and its
 //!   model description), then `dlopen`s the binary again with `libloading` and resolves all 44
 //!   `fmi2*` symbols as plain C function pointers; [`raw::LogCounters`] is the C logger's record.
 //! - [`fuzz`]: a seeded call-sequence fuzzer ([`fuzz::run`]). It keeps an independent model of
@@ -53,7 +53,7 @@ pub enum StressError {
         /// The `.fmu`.
         path: PathBuf,
         /// The importer's error.
-        source: fmi2_import::Fmi2Error,
+        source: fmi_import::Fmi2Error,
     },
     /// The binary could not be opened a second time.
     #[error("dlopen {path}")]

@@ -7,8 +7,8 @@ use std::ffi::{c_char, c_void, CStr, CString};
 use std::path::Path;
 use std::ptr::null_mut;
 
-use fmi2_ffi::*;
-use fmi2_import::{DataType, Fmu, ScalarVariable};
+use fmi_ffi::fmi2::*;
+use fmi_import::{DataType, Fmu, ScalarVariable};
 
 use crate::StressError;
 
@@ -162,7 +162,7 @@ impl VariableInfo {
             name: v.name.clone(),
             vr: v.value_reference,
             data_type: v.data_type(),
-            is_input: v.causality == fmi2_import::Causality::Input,
+            is_input: v.causality == fmi_import::Causality::Input,
         }
     }
 }
@@ -188,7 +188,7 @@ pub struct FmuUnderTest {
 }
 
 impl FmuUnderTest {
-    /// Unpacks and checks `path` with `fmi2_import`, then opens its binary a second time for raw
+    /// Unpacks and checks `path` with `fmi_import`, then opens its binary a second time for raw
     /// calls.
     pub fn open(path: &Path) -> Result<Self, StressError> {
         let fmu = Fmu::from_file(path).map_err(|source| StressError::Import {

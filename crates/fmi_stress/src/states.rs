@@ -2,7 +2,7 @@
 //! set from a fixed sequence, every Real output read, one step), saved and serialized mid-run in
 //! one process and restored in another (`state-blob`, `tests/fmu_states.rs`).
 
-use fmi2_import::{Causality, DataType, Fmi2Error, Fmu, Instance, Stepping};
+use fmi_import::{Causality, DataType, Fmi2Error, Fmu, Instance, Stepping};
 
 use crate::fuzz::STEP_S;
 

@@ -5,8 +5,8 @@
 
 use std::ffi::CString;
 
-use fmi2_ffi::{fmi2Component, fmi2False, fmi2Status, fmi2True};
-use fmi2_import::Fmu;
+use fmi_ffi::fmi2::{fmi2Component, fmi2False, fmi2Status, fmi2True};
+use fmi_import::Fmu;
 use fmi_stress::closed_loop::{self, LoopSetup, JOINTS};
 use fmi_stress::fuzz::STEP_S;
 use fmi_stress::raw::LogCounters;

@@ -3,7 +3,7 @@
 
 use std::process::Command;
 
-use fmi2_import::Fmu;
+use fmi_import::Fmu;
 use fmi_stress::{built_fmu, states, FMU_NAMES};
 
 fn open(name: &str) -> Fmu {

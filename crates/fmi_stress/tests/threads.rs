@@ -4,7 +4,7 @@
 
 use std::sync::Barrier;
 
-use fmi2_import::Fmu;
+use fmi_import::Fmu;
 use fmi_stress::built_fmu;
 use fmi_stress::closed_loop::{run, LoopSetup, Trace};
 

@@ -10,7 +10,7 @@ use std::ptr::null_mut;
 use criterion::Criterion;
 use exo_controller::exports::*;
 use exo_controller::variables::all;
-use fmi2_export::ffi::{fmi2CallbackFunctions, fmi2False, fmi2Status, fmi2True, fmi2Type};
+use fmi_export::ffi::{fmi2CallbackFunctions, fmi2False, fmi2Status, fmi2True, fmi2Type};
 
 fn vr(name: &str) -> u32 {
     all().find(|v| v.name() == name).unwrap().vr

@@ -3,7 +3,7 @@
 //! The GUID is the SHA-256 of the description written with an empty GUID, so any change to the
 //! variables, units or flags changes it, and a stale binary/XML pair is refused at instantiation.
 
-use fmi2_export::description::{ModelDescription, VARIABLE_TABLE_HEADER};
+use fmi_export::description::{ModelDescription, VARIABLE_TABLE_HEADER};
 
 use crate::variables::{Slot, Variable, TABLE};
 use crate::MODEL_IDENTIFIER;

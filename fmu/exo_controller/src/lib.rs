@@ -3,7 +3,7 @@
 //! - [`variables`]: the variable table; it generates the modelDescription and drives get/set;
 //! - [`description`]: `modelDescription.xml` (GUID = hash of its content) and the HTML documentation;
 //! - [`ControllerFmu`]: the model behind the FMI functions (`exo_control` does the control);
-//! - the `fmi2*` symbols come from `fmi2_export::export_fmi2!`.
+//! - the `fmi2*` symbols come from `fmi_export::export_fmi2!`.
 //!
 //! Timing: the host sets `q`, `qd` (and the reference) at a communication point and reads `tau`
 //! (direct feedthrough); `fmi2DoStep(t, h)` advances the observer by one explicit Euler step of the
@@ -23,5 +23,5 @@ pub const MODEL_IDENTIFIER: &str = "exo_controller";
 /// The 44 `fmi2*` functions (public so that tests can drive the C ABI in-process).
 #[allow(unsafe_code, missing_docs)]
 pub mod exports {
-    fmi2_export::export_fmi2!(crate::ControllerFmu);
+    fmi_export::export_fmi2!(crate::ControllerFmu);
 }

@@ -6,8 +6,8 @@ use exo_control::{
     VariantConfig,
 };
 use exo_model::{ArmState, ClosedFormArm, JointVector, ModelVariant, PaperConstants, N_JOINTS};
-use fmi2_export::description::Grid;
-use fmi2_export::{
+use fmi_export::description::Grid;
+use fmi_export::{
     CoSimulationModel, FmuError, InstantiationContext, ModelState, StateReader, StateWriter,
 };
 

@@ -4,13 +4,13 @@
 
 use exo_model::N_JOINTS;
 
-pub use fmi2_export::description::{Role, Type};
+pub use fmi_export::description::{Role, Type};
 
 /// A group of variables of this FMU (one scalar, or one per joint).
-pub type Group = fmi2_export::description::Group<Slot>;
+pub type Group = fmi_export::description::Group<Slot>;
 
 /// One scalar variable of this FMU.
-pub type Variable = fmi2_export::description::Variable<Slot>;
+pub type Variable = fmi_export::description::Variable<Slot>;
 
 /// Where a variable's value lives in the model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -124,7 +124,7 @@ fn w0_start(joint: usize) -> f64 {
     -(joint as f64 * std::f64::consts::PI / 5.0).cos()
 }
 
-use fmi2_export::start_fn as constant;
+use fmi_export::start_fn as constant;
 
 /// Every variable of the FMU, in value-reference order.
 pub const GROUPS: [Group; 44] = [
@@ -201,13 +201,13 @@ pub const GROUPS: [Group; 44] = [
         "Boundary layer delta on the observer's s_o/|s_o| factors (0: the paper's observer; > 0: linear inside |s_o| < delta)"),
 ];
 
-fmi2_export::variable_table! {
+fmi_export::variable_table! {
     /// The variables in value-reference order.
     pub static TABLE: Slot = GROUPS, joints = N_JOINTS;
 }
 
 /// Number of scalar variables.
-pub const N_VARIABLES: usize = fmi2_export::description::count(&GROUPS, N_JOINTS);
+pub const N_VARIABLES: usize = fmi_export::description::count(&GROUPS, N_JOINTS);
 
 /// The variable with value reference `vr`.
 #[inline]

@@ -10,7 +10,7 @@ use std::ptr::{null, null_mut};
 use exo_controller::description;
 use exo_controller::exports::*;
 use exo_controller::variables::all;
-use fmi2_export::ffi::{
+use fmi_export::ffi::{
     fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2False, fmi2Status, fmi2True, fmi2Type,
 };
 

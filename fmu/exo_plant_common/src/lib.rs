@@ -4,7 +4,7 @@
 //! - [`variables`]: the shared variables ([`variables::COMMON`]) and the [`variables::Slot`] type;
 //!   each FMU appends its integrator's Integer parameters with [`variables::groups`];
 //! - [`PlantKind`]: what an FMU crate provides (identifier, table, resources, how to build the
-//!   plant); [`PlantFmu`]`<K>` is the [`fmi2_export::CoSimulationModel`] it exports;
+//!   plant); [`PlantFmu`]`<K>` is the [`fmi_export::CoSimulationModel`] it exports;
 //! - [`description`] and [`documentation`]: `modelDescription.xml` (GUID = hash of its content)
 //!   and `documentation/index.html` of an FMU;
 //! - `testing` (feature `testing`): the checks both FMUs' tests run on the built `.fmu`.

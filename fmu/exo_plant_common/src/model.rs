@@ -6,8 +6,8 @@ use std::fmt::Debug;
 use exo_control::{SinusoidParameters, SinusoidReference};
 use exo_model::{ArmState, JointVector, N_JOINTS};
 use exo_sim::{InteractionTorque, Plant, PlantLoad, SimError, SinusoidDisturbance};
-use fmi2_export::description::{Grid, ModelDescription, Table, Type, Variable};
-use fmi2_export::{
+use fmi_export::description::{Grid, ModelDescription, Table, Type, Variable};
+use fmi_export::{
     CoSimulationModel, FmuError, InstantiationContext, ModelState, StateReader, StateWriter,
 };
 
@@ -526,7 +526,7 @@ impl<K: PlantKind> CoSimulationModel for PlantFmu<K> {
 pub fn documentation<K: PlantKind>(title: &str, about: &str) -> String {
     let id = K::MODEL_IDENTIFIER;
     let rows = description::<K>().variable_rows_html();
-    let header = fmi2_export::description::VARIABLE_TABLE_HEADER;
+    let header = fmi_export::description::VARIABLE_TABLE_HEADER;
     format!(
         r#"<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{id}</title></head>

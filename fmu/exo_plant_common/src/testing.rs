@@ -1,4 +1,4 @@
-//! The checks both plant FMUs' tests run, on the built `.fmu` through [`fmi2_import`] (the same
+//! The checks both plant FMUs' tests run, on the built `.fmu` through [`fmi_import`] (the same
 //! binary and the same `fmi2*` calls a host makes; log lines come back through its C logger).
 //!
 //! Every check panics with a message saying what differed; they are meant for `#[test]`s.
@@ -9,7 +9,7 @@ use std::path::PathBuf;
 
 use exo_model::{ArmState, JointVector, N_JOINTS};
 use exo_sim::{Plant, Scenario};
-use fmi2_import::{Fmi2Error, Fmu, Instance, Stepping};
+use fmi_import::{Fmi2Error, Fmu, Instance, Stepping};
 
 use crate::{Parameters, PlantKind, DEFAULT_STEP_S};
 

@@ -4,8 +4,8 @@
 //! parameters ([`Slot::Engine`]) with [`groups`].
 
 use exo_model::N_JOINTS;
-use fmi2_export::description::{Group, Role, Table, Type, Variable};
-use fmi2_export::start_fn;
+use fmi_export::description::{Group, Role, Table, Type, Variable};
+use fmi_export::start_fn;
 
 /// Where a variable's value lives in [`crate::PlantFmu`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

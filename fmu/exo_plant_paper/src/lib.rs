@@ -13,8 +13,8 @@ use exo_model::{ArmState, ClosedFormArm, ModelVariant, PaperConstants, N_JOINTS}
 use exo_plant_common::variables::{groups, Slot, N_COMMON};
 use exo_plant_common::{Parameters, PlantFmu, PlantKind};
 use exo_sim::AnalyticPlant;
-use fmi2_export::description::{Group, Table, Type};
-use fmi2_export::{start_fn, FmuError, InstantiationContext};
+use fmi_export::description::{Group, Table, Type};
+use fmi_export::{start_fn, FmuError, InstantiationContext};
 
 /// The FMU's `modelIdentifier` and binary name.
 pub const MODEL_IDENTIFIER: &str = "exo_plant_paper";
@@ -41,7 +41,7 @@ const GROUPS: [Group<Slot>; N_COMMON + 2] = groups([
     ),
 ]);
 
-fmi2_export::variable_table! {
+fmi_export::variable_table! {
     /// The variables in value-reference order.
     pub static TABLE: Slot = GROUPS, joints = N_JOINTS;
 }
@@ -128,5 +128,5 @@ pub fn documentation() -> String {
 /// The 44 `fmi2*` functions (public so that tests can drive the C ABI in-process).
 #[allow(unsafe_code, missing_docs)]
 pub mod exports {
-    fmi2_export::export_fmi2!(crate::PaperPlantFmu);
+    fmi_export::export_fmi2!(crate::PaperPlantFmu);
 }

@@ -1,4 +1,4 @@
-//! The paper plant FMU: its golden modelDescription, and the built `.fmu` (through fmi2_import)
+//! The paper plant FMU: its golden modelDescription, and the built `.fmu` (through fmi_import)
 //! against `AnalyticPlant` stepped natively. Build it first: `bash fmu/exo_plant_paper/build.sh`.
 
 #![allow(clippy::unwrap_used)]
@@ -11,7 +11,7 @@ use exo_sim::AnalyticPlant;
 #[test]
 fn model_description_matches_the_golden_file() {
     let path = format!("{}/modelDescription.xml", env!("CARGO_MANIFEST_DIR"));
-    fmi2_export::description::check_golden(&path, &exo_plant_paper::model_description());
+    fmi_export::description::check_golden(&path, &exo_plant_paper::model_description());
 }
 
 #[test]

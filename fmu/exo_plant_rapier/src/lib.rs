@@ -26,8 +26,8 @@ use exo_plant_common::{Parameters, PlantFmu, PlantKind};
 use exo_rapier::{RapierArm, RapierSettings};
 use exo_rigid::ArmDescription;
 use exo_sim::{Plant, PlantLoad, SimError};
-use fmi2_export::description::{Group, Table, Type};
-use fmi2_export::{start_fn, FmuError, InstantiationContext};
+use fmi_export::description::{Group, Table, Type};
+use fmi_export::{start_fn, FmuError, InstantiationContext};
 
 /// The FMU's `modelIdentifier` and binary name.
 pub const MODEL_IDENTIFIER: &str = "exo_plant_rapier";
@@ -47,7 +47,7 @@ const GROUPS: [Group<Slot>; N_COMMON + 1] = groups([Group::parameter(
     "Rapier's semi-implicit Euler substeps per communication step (1 to 1000)",
 )]);
 
-fmi2_export::variable_table! {
+fmi_export::variable_table! {
     /// The variables in value-reference order.
     pub static TABLE: Slot = GROUPS, joints = N_JOINTS;
 }
@@ -217,5 +217,5 @@ pub fn documentation() -> String {
 /// The 44 `fmi2*` functions (public so that tests can drive the C ABI in-process).
 #[allow(unsafe_code, missing_docs)]
 pub mod exports {
-    fmi2_export::export_fmi2!(crate::RapierPlantFmu);
+    fmi_export::export_fmi2!(crate::RapierPlantFmu);
 }

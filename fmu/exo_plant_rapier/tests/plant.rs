@@ -1,4 +1,4 @@
-//! The Rapier plant FMU: its golden modelDescription, and the built `.fmu` (through fmi2_import)
+//! The Rapier plant FMU: its golden modelDescription, and the built `.fmu` (through fmi_import)
 //! against `RapierArm` stepped natively. Build it first: `bash fmu/exo_plant_rapier/build.sh`.
 
 #![allow(clippy::unwrap_used)]
@@ -11,7 +11,7 @@ use exo_rigid::ArmDescription;
 #[test]
 fn model_description_matches_the_golden_file() {
     let path = format!("{}/modelDescription.xml", env!("CARGO_MANIFEST_DIR"));
-    fmi2_export::description::check_golden(&path, &exo_plant_rapier::model_description());
+    fmi_export::description::check_golden(&path, &exo_plant_rapier::model_description());
 }
 
 #[test]
@@ -67,7 +67,7 @@ fn a_missing_resource_is_an_instantiation_error_naming_the_file() {
     let e = fmu.instantiate("no_arm_file").unwrap_err();
     let text = e.to_string();
     assert!(
-        matches!(e, fmi2_import::Fmi2Error::InstantiationFailed { .. }),
+        matches!(e, fmi_import::Fmi2Error::InstantiationFailed { .. }),
         "{text}"
     );
     assert!(

@@ -5,7 +5,7 @@
 
 use std::process::ExitCode;
 
-use fmi2_import::Fmu;
+use fmi_import::Fmu;
 use fmi_stress::{built_fmu, states};
 
 fn run(mode: &str, name: &str, blob: &str, trace: &str) -> Result<(), String> {

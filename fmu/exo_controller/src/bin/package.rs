@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use exo_controller::{description, MODEL_IDENTIFIER};
 
 fn main() -> ExitCode {
-    fmi2_export::package::packager_main(
+    fmi_export::package::packager_main(
         MODEL_IDENTIFIER,
         description::model_description(),
         description::documentation(),

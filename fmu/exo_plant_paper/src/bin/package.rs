@@ -4,7 +4,7 @@
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    fmi2_export::package::packager_main(
+    fmi_export::package::packager_main(
         exo_plant_paper::MODEL_IDENTIFIER,
         exo_plant_paper::model_description(),
         exo_plant_paper::documentation(),

@@ -10,7 +10,7 @@ use exo_plant_rapier::{ARM_FILE, URDF_FILE};
 fn main() -> ExitCode {
     let arms = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/arms"));
     let (arm, urdf) = (arms.join(ARM_FILE), arms.join(URDF_FILE));
-    fmi2_export::package::packager_main(
+    fmi_export::package::packager_main(
         exo_plant_rapier::MODEL_IDENTIFIER,
         exo_plant_rapier::model_description(),
         exo_plant_rapier::documentation(),

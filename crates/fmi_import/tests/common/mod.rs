@@ -15,7 +15,7 @@ pub fn controller_fmu() -> PathBuf {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/fmu/exo_controller.fmu");
     assert!(
         path.is_file(),
-        "{} is missing: run `bash fmu/exo_controller/build.sh` before `cargo test -p fmi2_import` \
+        "{} is missing: run `bash fmu/exo_controller/build.sh` before `cargo test -p fmi_import` \
          (the project's test command does)",
         path.display()
     );

@@ -1,6 +1,6 @@
 //! The C types of FMI 2.0 (`fmi2TypesPlatform.h` and `fmi2FunctionTypes.h`), written by hand.
 //!
-//! No logic lives here: the export layer (`fmi2_export`) and the importer build on these types, so
+//! No logic lives here: the export layer (`fmi_export`) and the importer build on these types, so
 //! both sides of the ABI share one definition. Names follow the standard's C names.
 //!
 //! Status-like enumerations are `#[repr(transparent)]` wrappers of `c_int` with associated

@@ -11,7 +11,7 @@
 use std::ffi::{c_char, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use fmi2_ffi::{
+use fmi_ffi::fmi2::{
     fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2False,
     fmi2Integer, fmi2Real, fmi2Status, fmi2StatusKind, fmi2String, fmi2True, fmi2Type,
     fmi2ValueReference,
@@ -195,12 +195,12 @@ unsafe fn output<'a, T>(ptr: *mut T, n: usize, name: &str) -> Result<&'a mut [T]
 
 /// `fmi2GetTypesPlatform`.
 pub fn get_types_platform() -> *const c_char {
-    fmi2_ffi::fmi2TypesPlatform.as_ptr()
+    fmi_ffi::fmi2::fmi2TypesPlatform.as_ptr()
 }
 
 /// `fmi2GetVersion`.
 pub fn get_version() -> *const c_char {
-    fmi2_ffi::fmi2Version.as_ptr()
+    fmi_ffi::fmi2::fmi2Version.as_ptr()
 }
 
 /// `fmi2Instantiate`.

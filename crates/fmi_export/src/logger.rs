@@ -4,7 +4,7 @@
 
 use std::ffi::{c_void, CString};
 
-use fmi2_ffi::{fmi2CallbackLogger, fmi2Status};
+use fmi_ffi::fmi2::{fmi2CallbackLogger, fmi2Status};
 
 /// Log categories this layer declares (`<LogCategories>`).
 pub const LOG_CATEGORIES: [(&str, &str); 3] = [

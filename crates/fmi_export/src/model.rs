@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use fmi2_ffi::fmi2Status;
+use fmi_ffi::fmi2::fmi2Status;
 
 use crate::serial::{StateReader, StateWriter};
 use crate::state::ModelState;

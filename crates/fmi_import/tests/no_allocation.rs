@@ -6,7 +6,7 @@
 mod common;
 
 use common::{controller_fmu, DT};
-use fmi2_import::Fmu;
+use fmi_import::Fmu;
 
 #[test]
 fn the_stepping_loop_does_not_allocate() {

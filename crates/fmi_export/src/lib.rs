@@ -28,7 +28,7 @@ mod serial;
 mod state;
 mod uri;
 
-pub use fmi2_ffi as ffi;
+pub use fmi_ffi::fmi2 as ffi;
 pub use logger::{Logger, LOG_CATEGORIES};
 pub use model::{CoSimulationModel, FmuError, InstantiationContext};
 pub use serial::{StateReader, StateWriter};

@@ -2,8 +2,8 @@
 //! instances through a safe, typestate API.
 //!
 //! ```no_run
-//! # fn main() -> Result<(), fmi2_import::Fmi2Error> {
-//! use fmi2_import::Fmu;
+//! # fn main() -> Result<(), fmi_import::Fmi2Error> {
+//! use fmi_import::Fmu;
 //!
 //! let fmu = Fmu::from_file("target/fmu/exo_controller.fmu")?;
 //! let mut ctl = fmu.instantiate("controller")?;
@@ -71,7 +71,7 @@
 //! Misuse is a compile error, e.g. stepping before initialization:
 //!
 //! ```compile_fail
-//! fn step_too_early(mut c: fmi2_import::Instance<fmi2_import::Instantiated>) {
+//! fn step_too_early(mut c: fmi_import::Instance<fmi_import::Instantiated>) {
 //!     c.do_step(0.0, 1e-3); // no method `do_step` on Instance<Instantiated>
 //! }
 //! ```
@@ -79,7 +79,7 @@
 //! or reading outputs before `fmi2EnterInitializationMode`:
 //!
 //! ```compile_fail
-//! fn read_too_early(mut c: fmi2_import::Instance<fmi2_import::Instantiated>) {
+//! fn read_too_early(mut c: fmi_import::Instance<fmi_import::Instantiated>) {
 //!     let mut tau = [0.0];
 //!     c.get_real(&[25], &mut tau); // Instantiated is not CanGet
 //! }
@@ -108,7 +108,7 @@ pub use description::{
     Variability, VariableKind,
 };
 pub use error::{Fmi2Error, Result};
-pub use fmi2_ffi as ffi;
+pub use fmi_ffi::fmi2 as ffi;
 pub use fmu::{Fmu, InstanceOptions};
 pub use instance::{
     CanGet, CanSet, FmuState, Initializing, Instance, Instantiated, State, Status, Stepping,

@@ -119,7 +119,7 @@ pub(crate) fn unpack(archive: &Path, limits: &Limits) -> Result<Unpacked> {
     }
 
     let dir = tempfile::Builder::new()
-        .prefix("fmi2_import-")
+        .prefix("fmi_import-")
         .tempdir()
         .map_err(|source| Fmi2Error::Io {
             action: "create a temporary folder in",

@@ -8,5 +8,5 @@ fn main() {
         .std("c99")
         .warnings(true)
         .extra_warnings(true)
-        .compile("fmi2_import_logger");
+        .compile("fmi_import_logger");
 }

@@ -11,8 +11,8 @@ use std::ptr::{null, null_mut, NonNull};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Arc;
 
-use fmi2_ffi as ffi;
-use fmi2_ffi::{
+use fmi_ffi::fmi2 as ffi;
+use fmi_ffi::fmi2::{
     fmi2Boolean, fmi2CallbackFunctions, fmi2FMUstate, fmi2False, fmi2Integer, fmi2Real, fmi2Status,
     fmi2StatusKind, fmi2String, fmi2True, fmi2Type,
 };

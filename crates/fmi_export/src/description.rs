@@ -325,7 +325,7 @@ impl<S> ModelDescription<S> {
         let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
         let _ = writeln!(
             w,
-            r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{guid}" description="{}" author="exofmu" version="{}" generationTool="exofmu fmi2_export" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+            r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{guid}" description="{}" author="exofmu" version="{}" generationTool="exofmu fmi_export" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
             escape(self.description),
             self.version
         );

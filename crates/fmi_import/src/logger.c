@@ -17,17 +17,17 @@
 
 #define FMI2_IMPORT_STACK_BUFFER 1024
 
-typedef void (*fmi2_import_forward_fn)(void *sink, const char *instance_name, int status,
+typedef void (*fmi_import_forward_fn)(void *sink, const char *instance_name, int status,
                                        const char *category, const char *text, size_t len);
 
 /* The head of the Rust LogSink (#[repr(C)]): only the first member is read here. */
 typedef struct {
-    fmi2_import_forward_fn forward;
-} fmi2_import_sink_head;
+    fmi_import_forward_fn forward;
+} fmi_import_sink_head;
 
-void exofmu_fmi2_import_logger(void *component_environment, const char *instance_name,
+void exofmu_fmi_import_logger(void *component_environment, const char *instance_name,
                                int status, const char *category, const char *message, ...) {
-    fmi2_import_sink_head *sink = (fmi2_import_sink_head *)component_environment;
+    fmi_import_sink_head *sink = (fmi_import_sink_head *)component_environment;
     if (sink == NULL || sink->forward == NULL) {
         return;
     }
@@ -45,7 +45,7 @@ void exofmu_fmi2_import_logger(void *component_environment, const char *instance
     va_end(args);
 
     if (n < 0) {
-        static const char failed[] = "(fmi2_import: the FMU's log message could not be formatted)";
+        static const char failed[] = "(fmi_import: the FMU's log message could not be formatted)";
         sink->forward(sink, instance_name, status, category, failed, sizeof failed - 1);
     } else if ((size_t)n < sizeof stack) {
         sink->forward(sink, instance_name, status, category, stack, (size_t)n);

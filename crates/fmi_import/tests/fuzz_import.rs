@@ -12,7 +12,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, OnceLock};
 
-use fmi2_import::{Fmi2Error, Fmu, Limits, ModelDescription, MAX_XML_DEPTH};
+use fmi_import::{Fmi2Error, Fmu, Limits, ModelDescription, MAX_XML_DEPTH};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 use zip::write::SimpleFileOptions;
@@ -21,7 +21,7 @@ use zip::write::SimpleFileOptions;
 fn base() -> &'static Path {
     static BASE: OnceLock<PathBuf> = OnceLock::new();
     BASE.get_or_init(|| {
-        let base = Path::new(env!("CARGO_TARGET_TMPDIR")).join("fmi2_import-fuzz");
+        let base = Path::new(env!("CARGO_TARGET_TMPDIR")).join("fmi_import-fuzz");
         let _ = std::fs::remove_dir_all(&base);
         std::fs::create_dir_all(base.join("tmp")).unwrap();
         std::fs::create_dir_all(base.join("in")).unwrap();
@@ -314,7 +314,7 @@ fn zip_bombs_stop_at_the_limits() {
         matches!(
             err,
             Fmi2Error::ArchiveTooLarge {
-                limit: fmi2_import::MAX_UNPACKED_BYTES,
+                limit: fmi_import::MAX_UNPACKED_BYTES,
                 ..
             }
         ),
@@ -368,7 +368,7 @@ fn escaping_absolute_and_link_entries_are_refused_and_write_nothing() {
         ("./../x", "EntryEscapes"),
         ("a\\..\\..\\x", "EntryEscapes"),
         ("../tmp/x", "EntryEscapes"),
-        ("/tmp/fmi2_import_fuzz_abs", "AbsoluteEntry"),
+        ("/tmp/fmi_import_fuzz_abs", "AbsoluteEntry"),
         ("\\\\server\\share\\x", "AbsoluteEntry"),
         ("C:/x", "AbsoluteEntry"),
         ("C:\\x", "AbsoluteEntry"),
@@ -383,7 +383,7 @@ fn escaping_absolute_and_link_entries_are_refused_and_write_nothing() {
             "{name}: {err}"
         );
     }
-    assert!(!Path::new("/tmp/fmi2_import_fuzz_abs").exists());
+    assert!(!Path::new("/tmp/fmi_import_fuzz_abs").exists());
 
     // A symbolic link, to a file outside and to a folder inside.
     for target in ["/etc/passwd", "../.."] {

@@ -9,7 +9,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use common::{controller_fmu, edited_controller, entries, entry_mut, write_zip};
-use fmi2_import::{Fmi2Error, Fmu, Limits, COSIMULATION_FUNCTIONS, MAX_ENTRIES};
+use fmi_import::{Fmi2Error, Fmu, Limits, COSIMULATION_FUNCTIONS, MAX_ENTRIES};
 use zip::write::SimpleFileOptions;
 
 /// The controller's entries plus one more (name, bytes).
@@ -47,13 +47,13 @@ fn zip_slip_entry() {
 #[test]
 fn absolute_entry() {
     let dir = tempfile::tempdir().unwrap();
-    let path = controller_plus(dir.path(), "abs.fmu", ("/tmp/fmi2_import_evil", b"x"));
+    let path = controller_plus(dir.path(), "abs.fmu", ("/tmp/fmi_import_evil", b"x"));
     let err = refusal(&path);
     assert!(
-        matches!(&err, Fmi2Error::AbsoluteEntry { entry } if entry == "/tmp/fmi2_import_evil"),
+        matches!(&err, Fmi2Error::AbsoluteEntry { entry } if entry == "/tmp/fmi_import_evil"),
         "{err:?}"
     );
-    assert!(err.to_string().contains("/tmp/fmi2_import_evil"), "{err}");
+    assert!(err.to_string().contains("/tmp/fmi_import_evil"), "{err}");
 }
 
 #[test]

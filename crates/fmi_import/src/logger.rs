@@ -14,7 +14,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
-use fmi2_ffi::{fmi2CallbackFunctions, fmi2ComponentEnvironment, fmi2Status, fmi2String};
+use fmi_ffi::fmi2::{fmi2CallbackFunctions, fmi2ComponentEnvironment, fmi2Status, fmi2String};
 
 /// How many log messages an instance keeps; older ones are dropped first.
 pub const MAX_LOG_MESSAGES: usize = 256;
@@ -44,7 +44,7 @@ type ForwardFn = unsafe extern "C" fn(
 
 extern "C" {
     /// Defined in `logger.c`: the `fmi2CallbackLogger` handed to the FMU.
-    fn exofmu_fmi2_import_logger(
+    fn exofmu_fmi_import_logger(
         component_environment: fmi2ComponentEnvironment,
         instance_name: fmi2String,
         status: fmi2Status,
@@ -81,7 +81,7 @@ impl LogSink {
     /// struct, boxed) alive as long as the instance.
     pub(crate) fn callbacks(&self) -> fmi2CallbackFunctions {
         fmi2CallbackFunctions {
-            logger: Some(exofmu_fmi2_import_logger),
+            logger: Some(exofmu_fmi_import_logger),
             allocateMemory: Some(calloc),
             freeMemory: Some(free),
             stepFinished: None,

@@ -18,7 +18,7 @@ use std::ffi::CString;
 use std::marker::PhantomData;
 use std::sync::Arc;
 
-use fmi2_ffi::{fmi2Boolean, fmi2False, fmi2Status, fmi2StatusKind, fmi2True};
+use fmi_ffi::fmi2::{fmi2Boolean, fmi2False, fmi2Status, fmi2StatusKind, fmi2True};
 
 use crate::binding::RawInstance;
 use crate::description::{DataType, ModelDescription};

@@ -6,12 +6,12 @@
 use std::ffi::CString;
 use std::ptr::null_mut;
 
-use fmi2_export::entry;
-use fmi2_export::ffi::{
+use fmi_export::entry;
+use fmi_export::ffi::{
     fmi2CallbackFunctions, fmi2Component, fmi2False, fmi2Status, fmi2True, fmi2Type,
 };
-use fmi2_export::package::{write_fmu, Entry};
-use fmi2_export::{
+use fmi_export::package::{write_fmu, Entry};
+use fmi_export::{
     CoSimulationModel, FmuError, InstantiationContext, ModelState, StateReader, StateWriter,
 };
 
@@ -210,7 +210,7 @@ fn fatal_stays_fatal() {
             entry::unsupported::<Fragile>(c, "fmi2SetTime"),
             fmi2Status::Error
         );
-        let mut garbage = 0x10 as fmi2_export::ffi::fmi2FMUstate;
+        let mut garbage = 0x10 as fmi_export::ffi::fmi2FMUstate;
         assert_eq!(
             entry::free_fmu_state::<Fragile>(c, &mut garbage),
             fmi2Status::Error

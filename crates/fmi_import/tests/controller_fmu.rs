@@ -7,7 +7,7 @@
 mod common;
 
 use common::{controller_fmu, native_run, DT};
-use fmi2_import::{
+use fmi_import::{
     Causality, DataType, DependencyKind, Fmi2Error, Fmu, Initial, Instance, InstanceOptions,
     Status, Stepping, Variability, VariableKind,
 };
@@ -216,7 +216,7 @@ fn the_fmus_log_reaches_the_error() {
     );
     let log = c.log_messages();
     let last = log.last().unwrap();
-    assert_eq!(last.status, fmi2_import::ffi::fmi2Status::Error);
+    assert_eq!(last.status, fmi_import::ffi::fmi2Status::Error);
     assert_eq!(last.instance_name, "fixed");
     assert!(!last.category.is_empty());
     assert_eq!(c.last_log_message().as_ref(), Some(last));
