@@ -30,7 +30,7 @@ mod sweep;
 pub use campaign::{Campaign, ControllerSpec, Range, RunDraw, Scale, SettlingConfig, StepConfig};
 pub use job::{job_scenario, measure, overlay, run_job, JobResult, Measured};
 pub use summary::{CampaignSummary, ControllerSummary, Worst, WorstRuns};
-pub use sweep::{merge, run_jobs, shard_jobs, Shard};
+pub use sweep::{describe_runs, merge, run_jobs, shard_jobs, Shard};
 
 /// Everything that can go wrong in a campaign.
 #[derive(Debug, thiserror::Error)]

@@ -129,3 +129,55 @@ pub fn merge(
         .collect();
     Ok((rows.into_values().collect(), missing))
 }
+
+/// Names a sorted list of runs for a message: up to 10 of them, and when they are exactly the runs
+/// of one shard k/n (every run r with r mod n = k − 1), that shard, so that a merge refusal says
+/// which shard to run again.
+pub fn describe_runs(runs: &[usize], campaign_runs: usize) -> String {
+    let shown: Vec<String> = runs.iter().take(10).map(ToString::to_string).collect();
+    let mut text = format!(
+        "run{} {}{}",
+        if runs.len() == 1 { "" } else { "s" },
+        shown.join(", "),
+        if runs.len() > 10 {
+            format!(", ... {} (sorted)", runs[runs.len() - 1])
+        } else {
+            String::new()
+        }
+    );
+    // A single shard's runs: an arithmetic progression of step n from k − 1 < n that covers the
+    // campaign; the step is only known from two runs.
+    if let [first, second, ..] = runs {
+        let n = second - first;
+        let is_shard = *first < n
+            && runs.windows(2).all(|w| w[1] - w[0] == n)
+            && runs.len() == (campaign_runs - first).div_ceil(n);
+        if is_shard {
+            text.push_str(&format!(
+                " = every run r with r mod {n} = {first}: shard {}/{n}",
+                first + 1
+            ));
+        }
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::describe_runs;
+
+    #[test]
+    fn a_missing_shard_is_named() {
+        // Shard 3/8 of 50 runs: 2, 10, ..., 50 - 8 = 42.
+        let runs: Vec<usize> = (2..50).step_by(8).collect();
+        let text = describe_runs(&runs, 50);
+        assert!(text.ends_with("shard 3/8"), "{text}");
+        assert!(text.starts_with("runs 2, 10, 18"), "{text}");
+        // One run short of the shard, or a gap: no shard named.
+        assert!(!describe_runs(&runs[..runs.len() - 1], 50).contains("shard"));
+        assert!(!describe_runs(&[2, 10, 26], 50).contains("shard"));
+        assert_eq!(describe_runs(&[7], 50), "run 7");
+        let many: Vec<usize> = (0..40).collect();
+        assert!(describe_runs(&many, 50).contains("... 39"));
+    }
+}

@@ -20,6 +20,7 @@ mod plots;
 mod progress;
 mod run;
 mod simulate;
+mod slurm;
 mod summary;
 mod sweep;
 mod system;
@@ -223,6 +224,9 @@ enum SweepCommand {
         #[arg(long)]
         threads: Option<usize>,
     },
+    /// Write (and with --submit, submit) a Slurm array job, one shard per task, and a merge job
+    /// that runs after them.
+    Slurm(slurm::SlurmArgs),
     /// Merge shard CSVs into runs.csv and write the summary and the plot.
     Merge {
         /// The campaign file the shards ran.
@@ -736,6 +740,7 @@ fn run_command(command: Command, budget: &exo_sim::Budget) -> Result<()> {
                 budget,
             )
         }
+        Command::Sweep(SweepCommand::Slurm(args)) => slurm::run(&args, budget),
         Command::Sweep(SweepCommand::Merge {
             campaign,
             shards,

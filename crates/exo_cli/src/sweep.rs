@@ -7,8 +7,8 @@ use std::sync::Mutex;
 
 use anyhow::{bail, Context, Result};
 use exo_campaign::{
-    merge, overlay, read_csv, run_jobs, shard_jobs, write_csv, Campaign, CampaignSummary,
-    JobResult, Shard, WorstRuns,
+    describe_runs, merge, overlay, read_csv, run_jobs, shard_jobs, write_csv, Campaign,
+    CampaignSummary, JobResult, Shard, WorstRuns,
 };
 use plotters::prelude::*;
 
@@ -73,6 +73,70 @@ fn partial_of(path: &Path) -> PathBuf {
     PathBuf::from(p)
 }
 
+/// The exclusive lock on a shard's output, held while the shard runs. Two processes given the same
+/// shard (the same `--out` and `--shard`, e.g. an array task submitted twice) would append to one
+/// `.partial` file and interleave rows; the second one is refused instead. The lock is an OS file
+/// lock (flock), so a task killed by SIGKILL or by its scheduler releases it with its process and
+/// a requeued task can `--resume` at once: no stale lock file to clear by hand.
+struct ShardLock {
+    path: PathBuf,
+    _file: std::fs::File,
+}
+
+impl ShardLock {
+    fn take(final_csv: &Path, shard: Shard) -> Result<Self> {
+        let mut name = final_csv.as_os_str().to_owned();
+        name.push(".lock");
+        let path = PathBuf::from(name);
+        let mut file = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .read(true)
+            .write(true)
+            .open(&path)
+            .with_context(|| format!("cannot open the lock file {}", path.display()))?;
+        // Fully qualified: std's File::try_lock (Rust 1.89) is above the workspace's rust-version.
+        match fs4::FileExt::try_lock(&file) {
+            Ok(()) => {}
+            Err(fs4::TryLockError::WouldBlock) => {
+                let holder = std::fs::read_to_string(&path).unwrap_or_default();
+                let holder = holder.trim();
+                bail!(
+                    "shard {}/{} in {} is being run by another process ({}): refusing to run it twice at once (the other one's files are left alone)",
+                    shard.index,
+                    shard.count,
+                    final_csv.parent().unwrap_or(Path::new(".")).display(),
+                    if holder.is_empty() { "its lock file is empty" } else { holder },
+                );
+            }
+            Err(fs4::TryLockError::Error(e)) => {
+                bail!("cannot lock {}: {e}", path.display())
+            }
+        }
+        // Who holds it, for the refusal above (the lock itself is the flock, not this text).
+        file.set_len(0)
+            .and_then(|()| writeln!(file, "pid {} on {}", std::process::id(), host_name()))
+            .with_context(|| format!("cannot write the lock file {}", path.display()))?;
+        Ok(Self { path, _file: file })
+    }
+}
+
+impl Drop for ShardLock {
+    fn drop(&mut self) {
+        // Removed while still locked, so that a finished folder holds no lock files. A process
+        // that opened it just before then locks the unlinked file and finds the finished shard,
+        // which it refuses to overwrite without --force.
+        std::fs::remove_file(&self.path).ok();
+    }
+}
+
+fn host_name() -> String {
+    std::env::var("SLURMD_NODENAME")
+        .ok()
+        .or_else(|| std::fs::read_to_string("/proc/sys/kernel/hostname").ok())
+        .map_or_else(|| "this host".to_owned(), |h| h.trim().to_owned())
+}
+
 /// Writes `contents` to `path` through a temporary file and a rename, so that a reader never sees
 /// a half-written file.
 pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<()> {
@@ -99,6 +163,7 @@ pub fn run(loaded: &LoadedCampaign, args: &SweepArgs, budget: &exo_sim::Budget) 
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     let final_csv = shard_file(&args.out, args.shard);
+    let _lock = ShardLock::take(&final_csv, args.shard)?;
     let partial = partial_of(&final_csv);
     if final_csv.exists() && !args.force {
         bail!(
@@ -211,7 +276,14 @@ pub fn merge_files(
         bail!("{} exists: pass --force to overwrite it", target.display());
     }
     let mut shards = Vec::new();
+    // A shard file that was never written (its task failed or never ran) is reported with the
+    // runs it would have held, not as a bare read error.
+    let mut absent = Vec::new();
     for f in files {
+        if !f.exists() {
+            absent.push(f.display().to_string());
+            continue;
+        }
         let text =
             std::fs::read_to_string(f).with_context(|| format!("cannot read {}", f.display()))?;
         shards.push(read_csv(&text, &f.to_string_lossy(), false)?);
@@ -219,11 +291,19 @@ pub fn merge_files(
     let (rows, missing) = merge(&loaded.campaign, shards)?;
     if !missing.is_empty() {
         bail!(
-            "{} of {} runs are missing from the shards (first: {:?}); run the missing shards, or merge them later",
+            "{} of {} runs are missing from the shards: {}{}; run (or --resume) the shards that hold them, then merge again",
             missing.len(),
             loaded.campaign.runs,
-            &missing[..missing.len().min(10)]
+            describe_runs(&missing, loaded.campaign.runs),
+            if absent.is_empty() {
+                String::new()
+            } else {
+                format!(" (no such file: {})", absent.join(", "))
+            }
         );
+    }
+    if !absent.is_empty() {
+        bail!("no such shard file: {}", absent.join(", "));
     }
     let mut csv_text = Vec::new();
     write_csv(&mut csv_text, &rows)?;
