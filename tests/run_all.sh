@@ -81,6 +81,10 @@ bash tests/python/run.sh
 echo "== 3D viewer: exofmu view of 4.1 in headless chromium (poses against exo_rigid's FK, screenshots)"
 bash tests/view/run.sh
 # ---- end of the 3D viewer block ----
+# --- scale (issue 20): campaigns on a local Slurm and a local Ray, started and stopped here ------
+echo "== scale: a campaign through Slurm (8 array tasks + merge), a task killed and resumed, the lock, Ray; merges exact"
+bash tests/scale/run.sh
+# --- end scale ---------------------------------------------------------------------------------
 # --- platforms (issue 18): every platform's binary of the three FMUs -------------------------
 echo "== platforms: cross-builds into target/fmu-all, darwin64 symbols, fmpy, Wine and qemu closed loops"
 bash tests/platforms/run.sh
