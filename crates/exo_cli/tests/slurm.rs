@@ -224,16 +224,19 @@ fn a_shard_locked_by_another_process_is_refused_and_left_alone() {
     std::fs::write(&lock_path, "pid 4242 on node17\n").unwrap();
     let partial = dir.path().join("shard-1-of-2.csv.partial");
     std::fs::write(&partial, "not touched").unwrap();
-    let o = exofmu(&[
-        "sweep",
-        "run",
-        CAMPAIGN,
-        "--out",
-        dir.path().to_str().unwrap(),
-        "--shard",
-        "1/2",
-        "--resume",
-    ]);
+    let run_shard = || {
+        exofmu(&[
+            "sweep",
+            "run",
+            CAMPAIGN,
+            "--out",
+            dir.path().to_str().unwrap(),
+            "--shard",
+            "1/2",
+            "--resume",
+        ])
+    };
+    let o = run_shard();
     assert_eq!(o.status.code(), Some(2));
     assert!(
         stderr(&o).contains("shard 1/2 in")
@@ -246,15 +249,7 @@ fn a_shard_locked_by_another_process_is_refused_and_left_alone() {
     // Once the other process is gone (its lock released), the shard runs and the lock goes.
     drop(lock);
     std::fs::remove_file(&partial).unwrap();
-    let o = exofmu(&[
-        "sweep",
-        "run",
-        CAMPAIGN,
-        "--out",
-        dir.path().to_str().unwrap(),
-        "--shard",
-        "1/2",
-    ]);
+    let o = run_shard();
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(dir.path().join("shard-1-of-2.csv").exists());
     assert!(!lock_path.exists());
