@@ -46,6 +46,7 @@ def span(line):
 tasks = [span(l) for l in open(f"{out}/task-times.txt") if l.strip()]
 merge = span(open(f"{out}/merge-time.txt").read())
 print(f"1e5: {rows} rows through Slurm, {shards} array tasks on 2 CPUs: {t1 - t0:.0f} s from submission to merged results")
-print(f"1e5: task wall times (Slurm, 1 s resolution): min {min(tasks):.0f} s, max {max(tasks):.0f} s, sum {sum(tasks):.0f} s; merge job {merge:.0f} s")
+print(f"1e5: wall times of the {len(tasks)} of {shards} tasks that Slurm still lists (1 s resolution): "
+      f"min {min(tasks):.0f} s, max {max(tasks):.0f} s, mean {sum(tasks) / len(tasks):.0f} s; merge job {merge:.0f} s")
 print(f"1e5: runs.csv {size} bytes, {size / rows:.1f} bytes/row")
 PY

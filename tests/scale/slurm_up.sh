@@ -85,8 +85,8 @@ SelectTypeParameters=CR_Core
 SlurmdParameters=config_overrides
 ReturnToService=2
 MailProg=/bin/true
-# Finished jobs stay visible to scontrol for 10 min (the tests read their states).
-MinJobAge=600
+# Finished jobs stay visible to scontrol for 1 h (the tests and run_1e5.sh read their states).
+MinJobAge=3600
 SchedulerParameters=sched_interval=2
 NodeName=localhost NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$mem_mib State=UNKNOWN
 PartitionName=debug Nodes=localhost Default=YES MaxTime=INFINITE State=UP

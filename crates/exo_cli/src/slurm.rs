@@ -230,11 +230,14 @@ pub fn run(args: &SlurmArgs, budget: &exo_sim::Budget) -> Result<()> {
         }
     }
     let header = format!(
-        "# Written by `exofmu sweep slurm` for campaign {campaign_file} ({} runs x {} controllers,\n\
-         # fingerprint {}) in {n} shards. Edit it freely.\n\
-         # OUT = {out} must be on a filesystem that every node mounts at the same path (the shard\n\
-         # files, the logs and the merged results are written there), and every node must run\n\
-         # {exofmu}.\n",
+        "# Written by `exofmu sweep slurm` for the campaign\n\
+         #   {campaign_file}\n\
+         # ({} runs x {} controllers, fingerprint {}) in {n} shards. Edit it freely.\n\
+         # OUT, the folder below, must be on a filesystem that every node mounts at the same path\n\
+         # (the shard files, the logs and the merged results are written there), and every node\n\
+         # must run the exofmu binary below.\n\
+         #   OUT = {out}\n\
+         #   exofmu = {exofmu}\n",
         c.runs,
         c.controllers.len(),
         c.fingerprint(),
