@@ -44,6 +44,10 @@ pub struct SlurmArgs {
     /// Memory of each task, as sbatch takes it: an integer with an optional K, M, G or T suffix.
     #[arg(long)]
     mem: Option<String>,
+    /// Memory of the merge job (same form as --mem): it holds every row, about 0.8 GB per 10^6
+    /// rows (docs/scale.md).
+    #[arg(long)]
+    merge_mem: Option<String>,
     /// Slurm account to charge.
     #[arg(long)]
     account: Option<String>,
@@ -102,14 +106,14 @@ fn check_time(option: &str, value: &str) -> Result<()> {
     Ok(())
 }
 
-fn check_mem(value: &str) -> Result<()> {
+fn check_mem(option: &str, value: &str) -> Result<()> {
     let number = value.trim_end_matches(['K', 'M', 'G', 'T']);
     let ok = value.len() - number.len() <= 1
         && !number.is_empty()
         && number.chars().all(|c| c.is_ascii_digit())
         && number.chars().any(|c| c != '0');
     if !ok {
-        bail!("--mem `{value}`: expected an integer > 0 with an optional K, M, G or T suffix (e.g. 2G)");
+        bail!("{option} `{value}`: expected an integer > 0 with an optional K, M, G or T suffix (e.g. 2G)");
     }
     Ok(())
 }
@@ -158,8 +162,10 @@ pub fn run(args: &SlurmArgs, budget: &exo_sim::Budget) -> Result<()> {
     }
     check_time("--time", &args.time)?;
     check_time("--merge-time", &args.merge_time)?;
-    if let Some(m) = &args.mem {
-        check_mem(m)?;
+    for (option, value) in [("--mem", &args.mem), ("--merge-mem", &args.merge_mem)] {
+        if let Some(m) = value {
+            check_mem(option, m)?;
+        }
     }
     for (option, value) in [
         ("--partition", args.partition.as_deref()),
@@ -246,10 +252,11 @@ pub fn run(args: &SlurmArgs, budget: &exo_sim::Budget) -> Result<()> {
         Some(m) => format!("1-{n}%{m}"),
         None => format!("1-{n}"),
     };
-    let mem = args
-        .mem
-        .as_ref()
-        .map_or_else(String::new, |m| format!("#SBATCH --mem={m}\n"));
+    let mem_line = |m: &Option<String>| {
+        m.as_ref()
+            .map_or_else(String::new, |m| format!("#SBATCH --mem={m}\n"))
+    };
+    let (mem, merge_mem) = (mem_line(&args.mem), mem_line(&args.merge_mem));
     let (q_exofmu, q_campaign, q_out) = (quote(&exofmu), quote(&campaign_arg), quote(&out));
     let shards_text = format!(
         "#!/bin/bash\n\
@@ -294,7 +301,7 @@ pub fn run(args: &SlurmArgs, budget: &exo_sim::Budget) -> Result<()> {
          #SBATCH --cpus-per-task=1\n\
          #SBATCH --ntasks=1\n\
          #SBATCH --time={time}\n\
-         {common}\
+         {merge_mem}{common}\
          #SBATCH --kill-on-invalid-dep=yes\n\
          #SBATCH --output={out}/logs/merge.log\n\
          set -euo pipefail\n\
@@ -365,9 +372,10 @@ mod tests {
             let e = check_time("--time", bad).unwrap_err().to_string();
             assert!(e.starts_with(&format!("--time `{bad}`")), "{e}");
         }
-        assert!(check_mem("2G").is_ok() && check_mem("500").is_ok());
+        assert!(check_mem("--mem", "2G").is_ok() && check_mem("--mem", "500").is_ok());
         for bad in ["", "G", "2GB", "0M", "-1", "1.5G"] {
-            assert!(check_mem(bad).unwrap_err().to_string().contains(bad));
+            let e = check_mem("--merge-mem", bad).unwrap_err().to_string();
+            assert!(e.starts_with(&format!("--merge-mem `{bad}`")), "{e}");
         }
         assert!(check_name("--partition", "gpu_a100-short").is_ok());
         let e = check_name("--account", "a b").unwrap_err().to_string();

@@ -51,6 +51,8 @@ fn the_scripts_run_as_slurm_would_run_them_give_the_one_process_campaign() {
         "2G",
         "--time",
         "0-00:20",
+        "--merge-mem",
+        "8G",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let printed = String::from_utf8_lossy(&o.stdout).into_owned();
@@ -71,7 +73,8 @@ fn the_scripts_run_as_slurm_would_run_them_give_the_one_process_campaign() {
     }
     let merge_text = std::fs::read_to_string(&merge_sh).unwrap();
     assert!(merge_text.contains("#SBATCH --kill-on-invalid-dep=yes"));
-    assert!(!merge_text.contains("--mem"), "the merge has no --mem line");
+    assert!(merge_text.contains("#SBATCH --mem=8G\n"), "{merge_text}");
+    assert!(!text.contains("--mem=8G"), "the array's memory is --mem's");
 
     for k in 1..=3 {
         let o = bash(&shards_sh, Some(k));
