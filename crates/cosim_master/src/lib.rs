@@ -13,10 +13,10 @@
 //! enter and exit initialization mode. An `fmi2Discard` or `fmi2Error` stops the run with the FMU's
 //! last log message in the error.
 
-use exo_control::{ObserverKind, SinusoidReference};
+use exo_control::{ControllerConfig, SinusoidReference};
 use exo_model::{ArmState, JointVector, N_JOINTS};
 use exo_sim::{ControllerOutput, SampledController, Scenario, SimError};
-use fmi_import::{Fmu, Instance, Stepping};
+use fmi_import::{Fmu, Instance, Instantiated, Stepping};
 
 mod error;
 pub mod master;
@@ -78,97 +78,26 @@ impl FmuController {
                 "the FMU's nominal model is the corrected one".into(),
             ));
         }
-        if scenario.law.kind != exo_sim::LawKind::Ntsmc {
+        let control = &scenario.control;
+        if control.law.kind != exo_sim::LawKind::Ntsmc {
             return Err(unsupported(format!(
                 "law.kind = {:?}: the controller FMU implements the NTSMC",
-                scenario.law.kind
+                control.law.kind
             )));
         }
         let mut c = fmu.instantiate(&format!("controller-{}", scenario.id))?;
-        let g = &scenario.controller;
-        for (name, v) in [
-            ("m1", g.m1),
-            ("n1", g.n1),
-            ("m2", g.m2),
-            ("n2", g.n2),
-            ("m3", g.m3),
-            ("n3", g.n3),
-        ] {
-            let v = i32::try_from(v).map_err(|_| {
-                unsupported(format!(
-                    "controller.{name} = {v} does not fit an fmi2Integer"
-                ))
-            })?;
-            c.set_integer_by_name(name, v)?;
-        }
-        for (name, v) in [("a", g.a), ("b", g.b), ("eta", g.eta), ("k1", g.k1)] {
-            c.set_real_by_name(name, v)?;
-        }
-        let o = &scenario.observer;
-        let kind = match o.kind {
-            ObserverKind::None => 0,
-            ObserverKind::FixedTime => 1,
-            ObserverKind::FiniteTime => 2,
-        };
-        c.set_integer_by_name("observer_kind", kind)?;
-        if let Some(f) = o.fixed_time {
-            for (name, v) in [
-                ("lambda1", f.lambda1),
-                ("lambda2", f.lambda2),
-                ("p", f.p),
-                ("g", f.g),
-            ] {
-                c.set_real_by_name(name, v)?;
-            }
-        }
-        if let Some(f) = o.finite_time {
-            for (name, v) in [
-                ("kf1", f.kf1),
-                ("kf2", f.kf2),
-                ("kf3", f.kf3),
-                ("kf4", f.kf4),
-            ] {
-                c.set_real_by_name(name, v)?;
-            }
-        }
-        if let Some(l) = o.disturbance_rate_bound {
-            c.set_real_by_name("disturbance_rate_bound", l)?;
-        }
+        set_controller(&mut c, control).map_err(|e| match e {
+            ParameterError::TooWide { name, value } => unsupported(format!(
+                "controller.{name} = {value} does not fit an fmi2Integer"
+            )),
+            ParameterError::Fmu(e) => e,
+        })?;
         c.set_integer_by_name("constant_set", constant_set)?;
         c.set_boolean_by_name("use_internal_reference", false)?;
         let init = &scenario.initial_state;
         for i in 0..N_JOINTS {
             c.set_real_by_name(&format!("w0[{}]", i + 1), init.observer_w[i])?;
             c.set_real_by_name(&format!("z0[{}]", i + 1), init.observer_z[i])?;
-        }
-        if let Some(actuator) = &scenario.actuator {
-            c.set_boolean_by_name("torque_limited", true)?;
-            for (i, l) in actuator.torque_limits_nm.iter().enumerate() {
-                c.set_real_by_name(&format!("tau_max[{}]", i + 1), *l)?;
-            }
-        }
-        let v = &scenario.variant;
-        let switching = match v.switching {
-            exo_control::SwitchingKind::Sign => 0,
-            exo_control::SwitchingKind::BoundaryLayer => 1,
-            exo_control::SwitchingKind::SuperTwisting => 2,
-        };
-        c.set_integer_by_name("switching", switching)?;
-        let phi = match v.phi {
-            exo_control::PhiKind::Paper => 0,
-            exo_control::PhiKind::Smoothed => 1,
-        };
-        c.set_integer_by_name("phi_form", phi)?;
-        for (name, value) in [
-            ("boundary_layer_width", v.boundary_layer_width),
-            ("super_twisting_k_sqrt", v.super_twisting_k_sqrt),
-            ("super_twisting_k_int", v.super_twisting_k_int),
-            ("phi_epsilon", v.phi_epsilon),
-            ("observer_boundary_layer", v.observer_boundary_layer),
-        ] {
-            if let Some(x) = value {
-                c.set_real_by_name(name, x)?;
-            }
         }
         c.setup_experiment(None, 0.0, Some(scenario.duration_s))?;
         let instance = c.enter_initialization_mode()?.exit_initialization_mode()?;
@@ -190,6 +119,90 @@ impl FmuController {
             output_values: [0.0; 6 * N_JOINTS],
         })
     }
+}
+
+/// Why [`set_controller`] failed.
+enum ParameterError {
+    /// An exponent does not fit an fmi2Integer.
+    TooWide { name: &'static str, value: i64 },
+    /// The FMU refused a value.
+    Fmu(CosimError),
+}
+
+impl<E: Into<CosimError>> From<E> for ParameterError {
+    fn from(e: E) -> Self {
+        Self::Fmu(e.into())
+    }
+}
+
+/// Sets the controller FMU's parameters from `config`: each field to the parameter of its name,
+/// each enumeration to its code (`exo_control`'s `code()`, which the FMU reads back with
+/// `from_code()`). Optional gains that are absent keep the FMU's start values.
+fn set_controller(
+    c: &mut Instance<Instantiated>,
+    config: &ControllerConfig,
+) -> Result<(), ParameterError> {
+    let g = &config.gains;
+    for (name, value) in [
+        ("m1", g.m1),
+        ("n1", g.n1),
+        ("m2", g.m2),
+        ("n2", g.n2),
+        ("m3", g.m3),
+        ("n3", g.n3),
+    ] {
+        let v = i32::try_from(value).map_err(|_| ParameterError::TooWide { name, value })?;
+        c.set_integer_by_name(name, v)?;
+    }
+    for (name, v) in [("a", g.a), ("b", g.b), ("eta", g.eta), ("k1", g.k1)] {
+        c.set_real_by_name(name, v)?;
+    }
+    let o = &config.observer;
+    c.set_integer_by_name("observer_kind", o.kind.code())?;
+    if let Some(f) = o.fixed_time {
+        for (name, v) in [
+            ("lambda1", f.lambda1),
+            ("lambda2", f.lambda2),
+            ("p", f.p),
+            ("g", f.g),
+        ] {
+            c.set_real_by_name(name, v)?;
+        }
+    }
+    if let Some(f) = o.finite_time {
+        for (name, v) in [
+            ("kf1", f.kf1),
+            ("kf2", f.kf2),
+            ("kf3", f.kf3),
+            ("kf4", f.kf4),
+        ] {
+            c.set_real_by_name(name, v)?;
+        }
+    }
+    if let Some(l) = o.disturbance_rate_bound {
+        c.set_real_by_name("disturbance_rate_bound", l)?;
+    }
+    if let Some(actuator) = &config.actuator {
+        c.set_boolean_by_name("torque_limited", true)?;
+        for (i, l) in actuator.torque_limits_nm.iter().enumerate() {
+            c.set_real_by_name(&format!("tau_max[{}]", i + 1), *l)?;
+        }
+    }
+    let v = &config.variant;
+    c.set_integer_by_name("switching", v.switching.code())?;
+    c.set_integer_by_name("phi_form", v.phi.code())?;
+    for (name, value) in [
+        ("boundary_layer_width", v.boundary_layer_width),
+        ("super_twisting_k_sqrt", v.super_twisting_k_sqrt),
+        ("super_twisting_k_int", v.super_twisting_k_int),
+        ("phi_epsilon", v.phi_epsilon),
+        ("observer_boundary_layer", v.observer_boundary_layer),
+    ] {
+        if let Some(x) = value {
+            c.set_real_by_name(name, x)?;
+        }
+    }
+    Ok(())
 }
 
 fn external(time_s: f64, e: &fmi_import::Fmi2Error) -> SimError {

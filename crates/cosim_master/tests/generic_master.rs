@@ -268,5 +268,5 @@ fn an_fmu_error_stops_the_run_with_the_fmu_message() {
         e.starts_with("component `controller`: fmi2GetReal returned fmi2Error"),
         "{e}"
     );
-    assert!(e.contains("invalid gain `controller.a`"), "{e}");
+    assert!(e.contains("invalid gain `a`"), "{e}");
 }

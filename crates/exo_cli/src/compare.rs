@@ -269,7 +269,11 @@ fn cell(
     let mut limits: Option<[f64; N_JOINTS]> = None;
     let result = (|| -> Result<Recording> {
         let scenario = cell_scenario(prep, condition, spec)?;
-        limits = scenario.actuator.as_ref().map(|a| a.torque_limits_nm);
+        limits = scenario
+            .control
+            .actuator
+            .as_ref()
+            .map(|a| a.torque_limits_nm);
         let b = &prep.base;
         let plant_constants = match condition.plant_inertia_scale {
             Some(f) => b.plant_constants.with_inertia_scaled(f),

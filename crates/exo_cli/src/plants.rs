@@ -597,7 +597,7 @@ fn actuator_metrics(
             .fold(0.0, f64::max),
         peak_abs_tau_commanded_nm: metrics.peak_abs_tau_nm.iter().copied().fold(0.0, f64::max),
         peak_abs_tau_applied_nm: applied.peak_abs_tau_nm.iter().copied().fold(0.0, f64::max),
-        max_applied_over_limit: sc.actuator.as_ref().map(|a| {
+        max_applied_over_limit: sc.control.actuator.as_ref().map(|a| {
             applied_nm
                 .iter()
                 .map(|t| {

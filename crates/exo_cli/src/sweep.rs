@@ -240,7 +240,7 @@ fn report(loaded: &LoadedCampaign, rows: &[JobResult], out: &Path) -> Result<()>
         c,
         rows,
         bounds.as_ref(),
-        scenario.observer.disturbance_rate_bound,
+        scenario.control.observer.disturbance_rate_bound,
     );
     let mut md = summary.to_markdown(c);
     let worst = write_worst_cases(loaded, rows, &summary, &out.join("worst"))?;

@@ -34,10 +34,15 @@ impl FixedTimeBounds {
         disturbance_rate_bound: f64,
         joints: usize,
     ) -> Result<Self, ControlError> {
-        controller.validate()?;
-        observer.validate()?;
+        // The bounds span three tables of a configuration, so their errors name the table.
+        controller
+            .validate()
+            .map_err(|e| e.in_table("controller"))?;
+        observer
+            .validate()
+            .map_err(|e| e.in_table("observer.fixed_time"))?;
         let l = disturbance_rate_bound;
-        check_positive("observer.disturbance_rate_bound", l)?;
+        check_positive("disturbance_rate_bound", l).map_err(|e| e.in_table("observer"))?;
         let FtdoGains {
             lambda1,
             lambda2,
@@ -46,7 +51,8 @@ impl FixedTimeBounds {
         } = *observer;
         if g <= 4.0 * l {
             return Err(ControlError::InvalidGain {
-                field: "observer.fixed_time.g",
+                table: "observer.fixed_time".to_owned(),
+                field: "g",
                 rule: "need g > 4 L (L = observer.disturbance_rate_bound)",
                 got: format!("g = {g}, 4 L = {}", 4.0 * l),
             });

@@ -4,13 +4,11 @@
 //! precomputed exponents); [`ControllerData`] holds the observer state and the last outputs, and
 //! [`crate::JointController::step`] updates it in place without allocating.
 
-use std::f64::consts::FRAC_PI_2;
+use exo_model::{ArmDynamics, ArmState, JointVector, N_JOINTS};
 
-use exo_model::{ArmDynamics, ArmState, JointMatrix, JointVector, N_JOINTS};
-
+use crate::data::{check_finite, clip_to_limits, nominal_terms, validate_limits, ControllerData};
 use crate::gains::NtsmcGains;
-use crate::law::{clip_to_limits, validate_limits};
-use crate::observer::{DisturbanceObserver, ObserverState};
+use crate::observer::DisturbanceObserver;
 use crate::power::{odd_root, OddRoot};
 use crate::reference::ReferenceSample;
 use crate::variant::{LawVariant, SwitchingTerm};
@@ -157,66 +155,6 @@ pub struct FixedTimeController<A> {
     variant: LawVariant,
 }
 
-/// Observer state and the last step's outputs.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ControllerData {
-    /// Observer state (w, z).
-    pub observer: ObserverState,
-    /// Position error e1 = x1 − x_d (rad).
-    pub e1: JointVector,
-    /// Velocity error e2 = x2 − ẋ_d (rad/s).
-    pub e2: JointVector,
-    /// Sliding variable s, eq (19).
-    pub s: JointVector,
-    /// Auxiliary sliding variable s_o = e2 − w, eq (14).
-    pub s_o: JointVector,
-    /// Disturbance estimate v_o (rad/s²).
-    pub v_o: JointVector,
-    /// Control acceleration u, eq (21) (rad/s²); with torque limits, the acceleration M⁻¹ τ of the
-    /// applied torque.
-    pub u: JointVector,
-    /// Joint torque applied: τ = M(q) u, clipped to the torque limits if any (N·m).
-    pub tau: JointVector,
-    /// Joint torque the law asks for, before the limits (N·m).
-    pub tau_commanded: JointVector,
-    /// u − M⁻¹(C x2 + G) − ẍ_d: the rate of e2 the nominal model predicts without disturbance
-    /// (rad/s²). Passive observers advance with it.
-    pub e2_rate_model: JointVector,
-    /// Super-twisting state ν (rad/s²); stays 0 for the other switching forms.
-    pub twisting: JointVector,
-    /// The nominal inertia matrix M̂(q) at the measured state (kg·m²).
-    pub nominal_mass: JointMatrix,
-    /// Acceleration of the reaching term, −(n1/m1) φ(·)/· (a s^(m2/n2) + b s^(m3/n3))^(n1/m1),
-    /// with the sign it enters u (rad/s²); 0 for laws without it.
-    pub u_reach: JointVector,
-    /// Acceleration of the switching term (−k1 sgn s or its variant) (rad/s²); 0 for laws
-    /// without it.
-    pub u_switching: JointVector,
-    /// Number of completed steps.
-    pub steps: u64,
-    /// Whether the outputs belong to the current sample (set by `evaluate`, cleared by `advance`).
-    pub evaluated: bool,
-}
-
-impl ControllerData {
-    /// Fresh data with observer initial conditions w(0) and z(0).
-    pub fn new(w0: JointVector, z0: JointVector) -> Self {
-        Self {
-            observer: ObserverState { w: w0, z: z0 },
-            ..Self::default()
-        }
-    }
-
-    /// The torques of the reaching term, the switching term and the disturbance compensation
-    /// (−M̂ v_o), in that order (N·m): a diagnostic of where peaks and chattering come from. Computed
-    /// on demand, so that a loop that does not record them does not pay three products by M̂.
-    #[inline]
-    pub fn torque_terms(&self) -> [JointVector; 3] {
-        let m = &self.nominal_mass;
-        [m * self.u_reach, m * self.u_switching, -(m * self.v_o)]
-    }
-}
-
 /// The per-joint part of eq (21): s and the parts of the feedback acceleration (rad/s²).
 #[derive(Debug, Clone, Copy, Default)]
 struct JointLaws {
@@ -233,75 +171,6 @@ struct JointLaws {
 #[inline(always)]
 fn per_joint(f: impl Fn(usize) -> f64) -> [f64; N_JOINTS] {
     std::array::from_fn(f)
-}
-
-/// φ(x)/x for x ≥ 0 (eq 20 divided by its argument), with its limit 0 at x = 0.
-///
-/// This is the product φ(e2^(m1/n1−1)) · e2^(1−m1/n1) of eq (21): computing it as one function
-/// removes the 0 · ∞ at e2 = 0 that the separate factors would produce. `libm::sin`, like the
-/// model's trigonometry: glibc picks its `sin` by the processor (an FMA build or an SSE2 one),
-/// and the controller's bits should not depend on the host.
-#[inline]
-pub fn phi_over_argument(x: f64, eta: f64) -> f64 {
-    if x > eta {
-        1.0 / x
-    } else if x > 0.0 {
-        libm::sin(FRAC_PI_2 * (x / eta) * (x / eta)) / x
-    } else {
-        0.0
-    }
-}
-
-/// Checks the measurement and the reference, then evaluates the nominal model at the measured
-/// state and factors its mass matrix (shared by every law). Always inlined: returned by value, its
-/// 60-number result was copied twice per step (callgrind).
-#[inline(always)]
-pub(crate) fn nominal_terms<A: ArmDynamics>(
-    nominal: &A,
-    measured: &ArmState,
-    reference: &ReferenceSample,
-) -> Result<
-    (
-        exo_model::DynamicsTerms,
-        nalgebra::Cholesky<f64, nalgebra::U5>,
-    ),
-    ControlError,
-> {
-    // One test for all 25 inputs (0·x is ±0 for a finite x, NaN otherwise); the named checks run only
-    // to say which input failed.
-    let inputs = [
-        &measured.q,
-        &measured.qd,
-        &reference.q,
-        &reference.qd,
-        &reference.qdd,
-    ];
-    let spread: f64 = inputs.iter().flat_map(|v| v.iter()).map(|x| 0.0 * x).sum();
-    if spread != 0.0 {
-        check_finite("q", &measured.q)?;
-        check_finite("qd", &measured.qd)?;
-        check_finite("q_d", &reference.q)?;
-        check_finite("qd_d", &reference.qd)?;
-        check_finite("qdd_d", &reference.qdd)?;
-    }
-    let terms = nominal.terms(&measured.q, &measured.qd);
-    let chol = terms.mass.cholesky().ok_or(ControlError::Model(
-        exo_model::ModelError::MassMatrixNotPositiveDefinite {
-            q: measured.q.into(),
-        },
-    ))?;
-    Ok((terms, chol))
-}
-
-pub(crate) fn check_finite(quantity: &'static str, v: &JointVector) -> Result<(), ControlError> {
-    match v.iter().position(|x| !x.is_finite()) {
-        None => Ok(()),
-        Some(joint) => Err(ControlError::NonFiniteInput {
-            quantity,
-            joint: joint + 1,
-            value: v[joint],
-        }),
-    }
 }
 
 impl<A: ArmDynamics> FixedTimeController<A> {

@@ -62,6 +62,7 @@ pub struct FtoGains {
 
 fn invalid(field: &'static str, rule: &'static str, got: impl ToString) -> ControlError {
     ControlError::InvalidGain {
+        table: String::new(),
         field,
         rule,
         got: got.to_string(),
@@ -81,12 +82,12 @@ impl NtsmcGains {
     /// Checks the conditions stated under eq (19) and eq (21).
     pub fn validate(&self) -> Result<(), ControlError> {
         for (field, v) in [
-            ("controller.m1", self.m1),
-            ("controller.n1", self.n1),
-            ("controller.m2", self.m2),
-            ("controller.n2", self.n2),
-            ("controller.m3", self.m3),
-            ("controller.n3", self.n3),
+            ("m1", self.m1),
+            ("n1", self.n1),
+            ("m2", self.m2),
+            ("n2", self.n2),
+            ("m3", self.m3),
+            ("n3", self.n3),
         ] {
             if v <= 0 || v % 2 == 0 {
                 return Err(invalid(field, "must be a positive odd integer", v));
@@ -102,22 +103,22 @@ impl NtsmcGains {
             && self.m3 < 2 * self.n3;
         if !ordered {
             return Err(invalid(
-                "controller.m1..n3",
+                "m1..n3",
                 "need 1 < m2/n2 < m1/n1 < m3/n3 < 2",
                 format!("m2/n2 = {r2:.4}, m1/n1 = {r1:.4}, m3/n3 = {r3:.4}"),
             ));
         }
         if self.n1 * self.n1 * self.m3 >= self.m1 * self.m1 * self.n3 {
             return Err(invalid(
-                "controller.m1..n3",
+                "m1..n3",
                 "need n1² m3 / (m1² n3) < 1",
                 (self.n1 * self.n1 * self.m3) as f64 / (self.m1 * self.m1 * self.n3) as f64,
             ));
         }
-        check_positive("controller.a", self.a)?;
-        check_positive("controller.b", self.b)?;
-        check_positive("controller.eta", self.eta)?;
-        check_positive("controller.k1", self.k1)
+        check_positive("a", self.a)?;
+        check_positive("b", self.b)?;
+        check_positive("eta", self.eta)?;
+        check_positive("k1", self.k1)
     }
 }
 
@@ -125,19 +126,15 @@ impl FtdoGains {
     /// Checks p > 1, λ2 > 0, g > 0 and λ1 > √(2g) (Lemma 2). The condition g > 4L involves the
     /// disturbance-rate bound L and is checked by [`crate::FixedTimeBounds::compute`].
     pub fn validate(&self) -> Result<(), ControlError> {
-        check_positive("observer.fixed_time.lambda2", self.lambda2)?;
-        check_positive("observer.fixed_time.g", self.g)?;
-        check_positive("observer.fixed_time.lambda1", self.lambda1)?;
+        check_positive("lambda2", self.lambda2)?;
+        check_positive("g", self.g)?;
+        check_positive("lambda1", self.lambda1)?;
         if !(self.p.is_finite() && self.p > 1.0) {
-            return Err(invalid(
-                "observer.fixed_time.p",
-                "must be finite and > 1",
-                self.p,
-            ));
+            return Err(invalid("p", "must be finite and > 1", self.p));
         }
         if self.lambda1 <= (2.0 * self.g).sqrt() {
             return Err(invalid(
-                "observer.fixed_time.lambda1",
+                "lambda1",
                 "need lambda1 > sqrt(2 g)",
                 format!(
                     "lambda1 = {}, sqrt(2 g) = {:.4}",
@@ -153,9 +150,9 @@ impl FtdoGains {
 impl FtoGains {
     /// All four gains must be finite and > 0.
     pub fn validate(&self) -> Result<(), ControlError> {
-        check_positive("observer.finite_time.kf1", self.kf1)?;
-        check_positive("observer.finite_time.kf2", self.kf2)?;
-        check_positive("observer.finite_time.kf3", self.kf3)?;
-        check_positive("observer.finite_time.kf4", self.kf4)
+        check_positive("kf1", self.kf1)?;
+        check_positive("kf2", self.kf2)?;
+        check_positive("kf3", self.kf3)?;
+        check_positive("kf4", self.kf4)
     }
 }

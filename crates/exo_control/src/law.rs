@@ -12,7 +12,8 @@
 use exo_model::{ArmDynamics, ArmState, JointVector};
 use serde::Deserialize;
 
-use crate::controller::{check_finite, nominal_terms, ControllerData, FixedTimeController};
+use crate::controller::FixedTimeController;
+use crate::data::{check_finite, clip_to_limits, nominal_terms, validate_limits, ControllerData};
 use crate::reference::ReferenceSample;
 use crate::{ControlError, DisturbanceObserver};
 
@@ -72,9 +73,10 @@ pub struct BaselineGains {
 impl BaselineGains {
     /// Every gain finite and > 0.
     pub fn validate(&self) -> Result<(), ControlError> {
-        for (field, gains) in [("baseline.kp", &self.kp), ("baseline.kd", &self.kd)] {
+        for (field, gains) in [("kp", &self.kp), ("kd", &self.kd)] {
             if let Some(j) = gains.iter().position(|k| !(k.is_finite() && *k > 0.0)) {
                 return Err(ControlError::InvalidGain {
+                    table: String::new(),
                     field,
                     rule: "each gain must be finite and > 0",
                     got: format!("joint {}: {}", j + 1, gains[j]),
@@ -123,31 +125,6 @@ impl<A: ArmDynamics> BaselineController<A> {
     pub fn nominal(&self) -> &A {
         &self.nominal
     }
-}
-
-/// Checks torque limits: each finite and > 0.
-pub(crate) fn validate_limits(limits_nm: JointVector) -> Result<JointVector, ControlError> {
-    match limits_nm.iter().position(|l| !(l.is_finite() && *l > 0.0)) {
-        None => Ok(limits_nm),
-        Some(j) => Err(ControlError::InvalidGain {
-            field: "torque_limits_nm",
-            rule: "each limit must be finite and > 0",
-            got: format!("joint {}: {}", j + 1, limits_nm[j]),
-        }),
-    }
-}
-
-/// τ clipped to ±limits, or `None` when no limit is exceeded (the common case costs no copy).
-#[inline]
-pub(crate) fn clip_to_limits(
-    tau: &JointVector,
-    limits: Option<&JointVector>,
-) -> Option<JointVector> {
-    let limit = limits?;
-    tau.iter()
-        .zip(limit.iter())
-        .any(|(t, l)| t.abs() > *l)
-        .then(|| tau.zip_map(limit, |t, l| t.clamp(-l, l)))
 }
 
 impl<A: ArmDynamics> JointController for BaselineController<A> {

@@ -15,6 +15,8 @@
 //! Powers are real odd-root powers ([`OddRootPower`]); products of vectors are element-wise.
 //!
 //! Principal items:
+//! - [`ControllerConfig`]: the law, gains, variant, observer and torque limits as data, which a
+//!   scenario embeds and the controller FMU's parameters fill; `build` makes the controller;
 //! - [`FixedTimeController`] (immutable model: nominal dynamics, gains) and [`ControllerData`]
 //!   (observer state and outputs), stepped by [`JointController::step`] without allocation;
 //! - [`JointController`], the interface every compared law implements, and [`ControlLaw`]: the
@@ -27,7 +29,9 @@
 //! - [`SinusoidReference`]: the paper's x_d,i = sin(t + iπ/5).
 
 mod bounds;
+mod config;
 mod controller;
+mod data;
 mod gains;
 mod law;
 mod observer;
@@ -36,21 +40,79 @@ mod reference;
 mod variant;
 
 pub use bounds::FixedTimeBounds;
-pub use controller::{phi_over_argument, ControllerData, FixedTimeController};
+pub use config::{ActuatorConfig, ControllerConfig, LawConfig, LawKind};
+pub use controller::FixedTimeController;
+pub use data::ControllerData;
 pub use gains::{FtdoGains, FtoGains, NtsmcGains};
 pub use law::{BaselineController, BaselineGains, BaselineKind, ControlLaw, JointController};
 pub use observer::{DisturbanceObserver, ObserverConfig, ObserverKind, ObserverState};
 pub use power::{sgn, OddRoot, OddRootPower};
 pub use reference::{ReferenceSample, SinusoidParameters, SinusoidReference};
-pub use variant::{LawVariant, PhiForm, PhiKind, SwitchingKind, SwitchingTerm, VariantConfig};
+pub use variant::{
+    phi_over_argument, LawVariant, PhiForm, PhiKind, SwitchingKind, SwitchingTerm, VariantConfig,
+};
+
+/// `table.field`, or `field` alone at the top (and `table` alone for an empty field).
+fn path(table: &str, field: &str) -> String {
+    if field.is_empty() {
+        table.to_owned()
+    } else if table.is_empty() {
+        field.to_owned()
+    } else {
+        format!("{table}.{field}")
+    }
+}
+
+impl ControlError {
+    /// The error with its field placed in `table` (a configuration names its sub-table; the
+    /// caller of the configuration adds nothing or its own table).
+    #[must_use]
+    pub fn in_table(self, outer: &str) -> Self {
+        match self {
+            Self::InvalidGain {
+                table,
+                field,
+                rule,
+                got,
+            } => Self::InvalidGain {
+                table: path(outer, &table),
+                field,
+                rule,
+                got,
+            },
+            Self::MissingTable {
+                table,
+                field,
+                because,
+            } => Self::MissingTable {
+                table: path(outer, &table),
+                field,
+                because,
+            },
+            other => other,
+        }
+    }
+
+    /// The field an error names, without its table (`m1`, `lambda1`), if it names one: the
+    /// controller FMU's parameters carry these names.
+    pub fn field(&self) -> Option<&'static str> {
+        match self {
+            Self::InvalidGain { field, .. } | Self::MissingTable { field, .. } => Some(field),
+            _ => None,
+        }
+    }
+}
 
 /// Everything that can go wrong in this crate.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ControlError {
     /// A gain violates one of the paper's conditions.
-    #[error("invalid gain `{field}`: {rule} (got {got})")]
+    #[error("invalid gain `{}`: {rule} (got {got})", path(table, field))]
     InvalidGain {
-        /// The configuration key, e.g. `controller.m1`.
+        /// The table of the configuration the field is in (`controller`, `observer.fixed_time`),
+        /// empty when the field is named alone; [`ControlError::in_table`] adds to it.
+        table: String,
+        /// The field within its table, e.g. `m1`.
         field: &'static str,
         /// The rule it breaks.
         rule: &'static str,
@@ -58,11 +120,17 @@ pub enum ControlError {
         got: String,
     },
     /// A gain table the chosen kind needs is absent.
-    #[error("missing table `[{table}]`, required because {because}")]
+    #[error(
+        "missing table `[{}]`, required because {}",
+        path(table, field),
+        path(table, because)
+    )]
     MissingTable {
-        /// The table's name.
-        table: &'static str,
-        /// The setting that requires it.
+        /// The table the missing one is in (empty: the top).
+        table: String,
+        /// The missing table's name within it.
+        field: &'static str,
+        /// The setting that requires it, e.g. `kind = "fixed_time"`.
         because: &'static str,
     },
     /// A measurement, reference or computed torque is NaN or infinite.

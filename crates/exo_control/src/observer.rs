@@ -167,7 +167,29 @@ pub enum ObserverKind {
     None,
 }
 
-/// The `[observer]` table of a scenario: a kind, and the gain tables it may choose from.
+impl ObserverKind {
+    /// Every kind, in code order.
+    pub const ALL: [Self; 3] = [Self::None, Self::FixedTime, Self::FiniteTime];
+    /// The codes as a message lists them.
+    pub const CODES: &'static str = "0 (none), 1 (FTDO) or 2 (FTO)";
+
+    /// The integer code (the controller FMU's `observer_kind`).
+    pub const fn code(self) -> i32 {
+        match self {
+            Self::None => 0,
+            Self::FixedTime => 1,
+            Self::FiniteTime => 2,
+        }
+    }
+
+    /// The kind of an integer code, if it is one.
+    pub fn from_code(code: i32) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.code() == code)
+    }
+}
+
+/// The `[observer]` table of a scenario: a kind, and the gain tables it may choose from. Errors
+/// name fields within this table (`fixed_time.g`).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ObserverConfig {
@@ -187,18 +209,20 @@ impl ObserverConfig {
         match self.kind {
             ObserverKind::FixedTime => {
                 let gains = self.fixed_time.ok_or(ControlError::MissingTable {
-                    table: "observer.fixed_time",
-                    because: "observer.kind = \"fixed_time\"",
+                    table: String::new(),
+                    field: "fixed_time",
+                    because: "kind = \"fixed_time\"",
                 })?;
-                gains.validate()?;
+                gains.validate().map_err(|e| e.in_table("fixed_time"))?;
                 Ok(DisturbanceObserver::FixedTime(gains))
             }
             ObserverKind::FiniteTime => {
                 let gains = self.finite_time.ok_or(ControlError::MissingTable {
-                    table: "observer.finite_time",
-                    because: "observer.kind = \"finite_time\"",
+                    table: String::new(),
+                    field: "finite_time",
+                    because: "kind = \"finite_time\"",
                 })?;
-                gains.validate()?;
+                gains.validate().map_err(|e| e.in_table("finite_time"))?;
                 Ok(DisturbanceObserver::FiniteTime(gains))
             }
             ObserverKind::None => Ok(DisturbanceObserver::None),

@@ -18,6 +18,7 @@ impl OddRootPower {
     pub fn new(num: i64, den: i64) -> Result<Self, ControlError> {
         if den <= 0 || den % 2 == 0 {
             return Err(ControlError::InvalidGain {
+                table: String::new(),
                 field: "exponent denominator",
                 rule: "must be a positive odd integer",
                 got: den.to_string(),

@@ -18,6 +18,8 @@
 //! The paper's law is the default. Torque limits (with the observer fed the applied torque) are
 //! set separately ([`crate::FixedTimeController::with_torque_limits`]).
 
+use std::f64::consts::FRAC_PI_2;
+
 use serde::Deserialize;
 
 use crate::ControlError;
@@ -44,6 +46,47 @@ pub enum PhiKind {
     Paper,
     /// x / (x² + ε²).
     Smoothed,
+}
+
+impl SwitchingKind {
+    /// Every kind, in code order.
+    pub const ALL: [Self; 3] = [Self::Sign, Self::BoundaryLayer, Self::SuperTwisting];
+    /// The codes as a message lists them.
+    pub const CODES: &'static str = "0 (sgn), 1 (boundary layer) or 2 (super-twisting)";
+
+    /// The integer code (the controller FMU's `switching`).
+    pub const fn code(self) -> i32 {
+        match self {
+            Self::Sign => 0,
+            Self::BoundaryLayer => 1,
+            Self::SuperTwisting => 2,
+        }
+    }
+
+    /// The kind of an integer code, if it is one.
+    pub fn from_code(code: i32) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.code() == code)
+    }
+}
+
+impl PhiKind {
+    /// Every kind, in code order.
+    pub const ALL: [Self; 2] = [Self::Paper, Self::Smoothed];
+    /// The codes as a message lists them.
+    pub const CODES: &'static str = "0 (paper) or 1 (smoothed)";
+
+    /// The integer code (the controller FMU's `phi_form`).
+    pub const fn code(self) -> i32 {
+        match self {
+            Self::Paper => 0,
+            Self::Smoothed => 1,
+        }
+    }
+
+    /// The kind of an integer code, if it is one.
+    pub fn from_code(code: i32) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.code() == code)
+    }
 }
 
 /// The `[variant]` table.
@@ -118,6 +161,7 @@ fn required(
     because: &'static str,
 ) -> Result<f64, ControlError> {
     let v = value.ok_or(ControlError::InvalidGain {
+        table: String::new(),
         field,
         rule: because,
         got: "missing".to_owned(),
@@ -126,6 +170,7 @@ fn required(
         Ok(v)
     } else {
         Err(ControlError::InvalidGain {
+            table: String::new(),
             field,
             rule: "must be finite and > 0",
             got: v.to_string(),
@@ -139,6 +184,7 @@ impl VariantConfig {
     pub fn build(&self) -> Result<LawVariant, ControlError> {
         let unused = |field: &'static str, v: Option<f64>, rule: &'static str| match v {
             Some(x) => Err(ControlError::InvalidGain {
+                table: String::new(),
                 field,
                 rule,
                 got: x.to_string(),
@@ -149,19 +195,19 @@ impl VariantConfig {
             SwitchingKind::Sign => SwitchingTerm::Sign,
             SwitchingKind::BoundaryLayer => SwitchingTerm::BoundaryLayer {
                 width: required(
-                    "variant.boundary_layer_width",
+                    "boundary_layer_width",
                     self.boundary_layer_width,
                     "required by switching = \"boundary_layer\"",
                 )?,
             },
             SwitchingKind::SuperTwisting => SwitchingTerm::SuperTwisting {
                 k_sqrt: required(
-                    "variant.super_twisting_k_sqrt",
+                    "super_twisting_k_sqrt",
                     self.super_twisting_k_sqrt,
                     "required by switching = \"super_twisting\"",
                 )?,
                 k_int: required(
-                    "variant.super_twisting_k_int",
+                    "super_twisting_k_int",
                     self.super_twisting_k_int,
                     "required by switching = \"super_twisting\"",
                 )?,
@@ -169,28 +215,20 @@ impl VariantConfig {
         };
         if self.switching != SwitchingKind::BoundaryLayer {
             unused(
-                "variant.boundary_layer_width",
+                "boundary_layer_width",
                 self.boundary_layer_width,
                 "only used by switching = \"boundary_layer\"",
             )?;
         }
         if self.switching != SwitchingKind::SuperTwisting {
             let rule = "only used by switching = \"super_twisting\"";
-            unused(
-                "variant.super_twisting_k_sqrt",
-                self.super_twisting_k_sqrt,
-                rule,
-            )?;
-            unused(
-                "variant.super_twisting_k_int",
-                self.super_twisting_k_int,
-                rule,
-            )?;
+            unused("super_twisting_k_sqrt", self.super_twisting_k_sqrt, rule)?;
+            unused("super_twisting_k_int", self.super_twisting_k_int, rule)?;
         }
         let phi = match self.phi {
             PhiKind::Paper => {
                 unused(
-                    "variant.phi_epsilon",
+                    "phi_epsilon",
                     self.phi_epsilon,
                     "only used by phi = \"smoothed\"",
                 )?;
@@ -198,7 +236,7 @@ impl VariantConfig {
             }
             PhiKind::Smoothed => PhiForm::Smoothed {
                 epsilon: required(
-                    "variant.phi_epsilon",
+                    "phi_epsilon",
                     self.phi_epsilon,
                     "required by phi = \"smoothed\"",
                 )?,
@@ -207,7 +245,7 @@ impl VariantConfig {
         let observer_layer = match self.observer_boundary_layer {
             None => 0.0,
             Some(_) => required(
-                "variant.observer_boundary_layer",
+                "observer_boundary_layer",
                 self.observer_boundary_layer,
                 "must be finite and > 0",
             )?,
@@ -220,12 +258,29 @@ impl VariantConfig {
     }
 }
 
+/// φ(x)/x for x ≥ 0 (eq 20 divided by its argument), with its limit 0 at x = 0.
+///
+/// This is the product φ(e2^(m1/n1−1)) · e2^(1−m1/n1) of eq (21): computing it as one function
+/// removes the 0 · ∞ at e2 = 0 that the separate factors would produce. `libm::sin`, like the
+/// model's trigonometry: glibc picks its `sin` by the processor (an FMA build or an SSE2 one),
+/// and the controller's bits should not depend on the host.
+#[inline]
+pub fn phi_over_argument(x: f64, eta: f64) -> f64 {
+    if x > eta {
+        1.0 / x
+    } else if x > 0.0 {
+        libm::sin(FRAC_PI_2 * (x / eta) * (x / eta)) / x
+    } else {
+        0.0
+    }
+}
+
 impl PhiForm {
     /// The factor φ(x)/x (x ≥ 0) with the paper's η.
     #[inline]
     pub fn over_argument(&self, x: f64, eta: f64) -> f64 {
         match *self {
-            Self::Paper => crate::controller::phi_over_argument(x, eta),
+            Self::Paper => phi_over_argument(x, eta),
             Self::Smoothed { epsilon } => x / (x * x + epsilon * epsilon),
         }
     }

@@ -194,26 +194,18 @@ fn expect_invalid(result: Result<(), ControlError>, field: &str, rule_part: &str
 #[test]
 fn gain_conditions_are_enforced_with_named_fields() {
     assert!(table1().validate().is_ok());
-    expect_invalid(
-        NtsmcGains { m1: 4, ..table1() }.validate(),
-        "controller.m1",
-        "odd",
-    );
-    expect_invalid(
-        NtsmcGains { n3: -5, ..table1() }.validate(),
-        "controller.n3",
-        "odd",
-    );
+    expect_invalid(NtsmcGains { m1: 4, ..table1() }.validate(), "m1", "odd");
+    expect_invalid(NtsmcGains { n3: -5, ..table1() }.validate(), "n3", "odd");
     // m2/n2 = 9/5 > m1/n1 = 5/3
     expect_invalid(
         NtsmcGains { m2: 9, ..table1() }.validate(),
-        "controller.m1..n3",
+        "m1..n3",
         "1 < m2/n2",
     );
     // m3/n3 = 11/5 > 2
     expect_invalid(
         NtsmcGains { m3: 11, ..table1() }.validate(),
-        "controller.m1..n3",
+        "m1..n3",
         "< 2",
     );
     // m2/n2 = 13/11 < m1/n1 = 11/9 < m3/n3 = 15/9 < 2 is ordered, but m3/n3 > (m1/n1)², so
@@ -229,21 +221,17 @@ fn gain_conditions_are_enforced_with_named_fields() {
             ..table1()
         }
         .validate(),
-        "controller.m1..n3",
+        "m1..n3",
         "n1² m3",
     );
-    expect_invalid(
-        NtsmcGains { a: 0.0, ..table1() }.validate(),
-        "controller.a",
-        "> 0",
-    );
+    expect_invalid(NtsmcGains { a: 0.0, ..table1() }.validate(), "a", "> 0");
     expect_invalid(
         NtsmcGains {
             eta: f64::NAN,
             ..table1()
         }
         .validate(),
-        "controller.eta",
+        "eta",
         "> 0",
     );
     expect_invalid(
@@ -252,7 +240,7 @@ fn gain_conditions_are_enforced_with_named_fields() {
             ..table1()
         }
         .validate(),
-        "controller.k1",
+        "k1",
         "> 0",
     );
     expect_invalid(
@@ -261,7 +249,7 @@ fn gain_conditions_are_enforced_with_named_fields() {
             ..ftdo_41()
         }
         .validate(),
-        "observer.fixed_time.p",
+        "p",
         "> 1",
     );
     expect_invalid(
@@ -270,12 +258,14 @@ fn gain_conditions_are_enforced_with_named_fields() {
             ..ftdo_41()
         }
         .validate(),
-        "observer.fixed_time.lambda1",
+        "lambda1",
         "sqrt(2 g)",
     );
     match FixedTimeBounds::compute(&table1(), &ftdo_41(), 5.0, 5) {
-        Err(ControlError::InvalidGain { field, rule, .. }) => {
-            assert_eq!(field, "observer.fixed_time.g");
+        Err(ControlError::InvalidGain {
+            table, field, rule, ..
+        }) => {
+            assert_eq!((table.as_str(), field), ("observer.fixed_time", "g"));
             assert!(rule.contains("g > 4 L"));
         }
         other => panic!("g = 20 with L = 5 must be rejected, got {other:?}"),
@@ -286,7 +276,7 @@ fn gain_conditions_are_enforced_with_named_fields() {
         kf3: 40.0,
         kf4: 0.0,
     };
-    expect_invalid(fto.validate(), "observer.finite_time.kf4", "> 0");
+    expect_invalid(fto.validate(), "kf4", "> 0");
 }
 
 /// Lemma 2 in isolation: ṡ = d(t) − v(s, z), ż = g s/‖s‖ with |ḋ| ≤ L. From initial errors spread

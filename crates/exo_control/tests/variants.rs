@@ -200,7 +200,7 @@ fn variant_settings_follow_their_rules() {
                 switching: SwitchingKind::BoundaryLayer,
                 ..VariantConfig::default()
             },
-            "variant.boundary_layer_width",
+            "boundary_layer_width",
         ),
         (
             VariantConfig {
@@ -209,14 +209,14 @@ fn variant_settings_follow_their_rules() {
                 super_twisting_k_int: Some(-1.0),
                 ..VariantConfig::default()
             },
-            "variant.super_twisting_k_int",
+            "super_twisting_k_int",
         ),
         (
             VariantConfig {
                 phi_epsilon: Some(0.3),
                 ..VariantConfig::default()
             },
-            "variant.phi_epsilon",
+            "phi_epsilon",
         ),
         (
             VariantConfig {
@@ -224,7 +224,7 @@ fn variant_settings_follow_their_rules() {
                 switching: SwitchingKind::BoundaryLayer,
                 ..VariantConfig::default()
             },
-            "variant.boundary_layer_width",
+            "boundary_layer_width",
         ),
     ] {
         let err = config.build().unwrap_err().to_string();
@@ -275,5 +275,5 @@ fn the_observer_layer_is_linear_inside_and_exact_outside() {
         .build()
         .unwrap_err()
         .to_string()
-        .contains("variant.observer_boundary_layer"));
+        .contains("observer_boundary_layer"));
 }

@@ -126,10 +126,7 @@ pub fn scenario_actuator(scenario: &Scenario) -> Result<(RapierSettings, Actuato
     let settings = RapierSettings {
         num_solver_iterations: config.solver_iterations,
     };
-    let torque_limits_nm = scenario
-        .actuator
-        .as_ref()
-        .map(|a| JointVector::from(a.torque_limits_nm));
+    let torque_limits_nm = scenario.control.torque_limits();
     let actuator = match config.actuator {
         RapierActuatorKind::Torque => Actuator::Torque,
         RapierActuatorKind::Motor => Actuator::Motor { torque_limits_nm },

@@ -38,10 +38,12 @@ pub use metrics::{
 };
 pub use plant::{AnalyticPlant, Plant};
 pub use sampled::{run_sampled_loop, ControllerOutput, NativeController, SampledController};
+// The controller's configuration is exo_control's; re-exported where scenarios are read.
+pub use exo_control::{ActuatorConfig, ControllerConfig, LawConfig, LawKind};
 pub use scenario::{
-    merge_toml, ActuatorConfig, ClosedLoopSetup, InitialState, LawConfig, LawKind, MetricsConfig,
-    ModelConfig, PassiveObserverConfig, RapierActuatorKind, RapierConfig, RapierServoConfig,
-    Scenario, ServoSetpointKind, SimulationConfig,
+    merge_toml, ClosedLoopSetup, InitialState, MetricsConfig, ModelConfig, PassiveObserverConfig,
+    RapierActuatorKind, RapierConfig, RapierServoConfig, Scenario, ServoSetpointKind,
+    SimulationConfig,
 };
 pub use sensor::{SensorConfig, MAX_DELAY_SAMPLES};
 

@@ -4,9 +4,8 @@
 //! [`Scenario::build`] takes the parsed constant sets.
 
 use exo_control::{
-    BaselineController, BaselineGains, BaselineKind, ControlLaw, ControllerData, FixedTimeBounds,
-    FixedTimeController, FtdoGains, FtoGains, NtsmcGains, ObserverConfig, ObserverKind,
-    ObserverState, SinusoidReference, VariantConfig,
+    ControlLaw, ControllerConfig, ControllerData, FixedTimeBounds, FtdoGains, FtoGains,
+    ObserverConfig, ObserverKind, ObserverState, SinusoidReference,
 };
 use exo_model::{ArmState, ClosedFormArm, JointVector, ModelVariant, PaperConstants, N_JOINTS};
 use serde::Deserialize;
@@ -79,53 +78,6 @@ pub struct MetricsConfig {
     pub tracking_tolerances_rad: Vec<f64>,
     /// Band for the settling time of |d − v_o| (rad/s²).
     pub observer_tolerance: f64,
-}
-
-/// Actuator limits (`[actuator]`).
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ActuatorConfig {
-    /// |τ_i| ≤ limit_i (N·m); the observer is fed the clipped torque.
-    pub torque_limits_nm: [f64; N_JOINTS],
-}
-
-/// Which control law a scenario runs (`[law]`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum LawKind {
-    /// The paper's NTSMC (eqs 19-21) with the `[observer]` the scenario names.
-    #[default]
-    Ntsmc,
-    /// The NTSMC without its fixed-time terms (b = 0), with the `[observer]`.
-    FiniteTimeNtsm,
-    /// PD + gravity compensation on the nominal model (`kp` N·m/rad, `kd` N·m·s/rad).
-    PdGravity,
-    /// Computed torque with PD feedback on the nominal model (`kp` 1/s², `kd` 1/s).
-    ComputedTorque,
-}
-
-/// The `[law]` table: the paper's controller unless it names a baseline.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LawConfig {
-    /// Which law.
-    #[serde(default)]
-    pub kind: LawKind,
-    /// Proportional gains of a baseline.
-    pub kp: Option<[f64; N_JOINTS]>,
-    /// Derivative gains of a baseline.
-    pub kd: Option<[f64; N_JOINTS]>,
-}
-
-impl LawConfig {
-    fn baseline(&self, kind: BaselineKind) -> Result<BaselineGains, SimError> {
-        let missing = |key: &str| invalid(key, "required when law.kind names a baseline");
-        Ok(BaselineGains {
-            kind,
-            kp: self.kp.ok_or_else(|| missing("law.kp"))?,
-            kd: self.kd.ok_or_else(|| missing("law.kd"))?,
-        })
-    }
 }
 
 /// How the Rapier plant turns the commanded torque into joint motion (`[rapier] actuator`). Only
@@ -302,22 +254,13 @@ pub struct Scenario {
     pub disturbance: SinusoidDisturbance,
     /// τ_h gains.
     pub interaction: InteractionTorque,
-    /// Which control law runs (default: the NTSMC).
-    #[serde(default)]
-    pub law: LawConfig,
-    /// NTSMC gains.
-    pub controller: NtsmcGains,
-    /// Practical form of the NTSMC law (default: the paper's).
-    #[serde(default)]
-    pub variant: VariantConfig,
-    /// Optional actuator limits.
-    #[serde(default)]
-    pub actuator: Option<ActuatorConfig>,
+    /// The controller: the `[law]`, `[controller]`, `[variant]`, `[observer]` and `[actuator]`
+    /// tables, at the top level of the file.
+    #[serde(flatten)]
+    pub control: ControllerConfig,
     /// How the Rapier plant is driven (ignored by the analytic plants).
     #[serde(default)]
     pub rapier: Option<RapierConfig>,
-    /// Observer choice and gains.
-    pub observer: ObserverConfig,
     /// Observers that only watch the loop.
     #[serde(default)]
     pub passive_observers: Vec<PassiveObserverConfig>,
@@ -512,8 +455,8 @@ impl Scenario {
             self.metrics.observer_tolerance,
         )?;
         self.sensor.validate()?;
-        let ntsmc = matches!(self.law.kind, LawKind::Ntsmc | LawKind::FiniteTimeNtsm);
-        if ntsmc && (self.law.kp.is_some() || self.law.kd.is_some()) {
+        let law = &self.control.law;
+        if law.is_ntsmc() && (law.kp.is_some() || law.kd.is_some()) {
             return Err(invalid(
                 "law.kp",
                 "only a baseline law (pd_gravity, computed_torque) takes kp and kd",
@@ -532,20 +475,9 @@ impl Scenario {
     /// The fixed-time bounds, if the law is the NTSMC, the observer is the FTDO and
     /// `observer.disturbance_rate_bound` is set.
     pub fn bounds(&self) -> Result<Option<FixedTimeBounds>, SimError> {
-        if self.law.kind != LawKind::Ntsmc {
-            return Ok(None);
-        }
-        match (
-            self.observer.kind,
-            self.observer.fixed_time,
-            self.observer.disturbance_rate_bound,
-        ) {
-            (ObserverKind::FixedTime, Some(gains), Some(l)) => Ok(Some(
-                FixedTimeBounds::compute(&self.controller, &gains, l, N_JOINTS)
-                    .map_err(|reason| SimError::Config { reason })?,
-            )),
-            _ => Ok(None),
-        }
+        self.control
+            .bounds()
+            .map_err(|reason| SimError::Config { reason })
     }
 
     /// τ_d and τ_h as the scenario sets them (the human's intent is the reference).
@@ -588,39 +520,8 @@ impl Scenario {
         plant: P,
     ) -> Result<ClosedLoopSetup<P>, SimError> {
         let config = |reason| SimError::Config { reason };
-        let observer = self.observer.build().map_err(config)?;
         let nominal = ClosedFormArm::new(self.model.nominal_variant, nominal_constants);
-        let limits = self
-            .actuator
-            .as_ref()
-            .map(|a| JointVector::from(a.torque_limits_nm));
-        let variant = self.variant.build().map_err(config)?;
-        let ntsmc = |finite_time: bool| -> Result<ControlLaw<ClosedFormArm>, SimError> {
-            let mut c = FixedTimeController::new(nominal, self.controller, observer)
-                .map_err(config)?
-                .with_variant(variant);
-            if finite_time {
-                c = c.with_finite_time_surface();
-            }
-            if let Some(l) = limits {
-                c = c.with_torque_limits(l).map_err(config)?;
-            }
-            Ok(ControlLaw::Ntsmc(c))
-        };
-        let baseline = |kind| -> Result<ControlLaw<ClosedFormArm>, SimError> {
-            let mut c =
-                BaselineController::new(nominal, self.law.baseline(kind)?).map_err(config)?;
-            if let Some(l) = limits {
-                c = c.with_torque_limits(l).map_err(config)?;
-            }
-            Ok(ControlLaw::Baseline(c))
-        };
-        let controller = match self.law.kind {
-            LawKind::Ntsmc => ntsmc(false)?,
-            LawKind::FiniteTimeNtsm => ntsmc(true)?,
-            LawKind::PdGravity => baseline(BaselineKind::PdGravity)?,
-            LawKind::ComputedTorque => baseline(BaselineKind::ComputedTorque)?,
-        };
+        let controller = self.control.build(nominal).map_err(config)?;
         let bounds = self.bounds()?;
         let init = &self.initial_state;
         let data = ControllerData::new(
@@ -630,7 +531,8 @@ impl Scenario {
         let passive = self
             .passive_observers
             .iter()
-            .map(|p| {
+            .enumerate()
+            .map(|(i, p)| {
                 let observer = ObserverConfig {
                     kind: p.kind,
                     disturbance_rate_bound: None,
@@ -638,7 +540,7 @@ impl Scenario {
                     finite_time: p.finite_time,
                 }
                 .build()
-                .map_err(config)?;
+                .map_err(|e| config(e.in_table(&format!("passive_observers[{i}]"))))?;
                 let state = ObserverState {
                     w: JointVector::from(p.initial_w),
                     z: JointVector::from(p.initial_z),

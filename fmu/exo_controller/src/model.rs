@@ -1,9 +1,9 @@
 //! The controller behind the FMI functions: parameters, inputs, the core controller and its data.
 
 use exo_control::{
-    ControllerData, DisturbanceObserver, FixedTimeBounds, FixedTimeController, FtdoGains, FtoGains,
-    LawVariant, NtsmcGains, PhiKind, ReferenceSample, SinusoidReference, SwitchingKind,
-    VariantConfig,
+    ActuatorConfig, ControllerConfig, ControllerData, FixedTimeController, FtdoGains, FtoGains,
+    LawConfig, NtsmcGains, ObserverConfig, ObserverKind, PhiKind, ReferenceSample,
+    SinusoidReference, SwitchingKind, VariantConfig,
 };
 use exo_model::{ArmState, ClosedFormArm, JointVector, ModelVariant, PaperConstants, N_JOINTS};
 use fmi_export::description::Grid;
@@ -34,6 +34,28 @@ struct Parameters {
     switching: i32,
     phi_form: i32,
     variant: [f64; 5],
+}
+
+/// The FMU's message for a configuration error: the FMU's parameters carry the configuration's
+/// field names (`n2`, `lambda1`, `boundary_layer_width`), except the torque limits (`tau_max`), so
+/// the error names the parameter instead of the scenario's table.
+fn parameter_error(e: exo_control::ControlError) -> FmuError {
+    use exo_control::ControlError::InvalidGain;
+    match e {
+        InvalidGain {
+            field, rule, got, ..
+        } => {
+            let name = if field == "torque_limits_nm" {
+                "tau_max"
+            } else {
+                field
+            };
+            FmuError::error(format!(
+                "parameter check failed: invalid gain `{name}`: {rule} (got {got})"
+            ))
+        }
+        other => FmuError::error(format!("parameter check failed: {other}")),
+    }
 }
 
 /// Input values.
@@ -156,8 +178,6 @@ impl ControllerFmu {
 
     /// Builds and validates the controller from the parameters; the message names the parameter.
     fn build(p: &Parameters) -> Result<FixedTimeController<ClosedFormArm>, FmuError> {
-        let invalid =
-            |e: exo_control::ControlError| FmuError::error(format!("parameter check failed: {e}"));
         let text = match p.constant_set {
             1 => PAPER_CONSTANTS,
             2 => ARMSTRONG_CONSTANTS,
@@ -169,51 +189,6 @@ impl ControllerFmu {
         };
         let constants = PaperConstants::from_toml_str(text)
             .map_err(|e| FmuError::error(format!("built-in constant set: {e}")))?;
-        let e = p.exponents.map(i64::from);
-        let gains = NtsmcGains {
-            m1: e[0],
-            n1: e[1],
-            m2: e[2],
-            n2: e[3],
-            m3: e[4],
-            n3: e[5],
-            a: p.ntsmc[0],
-            b: p.ntsmc[1],
-            eta: p.ntsmc[2],
-            k1: p.ntsmc[3],
-        };
-        let o = &p.observer;
-        let ftdo = FtdoGains {
-            lambda1: o[0],
-            lambda2: o[1],
-            p: o[2],
-            g: o[3],
-        };
-        let observer = match p.observer_kind {
-            0 => DisturbanceObserver::None,
-            1 => {
-                ftdo.validate().map_err(invalid)?;
-                // Checks g > 4 L (Lemma 2) with the given L.
-                FixedTimeBounds::compute(&gains, &ftdo, p.disturbance_rate_bound, N_JOINTS)
-                    .map_err(invalid)?;
-                DisturbanceObserver::FixedTime(ftdo)
-            }
-            2 => {
-                let fto = FtoGains {
-                    kf1: o[4],
-                    kf2: o[5],
-                    kf3: o[6],
-                    kf4: o[7],
-                };
-                fto.validate().map_err(invalid)?;
-                DisturbanceObserver::FiniteTime(fto)
-            }
-            other => {
-                return Err(FmuError::error(format!(
-                    "parameter `observer_kind` must be 0 (none), 1 (FTDO) or 2 (FTO), got {other}"
-                )))
-            }
-        };
         for (name, values) in [("w0", &p.w0), ("z0", &p.z0)] {
             if let Some(j) = values.iter().position(|v| !v.is_finite()) {
                 return Err(FmuError::error(format!(
@@ -222,64 +197,80 @@ impl ControllerFmu {
                 )));
             }
         }
+        let config = Self::config(p)?;
+        // Checks g > 4 L (Lemma 2) with the given L.
+        config.bounds().map_err(parameter_error)?;
         let nominal = ClosedFormArm::new(ModelVariant::Corrected, &constants);
-        let controller = FixedTimeController::new(nominal, gains, observer)
-            .map_err(invalid)?
-            .with_variant(Self::variant(p)?);
-        if p.torque_limited {
-            return controller
-                .with_torque_limits(JointVector::from(p.tau_max))
-                .map_err(|e| FmuError::error(format!("parameter `tau_max`: {e}")));
-        }
-        Ok(controller)
+        config.ntsmc(nominal, false).map_err(parameter_error)
     }
 
-    /// The law's variant; only the parameters the chosen forms use are checked (the others keep
+    /// The parameters as the controller's configuration. The enumerations are read with
+    /// `from_code`; the variant's gains only where the chosen forms use them (the others keep
     /// their start values and are ignored, as their descriptions say).
-    fn variant(p: &Parameters) -> Result<LawVariant, FmuError> {
+    fn config(p: &Parameters) -> Result<ControllerConfig, FmuError> {
+        let code = |name: &str, codes: &str, got: i32| {
+            FmuError::error(format!("parameter `{name}` must be {codes}, got {got}"))
+        };
+        let kind = ObserverKind::from_code(p.observer_kind)
+            .ok_or_else(|| code("observer_kind", ObserverKind::CODES, p.observer_kind))?;
+        let switching = SwitchingKind::from_code(p.switching)
+            .ok_or_else(|| code("switching", SwitchingKind::CODES, p.switching))?;
+        let phi = PhiKind::from_code(p.phi_form)
+            .ok_or_else(|| code("phi_form", PhiKind::CODES, p.phi_form))?;
         let v = &p.variant;
-        let switching = match p.switching {
-            0 => SwitchingKind::Sign,
-            1 => SwitchingKind::BoundaryLayer,
-            2 => SwitchingKind::SuperTwisting,
-            other => {
-                return Err(FmuError::error(format!(
-                    "parameter `switching` must be 0 (sgn), 1 (boundary layer) or 2 (super-twisting), got {other}"
-                )))
-            }
-        };
-        let phi = match p.phi_form {
-            0 => PhiKind::Paper,
-            1 => PhiKind::Smoothed,
-            other => {
-                return Err(FmuError::error(format!(
-                    "parameter `phi_form` must be 0 (paper) or 1 (smoothed), got {other}"
-                )))
-            }
-        };
         if !(v[4].is_finite() && v[4] >= 0.0) {
             return Err(FmuError::error(format!(
                 "parameter `observer_boundary_layer` must be finite and ≥ 0 (0: off), got {}",
                 v[4]
             )));
         }
+        let (e, g, o) = (p.exponents.map(i64::from), &p.ntsmc, &p.observer);
         let used = |on: bool, x: f64| on.then_some(x);
-        VariantConfig {
-            switching,
-            boundary_layer_width: used(switching == SwitchingKind::BoundaryLayer, v[0]),
-            super_twisting_k_sqrt: used(switching == SwitchingKind::SuperTwisting, v[1]),
-            super_twisting_k_int: used(switching == SwitchingKind::SuperTwisting, v[2]),
-            phi,
-            phi_epsilon: used(phi == PhiKind::Smoothed, v[3]),
-            observer_boundary_layer: used(v[4] > 0.0, v[4]),
-        }
-        .build()
-        // The core's messages name `variant.<key>`; the FMU's parameter has the bare name.
-        .map_err(|e| {
-            FmuError::error(format!(
-                "parameter check failed: {}",
-                e.to_string().replace("variant.", "")
-            ))
+        Ok(ControllerConfig {
+            law: LawConfig::default(),
+            gains: NtsmcGains {
+                m1: e[0],
+                n1: e[1],
+                m2: e[2],
+                n2: e[3],
+                m3: e[4],
+                n3: e[5],
+                a: g[0],
+                b: g[1],
+                eta: g[2],
+                k1: g[3],
+            },
+            variant: VariantConfig {
+                switching,
+                boundary_layer_width: used(switching == SwitchingKind::BoundaryLayer, v[0]),
+                super_twisting_k_sqrt: used(switching == SwitchingKind::SuperTwisting, v[1]),
+                super_twisting_k_int: used(switching == SwitchingKind::SuperTwisting, v[2]),
+                phi,
+                phi_epsilon: used(phi == PhiKind::Smoothed, v[3]),
+                observer_boundary_layer: used(v[4] > 0.0, v[4]),
+            },
+            observer: ObserverConfig {
+                kind,
+                disturbance_rate_bound: used(
+                    kind == ObserverKind::FixedTime,
+                    p.disturbance_rate_bound,
+                ),
+                fixed_time: Some(FtdoGains {
+                    lambda1: o[0],
+                    lambda2: o[1],
+                    p: o[2],
+                    g: o[3],
+                }),
+                finite_time: Some(FtoGains {
+                    kf1: o[4],
+                    kf2: o[5],
+                    kf3: o[6],
+                    kf4: o[7],
+                }),
+            },
+            actuator: p.torque_limited.then_some(ActuatorConfig {
+                torque_limits_nm: p.tau_max,
+            }),
         })
     }
 
