@@ -13,9 +13,9 @@
 //! enter and exit initialization mode. An `fmi2Discard` or `fmi2Error` stops the run with the FMU's
 //! last log message in the error.
 
-use exo_control::{ControllerConfig, SinusoidReference};
+use exo_control::{ControllerConfig, ReferenceSample};
 use exo_model::{ArmState, JointVector, N_JOINTS};
-use exo_sim::{ControllerOutput, SampledController, Scenario, SimError};
+use exo_sim::{ControllerOutput, SampledController, Scenario, SimError, TorqueTerms};
 use fmi_import::{Fmu, Instance, Instantiated, Stepping};
 
 mod error;
@@ -42,7 +42,6 @@ fn joints(fmu: &Fmu, base: &str) -> Result<[u32; N_JOINTS], CosimError> {
 /// The controller FMU as a [`SampledController`].
 pub struct FmuController {
     instance: Instance<Stepping>,
-    reference: SinusoidReference,
     /// q, qd, q_ref, qd_ref, qdd_ref value references, in that order (25).
     inputs: [u32; 5 * N_JOINTS],
     /// tau, v_o, s, s_o, e1, e2 value references, in that order (30).
@@ -112,7 +111,6 @@ impl FmuController {
         }
         Ok(Self {
             instance,
-            reference: scenario.reference,
             inputs,
             outputs,
             input_values: [0.0; 5 * N_JOINTS],
@@ -217,8 +215,12 @@ fn block(values: &[f64], k: usize) -> JointVector {
 }
 
 impl SampledController for FmuController {
-    fn output(&mut self, t_s: f64, measured: &ArmState) -> Result<ControllerOutput, SimError> {
-        let r = self.reference.sample(t_s);
+    fn output(
+        &mut self,
+        t_s: f64,
+        measured: &ArmState,
+        r: &ReferenceSample,
+    ) -> Result<ControllerOutput, SimError> {
         for (k, v) in [measured.q, measured.qd, r.q, r.qd, r.qdd]
             .iter()
             .enumerate()
@@ -239,6 +241,9 @@ impl SampledController for FmuController {
             s_o: block(o, 3),
             e1: block(o, 4),
             e2: block(o, 5),
+            // The FMU reports neither the model's rate of e2 nor the parts of τ.
+            e2_rate_model: None,
+            tau_terms: TorqueTerms::default(),
         })
     }
 

@@ -83,7 +83,6 @@ fn native_sampled<P: exo_sim::Plant>(sc: &Scenario, k: &PaperConstants, plant: P
     let mut controller = NativeController {
         controller: &setup.controller,
         data: &mut setup.data,
-        reference: setup.reference,
     };
     run_sampled_loop(
         &mut controller,

@@ -9,17 +9,17 @@ use exo_campaign::ControllerSpec;
 use exo_model::{ClosedFormArm, N_JOINTS};
 use exo_rapier::{RapierArm, RapierSettings};
 use exo_rigid::{ArmDescription, RigidBodyModel};
+use exo_sim::metrics::{self, second_half};
 use exo_sim::{
     merge_toml, AnalyticPlant, Budget, Limit, Plant, Recording, RunMetrics, Sample, Scenario,
 };
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::files::write_atomically;
 use crate::load::{load_merged_table, load_scenario, LoadedScenario};
 use crate::models::{load_arm, ModelFile};
-use crate::plants::{rms, second_half};
 use crate::plots::{self, Panel, Series};
-use crate::sweep::write_atomically;
 
 /// Which plant a condition runs on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
@@ -332,15 +332,6 @@ fn cell(
             let end = rec.samples.last().map_or(0.0, |s| s.t_s);
             let late = second_half(&rec.samples);
             let span = (end - late.first().map_or(end, |s| s.t_s)).max(f64::MIN_POSITIVE);
-            let tv = |f: &dyn Fn(&Sample) -> exo_model::JointVector| -> f64 {
-                late.windows(2)
-                    .map(|w| (f(&w[1]) - f(&w[0])).abs().sum())
-                    .sum::<f64>()
-                    / span
-            };
-            let peak = |f: &dyn Fn(&Sample) -> exo_model::JointVector| -> f64 {
-                rec.samples.iter().map(|s| f(s).amax()).fold(0.0, f64::max)
-            };
             let (i_peak, _) = m
                 .peak_abs_tau_nm
                 .iter()
@@ -349,23 +340,10 @@ fn cell(
                     (0, 0.0),
                     |acc, (i, v)| if *v > acc.1 { (i, *v) } else { acc },
                 );
-            let switching_amplitude = (0..N_JOINTS)
-                .map(|i| rms(late.windows(2).map(|w| w[1].tau[i] - w[0].tau[i])))
-                .fold(0.0, f64::max);
-            let over_limit = limits.map(|l| {
-                rec.samples
-                    .iter()
-                    .map(|s| {
-                        (0..N_JOINTS)
-                            .map(|i| s.tau[i].abs() / l[i])
-                            .fold(0.0, f64::max)
-                    })
-                    .fold(0.0, f64::max)
-            });
+            let over_limit =
+                limits.map(|l| metrics::peak_over_limit(rec.samples.iter().map(|s| &s.tau), &l));
             let has_observer = spec.has_observer();
-            let rms_e1 = (0..N_JOINTS)
-                .map(|i| rms(late.iter().map(|s| s.e1[i])))
-                .fold(0.0, f64::max);
+            let rms_e1 = metrics::max_joint_rms(late, |s| s.e1);
             (
                 Cell {
                     rms_e1_rad: Some(rms_e1),
@@ -377,16 +355,16 @@ fn cell(
                     peak_abs_tau_nm: Some(m.peak_abs_tau_nm.iter().copied().fold(0.0, f64::max)),
                     chattering_nm_per_s: Some(m.chattering_nm_per_s.iter().sum()),
                     peak_tau_time_s: Some(m.peak_tau_time_s[i_peak]),
-                    switching_amplitude_nm: Some(switching_amplitude),
+                    switching_amplitude_nm: Some(metrics::max_joint_step_rms(late, |s| s.tau)),
                     chattering_by_term_nm_per_s: Some([
-                        tv(&|s| s.tau_terms.reach),
-                        tv(&|s| s.tau_terms.switching),
-                        tv(&|s| s.tau_terms.observer),
+                        metrics::variation_rate(late, span, |s| s.tau_terms.reach),
+                        metrics::variation_rate(late, span, |s| s.tau_terms.switching),
+                        metrics::variation_rate(late, span, |s| s.tau_terms.observer),
                     ]),
                     peak_by_term_nm: Some([
-                        peak(&|s| s.tau_terms.reach),
-                        peak(&|s| s.tau_terms.switching),
-                        peak(&|s| s.tau_terms.observer),
+                        metrics::peak(&rec.samples, |s| s.tau_terms.reach),
+                        metrics::peak(&rec.samples, |s| s.tau_terms.switching),
+                        metrics::peak(&rec.samples, |s| s.tau_terms.observer),
                     ]),
                     observer_settle_s: if has_observer {
                         m.observer

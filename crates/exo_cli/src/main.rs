@@ -12,6 +12,7 @@ mod cost;
 mod csv_out;
 mod errors;
 mod figures;
+mod files;
 mod fmu_loop;
 mod load;
 mod models;
@@ -287,7 +288,7 @@ enum SystemCommand {
         #[arg(long, default_value = "target/fmu")]
         fmu_dir: PathBuf,
         /// Communication step (s); scenario 4.1's control period by default.
-        #[arg(long, default_value_t = 1.25e-4)]
+        #[arg(long, default_value_t = exo_sim::PAPER_CONTROL_PERIOD_S)]
         step: f64,
         /// Stop time (s).
         #[arg(long, default_value_t = 10.0)]

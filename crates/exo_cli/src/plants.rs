@@ -15,8 +15,8 @@ use exo_model::{forward_dynamics, ArmDynamics, ClosedFormArm, JointVector, N_JOI
 use exo_rapier::{RapierArm, RapierSettings};
 use exo_rigid::RigidBodyModel;
 use exo_sim::{
-    run_sampled_loop, AnalyticPlant, Plant, RapierActuatorKind, RapierConfig, Recording,
-    RunMetrics, Sample, ServoSetpointKind, SimError,
+    max_joint_rms, peak_over_limit, rms, run_sampled_loop, second_half, AnalyticPlant, Plant,
+    RapierActuatorKind, RapierConfig, Recording, RunMetrics, Sample, ServoSetpointKind, SimError,
 };
 use serde::Serialize;
 
@@ -89,21 +89,6 @@ pub struct PlantRun {
     pub fmu: Option<FmuOnPlant>,
 }
 
-pub(crate) fn second_half(samples: &[Sample]) -> &[Sample] {
-    let end = samples.last().map_or(0.0, |s| s.t_s);
-    let k = samples.partition_point(|s| s.t_s < 0.5 * end);
-    &samples[k..]
-}
-
-pub(crate) fn rms(values: impl Iterator<Item = f64>) -> f64 {
-    let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v * v, n + 1));
-    if n == 0 {
-        0.0
-    } else {
-        (sum / n as f64).sqrt()
-    }
-}
-
 /// q̈_plant(τ, no load) − q̈_nominal(τ): the part of d that the models' difference makes.
 fn mismatch<A: ArmDynamics, B: ArmDynamics>(plant: &A, nominal: &B, s: &Sample) -> JointVector {
     let plant_qdd = forward_dynamics(plant, &s.q, &s.qd, &s.tau);
@@ -130,9 +115,7 @@ fn summarise<A: ArmDynamics>(
         sc.metrics.observer_tolerance,
     );
     let late = second_half(&recording.samples);
-    let rms_e1 = (0..N_JOINTS)
-        .map(|i| rms(late.iter().map(|s| s.e1[i])))
-        .fold(0.0, f64::max);
+    let rms_e1 = max_joint_rms(late, |s| s.e1);
     let rms_d = rms(late.iter().map(|s| s.d.norm()));
     let rms_d_mismatch = rms(late
         .iter()
@@ -592,21 +575,14 @@ fn actuator_metrics(
             .iter()
             .map(|t| (t.tolerance, t.worst_s()))
             .collect(),
-        rms_e1_second_half_rad: (0..N_JOINTS)
-            .map(|i| rms(late.iter().map(|s| s.e1[i])))
-            .fold(0.0, f64::max),
+        rms_e1_second_half_rad: max_joint_rms(late, |s| s.e1),
         peak_abs_tau_commanded_nm: metrics.peak_abs_tau_nm.iter().copied().fold(0.0, f64::max),
         peak_abs_tau_applied_nm: applied.peak_abs_tau_nm.iter().copied().fold(0.0, f64::max),
-        max_applied_over_limit: sc.control.actuator.as_ref().map(|a| {
-            applied_nm
-                .iter()
-                .map(|t| {
-                    (0..N_JOINTS)
-                        .map(|i| t[i].abs() / a.torque_limits_nm[i])
-                        .fold(0.0, f64::max)
-                })
-                .fold(0.0, f64::max)
-        }),
+        max_applied_over_limit: sc
+            .control
+            .actuator
+            .as_ref()
+            .map(|a| peak_over_limit(applied_nm.iter(), &a.torque_limits_nm)),
         chattering_applied_nm_per_s: applied.chattering_nm_per_s.iter().sum(),
         max_abs_q_diff_from_torque_rad: q
             .iter()

@@ -12,6 +12,7 @@ use exo_campaign::{
 };
 use plotters::prelude::*;
 
+pub use crate::files::write_atomically;
 use crate::load::{load_merged_table, load_scenario, LoadedScenario};
 use crate::models::ModelFile;
 use crate::plots::COLORS;
@@ -71,18 +72,6 @@ fn partial_of(path: &Path) -> PathBuf {
     let mut p = path.as_os_str().to_owned();
     p.push(".partial");
     PathBuf::from(p)
-}
-
-/// Writes `contents` to `path` through a temporary file and a rename, so that a reader never sees
-/// a half-written file.
-pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<()> {
-    let tmp = path.with_extension(format!(
-        "{}.tmp",
-        path.extension().and_then(|e| e.to_str()).unwrap_or("")
-    ));
-    std::fs::write(&tmp, contents).with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, path)
-        .with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))
 }
 
 /// Runs one shard; with the whole campaign (1/1) also writes the summary and the plot.

@@ -39,6 +39,11 @@ pub use variant::{ClosedFormArm, ModelVariant};
 /// Number of actuated joints.
 pub const N_JOINTS: usize = 5;
 
+/// The PUMA 560 joint torque limits of joints 1-5 (N·m): the `effort` of
+/// `models/arms/puma560-5dof.urdf` and the limits of `models/scenarios/4.1-torque-limited.toml`
+/// (`exo_rapier/tests/actuators.rs` checks both against this table).
+pub const PUMA_TORQUE_LIMITS_NM: [f64; N_JOINTS] = [97.6, 186.4, 89.4, 24.2, 20.1];
+
 /// A per-joint column vector (q, q̇, τ, ...).
 pub type JointVector = nalgebra::SVector<f64, N_JOINTS>;
 

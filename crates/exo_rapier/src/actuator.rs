@@ -4,8 +4,31 @@
 use exo_control::SinusoidReference;
 use exo_model::{JointVector, N_JOINTS};
 use exo_sim::{RapierActuatorKind, Scenario, ServoSetpointKind};
+use serde::Deserialize;
 
-use crate::{RapierError, RapierSettings};
+use crate::RapierError;
+
+/// How Rapier integrates; the step size itself comes from [`exo_sim::Plant::step`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RapierSettings {
+    /// Rapier's `num_solver_iterations`, which for a multibody is the number of semi-implicit
+    /// Euler substeps per step (h = dt / iterations); ≥ 1. Cost ∝ iterations, error ∝ h.
+    pub num_solver_iterations: usize,
+}
+
+impl RapierSettings {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), RapierError> {
+        if self.num_solver_iterations == 0 {
+            return Err(RapierError::InvalidSetting {
+                field: "num_solver_iterations",
+                rule: "must be ≥ 1 (it is the number of substeps), found 0".to_owned(),
+            });
+        }
+        Ok(())
+    }
+}
 
 /// The target velocity of the saturated velocity motor of [`Actuator::Motor`] (rad/s or m/s), far
 /// beyond anything the motor can reach within a substep, so that Rapier's PGS row always ends at its

@@ -9,37 +9,16 @@ use rapier3d_f64::prelude::{
     GenericJointBuilder, JointAxesMask, JointAxis, MassProperties, MotorModel, Multibody,
     MultibodyJointHandle, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle,
 };
-use serde::Deserialize;
 
-use crate::actuator::{scenario_actuator, Actuator, ServoSetpoint, UNREACHABLE_MOTOR_VELOCITY};
+use crate::actuator::{
+    scenario_actuator, Actuator, RapierSettings, ServoSetpoint, UNREACHABLE_MOTOR_VELOCITY,
+};
 use crate::RapierError;
 
 /// Index of the revolute coordinate (free `ANG_X`) in `MultibodyJoint::coords`.
 const REVOLUTE_COORD: usize = 3;
 /// Index of the prismatic coordinate (free `LIN_X`).
 const PRISMATIC_COORD: usize = 0;
-
-/// How Rapier integrates; the step size itself comes from [`Plant::step`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RapierSettings {
-    /// Rapier's `num_solver_iterations`, which for a multibody is the number of semi-implicit
-    /// Euler substeps per step (h = dt / iterations); ≥ 1. Cost ∝ iterations, error ∝ h.
-    pub num_solver_iterations: usize,
-}
-
-impl RapierSettings {
-    /// Checks every field.
-    pub fn validate(&self) -> Result<(), RapierError> {
-        if self.num_solver_iterations == 0 {
-            return Err(RapierError::InvalidSetting {
-                field: "num_solver_iterations",
-                rule: "must be ≥ 1 (it is the number of substeps), found 0".to_owned(),
-            });
-        }
-        Ok(())
-    }
-}
 
 /// One body of the chain as Rapier sees it, with the constants the hot path needs.
 #[derive(Debug, Clone, Copy)]
@@ -457,11 +436,6 @@ impl RapierArm {
     /// The settings the arm was built with.
     pub fn settings(&self) -> RapierSettings {
         self.settings
-    }
-
-    /// The closed-form model of the same description (used by [`Plant::acceleration`]).
-    pub fn analytic_model(&self) -> &RigidBodyModel<N_JOINTS> {
-        &self.model
     }
 
     /// The plant-side load τ_d + τ_h.

@@ -84,7 +84,8 @@ mod arm;
 mod error;
 
 pub use actuator::{
-    scenario_actuator, Actuator, ServoSetpoint, ServoSettings, UNREACHABLE_MOTOR_VELOCITY,
+    scenario_actuator, Actuator, RapierSettings, ServoSetpoint, ServoSettings,
+    UNREACHABLE_MOTOR_VELOCITY,
 };
-pub use arm::{RapierArm, RapierSettings};
+pub use arm::RapierArm;
 pub use error::RapierError;

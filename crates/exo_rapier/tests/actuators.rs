@@ -20,8 +20,36 @@ use exo_rapier::{Actuator, RapierArm, ServoSetpoint, ServoSettings};
 use exo_rigid::{ArmDescription, RigidBodyModel};
 use exo_sim::{AnalyticPlant, Plant, PlantLoad};
 
-/// The PUMA 560 joint torque limits (N·m), the URDF's `effort`.
-const PUMA_LIMITS_NM: [f64; 5] = [97.6, 186.4, 89.4, 24.2, 20.1];
+use exo_model::PUMA_TORQUE_LIMITS_NM as PUMA_LIMITS_NM;
+
+/// The one table of the PUMA limits is the URDF's `effort` of each moving joint and the
+/// torque-limited scenario's `[actuator]`.
+#[test]
+fn the_puma_limits_are_the_urdf_efforts_and_the_scenario_limits() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../");
+    let urdf = std::fs::read_to_string(format!("{root}models/arms/puma560-5dof.urdf")).unwrap();
+    let efforts: Vec<f64> = urdf
+        .split("effort=\"")
+        .skip(1)
+        .map(|rest| rest.split('"').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(
+        efforts, PUMA_LIMITS_NM,
+        "the URDF's efforts, joint by joint"
+    );
+    let scenario: toml::Table = toml::from_str(
+        &std::fs::read_to_string(format!("{root}models/scenarios/4.1-torque-limited.toml"))
+            .unwrap(),
+    )
+    .unwrap();
+    let limits: Vec<f64> = scenario["actuator"]["torque_limits_nm"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_float().unwrap())
+        .collect();
+    assert_eq!(limits, PUMA_LIMITS_NM);
+}
 
 fn driven(desc: &ArmDescription, iterations: usize, initial: ArmState, a: Actuator) -> RapierArm {
     arm(desc, iterations, initial).with_actuator(a).unwrap()

@@ -139,16 +139,6 @@ impl ArmDescription {
         Self::from_urdf_str(&urdf, &urdf_path.display().to_string(), &options)
     }
 
-    /// Builds the description from URDF text and the arm file's options; `urdf_path` is only used in
-    /// messages.
-    pub fn from_urdf_str(
-        urdf: &str,
-        urdf_path: &str,
-        options: &ArmFile,
-    ) -> Result<Self, RigidError> {
-        crate::urdf::build(urdf, urdf_path, options)
-    }
-
     /// Number of movable joints.
     pub fn dof(&self) -> usize {
         self.bodies.len()

@@ -90,11 +90,6 @@ impl<const N: usize> RigidBodyModel<N> {
         SVector::from_fn(|i, _| self.bodies[i].armature)
     }
 
-    /// World gravity (m/s²).
-    pub fn gravity_vector(&self) -> Vector3<f64> {
-        self.gravity
-    }
-
     /// Rotation and position of every body frame in the world at `q`.
     fn frames(&self, q: &SVector<f64, N>) -> [(Matrix3<f64>, Vector3<f64>); N] {
         let mut frames = [(Matrix3::identity(), Vector3::zeros()); N];

@@ -10,11 +10,19 @@ use crate::{
     RigidError, VisualShape,
 };
 
-pub(crate) fn build(
-    text: &str,
-    path: &str,
-    options: &ArmFile,
-) -> Result<ArmDescription, RigidError> {
+impl ArmDescription {
+    /// Builds the description from URDF text and the arm file's options; `urdf_path` is only used in
+    /// messages.
+    pub fn from_urdf_str(
+        urdf: &str,
+        urdf_path: &str,
+        options: &ArmFile,
+    ) -> Result<Self, RigidError> {
+        build(urdf, urdf_path, options)
+    }
+}
+
+fn build(text: &str, path: &str, options: &ArmFile) -> Result<ArmDescription, RigidError> {
     let robot = urdf_rs::read_from_string(text).map_err(|e| RigidError::Urdf {
         path: path.to_owned(),
         message: e.to_string(),

@@ -97,7 +97,7 @@ fn benches(c: &mut Criterion) {
                     &mut data,
                     black_box(&measured),
                     black_box(&reference),
-                    1.25e-4,
+                    exo_sim::PAPER_CONTROL_PERIOD_S,
                 )
                 .unwrap()
         })
@@ -107,7 +107,11 @@ fn benches(c: &mut Criterion) {
     });
     let mut plant = s.plant.clone();
     c.bench_function("plant step (1 RK4 step, loads included)", |b| {
-        b.iter(|| plant.step(black_box(&tau), 1.25e-4).unwrap())
+        b.iter(|| {
+            plant
+                .step(black_box(&tau), exo_sim::PAPER_CONTROL_PERIOD_S)
+                .unwrap()
+        })
     });
 
     let mut g = c.benchmark_group("scenario 4.1, 10 s, no recording");

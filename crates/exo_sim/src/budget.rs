@@ -4,9 +4,9 @@
 //! Every estimate is an `f64`, so that absurd values (a duration of 1e300 s, a period of 1e-300 s,
 //! 4·10⁹ sub-steps) give a finite or infinite number to compare instead of an overflow.
 
-use crate::closed_loop::Sample;
+use crate::recording::Sample;
 use crate::scenario::Scenario;
-use crate::SimError;
+use crate::{show, SimError};
 
 /// Upper bound of one CSV value written with `{:e}` (sign, 17 digits, point, `e-308`) and its comma.
 pub const CSV_BYTES_PER_VALUE: f64 = 25.0;
@@ -14,16 +14,6 @@ pub const CSV_BYTES_PER_VALUE: f64 = 25.0;
 /// Values per time-series row: `t_s` and 11 quantities of 5 joints (the passive observers add 5
 /// each).
 pub const CSV_VALUES_PER_ROW: f64 = 56.0;
-
-/// A value as a message shows it: plain between 1e-4 and 1e9, in exponent form beyond (so that
-/// 1e300 is not 301 digits).
-pub fn show(v: f64) -> String {
-    if v == 0.0 || (1e-4..1e9).contains(&v.abs()) || !v.is_finite() {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
-    }
-}
 
 /// The limits of one command. [`Budget::default`] admits the paper's runs many times over (the
 /// whole `reproduce` is 6.8e6 steps, the fixed-time sweep at most 5.0e8) and refuses what would

@@ -1,61 +1,22 @@
-//! The sampled-data loop: a discrete controller at a fixed period, zero-order hold on τ, and a plant
-//! integrated in between.
+//! The sampled-data loop, one for every controller: at t_k = k·T the plant's state goes through
+//! the sensor model to a [`SampledController`] (the native law, a baseline, an FMU), its torque is
+//! held on the plant for T (zero-order hold), then the plant is integrated to t_{k+1}. Options:
+//! the sensor (noise, delay), passive observers that watch without acting, and a sink that may
+//! stop the run early. Allocation-free per step for the native controller: the caller decides
+//! what to keep.
 
-use exo_control::{
-    ControllerData, DisturbanceObserver, JointController, ObserverState, SinusoidReference,
-};
 use std::ops::ControlFlow;
 
-use exo_model::{ArmState, JointVector};
+use exo_control::{
+    ControllerData, DisturbanceObserver, JointController, ObserverState, ReferenceSample,
+    SinusoidReference,
+};
+use exo_model::{forward_dynamics, ArmDynamics, ArmState, JointVector};
 
 use crate::plant::Plant;
+use crate::recording::{PassiveTrace, Recording, Sample, TorqueTerms};
 use crate::sensor::{Sensor, SensorConfig};
 use crate::SimError;
-
-/// One recorded control instant t_k (all angles in rad, rates in rad/s, torques in N·m,
-/// accelerations in rad/s²).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Sample {
-    /// t_k (s).
-    pub t_s: f64,
-    /// The plant's true q (the controller measures it through the sensor model).
-    pub q: JointVector,
-    /// The plant's true q̇.
-    pub qd: JointVector,
-    /// Reference x_d.
-    pub q_ref: JointVector,
-    /// Reference ẋ_d.
-    pub qd_ref: JointVector,
-    /// True tracking error e1 = q − x_d.
-    pub e1: JointVector,
-    /// True velocity error e2 = q̇ − ẋ_d.
-    pub e2: JointVector,
-    /// Commanded (and applied) τ, held until t_{k+1}.
-    pub tau: JointVector,
-    /// Disturbance estimate v_o.
-    pub v_o: JointVector,
-    /// True lumped disturbance d: plant acceleration minus the nominal model's prediction
-    /// (= −M⁻¹(τ_d + τ_h) when plant and nominal model agree, eq 3).
-    pub d: JointVector,
-    /// Sliding variable s.
-    pub s: JointVector,
-    /// Observer sliding variable s_o.
-    pub s_o: JointVector,
-    /// The parts of τ from the reaching term, the switching term and the disturbance compensation
-    /// (N·m; zero for laws without them): where peaks and chattering come from.
-    pub tau_terms: TorqueTerms,
-}
-
-/// Three parts of the NTSMC torque, each M(q) times its acceleration term (N·m).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct TorqueTerms {
-    /// −M (n1/m1) φ(·)/· (a s^(m2/n2) + b s^(m3/n3))^(n1/m1).
-    pub reach: JointVector,
-    /// −M k1 sgn s, or its variant.
-    pub switching: JointVector,
-    /// −M v_o.
-    pub observer: JointVector,
-}
 
 /// An observer that estimates d from the loop's signals (e2, u, the nominal model) without acting
 /// on the loop: several observers can be compared on one and the same trajectory.
@@ -88,24 +49,6 @@ impl PassiveObserver {
             v_o: JointVector::zeros(),
         }
     }
-}
-
-/// Every sample of a run, plus the estimates of the passive observers.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Recording {
-    /// One sample per control instant.
-    pub samples: Vec<Sample>,
-    /// One trace per passive observer, aligned with `samples`.
-    pub passive: Vec<PassiveTrace>,
-}
-
-/// The estimates of one passive observer.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct PassiveTrace {
-    /// The observer's label.
-    pub label: String,
-    /// v_o at each sample.
-    pub v_o: Vec<JointVector>,
 }
 
 /// Timing and divergence limits of a closed-loop run.
@@ -155,8 +98,211 @@ pub(crate) fn check_state(
     Ok(())
 }
 
+/// What a controller reports at a sample.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ControllerOutput {
+    /// Torque to hold until the next sample (N·m).
+    pub tau: JointVector,
+    /// Disturbance estimate (rad/s²).
+    pub v_o: JointVector,
+    /// Sliding variable.
+    pub s: JointVector,
+    /// Observer sliding variable (rad/s).
+    pub s_o: JointVector,
+    /// Position error (rad), from the measured state.
+    pub e1: JointVector,
+    /// Velocity error (rad/s), from the measured state.
+    pub e2: JointVector,
+    /// The rate of e2 the controller's nominal model predicts without disturbance (rad/s²), if
+    /// the controller reports it (the native ones): passive observers advance with it.
+    pub e2_rate_model: Option<JointVector>,
+    /// The parts of τ (zero for a controller that does not report them).
+    pub tau_terms: TorqueTerms,
+}
+
+/// A controller the loop samples every control period.
+pub trait SampledController {
+    /// Gives the measured state and the reference at `t_s` and returns the outputs (direct
+    /// feedthrough).
+    fn output(
+        &mut self,
+        t_s: f64,
+        measured: &ArmState,
+        desired: &ReferenceSample,
+    ) -> Result<ControllerOutput, SimError>;
+
+    /// Advances the controller's internal state from `t_s` by `dt_s`.
+    fn advance(&mut self, t_s: f64, dt_s: f64) -> Result<(), SimError>;
+}
+
+/// A native controller (the NTSMC or a baseline) with its data, as a [`SampledController`].
+pub struct NativeController<'a, C> {
+    /// The controller.
+    pub controller: &'a C,
+    /// Its data.
+    pub data: &'a mut ControllerData,
+}
+
+impl<C: JointController> SampledController for NativeController<'_, C> {
+    #[inline]
+    fn output(
+        &mut self,
+        t_s: f64,
+        measured: &ArmState,
+        desired: &ReferenceSample,
+    ) -> Result<ControllerOutput, SimError> {
+        let tau = self
+            .controller
+            .evaluate(self.data, measured, desired)
+            .map_err(|reason| SimError::Controller {
+                time_s: t_s,
+                reason,
+            })?;
+        let d = &self.data;
+        let [reach, switching, observer] = d.torque_terms();
+        Ok(ControllerOutput {
+            tau,
+            v_o: d.v_o,
+            s: d.s,
+            s_o: d.s_o,
+            e1: d.e1,
+            e2: d.e2,
+            e2_rate_model: Some(d.e2_rate_model),
+            tau_terms: TorqueTerms {
+                reach,
+                switching,
+                observer,
+            },
+        })
+    }
+
+    #[inline]
+    fn advance(&mut self, t_s: f64, dt_s: f64) -> Result<(), SimError> {
+        self.controller
+            .advance(self.data, dt_s)
+            .map_err(|reason| SimError::Controller {
+                time_s: t_s,
+                reason,
+            })
+    }
+}
+
+/// The nominal model's acceleration q̈ under τ at the true state, for the true disturbance
+/// d = q̈_plant − q̈_nominal of each sample.
+#[derive(Clone, Copy)]
+pub enum NominalAcceleration<'a> {
+    /// The controller's own prediction ė2_model + ẍ_d (under τ = M̂ u it is u − M̂⁻¹(Ĉ q̇ + Ĝ)).
+    FromController,
+    /// Forward dynamics of a nominal model (for a controller that does not report ė2, an FMU).
+    Model(&'a dyn Fn(&ArmState, &JointVector) -> Result<JointVector, exo_model::ModelError>),
+}
+
+/// The loop's options beyond its settings.
+pub struct LoopOptions<'a> {
+    /// Observers run alongside without acting (they need the controller's ė2).
+    pub passive: &'a mut [PassiveObserver],
+    /// How d is computed (when `LoopSettings::record_disturbance`).
+    pub nominal: NominalAcceleration<'a>,
+}
+
 /// Runs the loop from the plant's current state, calling `sink` at every control instant
-/// t_k = k·T for k = 0..=N. Allocation-free: the caller decides what to keep.
+/// t_k = k·T for k = 0..=N, and stopping early when it returns `Break`. Returns the time of the
+/// last sample taken (s). The controller advances after each sample but the last (there is no
+/// next period), before the plant steps; the two do not depend on each other within a period.
+pub fn run_loop<C, P, F>(
+    controller: &mut C,
+    plant: &mut P,
+    reference: &SinusoidReference,
+    options: LoopOptions<'_>,
+    settings: &LoopSettings,
+    mut sink: F,
+) -> Result<f64, SimError>
+where
+    C: SampledController,
+    P: Plant,
+    F: FnMut(&Sample, &[PassiveObserver]) -> ControlFlow<()>,
+{
+    let LoopOptions { passive, nominal } = options;
+    let dt = settings.control_period_s;
+    let steps = settings.steps();
+    let mut sensor = Sensor::new(settings.sensor);
+    check_state(&plant.state(), 0.0, settings)?;
+    for k in 0..=steps {
+        let t = k as f64 * dt;
+        let state = plant.state();
+        let measured = sensor.measure(&state);
+        let desired = reference.sample(t);
+        let out = controller.output(t, &measured, &desired)?;
+        if k < steps {
+            controller.advance(t, dt)?;
+        }
+        let d = if settings.record_disturbance {
+            let nominal_qdd = match nominal {
+                NominalAcceleration::FromController => {
+                    out.e2_rate_model
+                        .ok_or_else(|| no_rate("the true disturbance d"))?
+                        + desired.qdd
+                }
+                NominalAcceleration::Model(f) => {
+                    f(&state, &out.tau).map_err(|reason| SimError::Plant { time_s: t, reason })?
+                }
+            };
+            plant.acceleration(&out.tau)? - nominal_qdd
+        } else {
+            JointVector::repeat(f64::NAN)
+        };
+        let e2_rate_model = match (passive.is_empty(), out.e2_rate_model) {
+            (true, rate) => rate.unwrap_or_default(),
+            (false, Some(rate)) => rate,
+            (false, None) => return Err(no_rate("passive observers")),
+        };
+        for p in passive.iter_mut() {
+            (p.s_o, p.v_o) = p.observer.output(&p.state, &out.e2);
+        }
+        let flow = sink(
+            &Sample {
+                t_s: t,
+                q: state.q,
+                qd: state.qd,
+                q_ref: desired.q,
+                qd_ref: desired.qd,
+                e1: state.q - desired.q,
+                e2: state.qd - desired.qd,
+                tau: out.tau,
+                v_o: out.v_o,
+                d,
+                s: out.s,
+                s_o: out.s_o,
+                tau_terms: out.tau_terms,
+            },
+            passive,
+        );
+        if flow.is_break() {
+            return Ok(t);
+        }
+        for p in passive.iter_mut() {
+            p.observer
+                .advance(&mut p.state, &p.s_o, &p.v_o, &e2_rate_model, dt);
+        }
+        if k < steps {
+            plant.step(&out.tau, dt)?;
+            check_state(&plant.state(), t + dt, settings)?;
+        }
+    }
+    Ok(steps as f64 * dt)
+}
+
+fn no_rate(what: &str) -> SimError {
+    SimError::InvalidScenario {
+        key: "passive_observers".to_owned(),
+        rule: format!(
+            "{what} needs a controller that reports its model's rate of e2 (a native one)"
+        ),
+    }
+}
+
+/// [`run_loop`] for a native controller with the scenario's passive observers, d from the
+/// controller's prediction, and a sink that sees every sample. Allocation-free.
 pub fn run_closed_loop_with<C, P, F>(
     controller: &C,
     data: &mut ControllerData,
@@ -195,71 +341,34 @@ pub fn run_closed_loop_until<C, P, F>(
     reference: &SinusoidReference,
     passive: &mut [PassiveObserver],
     settings: &LoopSettings,
-    mut sink: F,
+    sink: F,
 ) -> Result<f64, SimError>
 where
     C: JointController,
     P: Plant,
     F: FnMut(&Sample, &[PassiveObserver]) -> ControlFlow<()>,
 {
-    let dt = settings.control_period_s;
-    let steps = settings.steps();
-    let mut sensor = Sensor::new(settings.sensor);
-    check_state(&plant.state(), 0.0, settings)?;
-    for k in 0..=steps {
-        let t = k as f64 * dt;
-        let state = plant.state();
-        let measured = sensor.measure(&state);
-        let desired = reference.sample(t);
-        let tau = controller
-            .step(data, &measured, &desired, dt)
-            .map_err(|reason| SimError::Controller { time_s: t, reason })?;
-        // The nominal model's acceleration under τ = M̂ u is u − M̂⁻¹(Ĉ q̇ + Ĝ) = ė2_model + ẍ_d.
-        let d = if settings.record_disturbance {
-            let nominal_qdd = data.e2_rate_model + desired.qdd;
-            plant.acceleration(&tau)? - nominal_qdd
-        } else {
-            JointVector::repeat(f64::NAN)
-        };
-        for p in passive.iter_mut() {
-            (p.s_o, p.v_o) = p.observer.output(&p.state, &data.e2);
-        }
-        let [reach, switching, observer] = data.torque_terms();
-        let flow = sink(
-            &Sample {
-                t_s: t,
-                q: state.q,
-                qd: state.qd,
-                q_ref: desired.q,
-                qd_ref: desired.qd,
-                e1: state.q - desired.q,
-                e2: state.qd - desired.qd,
-                tau,
-                v_o: data.v_o,
-                d,
-                s: data.s,
-                s_o: data.s_o,
-                tau_terms: TorqueTerms {
-                    reach,
-                    switching,
-                    observer,
-                },
-            },
-            passive,
-        );
-        if flow.is_break() {
-            return Ok(t);
-        }
-        for p in passive.iter_mut() {
-            p.observer
-                .advance(&mut p.state, &p.s_o, &p.v_o, &data.e2_rate_model, dt);
-        }
-        if k < steps {
-            plant.step(&tau, dt)?;
-            check_state(&plant.state(), t + dt, settings)?;
-        }
+    let options = LoopOptions {
+        passive,
+        nominal: NominalAcceleration::FromController,
+    };
+    let mut native = NativeController { controller, data };
+    run_loop(&mut native, plant, reference, options, settings, sink)
+}
+
+/// A recording with room for `settings`' samples and one trace per passive observer.
+fn recording_for(passive: &[PassiveObserver], settings: &LoopSettings) -> Recording {
+    let n = settings.steps() + 1;
+    Recording {
+        samples: Vec::with_capacity(n),
+        passive: passive
+            .iter()
+            .map(|p| PassiveTrace {
+                label: p.label.clone(),
+                v_o: Vec::with_capacity(n),
+            })
+            .collect(),
     }
-    Ok(steps as f64 * dt)
 }
 
 /// Runs the loop and keeps every sample and every passive estimate.
@@ -271,17 +380,7 @@ pub fn run_closed_loop<C: JointController, P: Plant>(
     passive: &mut [PassiveObserver],
     settings: &LoopSettings,
 ) -> Result<Recording, SimError> {
-    let n = settings.steps() + 1;
-    let mut recording = Recording {
-        samples: Vec::with_capacity(n),
-        passive: passive
-            .iter()
-            .map(|p| PassiveTrace {
-                label: p.label.clone(),
-                v_o: Vec::with_capacity(n),
-            })
-            .collect(),
-    };
+    let mut recording = recording_for(passive, settings);
     run_closed_loop_with(
         controller,
         data,
@@ -296,5 +395,40 @@ pub fn run_closed_loop<C: JointController, P: Plant>(
             }
         },
     )?;
+    Ok(recording)
+}
+
+/// Runs the loop with any [`SampledController`] (an FMU through an importer) and keeps every
+/// sample. The true disturbance d is the plant's acceleration minus `nominal`'s under the same
+/// torque; the controller measures the true state (no sensor model: an FMU comparison runs the
+/// loop as the FMU's host would) and there are no passive observers.
+pub fn run_sampled_loop<C, A, P>(
+    controller: &mut C,
+    nominal: &A,
+    plant: &mut P,
+    reference: &SinusoidReference,
+    settings: &LoopSettings,
+) -> Result<Recording, SimError>
+where
+    C: SampledController,
+    A: ArmDynamics,
+    P: Plant,
+{
+    let settings = LoopSettings {
+        sensor: SensorConfig::default(),
+        record_disturbance: true,
+        ..*settings
+    };
+    let model =
+        |state: &ArmState, tau: &JointVector| forward_dynamics(nominal, &state.q, &state.qd, tau);
+    let options = LoopOptions {
+        passive: &mut [],
+        nominal: NominalAcceleration::Model(&model),
+    };
+    let mut recording = recording_for(&[], &settings);
+    run_loop(controller, plant, reference, options, &settings, |s, _| {
+        recording.samples.push(*s);
+        ControlFlow::Continue(())
+    })?;
     Ok(recording)
 }

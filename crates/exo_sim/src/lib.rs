@@ -10,8 +10,10 @@
 //! Principal items:
 //! - [`Plant`] and [`AnalyticPlant`] (a closed-form arm integrated with RK4);
 //! - [`PlantLoad`]: τ_d and τ_h, which the controller does not know;
-//! - [`run_closed_loop`] / [`run_closed_loop_with`] and the recorded [`Sample`];
-//! - [`run_sampled_loop`] with any [`SampledController`] (an FMU through an importer);
+//! - [`run_loop`], the one sampled-data loop, for any [`SampledController`] (the native law or a
+//!   baseline through [`NativeController`], an FMU through an importer), with the sensor, passive
+//!   observers and early stop as options; [`run_closed_loop`] / [`run_closed_loop_with`] /
+//!   [`run_sampled_loop`] are its common uses; the recorded [`Sample`];
 //! - [`RunMetrics`]: settling times, observer convergence, peak torque, RMS error, chattering;
 //! - [`SensorConfig`]: measurement noise and delay between the plant and the controller;
 //! - [`Scenario`]: one run as TOML data (`models/scenarios/`), with the control law it names.
@@ -21,23 +23,25 @@
 mod budget;
 mod closed_loop;
 mod load;
-mod metrics;
+pub mod metrics;
 mod plant;
-mod sampled;
+mod recording;
 mod scenario;
 mod sensor;
 
-pub use budget::{show, Budget, Limit, RunCost, CSV_BYTES_PER_VALUE, CSV_VALUES_PER_ROW};
+pub use budget::{Budget, Limit, RunCost, CSV_BYTES_PER_VALUE, CSV_VALUES_PER_ROW};
 pub use closed_loop::{
-    run_closed_loop, run_closed_loop_until, run_closed_loop_with, LoopSettings, PassiveObserver,
-    PassiveTrace, Recording, Sample, TorqueTerms,
+    run_closed_loop, run_closed_loop_until, run_closed_loop_with, run_loop, run_sampled_loop,
+    ControllerOutput, LoopOptions, LoopSettings, NativeController, NominalAcceleration,
+    PassiveObserver, SampledController,
 };
 pub use load::{InteractionTorque, PlantLoad, SinusoidDisturbance};
 pub use metrics::{
-    ideal_torque_variation, settling_time, ObserverConvergence, RunMetrics, SettlingTimes,
+    ideal_torque_variation, max_joint_rms, max_joint_step_rms, peak, peak_over_limit, rms,
+    second_half, settling_time, variation_rate, ObserverConvergence, RunMetrics, SettlingTimes,
 };
 pub use plant::{AnalyticPlant, Plant};
-pub use sampled::{run_sampled_loop, ControllerOutput, NativeController, SampledController};
+pub use recording::{PassiveTrace, Recording, Sample, TorqueTerms};
 // The controller's configuration is exo_control's; re-exported where scenarios are read.
 pub use exo_control::{ActuatorConfig, ControllerConfig, LawConfig, LawKind};
 pub use scenario::{
@@ -46,6 +50,20 @@ pub use scenario::{
     SimulationConfig,
 };
 pub use sensor::{SensorConfig, MAX_DELAY_SAMPLES};
+
+/// The paper's control period T = 0.125 ms (section 4), for tests and benchmarks; a scenario sets
+/// its own (`simulation.control_period_s`).
+pub const PAPER_CONTROL_PERIOD_S: f64 = 1.25e-4;
+
+/// A value as a message shows it: plain between 1e-4 and 1e9, in exponent form beyond (so that
+/// 1e300 is not 301 digits).
+pub fn show(v: f64) -> String {
+    if v == 0.0 || (1e-4..1e9).contains(&v.abs()) || !v.is_finite() {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
 
 /// Everything that can go wrong in a simulation.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

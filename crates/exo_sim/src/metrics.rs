@@ -6,7 +6,7 @@ use exo_model::{ArmDynamics, JointVector, N_JOINTS};
 use crate::load::SinusoidDisturbance;
 use serde::Serialize;
 
-use crate::closed_loop::Sample;
+use crate::recording::Sample;
 
 /// The first time after which |x(t)| stays below `tolerance`; `None` if it is above at the end.
 pub fn settling_time(
@@ -27,6 +27,68 @@ pub fn settling_time(
         Some(k) if k + 1 >= n => None,
         Some(k) => times.get(k + 1).copied(),
     }
+}
+
+/// The samples of the second half of a run (t ≥ t_end / 2), where the steady-state measures are
+/// taken.
+pub fn second_half(samples: &[Sample]) -> &[Sample] {
+    let end = samples.last().map_or(0.0, |s| s.t_s);
+    let k = samples.partition_point(|s| s.t_s < 0.5 * end);
+    &samples[k..]
+}
+
+/// The root mean square of `values` (0 for none).
+pub fn rms(values: impl Iterator<Item = f64>) -> f64 {
+    let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v * v, n + 1));
+    if n == 0 {
+        0.0
+    } else {
+        (sum / n as f64).sqrt()
+    }
+}
+
+/// The largest per-joint RMS of a signal over `samples` (rad for e1).
+pub fn max_joint_rms(samples: &[Sample], f: impl Fn(&Sample) -> JointVector) -> f64 {
+    (0..N_JOINTS)
+        .map(|i| rms(samples.iter().map(|s| f(s)[i])))
+        .fold(0.0, f64::max)
+}
+
+/// The largest per-joint RMS of a signal's sample-to-sample steps (N·m for τ: the switching
+/// amplitude).
+pub fn max_joint_step_rms(samples: &[Sample], f: impl Fn(&Sample) -> JointVector) -> f64 {
+    (0..N_JOINTS)
+        .map(|i| rms(samples.windows(2).map(|w| f(&w[1])[i] - f(&w[0])[i])))
+        .fold(0.0, f64::max)
+}
+
+/// A signal's total variation over `samples`, summed over the joints, per second of `span_s`
+/// (N·m/s for a torque: chattering).
+pub fn variation_rate(samples: &[Sample], span_s: f64, f: impl Fn(&Sample) -> JointVector) -> f64 {
+    samples
+        .windows(2)
+        .map(|w| (f(&w[1]) - f(&w[0])).abs().sum())
+        .sum::<f64>()
+        / span_s
+}
+
+/// The largest |f_i| over the samples and the joints.
+pub fn peak(samples: &[Sample], f: impl Fn(&Sample) -> JointVector) -> f64 {
+    samples.iter().map(|s| f(s).amax()).fold(0.0, f64::max)
+}
+
+/// The largest |τ_i| / limit_i over the torques and the joints.
+pub fn peak_over_limit<'a>(
+    torques_nm: impl Iterator<Item = &'a JointVector>,
+    limits_nm: &[f64; N_JOINTS],
+) -> f64 {
+    torques_nm
+        .map(|t| {
+            (0..N_JOINTS)
+                .map(|i| t[i].abs() / limits_nm[i])
+                .fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max)
 }
 
 /// Settling times of one signal, per joint, at one tolerance.

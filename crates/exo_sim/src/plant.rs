@@ -294,8 +294,8 @@ mod tests {
                     let got = p.acceleration(&asked).unwrap();
                     assert!(same_bits(&got, &expected), "acceleration at step {k}");
                 }
-                let expected = reference_step(&p, &tau, 1.25e-4);
-                p.step(&tau, 1.25e-4).unwrap();
+                let expected = reference_step(&p, &tau, crate::PAPER_CONTROL_PERIOD_S);
+                p.step(&tau, crate::PAPER_CONTROL_PERIOD_S).unwrap();
                 assert_same_bits(
                     &p.state,
                     &expected,
@@ -313,7 +313,7 @@ mod tests {
             let qdd = |t: f64, q: &JointVector, v: &JointVector| {
                 forward_dynamics(&p.arm, q, v, &(tau - p.load.torque(t, q, v))).unwrap()
             };
-            plain_rk4(qdd, state, t, 1.25e-4)
+            plain_rk4(qdd, state, t, crate::PAPER_CONTROL_PERIOD_S)
         };
         let mut p = plant(1);
         let mut plain = p.state;
@@ -323,7 +323,7 @@ mod tests {
             let tau = JointVector::new(5.0, -30.0, -3.0, 0.1, 0.2) * (1.0 + phase.sin());
             plain = plain_step(&p, &plain, p.time_s, tau);
             p.acceleration(&tau).unwrap();
-            p.step(&tau, 1.25e-4).unwrap();
+            p.step(&tau, crate::PAPER_CONTROL_PERIOD_S).unwrap();
             let scale = plain.q.amax() + plain.qd.amax();
             worst =
                 worst.max(((p.state.q - plain.q).amax() + (p.state.qd - plain.qd).amax()) / scale);

@@ -10,9 +10,10 @@ use exo_control::{
 use exo_model::{ArmState, ClosedFormArm, JointVector, ModelVariant, PaperConstants, N_JOINTS};
 use serde::Deserialize;
 
-use crate::closed_loop::{run_closed_loop, LoopSettings, PassiveObserver, Recording};
+use crate::closed_loop::{run_closed_loop, LoopSettings, PassiveObserver};
 use crate::load::{InteractionTorque, PlantLoad, SinusoidDisturbance};
 use crate::plant::{AnalyticPlant, Plant};
+use crate::recording::Recording;
 use crate::sensor::SensorConfig;
 use crate::SimError;
 

@@ -289,7 +289,7 @@ fn scenario_errors_name_the_key_and_the_rule() {
 /// disturbance.
 #[test]
 fn torque_limits_bound_the_torque_and_keep_the_observer_honest() {
-    let limits = [97.6, 186.4, 89.4, 24.2, 20.1];
+    let limits = exo_model::PUMA_TORQUE_LIMITS_NM;
     let scenario = scenario_41_with(&format!(
         "duration_s = 4.0\n[actuator]\ntorque_limits_nm = {limits:?}"
     ))
@@ -337,7 +337,6 @@ fn sampled_loop_equals_the_native_loop() {
     let mut adapter = exo_sim::NativeController {
         controller: &setup.controller,
         data: &mut setup.data,
-        reference: setup.reference,
     };
     let generic = exo_sim::run_sampled_loop(
         &mut adapter,

@@ -174,10 +174,7 @@ fn bad_law_and_sensor_settings_are_errors_naming_the_key() {
     .and_then(|s| s.build(&constants, &constants).map(|_| ()))
     .unwrap_err()
     .to_string();
-    assert!(
-        err.contains("baseline.kp") && err.contains("joint 3"),
-        "{err}"
-    );
+    assert!(err.contains("`law.kp`") && err.contains("joint 3"), "{err}");
 }
 
 /// Skipping the true disturbance (run_unrecorded) changes nothing in the trajectory: d is only
