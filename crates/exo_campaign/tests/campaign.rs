@@ -8,7 +8,7 @@ use exo_campaign::{
     job_scenario, measure, merge, overlay, shard_jobs, Campaign, CampaignError, JobResult, Shard,
 };
 use exo_model::PaperConstants;
-use exo_sim::{run_closed_loop_until, settling_time, Sample, Scenario};
+use exo_sim::{settling_time, Sample, Scenario};
 
 fn root(rel: &str) -> String {
     format!("{}/../../{rel}", env!("CARGO_MANIFEST_DIR"))
@@ -178,23 +178,16 @@ fn streaming_settling_times_agree_with_the_recorded_ones() {
 
     let mut setup = scenario.build(&k, &k).expect("builds");
     let mut samples: Vec<Sample> = Vec::new();
-    run_closed_loop_until(
-        &setup.controller,
-        &mut setup.data,
-        &mut setup.plant,
-        &setup.reference,
-        &mut setup.passive,
-        &setup.settings,
-        |s, _| {
+    setup
+        .run_until(|s, _| {
             samples.push(*s);
             if s.t_s >= m.stopped_at_s {
                 ControlFlow::Break(())
             } else {
                 ControlFlow::Continue(())
             }
-        },
-    )
-    .expect("runs");
+        })
+        .expect("runs");
     let times: Vec<f64> = samples.iter().map(|s| s.t_s).collect();
     let s = &c.settling;
     let tracking = settling_time(

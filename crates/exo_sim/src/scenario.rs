@@ -13,9 +13,10 @@ use serde::Deserialize;
 use crate::closed_loop::{run_closed_loop, LoopSettings, PassiveObserver};
 use crate::load::{InteractionTorque, PlantLoad, SinusoidDisturbance};
 use crate::plant::{AnalyticPlant, Plant};
-use crate::recording::Recording;
+use crate::recording::{Recording, Sample};
 use crate::sensor::SensorConfig;
 use crate::SimError;
+use std::ops::ControlFlow;
 
 /// Which models the plant and the controller use.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -313,6 +314,23 @@ impl<P: Plant> ClosedLoopSetup<P> {
             |_, _| samples += 1,
         )?;
         Ok(samples)
+    }
+
+    /// Runs the loop until `sink` returns `Break` or the end; returns the time of the last sample
+    /// taken (s).
+    pub fn run_until(
+        &mut self,
+        sink: impl FnMut(&Sample, &[PassiveObserver]) -> ControlFlow<()>,
+    ) -> Result<f64, SimError> {
+        crate::closed_loop::run_closed_loop_until(
+            &self.controller,
+            &mut self.data,
+            &mut self.plant,
+            &self.reference,
+            &mut self.passive,
+            &self.settings,
+            sink,
+        )
     }
 
     /// Runs the loop to the end and returns every sample.
