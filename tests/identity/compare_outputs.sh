@@ -11,7 +11,8 @@
 # about 5 minutes on 2 cores; it also keeps the committed golden modelDescription.xml files and
 # the one the binary's embedded controller FMU carries.
 #
-# `compare`: every CSV byte for byte (cmp); every JSON equal as data with the wall-time keys
+# `compare`: every CSV byte for byte (cmp; a campaign's runs.csv field by field apart from its
+# wall_time_s column); every JSON equal as data with the wall-time keys
 # (wall_time_s, loop_wall_time_s, real_time_factor) removed; the XML files byte for byte. It
 # exits 1 on the first class of difference it reports, after listing all of them.
 set -euo pipefail
@@ -39,9 +40,19 @@ compare() {
     while IFS= read -r f; do
         n=$((n + 1))
         if [ ! -e "$b/$f" ]; then echo "missing in $b: $f"; bad=1
-        elif ! cmp -s "$a/$f" "$b/$f"; then echo "differs: $f"; bad=1; fi
+        elif cmp -s "$a/$f" "$b/$f"; then :
+        elif head -1 "$a/$f" | grep -q wall_time_s; then
+            # A campaign's runs.csv carries each job's wall time: every other field must be the
+            # same text.
+            python3 - "$a/$f" "$b/$f" <<'PY' || { echo "differs (apart from wall_time_s): $f"; bad=1; }
+import csv, sys
+rows = [list(csv.DictReader(open(p, newline=""))) for p in sys.argv[1:]]
+strip = lambda r: [{k: v for k, v in x.items() if k != "wall_time_s"} for x in r]
+sys.exit(0 if strip(rows[0]) == strip(rows[1]) else 1)
+PY
+        else echo "differs: $f"; bad=1; fi
     done < <(cd "$a" && find . \( -name '*.csv' -o -name '*.xml' \) | sort)
-    echo "$n CSV and XML files compared byte for byte"
+    echo "$n CSV and XML files compared byte for byte (runs.csv apart from its wall_time_s column)"
     python3 - "$a" "$b" <<'PY' || bad=1
 import json, sys
 from pathlib import Path

@@ -226,7 +226,6 @@ where
     let dt = settings.control_period_s;
     let steps = settings.steps();
     let mut sensor = Sensor::new(settings.sensor);
-    check_state(&plant.state(), 0.0, settings)?;
     for k in 0..=steps {
         let t = k as f64 * dt;
         let state = plant.state();
@@ -352,6 +351,8 @@ where
         passive,
         nominal: NominalAcceleration::FromController,
     };
+    // The native loop refuses a diverged initial state; an FMU's host leaves that to the FMU.
+    check_state(&plant.state(), 0.0, settings)?;
     let mut native = NativeController { controller, data };
     run_loop(&mut native, plant, reference, options, settings, sink)
 }

@@ -299,21 +299,15 @@ impl<P: Plant> ClosedLoopSetup<P> {
     /// Runs the loop to the end without recording, and without the true disturbance d that only a
     /// recording needs (benchmarks); returns the number of samples taken.
     pub fn run_unrecorded(&mut self) -> Result<usize, SimError> {
+        let record = self.settings.record_disturbance;
+        self.settings.record_disturbance = false;
         let mut samples = 0;
-        let settings = LoopSettings {
-            record_disturbance: false,
-            ..self.settings
-        };
-        crate::closed_loop::run_closed_loop_with(
-            &self.controller,
-            &mut self.data,
-            &mut self.plant,
-            &self.reference,
-            &mut self.passive,
-            &settings,
-            |_, _| samples += 1,
-        )?;
-        Ok(samples)
+        let result = self.run_until(|_, _| {
+            samples += 1;
+            ControlFlow::Continue(())
+        });
+        self.settings.record_disturbance = record;
+        result.map(|_| samples)
     }
 
     /// Runs the loop until `sink` returns `Break` or the end; returns the time of the last sample
