@@ -260,6 +260,54 @@ fn check_budget(prep: &Prepared, path: &ModelFile, budget: &Budget) -> Result<()
     Ok(())
 }
 
+/// Runs one cell's scenario on its plant; `limits` gets the scenario's torque limits (for the
+/// cell's torque-over-limit figure, also when the run fails).
+fn run_cell(
+    prep: &Prepared,
+    condition: &Condition,
+    spec: &ControllerSpec,
+    limits: &mut Option<[f64; N_JOINTS]>,
+) -> Result<Recording> {
+    let scenario = cell_scenario(prep, condition, spec)?;
+    *limits = scenario
+        .control
+        .actuator
+        .as_ref()
+        .map(|a| a.torque_limits_nm);
+    let b = &prep.base;
+    let plant_constants = match condition.plant_inertia_scale {
+        Some(f) => b.plant_constants.with_inertia_scaled(f),
+        None => b.plant_constants.clone(),
+    };
+    let (load, initial, substeps) = (
+        scenario.plant_load(),
+        scenario.initial_arm_state(),
+        scenario.simulation.plant_substeps,
+    );
+    match condition.plant {
+        PlantChoice::Paper => {
+            let arm = ClosedFormArm::new(scenario.model.plant_variant, &plant_constants);
+            run_on(
+                &scenario,
+                &b.nominal_constants,
+                AnalyticPlant::new(arm, load, substeps, initial),
+            )
+        }
+        PlantChoice::Rigid => run_on(
+            &scenario,
+            &b.nominal_constants,
+            AnalyticPlant::new(prep.rigid, load, substeps, initial),
+        ),
+        PlantChoice::Rapier => {
+            let settings = RapierSettings {
+                num_solver_iterations: prep.comparison.rapier_solver_iterations,
+            };
+            let plant = RapierArm::new(&prep.arm, settings, load, initial)?;
+            run_on(&scenario, &b.nominal_constants, plant)
+        }
+    }
+}
+
 fn cell(
     prep: &Prepared,
     condition: &Condition,
@@ -267,46 +315,7 @@ fn cell(
 ) -> (Cell, Option<Recording>) {
     let started = Instant::now();
     let mut limits: Option<[f64; N_JOINTS]> = None;
-    let result = (|| -> Result<Recording> {
-        let scenario = cell_scenario(prep, condition, spec)?;
-        limits = scenario
-            .control
-            .actuator
-            .as_ref()
-            .map(|a| a.torque_limits_nm);
-        let b = &prep.base;
-        let plant_constants = match condition.plant_inertia_scale {
-            Some(f) => b.plant_constants.with_inertia_scaled(f),
-            None => b.plant_constants.clone(),
-        };
-        let (load, initial, substeps) = (
-            scenario.plant_load(),
-            scenario.initial_arm_state(),
-            scenario.simulation.plant_substeps,
-        );
-        match condition.plant {
-            PlantChoice::Paper => {
-                let arm = ClosedFormArm::new(scenario.model.plant_variant, &plant_constants);
-                run_on(
-                    &scenario,
-                    &b.nominal_constants,
-                    AnalyticPlant::new(arm, load, substeps, initial),
-                )
-            }
-            PlantChoice::Rigid => run_on(
-                &scenario,
-                &b.nominal_constants,
-                AnalyticPlant::new(prep.rigid, load, substeps, initial),
-            ),
-            PlantChoice::Rapier => {
-                let settings = RapierSettings {
-                    num_solver_iterations: prep.comparison.rapier_solver_iterations,
-                };
-                let plant = RapierArm::new(&prep.arm, settings, load, initial)?;
-                run_on(&scenario, &b.nominal_constants, plant)
-            }
-        }
-    })();
+    let result = run_cell(prep, condition, spec, &mut limits);
     let tolerances = &prep.base.scenario.metrics.tracking_tolerances_rad;
     let wall_time_s = started.elapsed().as_secs_f64();
     let base = Cell {
