@@ -9,17 +9,17 @@ use exo_campaign::ControllerSpec;
 use exo_model::{ClosedFormArm, N_JOINTS};
 use exo_rapier::{RapierArm, RapierSettings};
 use exo_rigid::{ArmDescription, RigidBodyModel};
+use exo_sim::metrics::{self, second_half};
 use exo_sim::{
     merge_toml, AnalyticPlant, Budget, Limit, Plant, Recording, RunMetrics, Sample, Scenario,
 };
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::files::write_atomically;
 use crate::load::{load_merged_table, load_scenario, LoadedScenario};
 use crate::models::{load_arm, ModelFile};
-use crate::plants::{rms, second_half};
 use crate::plots::{self, Panel, Series};
-use crate::sweep::write_atomically;
 
 /// Which plant a condition runs on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
@@ -260,6 +260,54 @@ fn check_budget(prep: &Prepared, path: &ModelFile, budget: &Budget) -> Result<()
     Ok(())
 }
 
+/// Runs one cell's scenario on its plant; `limits` gets the scenario's torque limits (for the
+/// cell's torque-over-limit figure, also when the run fails).
+fn run_cell(
+    prep: &Prepared,
+    condition: &Condition,
+    spec: &ControllerSpec,
+    limits: &mut Option<[f64; N_JOINTS]>,
+) -> Result<Recording> {
+    let scenario = cell_scenario(prep, condition, spec)?;
+    *limits = scenario
+        .control
+        .actuator
+        .as_ref()
+        .map(|a| a.torque_limits_nm);
+    let b = &prep.base;
+    let plant_constants = match condition.plant_inertia_scale {
+        Some(f) => b.plant_constants.with_inertia_scaled(f),
+        None => b.plant_constants.clone(),
+    };
+    let (load, initial, substeps) = (
+        scenario.plant_load(),
+        scenario.initial_arm_state(),
+        scenario.simulation.plant_substeps,
+    );
+    match condition.plant {
+        PlantChoice::Paper => {
+            let arm = ClosedFormArm::new(scenario.model.plant_variant, &plant_constants);
+            run_on(
+                &scenario,
+                &b.nominal_constants,
+                AnalyticPlant::new(arm, load, substeps, initial),
+            )
+        }
+        PlantChoice::Rigid => run_on(
+            &scenario,
+            &b.nominal_constants,
+            AnalyticPlant::new(prep.rigid, load, substeps, initial),
+        ),
+        PlantChoice::Rapier => {
+            let settings = RapierSettings {
+                num_solver_iterations: prep.comparison.rapier_solver_iterations,
+            };
+            let plant = RapierArm::new(&prep.arm, settings, load, initial)?;
+            run_on(&scenario, &b.nominal_constants, plant)
+        }
+    }
+}
+
 fn cell(
     prep: &Prepared,
     condition: &Condition,
@@ -267,42 +315,7 @@ fn cell(
 ) -> (Cell, Option<Recording>) {
     let started = Instant::now();
     let mut limits: Option<[f64; N_JOINTS]> = None;
-    let result = (|| -> Result<Recording> {
-        let scenario = cell_scenario(prep, condition, spec)?;
-        limits = scenario.actuator.as_ref().map(|a| a.torque_limits_nm);
-        let b = &prep.base;
-        let plant_constants = match condition.plant_inertia_scale {
-            Some(f) => b.plant_constants.with_inertia_scaled(f),
-            None => b.plant_constants.clone(),
-        };
-        let (load, initial, substeps) = (
-            scenario.plant_load(),
-            scenario.initial_arm_state(),
-            scenario.simulation.plant_substeps,
-        );
-        match condition.plant {
-            PlantChoice::Paper => {
-                let arm = ClosedFormArm::new(scenario.model.plant_variant, &plant_constants);
-                run_on(
-                    &scenario,
-                    &b.nominal_constants,
-                    AnalyticPlant::new(arm, load, substeps, initial),
-                )
-            }
-            PlantChoice::Rigid => run_on(
-                &scenario,
-                &b.nominal_constants,
-                AnalyticPlant::new(prep.rigid, load, substeps, initial),
-            ),
-            PlantChoice::Rapier => {
-                let settings = RapierSettings {
-                    num_solver_iterations: prep.comparison.rapier_solver_iterations,
-                };
-                let plant = RapierArm::new(&prep.arm, settings, load, initial)?;
-                run_on(&scenario, &b.nominal_constants, plant)
-            }
-        }
-    })();
+    let result = run_cell(prep, condition, spec, &mut limits);
     let tolerances = &prep.base.scenario.metrics.tracking_tolerances_rad;
     let wall_time_s = started.elapsed().as_secs_f64();
     let base = Cell {
@@ -328,15 +341,6 @@ fn cell(
             let end = rec.samples.last().map_or(0.0, |s| s.t_s);
             let late = second_half(&rec.samples);
             let span = (end - late.first().map_or(end, |s| s.t_s)).max(f64::MIN_POSITIVE);
-            let tv = |f: &dyn Fn(&Sample) -> exo_model::JointVector| -> f64 {
-                late.windows(2)
-                    .map(|w| (f(&w[1]) - f(&w[0])).abs().sum())
-                    .sum::<f64>()
-                    / span
-            };
-            let peak = |f: &dyn Fn(&Sample) -> exo_model::JointVector| -> f64 {
-                rec.samples.iter().map(|s| f(s).amax()).fold(0.0, f64::max)
-            };
             let (i_peak, _) = m
                 .peak_abs_tau_nm
                 .iter()
@@ -345,23 +349,10 @@ fn cell(
                     (0, 0.0),
                     |acc, (i, v)| if *v > acc.1 { (i, *v) } else { acc },
                 );
-            let switching_amplitude = (0..N_JOINTS)
-                .map(|i| rms(late.windows(2).map(|w| w[1].tau[i] - w[0].tau[i])))
-                .fold(0.0, f64::max);
-            let over_limit = limits.map(|l| {
-                rec.samples
-                    .iter()
-                    .map(|s| {
-                        (0..N_JOINTS)
-                            .map(|i| s.tau[i].abs() / l[i])
-                            .fold(0.0, f64::max)
-                    })
-                    .fold(0.0, f64::max)
-            });
+            let over_limit =
+                limits.map(|l| metrics::peak_over_limit(rec.samples.iter().map(|s| &s.tau), &l));
             let has_observer = spec.has_observer();
-            let rms_e1 = (0..N_JOINTS)
-                .map(|i| rms(late.iter().map(|s| s.e1[i])))
-                .fold(0.0, f64::max);
+            let rms_e1 = metrics::max_joint_rms(late, |s| s.e1);
             (
                 Cell {
                     rms_e1_rad: Some(rms_e1),
@@ -373,16 +364,16 @@ fn cell(
                     peak_abs_tau_nm: Some(m.peak_abs_tau_nm.iter().copied().fold(0.0, f64::max)),
                     chattering_nm_per_s: Some(m.chattering_nm_per_s.iter().sum()),
                     peak_tau_time_s: Some(m.peak_tau_time_s[i_peak]),
-                    switching_amplitude_nm: Some(switching_amplitude),
+                    switching_amplitude_nm: Some(metrics::max_joint_step_rms(late, |s| s.tau)),
                     chattering_by_term_nm_per_s: Some([
-                        tv(&|s| s.tau_terms.reach),
-                        tv(&|s| s.tau_terms.switching),
-                        tv(&|s| s.tau_terms.observer),
+                        metrics::variation_rate(late, span, |s| s.tau_terms.reach),
+                        metrics::variation_rate(late, span, |s| s.tau_terms.switching),
+                        metrics::variation_rate(late, span, |s| s.tau_terms.observer),
                     ]),
                     peak_by_term_nm: Some([
-                        peak(&|s| s.tau_terms.reach),
-                        peak(&|s| s.tau_terms.switching),
-                        peak(&|s| s.tau_terms.observer),
+                        metrics::peak(&rec.samples, |s| s.tau_terms.reach),
+                        metrics::peak(&rec.samples, |s| s.tau_terms.switching),
+                        metrics::peak(&rec.samples, |s| s.tau_terms.observer),
                     ]),
                     observer_settle_s: if has_observer {
                         m.observer

@@ -12,12 +12,14 @@ mod cost;
 mod csv_out;
 mod errors;
 mod figures;
+mod files;
 mod fmu_loop;
 mod load;
 mod models;
 mod plants;
 mod plots;
 mod progress;
+mod reproduce;
 mod run;
 mod simulate;
 mod slurm;
@@ -26,13 +28,13 @@ mod sweep;
 mod system;
 mod view;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
-use serde_json::json;
 
 use crate::models::ModelFile;
+use crate::reproduce::{convergence_outputs, reproduce, ReproduceOptions};
 
 const AFTER_HELP: &str = "\
 Files: a path on the command line is relative to the current folder; a path inside a file (`base`, \
@@ -291,7 +293,7 @@ enum SystemCommand {
         #[arg(long, default_value = "target/fmu")]
         fmu_dir: PathBuf,
         /// Communication step (s); scenario 4.1's control period by default.
-        #[arg(long, default_value_t = 1.25e-4)]
+        #[arg(long, default_value_t = exo_sim::PAPER_CONTROL_PERIOD_S)]
         step: f64,
         /// Stop time (s).
         #[arg(long, default_value_t = 10.0)]
@@ -316,377 +318,6 @@ fn parse_start(text: &str) -> std::result::Result<(String, String), String> {
         .map(|(k, v)| (k.trim().to_owned(), v.trim().to_owned()))
         .filter(|(k, _)| !k.is_empty())
         .ok_or_else(|| format!("`{text}`: expected NAME=VALUE"))
-}
-
-fn write_text(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))
-}
-
-fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
-    let text = serde_json::to_string_pretty(value).context("serialising JSON")?;
-    write_text(path, &text)
-}
-
-fn convergence_outputs(
-    loaded: &load::LoadedScenario,
-    out: &Path,
-) -> Result<convergence::ConvergenceStudy> {
-    let study = convergence::study(loaded)?;
-    write_text(&out.join("convergence.md"), &convergence::markdown(&study))?;
-    write_json(&out.join("convergence.json"), &json!(study))?;
-    Ok(study)
-}
-
-/// What `exofmu reproduce` does beyond running the scenario files.
-#[derive(clap::Args)]
-struct ReproduceOptions {
-    /// Time between CSV rows (s); 0 writes every control period.
-    #[arg(long, default_value_t = 1e-3)]
-    csv_period_s: f64,
-    /// Skip the step-size convergence study.
-    #[arg(long)]
-    skip_convergence: bool,
-    /// Controller FMU for the FMU-in-the-loop runs of scenario 4.1 [default: the embedded one,
-    /// written to OUT/fmu/exo_controller.fmu].
-    #[arg(long)]
-    controller_fmu: Option<PathBuf>,
-    /// Arm file of the rigid-body and Rapier plants that scenario 4.1 is also run on.
-    #[arg(long, default_value = models::DEFAULT_ARM)]
-    rigid_arm: String,
-    /// Rapier substeps (`num_solver_iterations`) per control period.
-    #[arg(long, default_value_t = 4)]
-    rapier_iterations: usize,
-    /// Skip running scenario 4.1 on the rigid-body and Rapier plants.
-    #[arg(long)]
-    skip_plants: bool,
-}
-
-/// Runs the main job into `OUT.partial`, then swaps it in: an interrupted run never leaves a
-/// half-written `OUT` that looks complete, and the results of the previous run are kept (one
-/// generation) in `OUT.previous` instead of being overwritten.
-fn reproduce(
-    files: &[ModelFile],
-    out: &Path,
-    options: ReproduceOptions,
-    budget: &exo_sim::Budget,
-) -> Result<()> {
-    let Some(name) = out.file_name() else {
-        anyhow::bail!(
-            "--out {}: needs a folder name (not `.` or `/`)",
-            out.display()
-        );
-    };
-    let sibling = |suffix: &str| {
-        let mut n = name.to_owned();
-        n.push(suffix);
-        out.with_file_name(n)
-    };
-    let (staging, previous) = (sibling(".partial"), sibling(".previous"));
-    if staging.exists() {
-        std::fs::remove_dir_all(&staging)
-            .with_context(|| format!("removing the unfinished {}", staging.display()))?;
-    }
-    reproduce_into(files, &staging, options, budget)?;
-    if out.exists() {
-        if previous.exists() {
-            std::fs::remove_dir_all(&previous)
-                .with_context(|| format!("removing {}", previous.display()))?;
-        }
-        std::fs::rename(out, &previous).with_context(|| {
-            format!(
-                "moving the earlier {} to {}",
-                out.display(),
-                previous.display()
-            )
-        })?;
-        println!("earlier results moved to {}", previous.display());
-    }
-    std::fs::rename(&staging, out)
-        .with_context(|| format!("renaming {} to {}", staging.display(), out.display()))?;
-    println!("results in {}", out.display());
-    Ok(())
-}
-
-/// The main job, writing into `out` (the staging folder).
-fn reproduce_into(
-    files: &[ModelFile],
-    out: &Path,
-    options: ReproduceOptions,
-    budget: &exo_sim::Budget,
-) -> Result<()> {
-    let ReproduceOptions {
-        csv_period_s,
-        skip_convergence,
-        controller_fmu,
-        ..
-    } = options;
-    if !(csv_period_s.is_finite() && csv_period_s >= 0.0) {
-        anyhow::bail!("--csv-period-s must be a finite number ≥ 0, got {csv_period_s}");
-    }
-    // Load everything first, so that a bad file fails before any output is written.
-    let rapier = exo_rapier::RapierSettings {
-        num_solver_iterations: options.rapier_iterations,
-    };
-    let rigid_arm = ModelFile::parse(&options.rigid_arm).context("--rigid-arm")?;
-    if !options.skip_plants {
-        rapier.validate().context("--rapier-iterations")?;
-        models::load_arm(&rigid_arm).with_context(|| format!("--rigid-arm {rigid_arm}"))?;
-    }
-    let loaded: Vec<load::LoadedScenario> = files
-        .iter()
-        .map(load::load_scenario)
-        .collect::<Result<_>>()?;
-    // Everything is estimated before anything runs or is written.
-    let plan = cost::reproduce_plan(
-        &loaded,
-        csv_period_s,
-        skip_convergence,
-        (!options.skip_plants).then_some(options.rapier_iterations),
-        budget,
-    )?;
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    // The embedded controller FMU goes into the output folder: the results name a file that is
-    // there (`fmu/exo_controller.fmu`), whichever folder the command ran from.
-    let (fmu_path, fmu_shown) = match controller_fmu {
-        Some(p) => {
-            let shown = p.display().to_string();
-            (p, shown)
-        }
-        None => {
-            let dir = out.join("fmu");
-            let path = fmu_loop::write_controller_fmu(&dir)?;
-            let shown = format!("fmu/{}", fmu_loop::CONTROLLER_FMU_NAME);
-            (path, shown)
-        }
-    };
-    println!(
-        "{} scenarios: {:.3e} integration steps, {:.0} MiB of recordings at most, {:.0} MiB of CSV (estimated)",
-        loaded.len(),
-        plan.steps(),
-        plan.memory_bytes / MIB,
-        plan.csv_bytes / MIB
-    );
-    let progress = progress::Progress::new(progress::units(plan.steps()), "steps");
-    let stage = |label: &str| {
-        progress.stage(label);
-    };
-    let done = |label: &str| progress.advance(progress::units(plan.steps_of(label)));
-    let mut outcomes = Vec::new();
-    let mut runs_json = Vec::new();
-    for l in loaded {
-        let sc = l.scenario.clone();
-        let label = cost::run_label(&sc.id);
-        stage(&label);
-        let outcome = run::run(l)?;
-        done(&label);
-        let dir = out.join(&sc.id);
-        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-        let stride = ((csv_period_s / sc.simulation.control_period_s).round() as usize).max(1);
-        csv_out::write(&dir.join("timeseries.csv"), &outcome.recording, stride)?;
-        let figures = figures::write_all(&dir, &outcome)?;
-        let real_time_factor = sc.duration_s / outcome.loop_wall_time_s;
-        let run_json = json!({
-            "id": sc.id,
-            "title": sc.title,
-            "file": outcome.loaded.path.to_string(),
-            "control_period_s": sc.simulation.control_period_s,
-            "plant_substeps": sc.simulation.plant_substeps,
-            "duration_s": sc.duration_s,
-            "loop_wall_time_s": outcome.loop_wall_time_s,
-            "real_time_factor": real_time_factor,
-            "metrics": outcome.metrics,
-            "passive_observers": outcome.passive,
-            "ideal_tau_variation_nm_per_s": outcome.ideal_tau_variation_nm_per_s,
-            "bounds": outcome.bounds.map(|b| json!({
-                "epsilon": b.epsilon, "t_observer_s": b.t_observer, "t_reach_outer_s": b.t_reach_outer,
-                "t_reach_inner_s": b.t_reach_inner, "t_reach_s": b.t_reach, "t_sliding_s": b.t_sliding,
-                "t_total_eq48_s": b.t_total_eq48, "t_total_paper_s": b.t_total_paper,
-            })),
-        });
-        write_json(&dir.join("metrics.json"), &run_json)?;
-        progress.println(&format!(
-            "scenario {:<4} {:>7} steps in {:.3} s ({:.0}x real time) -> {} ({} figures)",
-            sc.id,
-            outcome.recording.samples.len() - 1,
-            outcome.loop_wall_time_s,
-            real_time_factor,
-            dir.display(),
-            figures.len()
-        ));
-        runs_json.push(run_json);
-        outcomes.push(outcome);
-    }
-
-    let claims = summary::claims(&outcomes);
-    let scenario_4_1 = outcomes.iter().find(|o| o.loaded.scenario.id == "4.1");
-    let fmu_comparison = match scenario_4_1 {
-        Some(native) => {
-            stage(cost::FMU_LABEL);
-            let c = fmu_loop::compare(native, &fmu_path, &fmu_shown)?;
-            done(cost::FMU_LABEL);
-            progress.println(&format!(
-                "scenario 4.1 with the controller FMU in the loop: {} ({:.3} s, {:.0}x real time)",
-                if c.bit_identical {
-                    "bit-identical to the native run".to_owned()
-                } else {
-                    format!("max |Δτ| = {:e} N·m", c.max_abs_tau_diff_nm)
-                },
-                c.loop_wall_time_s,
-                c.real_time_factor
-            ));
-            Some(c)
-        }
-        None => None,
-    };
-    let plant_runs = match scenario_4_1 {
-        Some(o) if !options.skip_plants => {
-            let dir = out.join("plants");
-            std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-            let plant_options = plants::PlantOptions {
-                arm_file: &rigid_arm,
-                rapier,
-                controller_fmu: Some(&fmu_path),
-                csv_stride: ((options.csv_period_s / o.loaded.scenario.simulation.control_period_s)
-                    .round() as usize)
-                    .max(1),
-            };
-            stage(cost::PLANTS_LABEL);
-            let runs = plants::compare(&o.loaded, &plant_options, &dir)?;
-            done(cost::PLANTS_LABEL);
-            for r in &runs {
-                progress.println(&format!(
-                    "scenario 4.1 on the {:<24} settles (1e-3 rad) at {}, RMS e1 {:.2e} rad, mismatch share {:.1} %, {:.0}x real time{}",
-                    r.plant,
-                    r.tracking_settle_s
-                        .last()
-                        .and_then(|(_, t)| *t)
-                        .map_or_else(|| "never".to_owned(), |t| format!("{t:.3} s")),
-                    r.rms_e1_second_half_rad,
-                    100.0 * r.mismatch_share,
-                    r.real_time_factor,
-                    r.fmu.as_ref().map_or_else(String::new, |f| format!(
-                        ", FMU {}",
-                        if f.bit_identical { "bit-identical".to_owned() } else { format!("max Δτ {:e}", f.max_abs_tau_diff_nm) }
-                    ))
-                ));
-            }
-            Some(runs)
-        }
-        _ => None,
-    };
-    let actuator_scenarios: Vec<&load::LoadedScenario> = plants::ACTUATOR_SCENARIOS
-        .iter()
-        .filter_map(|id| {
-            outcomes
-                .iter()
-                .find(|o| o.loaded.scenario.id == *id)
-                .map(|o| &o.loaded)
-        })
-        .collect();
-    let actuator_runs = if options.skip_plants || actuator_scenarios.is_empty() {
-        None
-    } else {
-        stage(cost::ACTUATORS_LABEL);
-        let runs = plants::actuator_modes(&actuator_scenarios, &rigid_arm, &out.join("plants"))?;
-        done(cost::ACTUATORS_LABEL);
-        for run in &runs {
-            let what = run.metrics.as_ref().map_or_else(
-                || run.failure.clone().unwrap_or_default(),
-                |r| {
-                    format!(
-                        "settles (1e-3 rad) at {}, peak τ applied {:.1} N·m, max |q − q_torque| {:.2e} rad",
-                        r.tracking_settle_s
-                            .last()
-                            .and_then(|(_, t)| *t)
-                            .map_or_else(|| "never".to_owned(), |t| format!("{t:.3} s")),
-                        r.peak_abs_tau_applied_nm,
-                        r.max_abs_q_diff_from_torque_rad
-                    )
-                },
-            );
-            progress.println(&format!(
-                "scenario {:<18} on the Rapier arm, {:<18} {what}",
-                run.scenario, run.actuator
-            ));
-        }
-        Some(runs)
-    };
-    let mut convergence = Vec::new();
-    if !skip_convergence {
-        for o in &outcomes {
-            let label = cost::study_label(&o.loaded.scenario.id);
-            stage(&label);
-            let study = convergence_outputs(&o.loaded, &out.join(&o.loaded.scenario.id))?;
-            done(&label);
-            progress.println(&format!(
-                "convergence {:<4} default T = {:e} s, largest converged T = {}",
-                study.scenario,
-                study.default_period_s,
-                study
-                    .largest_converged_period_s
-                    .map_or_else(|| "none".to_owned(), |t| format!("{t:e} s"))
-            ));
-            convergence.push(study);
-        }
-    }
-    progress.finish();
-    let mut md = String::from(
-        "# Reproduction of Zhang et al. (2020), section 4\n\nEach claim of the paper beside the value measured \
-         by `exofmu reproduce`. Per-scenario CSV, figures and metrics are in the folders named after the \
-         scenario ids.\n\n## Claims\n\n",
-    );
-    md.push_str(&summary::markdown_table(&claims));
-    md.push_str("\n## Runs\n\n| scenario | title | T (s) | sub-steps | loop wall time (s) | real-time factor |\n|---|---|---|---|---|---|\n");
-    for r in &runs_json {
-        md.push_str(&format!(
-            "| {} | {} | {} | {} | {:.3} | {:.0} |\n",
-            r["id"].as_str().unwrap_or("?"),
-            r["title"].as_str().unwrap_or("?"),
-            r["control_period_s"],
-            r["plant_substeps"],
-            r["loop_wall_time_s"].as_f64().unwrap_or(f64::NAN),
-            r["real_time_factor"].as_f64().unwrap_or(f64::NAN)
-        ));
-    }
-    if !convergence.is_empty() {
-        md.push_str("\n## Step-size convergence\n\n| scenario | default T (s) | largest converged T (s) | details |\n|---|---|---|---|\n");
-        for c in &convergence {
-            md.push_str(&format!(
-                "| {} | {:e} | {} | `{}/convergence.md` |\n",
-                c.scenario,
-                c.default_period_s,
-                c.largest_converged_period_s
-                    .map_or_else(|| "none".to_owned(), |t| format!("{t:e}")),
-                c.scenario
-            ));
-        }
-    }
-    md.push_str(&fmu_loop::markdown(fmu_comparison.as_ref()));
-    if let (Some(runs), Some(o)) = (&plant_runs, scenario_4_1) {
-        md.push_str(&plants::markdown(runs, o.loaded.scenario.duration_s));
-        md.push_str("\nFigure and data: `plants/tracking.png`, `plants/plants.json`.\n");
-    }
-    if let Some(runs) = &actuator_runs {
-        md.push_str(&plants::actuator_markdown(runs));
-        md.push_str("\nData: `plants/actuators.json`.\n");
-    }
-    write_text(&out.join("summary.md"), &md)?;
-    write_json(
-        &out.join("summary.json"),
-        &json!({
-            "claims": claims,
-            "runs": runs_json,
-            "convergence": convergence,
-            "fmu_in_the_loop": fmu_comparison,
-            "plants": plant_runs,
-            "rapier_actuators": actuator_runs,
-        }),
-    )?;
-    println!("summary -> {}", out.join("summary.md").display());
-    for c in &claims {
-        println!("  [{:?}] {} — {}", c.verdict, c.claim, c.measured);
-    }
-    Ok(())
 }
 
 fn main() -> std::process::ExitCode {

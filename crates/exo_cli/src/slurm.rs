@@ -15,7 +15,8 @@ use std::process::Command;
 use anyhow::{bail, Context, Result};
 
 use crate::models::ModelFile;
-use crate::sweep::{load_campaign, write_atomically};
+use crate::files::write_atomically;
+use crate::sweep::load_campaign;
 
 /// The options of `exofmu sweep slurm`.
 #[derive(clap::Args)]

@@ -12,6 +12,7 @@ use exo_campaign::{
 };
 use plotters::prelude::*;
 
+pub use crate::files::write_atomically;
 use crate::load::{load_merged_table, load_scenario, LoadedScenario};
 use crate::models::ModelFile;
 use crate::plots::COLORS;
@@ -135,18 +136,6 @@ fn host_name() -> String {
         .ok()
         .or_else(|| std::fs::read_to_string("/proc/sys/kernel/hostname").ok())
         .map_or_else(|| "this host".to_owned(), |h| h.trim().to_owned())
-}
-
-/// Writes `contents` to `path` through a temporary file and a rename, so that a reader never sees
-/// a half-written file.
-pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<()> {
-    let tmp = path.with_extension(format!(
-        "{}.tmp",
-        path.extension().and_then(|e| e.to_str()).unwrap_or("")
-    ));
-    std::fs::write(&tmp, contents).with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, path)
-        .with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))
 }
 
 /// Runs one shard; with the whole campaign (1/1) also writes the summary and the plot.
@@ -320,7 +309,7 @@ fn report(loaded: &LoadedCampaign, rows: &[JobResult], out: &Path) -> Result<()>
         c,
         rows,
         bounds.as_ref(),
-        scenario.observer.disturbance_rate_bound,
+        scenario.control.observer.disturbance_rate_bound,
     );
     let mut md = summary.to_markdown(c);
     let worst = write_worst_cases(loaded, rows, &summary, &out.join("worst"))?;
