@@ -8,10 +8,11 @@ use exo_model::{ArmDynamics, ArmState, JointVector, N_JOINTS};
 
 use crate::data::{check_finite, clip_to_limits, nominal_terms, validate_limits, ControllerData};
 use crate::gains::NtsmcGains;
+use crate::implicit::SurfacePredictor;
 use crate::observer::DisturbanceObserver;
 use crate::power::{odd_root, OddRoot};
 use crate::reference::ReferenceSample;
-use crate::variant::{LawVariant, SwitchingTerm};
+use crate::variant::{LawVariant, ObserverDiscretization, SwitchingTerm};
 use crate::ControlError;
 
 /// The exponents of eqs (19) and (21).
@@ -153,6 +154,8 @@ pub struct FixedTimeController<A> {
     torque_limits: Option<JointVector>,
     finite_time_surface: bool,
     variant: LawVariant,
+    /// The surface one step ahead, for the implicit switching term.
+    predictor: SurfacePredictor,
 }
 
 /// The per-joint part of eq (21): s and the parts of the feedback acceleration (rad/s²).
@@ -163,6 +166,8 @@ struct JointLaws {
     reach: JointVector,
     /// The switching term, with its sign in u.
     switching: JointVector,
+    /// −(cancel term) − (reaching term): the feedback without the switching term.
+    smooth: JointVector,
     /// u without M⁻¹(C x2 + G) + ẍ_d − v_o.
     feedback: JointVector,
 }
@@ -182,7 +187,9 @@ impl<A: ArmDynamics> FixedTimeController<A> {
     ) -> Result<Self, ControlError> {
         gains.validate()?;
         let exponents = GainExponents::new(&gains)?;
+        let predictor = SurfacePredictor::new(&gains)?;
         Ok(Self {
+            predictor,
             nominal,
             gains,
             observer,
@@ -199,6 +206,7 @@ impl<A: ArmDynamics> FixedTimeController<A> {
     /// converge in a time that grows with the initial error (the baseline of the fixed-time claim).
     pub fn with_finite_time_surface(mut self) -> Self {
         self.gains.b = 0.0;
+        self.predictor = SurfacePredictor::new(&self.gains).unwrap_or(self.predictor);
         self.finite_time_surface = true;
         self
     }
@@ -325,6 +333,7 @@ impl<A: ArmDynamics> FixedTimeController<A> {
             laws.s[i] = s[i];
             laws.reach[i] = -reach_i;
             laws.switching[i] = switch_i;
+            laws.smooth[i] = -cancel - reach_i;
             laws.feedback[i] = -cancel - reach_i + switch_i;
         }
         laws
@@ -345,13 +354,34 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         // computes NaNs and `nominal_terms` then names the input.
         let e1 = measured.q - reference.q;
         let e2 = measured.qd - reference.qd;
-        let laws = self.joint_laws(&e1, &e2, &data.twisting);
+        let mut laws = self.joint_laws(&e1, &e2, &data.twisting);
         let (terms, chol) = nominal_terms(&self.nominal, measured, reference)?;
+        // The implicit term needs the period; before the first one, its limit −k1 sgn(s) stands.
+        let h = data.period_s;
+        if self.variant.switching == SwitchingTerm::Implicit && h > 0.0 {
+            for i in 0..N_JOINTS {
+                let w = self
+                    .predictor
+                    .switching(e1[i], e2[i], laws.smooth[i], h, self.gains.k1);
+                laws.switching[i] = w;
+                laws.feedback[i] = laws.smooth[i] + w;
+            }
+        }
         // M⁻¹ (C x2 + G): the acceleration the nominal model predicts with τ = 0, negated.
         let drift = chol.solve(&(terms.velocity_torque + terms.gravity));
-        let (s_o, v_o) =
-            self.observer
-                .output_layered(&data.observer, &e2, self.variant.observer_layer);
+        let (s_o, v_o) = match self.variant.observer_discretization {
+            ObserverDiscretization::Explicit => {
+                self.observer
+                    .output_layered(&data.observer, &e2, self.variant.observer_layer)
+            }
+            ObserverDiscretization::Implicit => {
+                let step =
+                    self.observer
+                        .implicit_output(&data.observer.w, &data.observer.z, &e2, h);
+                data.observer_z_next = step.z_next;
+                (step.s_o, step.v_o)
+            }
+        };
         let u = drift + reference.qdd - v_o + laws.feedback;
         let tau_commanded = terms.mass * u;
         check_finite("tau", &tau_commanded)?;
@@ -386,14 +416,22 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         if !data.evaluated {
             return Err(ControlError::NotEvaluated);
         }
-        self.observer.advance_layered(
-            &mut data.observer,
-            &data.s_o,
-            &data.v_o,
-            &data.e2_rate_model,
-            dt_s,
-            self.variant.observer_layer,
-        );
+        match self.variant.observer_discretization {
+            ObserverDiscretization::Explicit => self.observer.advance_layered(
+                &mut data.observer,
+                &data.s_o,
+                &data.v_o,
+                &data.e2_rate_model,
+                dt_s,
+                self.variant.observer_layer,
+            ),
+            // w as the explicit step (it is the a-priori w of the next sample); z_k was solved for.
+            ObserverDiscretization::Implicit => {
+                data.observer.w += (data.e2_rate_model + data.v_o) * dt_s;
+                data.observer.z = data.observer_z_next;
+            }
+        }
+        data.period_s = dt_s;
         if let SwitchingTerm::SuperTwisting { .. } = self.variant.switching {
             for i in 0..N_JOINTS {
                 data.twisting[i] += self.variant.switching.state_rate(data.s[i]) * dt_s;
@@ -471,6 +509,7 @@ mod tests {
                 },
                 phi: PhiForm::Smoothed { epsilon: 0.3 },
                 observer_layer: 0.01,
+                observer_discretization: ObserverDiscretization::Explicit,
             },
         ];
         let mut rng = Pcg64::seed_from_u64(31);

@@ -42,6 +42,11 @@ pub struct ControllerData {
     /// Acceleration of the switching term (−k1 sgn s or its variant) (rad/s²); 0 for laws
     /// without it.
     pub u_switching: JointVector,
+    /// z_k of the implicit observer's last evaluation, which `advance` stores (rad/s²).
+    pub observer_z_next: JointVector,
+    /// The period of the last `advance` (s), which the implicit forms take as the next one; 0
+    /// before the first.
+    pub period_s: f64,
     /// Number of completed steps.
     pub steps: u64,
     /// Whether the outputs belong to the current sample (set by `evaluate`, cleared by `advance`).

@@ -22,7 +22,8 @@
 //! - [`JointController`], the interface every compared law implements, and [`ControlLaw`]: the
 //!   NTSMC (also in its finite-time form) or a [`BaselineController`] (PD + gravity, computed torque);
 //! - [`LawVariant`] ([`VariantConfig`]): practical forms of the law (boundary layer, super-twisting,
-//!   smoothed φ) for a sampled, torque-limited actuator;
+//!   smoothed φ, and the implicit discretization of [`implicit`]) for a sampled, torque-limited
+//!   actuator;
 //! - [`DisturbanceObserver`]: the FTDO, the finite-time observer of section 4.2, or none;
 //! - [`NtsmcGains`], [`FtdoGains`], [`FtoGains`] with the paper's admissibility conditions;
 //! - [`FixedTimeBounds`]: T_o, T_r, T_s and T (eqs 18, 43, 44, 47, 48);
@@ -33,6 +34,7 @@ mod config;
 mod controller;
 mod data;
 mod gains;
+pub mod implicit;
 mod law;
 mod observer;
 mod power;
@@ -49,7 +51,8 @@ pub use observer::{DisturbanceObserver, ObserverConfig, ObserverKind, ObserverSt
 pub use power::{sgn, OddRoot, OddRootPower};
 pub use reference::{ReferenceSample, SinusoidParameters, SinusoidReference};
 pub use variant::{
-    phi_over_argument, LawVariant, PhiForm, PhiKind, SwitchingKind, SwitchingTerm, VariantConfig,
+    phi_over_argument, LawVariant, ObserverDiscretization, PhiForm, PhiKind, SwitchingKind,
+    SwitchingTerm, VariantConfig,
 };
 
 /// `table.field`, or `field` alone at the top (and `table` alone for an empty field).
@@ -142,6 +145,16 @@ pub enum ControlError {
         joint: usize,
         /// The value.
         value: f64,
+    },
+    /// An input of the implicit switching term is out of its domain.
+    #[error("implicit switching: `{quantity}` {rule}, got {value}")]
+    InvalidImplicitInput {
+        /// Which input (`s_pred`, `h_s`, `k`).
+        quantity: &'static str,
+        /// The value.
+        value: f64,
+        /// The rule it breaks.
+        rule: &'static str,
     },
     /// The step size is not a finite positive number.
     #[error("control period must be finite and > 0, got {dt_s} s")]

@@ -5,10 +5,13 @@
 //!   switching term  paper           −k1 sgn(s)
 //!                   boundary layer  −k1 sat(s / Φ)                   (continuous; linear for |s| < Φ)
 //!                   super-twisting  −k_a |s|^½ sgn(s) + ν,  ν̇ = −k_b sgn(s)   (continuous control)
+//!                   implicit        w ∈ −k1 Sgn(s̃_{k+1}(w)), s̃ the surface one step ahead
+//!                                   (exact on the nominal model; see `crate::implicit`)
 //!   φ(x)/x          paper           φ(x)/x of eq (20): up to ≈ 1.2/η near x ≈ η, x = e2^(m1/n1 − 1)
 //!                   smoothed        x / (x² + ε²): ≈ 1/x for x ≫ ε, at most 1/(2ε), C^∞
 //!   observer        paper           s_o/‖s_o‖^½ and s_o/‖s_o‖ in eq (16)
 //!                   boundary layer  s_o/max(‖s_o‖, δ)^½ and s_o/max(‖s_o‖, δ): linear for ‖s_o‖ < δ
+//!                   implicit        both evaluated at the new s_o (Brogliato–Polyakov–Efimov)
 //! ```
 //!
 //! The observer's layer is there because, once the switching term is continuous, the FTDO's own
@@ -35,6 +38,30 @@ pub enum SwitchingKind {
     BoundaryLayer,
     /// −k_a |s|^½ sgn(s) + ν, ν̇ = −k_b sgn(s), in place of −k1 sgn(s).
     SuperTwisting,
+    /// −k1 Sgn(s_{k+1}), implicit Euler ([`crate::implicit`]).
+    Implicit,
+}
+
+/// How the observer's switching terms are discretized (`variant.observer_discretization`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObserverDiscretization {
+    /// Explicit Euler, as the paper's sampled observer.
+    #[default]
+    Explicit,
+    /// Implicit Euler of the set-valued terms ([`crate::implicit`]).
+    Implicit,
+}
+
+impl ObserverDiscretization {
+    /// The controller FMU has no parameter of its own for it: its `switching` = 3 (implicit)
+    /// selects the implicit observer too, the other codes the explicit one.
+    pub fn implied_by(switching: SwitchingKind) -> Self {
+        match switching {
+            SwitchingKind::Implicit => Self::Implicit,
+            _ => Self::Explicit,
+        }
+    }
 }
 
 /// Which φ(x)/x factor (`variant.phi`).
@@ -50,9 +77,15 @@ pub enum PhiKind {
 
 impl SwitchingKind {
     /// Every kind, in code order.
-    pub const ALL: [Self; 3] = [Self::Sign, Self::BoundaryLayer, Self::SuperTwisting];
+    pub const ALL: [Self; 4] = [
+        Self::Sign,
+        Self::BoundaryLayer,
+        Self::SuperTwisting,
+        Self::Implicit,
+    ];
     /// The codes as a message lists them.
-    pub const CODES: &'static str = "0 (sgn), 1 (boundary layer) or 2 (super-twisting)";
+    pub const CODES: &'static str =
+        "0 (sgn), 1 (boundary layer), 2 (super-twisting) or 3 (implicit, with the implicit observer)";
 
     /// The integer code (the controller FMU's `switching`).
     pub const fn code(self) -> i32 {
@@ -60,6 +93,7 @@ impl SwitchingKind {
             Self::Sign => 0,
             Self::BoundaryLayer => 1,
             Self::SuperTwisting => 2,
+            Self::Implicit => 3,
         }
     }
 
@@ -109,6 +143,9 @@ pub struct VariantConfig {
     pub phi_epsilon: Option<f64>,
     /// δ of the observer's boundary layer (rad/s), > 0; absent: the paper's observer.
     pub observer_boundary_layer: Option<f64>,
+    /// The observer's discretization (explicit: the paper's).
+    #[serde(default)]
+    pub observer_discretization: ObserverDiscretization,
 }
 
 /// The switching term, validated.
@@ -129,6 +166,8 @@ pub enum SwitchingTerm {
         /// k_b.
         k_int: f64,
     },
+    /// −k1 Sgn(s_{k+1}), implicit Euler ([`crate::implicit`]).
+    Implicit,
 }
 
 /// The φ factor, validated.
@@ -153,6 +192,8 @@ pub struct LawVariant {
     pub phi: PhiForm,
     /// δ of the observer's boundary layer (rad/s); 0 is the paper's observer.
     pub observer_layer: f64,
+    /// The observer's discretization.
+    pub observer_discretization: ObserverDiscretization,
 }
 
 fn required(
@@ -212,6 +253,7 @@ impl VariantConfig {
                     "required by switching = \"super_twisting\"",
                 )?,
             },
+            SwitchingKind::Implicit => SwitchingTerm::Implicit,
         };
         if self.switching != SwitchingKind::BoundaryLayer {
             unused(
@@ -250,10 +292,18 @@ impl VariantConfig {
                 "must be finite and > 0",
             )?,
         };
+        if self.observer_discretization == ObserverDiscretization::Implicit {
+            unused(
+                "observer_boundary_layer",
+                self.observer_boundary_layer,
+                "not used with observer_discretization = \"implicit\" (it needs no layer)",
+            )?;
+        }
         Ok(LawVariant {
             switching,
             phi,
             observer_layer,
+            observer_discretization: self.observer_discretization,
         })
     }
 }
@@ -288,11 +338,12 @@ impl PhiForm {
 
 impl SwitchingTerm {
     /// The term's acceleration for sliding variable `s`, switching gain `k1` and super-twisting
-    /// state `nu` (rad/s²).
+    /// state `nu` (rad/s²). For the implicit form, its limit as the period goes to 0, −k1 sgn(s)
+    /// (the controller replaces it by the implicit solution once the period is known).
     #[inline]
     pub fn acceleration(&self, s: f64, k1: f64, nu: f64) -> f64 {
         match *self {
-            Self::Sign => -k1 * crate::sgn(s),
+            Self::Sign | Self::Implicit => -k1 * crate::sgn(s),
             Self::BoundaryLayer { width } => -k1 * (s / width).clamp(-1.0, 1.0),
             Self::SuperTwisting { k_sqrt, .. } => -k_sqrt * s.abs().sqrt() * crate::sgn(s) + nu,
         }

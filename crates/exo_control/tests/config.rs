@@ -37,11 +37,12 @@ fn each_code_reads_back_to_its_kind_and_no_other_code_reads() {
     // The codes are 0..n, so -1 and n name nothing.
     assert_eq!(ObserverKind::from_code(-1), None);
     assert_eq!(ObserverKind::from_code(3), None);
-    assert_eq!(SwitchingKind::from_code(3), None);
+    assert_eq!(SwitchingKind::from_code(4), None);
     assert_eq!(PhiKind::from_code(2), None);
     // The codes the FMU's parameter descriptions have always documented.
     assert_eq!(ObserverKind::FixedTime.code(), 1);
     assert_eq!(SwitchingKind::SuperTwisting.code(), 2);
+    assert_eq!(SwitchingKind::Implicit.code(), 3);
     assert_eq!(PhiKind::Smoothed.code(), 1);
 }
 

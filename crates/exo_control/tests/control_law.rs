@@ -8,41 +8,13 @@ use exo_control::{
     FixedTimeController, FtdoGains, FtoGains, JointController, NtsmcGains, OddRootPower,
     ReferenceSample,
 };
-use exo_model::{ArmDynamics, ArmState, JointVector, PaperArm, PaperConstants};
+use exo_model::{ArmDynamics, ArmState, JointVector};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
-fn table1() -> NtsmcGains {
-    NtsmcGains {
-        m1: 5,
-        n1: 3,
-        m2: 7,
-        n2: 5,
-        m3: 9,
-        n3: 5,
-        a: 20.0,
-        b: 20.0,
-        eta: 0.01,
-        k1: 1.0,
-    }
-}
+mod common;
 
-fn ftdo_41() -> FtdoGains {
-    FtdoGains {
-        lambda1: 20.0,
-        lambda2: 30.0,
-        p: 1.5,
-        g: 20.0,
-    }
-}
-
-fn paper_arm() -> PaperArm {
-    let path = format!(
-        "{}/../../models/constants/paper.toml",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    PaperArm::new(&PaperConstants::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap())
-}
+use common::{ftdo_41, paper_arm, table1};
 
 #[test]
 fn odd_root_powers_are_real_roots() {

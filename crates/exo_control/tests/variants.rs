@@ -4,24 +4,13 @@
 
 use exo_control::{
     phi_over_argument, ControllerData, DisturbanceObserver, FixedTimeController, JointController,
-    LawVariant, NtsmcGains, PhiForm, ReferenceSample, SwitchingKind, SwitchingTerm, VariantConfig,
+    LawVariant, PhiForm, ReferenceSample, SwitchingKind, SwitchingTerm, VariantConfig,
 };
 use exo_model::{ArmState, JointVector, PaperArm, PaperConstants};
 
-fn table1() -> NtsmcGains {
-    NtsmcGains {
-        m1: 5,
-        n1: 3,
-        m2: 7,
-        n2: 5,
-        m3: 9,
-        n3: 5,
-        a: 20.0,
-        b: 20.0,
-        eta: 0.01,
-        k1: 1.0,
-    }
-}
+mod common;
+
+use common::table1;
 
 fn controller(variant: LawVariant) -> FixedTimeController<PaperArm> {
     let path = format!(
@@ -76,6 +65,7 @@ fn each_variant_matches_its_closed_form() {
                 switching: SwitchingTerm::BoundaryLayer { width },
                 phi: PhiForm::Paper,
                 observer_layer: 0.0,
+                ..LawVariant::default()
             },
             Box::new(|x| phi_over_argument(x, 0.01)),
             Box::new(move |s: f64| -(s / width).clamp(-1.0, 1.0)),
@@ -85,6 +75,7 @@ fn each_variant_matches_its_closed_form() {
                 switching: SwitchingTerm::Sign,
                 phi: PhiForm::Smoothed { epsilon: eps },
                 observer_layer: 0.0,
+                ..LawVariant::default()
             },
             Box::new(move |x| x / (x * x + eps * eps)),
             Box::new(|s: f64| -s.signum()),
@@ -107,6 +98,7 @@ fn each_variant_matches_its_closed_form() {
         switching: SwitchingTerm::BoundaryLayer { width },
         phi: PhiForm::Paper,
         observer_layer: 0.0,
+        ..LawVariant::default()
     })
     .sliding_law(&e1, &e2);
     for i in 0..5 {
@@ -140,6 +132,7 @@ fn super_twisting_integrates_the_sign_of_s() {
         switching: SwitchingTerm::SuperTwisting { k_sqrt, k_int },
         phi: PhiForm::Paper,
         observer_layer: 0.0,
+        ..LawVariant::default()
     });
     let paper = controller(LawVariant::default());
     let (e1, e2) = errors();

@@ -2,8 +2,8 @@
 
 use exo_control::{
     ActuatorConfig, ControllerConfig, ControllerData, FixedTimeController, FtdoGains, FtoGains,
-    LawConfig, NtsmcGains, ObserverConfig, ObserverKind, PhiKind, ReferenceSample,
-    SinusoidReference, SwitchingKind, VariantConfig,
+    LawConfig, NtsmcGains, ObserverConfig, ObserverDiscretization, ObserverKind, PhiKind,
+    ReferenceSample, SinusoidReference, SwitchingKind, VariantConfig,
 };
 use exo_model::{ArmState, ClosedFormArm, JointVector, ModelVariant, PaperConstants, N_JOINTS};
 use fmi_export::description::Grid;
@@ -248,6 +248,7 @@ impl ControllerFmu {
                 phi,
                 phi_epsilon: used(phi == PhiKind::Smoothed, v[3]),
                 observer_boundary_layer: used(v[4] > 0.0, v[4]),
+                observer_discretization: ObserverDiscretization::implied_by(switching),
             },
             observer: ObserverConfig {
                 kind,
