@@ -31,7 +31,8 @@
 //! - s̃(+k1) ≤ 0: w = +k1;
 //! - otherwise the root w* of s̃ in (−k1, k1), found by Newton's method safeguarded by bisection on
 //!   the bracket [y(−k1), y(k1)] ([`surface_root`]); the bracket halves at least every other step,
-//!   so it ends within a few ulps in at most [`MAX_ITERATIONS`] steps.
+//!   and the search stops at the round-off of w = (y − e2)/h − β (a few ulps of e2, h β and h k1),
+//!   within [`MAX_ITERATIONS`] steps.
 //!
 //! As h → 0 the band 2 h k1 shrinks to nothing and w → −k1 sgn(s): the explicit law is the limit.
 //! On the first sample, before any period is known, the controller uses that limit.
@@ -172,12 +173,15 @@ impl SurfacePredictor {
         if f_hi <= 0.0 {
             return k1;
         }
-        let y = surface_root(f, y_lo, y_hi, f_lo, f_hi);
+        // w = (y − e2)/h − β rounds at the scale of e2, h β and h k1: y needs no more.
+        let tol = 2.0 * f64::EPSILON * e2.abs().max(h * beta.abs()).max(h * k1);
+        let y = surface_root(f, y_lo, y_hi, f_lo, f_hi, tol);
         ((y - e2) / h - beta).clamp(-k1, k1)
     }
 }
 
-/// The root of an increasing `f` (value, slope) on [lo, hi] with f(lo) < 0 < f(hi): Newton's
+/// The root of an increasing `f` (value, slope) on [lo, hi] with f(lo) < 0 < f(hi), to within
+/// `tol` (the caller's round-off scale: below it the result cannot change what it feeds): Newton's
 /// step where it stays inside the bracket and shrinks it enough, bisection otherwise.
 #[inline]
 pub fn surface_root(
@@ -186,6 +190,7 @@ pub fn surface_root(
     mut hi: f64,
     f_lo: f64,
     f_hi: f64,
+    tol: f64,
 ) -> f64 {
     // Start at the secant point: exact for a linear f.
     let mut x = lo - f_lo * (hi - lo) / (f_hi - f_lo);
@@ -205,11 +210,15 @@ pub fn surface_root(
         }
         let width = hi - lo;
         let mid = 0.5 * (lo + hi);
-        if !(mid > lo && mid < hi) {
-            // No float strictly between: the bracket is as narrow as it gets.
-            return if v < 0.0 { hi } else { lo };
+        if width <= tol || !(mid > lo && mid < hi) {
+            // Narrower than the tolerance, or no float strictly between.
+            return mid.clamp(lo, hi);
         }
         let newton = x - v / slope;
+        if (newton - x).abs() <= tol && newton > lo && newton < hi {
+            // Newton's last correction is below the tolerance: converged.
+            return newton;
+        }
         // Bisect when Newton leaves the bracket or the bracket shrank by less than half.
         x = if newton > lo && newton < hi && width <= 0.5 * last_width {
             newton
@@ -311,7 +320,7 @@ impl DisturbanceObserver {
             let t = if g_hi <= 0.0 {
                 t_hi
             } else {
-                surface_root(g, 0.0, t_hi, -excess, g_hi)
+                surface_root(g, 0.0, t_hi, -excess, g_hi, 2.0 * f64::EPSILON * t_hi)
             };
             let rho = t * t;
             let unit = r / r_norm;

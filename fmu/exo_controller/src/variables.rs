@@ -59,7 +59,7 @@ pub enum Slot {
     TorqueLimited,
     /// |τ_i| ≤ `tau_max[i]`.
     TauMax,
-    /// The switching term: 0 k1 sgn(s) (paper), 1 boundary layer, 2 super-twisting.
+    /// The switching term: 0 k1 sgn(s) (paper), 1 boundary layer, 2 super-twisting, 3 implicit.
     Switching,
     /// The φ factor: 0 paper, 1 smoothed.
     PhiForm,
@@ -186,7 +186,7 @@ pub const GROUPS: [Group; 44] = [
     Group { name: "tau_max", per_joint: true, ty: Type::Real, role: Role::Parameter, unit: Some("N.m"), start: Some(puma_torque_limit), slot: Slot::TauMax,
         description: "Torque limit of the joint (> 0; used when torque_limited)" },
     scalar("switching", Type::Integer, None, constant!(0.0), Slot::Switching,
-        "Switching term of the law: 0 -k1 sgn(s) (paper), 1 boundary layer -k1 sat(s/Phi), 2 super-twisting -k_a |s|^(1/2) sgn(s) + nu, nu' = -k_b sgn(s)"),
+        "Switching term of the law: 0 -k1 sgn(s) (paper), 1 boundary layer -k1 sat(s/Phi), 2 super-twisting -k_a |s|^(1/2) sgn(s) + nu, nu' = -k_b sgn(s), 3 implicit Euler -k1 Sgn(s(k+1)) with the observer's implicit step"),
     scalar("boundary_layer_width", Type::Real, None, constant!(0.1), Slot::VariantGain(0),
         "Boundary-layer width Phi (> 0; used when switching = 1)"),
     scalar("super_twisting_k_sqrt", Type::Real, Some("rad/s2"), constant!(1.5), Slot::VariantGain(1),
