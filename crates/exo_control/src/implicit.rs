@@ -30,8 +30,9 @@
 //! - s̃(−k1) ≥ 0: w = −k1 (even the full push leaves s_{k+1} ≥ 0);
 //! - s̃(+k1) ≤ 0: w = +k1;
 //! - otherwise the root w* of s̃ in (−k1, k1), found by Newton's method safeguarded by bisection on
-//!   the bracket [y(−k1), y(k1)] ([`surface_root`]); the bracket halves at least every other step,
-//!   and the search stops at the round-off of w = (y − e2)/h − β (a few ulps of e2, h β and h k1),
+//!   the bracket [y(−k1), y(k1)] ([`surface_root`]), started from the closed-form root with
+//!   e1_{k+1} taken at y = e2; a Newton step is taken only inside the bracket and while it halves,
+//!   else the bracket is bisected, and the search stops at the round-off of w = (y − e2)/h − β (a few ulps of e2, h β and h k1),
 //!   within [`MAX_ITERATIONS`] steps.
 //!
 //! As h → 0 the band 2 h k1 shrinks to nothing and w → −k1 sgn(s): the explicit law is the limit.
@@ -120,6 +121,8 @@ pub struct SurfacePredictor {
     d1: OddRootPower,
     d2: OddRootPower,
     d3: OddRootPower,
+    /// x^(n1/m1), the inverse of the velocity term (the start of the search).
+    inverse1: OddRootPower,
 }
 
 impl SurfacePredictor {
@@ -135,6 +138,7 @@ impl SurfacePredictor {
             d1: OddRootPower::new(g.m1 - g.n1, g.n1)?,
             d2: OddRootPower::new(g.m2 - g.n2, g.n2)?,
             d3: OddRootPower::new(g.m3 - g.n3, g.n3)?,
+            inverse1: OddRootPower::new(g.n1, g.m1)?,
         })
     }
 
@@ -175,14 +179,22 @@ impl SurfacePredictor {
         }
         // w = (y − e2)/h − β rounds at the scale of e2, h β and h k1: y needs no more.
         let tol = 2.0 * f64::EPSILON * e2.abs().max(h * beta.abs()).max(h * k1);
-        let y = surface_root(f, y_lo, y_hi, f_lo, f_hi, tol);
+        // Start on the surface with e1_{k+1} taken at y = e2 (y^(m1/n1) = −a c^… − b c^…, closed
+        // form): the rest depends on y only through h/2, so Newton needs a step or two from there.
+        let c = e1 + h * e2;
+        let start = -self
+            .inverse1
+            .apply(self.a * self.p2.apply(c) + self.b * self.p3.apply(c));
+        let y = surface_root(f, y_lo, y_hi, f_lo, f_hi, start, tol);
         ((y - e2) / h - beta).clamp(-k1, k1)
     }
 }
 
 /// The root of an increasing `f` (value, slope) on [lo, hi] with f(lo) < 0 < f(hi), to within
 /// `tol` (the caller's round-off scale: below it the result cannot change what it feeds): Newton's
-/// step where it stays inside the bracket and shrinks it enough, bisection otherwise.
+/// step where it stays inside the bracket and is at most half the previous step, bisection
+/// otherwise. It starts at
+/// `start` if that is inside the bracket, else at the secant point (exact for a linear f).
 #[inline]
 pub fn surface_root(
     f: impl Fn(f64) -> (f64, f64),
@@ -190,14 +202,18 @@ pub fn surface_root(
     mut hi: f64,
     f_lo: f64,
     f_hi: f64,
+    start: f64,
     tol: f64,
 ) -> f64 {
-    // Start at the secant point: exact for a linear f.
-    let mut x = lo - f_lo * (hi - lo) / (f_hi - f_lo);
+    let mut x = if start > lo && start < hi {
+        start
+    } else {
+        lo - f_lo * (hi - lo) / (f_hi - f_lo)
+    };
     if !(x > lo && x < hi) {
         x = 0.5 * (lo + hi);
     }
-    let mut last_width = hi - lo;
+    let mut last_step = hi - lo;
     for _ in 0..MAX_ITERATIONS {
         let (v, slope) = f(x);
         if v == 0.0 {
@@ -219,13 +235,14 @@ pub fn surface_root(
             // Newton's last correction is below the tolerance: converged.
             return newton;
         }
-        // Bisect when Newton leaves the bracket or the bracket shrank by less than half.
-        x = if newton > lo && newton < hi && width <= 0.5 * last_width {
+        // Bisect when Newton leaves the bracket or its step did not halve (rtsafe's rule).
+        let next = if newton > lo && newton < hi && (newton - x).abs() <= 0.5 * last_step {
             newton
         } else {
             mid
         };
-        last_width = width;
+        last_step = (next - x).abs();
+        x = next;
     }
     x
 }
@@ -320,7 +337,15 @@ impl DisturbanceObserver {
             let t = if g_hi <= 0.0 {
                 t_hi
             } else {
-                surface_root(g, 0.0, t_hi, -excess, g_hi, 2.0 * f64::EPSILON * t_hi)
+                surface_root(
+                    g,
+                    0.0,
+                    t_hi,
+                    -excess,
+                    g_hi,
+                    f64::NAN,
+                    2.0 * f64::EPSILON * t_hi,
+                )
             };
             let rho = t * t;
             let unit = r / r_norm;

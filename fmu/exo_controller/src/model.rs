@@ -515,9 +515,11 @@ impl CoSimulationModel for ControllerFmu {
             &d.tau,
             &d.e2_rate_model,
             &d.twisting,
+            &d.observer_z_next,
         ] {
             put_vector(w, v);
         }
+        w.f64(d.period_s);
         w.u64(d.steps);
         w.bool(d.evaluated);
         w.bool(self.controller.is_some());
@@ -571,9 +573,11 @@ impl CoSimulationModel for ControllerFmu {
             &mut d.tau,
             &mut d.e2_rate_model,
             &mut d.twisting,
+            &mut d.observer_z_next,
         ] {
             *v = get_vector(r)?;
         }
+        d.period_s = r.f64()?;
         d.steps = r.u64()?;
         d.evaluated = r.bool()?;
         let built = r.bool()?;
