@@ -154,8 +154,6 @@ pub struct FixedTimeController<A> {
     torque_limits: Option<JointVector>,
     finite_time_surface: bool,
     variant: LawVariant,
-    /// The surface one step ahead, for the implicit switching term.
-    predictor: SurfacePredictor,
 }
 
 /// The per-joint part of eq (21): s and the parts of the feedback acceleration (rad/s²).
@@ -187,9 +185,7 @@ impl<A: ArmDynamics> FixedTimeController<A> {
     ) -> Result<Self, ControlError> {
         gains.validate()?;
         let exponents = GainExponents::new(&gains)?;
-        let predictor = SurfacePredictor::new(&gains)?;
         Ok(Self {
-            predictor,
             nominal,
             gains,
             observer,
@@ -206,7 +202,6 @@ impl<A: ArmDynamics> FixedTimeController<A> {
     /// converge in a time that grows with the initial error (the baseline of the fixed-time claim).
     pub fn with_finite_time_surface(mut self) -> Self {
         self.gains.b = 0.0;
-        self.predictor = SurfacePredictor::new(&self.gains).unwrap_or(self.predictor);
         self.finite_time_surface = true;
         self
     }
@@ -359,10 +354,11 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         // The implicit term needs the period; before the first one, its limit −k1 sgn(s) stands.
         let h = data.period_s;
         if self.variant.switching == SwitchingTerm::Implicit && h > 0.0 {
+            // Built here rather than stored: a handful of divisions, and it keeps the controller
+            // (and `ControlLaw`) small.
+            let predictor = SurfacePredictor::new(&self.gains)?;
             for i in 0..N_JOINTS {
-                let w = self
-                    .predictor
-                    .switching(e1[i], e2[i], laws.smooth[i], h, self.gains.k1);
+                let w = predictor.switching(e1[i], e2[i], laws.smooth[i], h, self.gains.k1);
                 laws.switching[i] = w;
                 laws.feedback[i] = laws.smooth[i] + w;
             }
