@@ -2,8 +2,8 @@
 
 use exo_control::{
     ActuatorConfig, ControllerConfig, ControllerData, FixedTimeController, FtdoGains, FtoGains,
-    LawConfig, NtsmcGains, ObserverConfig, ObserverKind, PhiKind, ReferenceSample,
-    SinusoidReference, SwitchingKind, VariantConfig,
+    LawConfig, NtsmcGains, ObserverConfig, ObserverDiscretization, ObserverKind, PhiKind,
+    ReferenceSample, SinusoidReference, SwitchingKind, VariantConfig,
 };
 use exo_model::{ArmState, ClosedFormArm, JointVector, ModelVariant, PaperConstants, N_JOINTS};
 use fmi_export::description::Grid;
@@ -248,6 +248,7 @@ impl ControllerFmu {
                 phi,
                 phi_epsilon: used(phi == PhiKind::Smoothed, v[3]),
                 observer_boundary_layer: used(v[4] > 0.0, v[4]),
+                observer_discretization: ObserverDiscretization::implied_by(switching),
             },
             observer: ObserverConfig {
                 kind,
@@ -514,9 +515,11 @@ impl CoSimulationModel for ControllerFmu {
             &d.tau,
             &d.e2_rate_model,
             &d.twisting,
+            &d.observer_z_next,
         ] {
             put_vector(w, v);
         }
+        w.f64(d.period_s);
         w.u64(d.steps);
         w.bool(d.evaluated);
         w.bool(self.controller.is_some());
@@ -570,9 +573,11 @@ impl CoSimulationModel for ControllerFmu {
             &mut d.tau,
             &mut d.e2_rate_model,
             &mut d.twisting,
+            &mut d.observer_z_next,
         ] {
             *v = get_vector(r)?;
         }
+        d.period_s = r.f64()?;
         d.steps = r.u64()?;
         d.evaluated = r.bool()?;
         let built = r.bool()?;
