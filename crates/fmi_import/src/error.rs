@@ -180,10 +180,30 @@ pub enum Fmi2Error {
         expected: &'static str,
     },
     /// The file is not FMI 2.0.
-    #[error("modelDescription.xml: fmiVersion={found:?}, this importer reads FMI 2.0 only")]
+    #[error("modelDescription.xml: fmiVersion={found:?}, this importer reads FMI 2.0 and 3.0")]
     UnsupportedFmiVersion {
         /// The `fmiVersion` attribute.
         found: String,
+    },
+    /// A value of an FMI 3.0 model description breaks a rule of the standard.
+    #[error("modelDescription.xml: {element}: {attribute}={value:?}: {rule}")]
+    RuleViolation {
+        /// The element, e.g. `Float64 "y"`.
+        element: String,
+        /// The attribute.
+        attribute: &'static str,
+        /// The value found.
+        value: String,
+        /// The rule it breaks.
+        rule: String,
+    },
+    /// The FMU needs an interface or feature this importer does not implement.
+    #[error("{model}: {reason}")]
+    Unsupported {
+        /// The model name.
+        model: String,
+        /// What is missing, and why it is needed.
+        reason: String,
     },
     /// The FMU has no `<CoSimulation>` element (Model Exchange only).
     #[error("modelDescription.xml: the FMU does not support Co-Simulation (no <CoSimulation>)")]
@@ -296,7 +316,11 @@ pub enum Fmi2Error {
         model_identifier: String,
     },
     /// A function returned `fmi2Discard`.
-    #[error("{function} returned fmi2Discard{}", log_suffix(last_message))]
+    #[error(
+        "{function} returned {}Discard{}",
+        prefix(function),
+        log_suffix(last_message)
+    )]
     Discard {
         /// The function.
         function: &'static str,
@@ -305,7 +329,11 @@ pub enum Fmi2Error {
     },
     /// A function returned `fmi2Error`: the instance is unusable except for reset, FMU state
     /// restore and free.
-    #[error("{function} returned fmi2Error{}", log_suffix(last_message))]
+    #[error(
+        "{function} returned {}Error{}",
+        prefix(function),
+        log_suffix(last_message)
+    )]
     Error {
         /// The function.
         function: &'static str,
@@ -314,7 +342,11 @@ pub enum Fmi2Error {
     },
     /// A function returned `fmi2Fatal`: every instance of this binary is unusable, and no
     /// function of it is called again (not even `fmi2FreeInstance`).
-    #[error("{function} returned fmi2Fatal{}", log_suffix(last_message))]
+    #[error(
+        "{function} returned {}Fatal{}",
+        prefix(function),
+        log_suffix(last_message)
+    )]
     Fatal {
         /// The function.
         function: &'static str,
@@ -397,3 +429,12 @@ fn log_suffix(message: &Option<String>) -> String {
 
 /// `Result` with [`Fmi2Error`].
 pub type Result<T, E = Fmi2Error> = std::result::Result<T, E>;
+
+/// `fmi2` or `fmi3`: the status names of the version the function belongs to.
+fn prefix(function: &str) -> &'static str {
+    if function.starts_with("fmi3") {
+        "fmi3"
+    } else {
+        "fmi2"
+    }
+}

@@ -93,6 +93,7 @@ mod archive;
 mod binding;
 mod description;
 mod error;
+pub mod fmi3;
 mod fmu;
 mod instance;
 mod logger;

@@ -214,6 +214,8 @@ pub enum Causality {
     Parameter,
     /// `calculatedParameter`.
     CalculatedParameter,
+    /// `structuralParameter` (FMI 3.0 only: an array extent).
+    StructuralParameter,
     /// `input`.
     Input,
     /// `output`.
@@ -446,7 +448,7 @@ pub const MAX_XML_DEPTH: usize = 100;
 
 /// Fails if elements nest deeper than [`MAX_XML_DEPTH`] (one streaming pass, no allocation per
 /// element beyond quick-xml's stack of open names); malformed XML is left to the parser proper.
-fn check_depth(xml: &str) -> Result<()> {
+pub(crate) fn check_depth(xml: &str) -> Result<()> {
     let mut reader = quick_xml::Reader::from_str(xml);
     let mut depth = 0usize;
     loop {
@@ -467,6 +469,30 @@ fn check_depth(xml: &str) -> Result<()> {
     }
 }
 
+/// The text of `path`: at most `max_bytes`, UTF-8 (both FMI versions require it).
+pub(crate) fn read_limited(path: &Path, max_bytes: u64) -> Result<String> {
+    let io = |action| {
+        move |source| Fmi2Error::Io {
+            action,
+            path: path.to_owned(),
+            source,
+        }
+    };
+    let size = std::fs::metadata(path).map_err(io("read"))?.len();
+    if size > max_bytes {
+        return Err(Fmi2Error::ModelDescriptionTooLarge {
+            file: path.to_owned(),
+            size,
+            limit: max_bytes,
+        });
+    }
+    let bytes = std::fs::read(path).map_err(io("read"))?;
+    String::from_utf8(bytes).map_err(|e| Fmi2Error::NotUtf8 {
+        file: path.to_owned(),
+        offset: e.utf8_error().valid_up_to(),
+    })
+}
+
 impl ModelDescription {
     /// Reads and checks `modelDescription.xml` (at most [`crate::MAX_MODEL_DESCRIPTION_BYTES`]).
     pub fn from_file(path: &Path) -> Result<Self> {
@@ -475,27 +501,8 @@ impl ModelDescription {
 
     /// As [`ModelDescription::from_file`], refusing files larger than `max_bytes`.
     pub fn from_file_with_limit(path: &Path, max_bytes: u64) -> Result<Self> {
-        let io = |action| {
-            move |source| Fmi2Error::Io {
-                action,
-                path: path.to_owned(),
-                source,
-            }
-        };
-        let size = std::fs::metadata(path).map_err(io("read"))?.len();
-        if size > max_bytes {
-            return Err(Fmi2Error::ModelDescriptionTooLarge {
-                file: path.to_owned(),
-                size,
-                limit: max_bytes,
-            });
-        }
-        let bytes = std::fs::read(path).map_err(io("read"))?;
-        let text = std::str::from_utf8(&bytes).map_err(|e| Fmi2Error::NotUtf8 {
-            file: path.to_owned(),
-            offset: e.valid_up_to(),
-        })?;
-        Self::parse(text).map_err(|e| match e {
+        let text = read_limited(path, max_bytes)?;
+        Self::parse(&text).map_err(|e| match e {
             Fmi2Error::MalformedXml { source, .. } => Fmi2Error::MalformedXml {
                 file: path.to_owned(),
                 source,
@@ -572,8 +579,8 @@ impl ModelDescription {
     }
 }
 
-mod raw;
-mod validate;
+pub(crate) mod raw;
+pub(crate) mod validate;
 
 use validate::validate;
 

@@ -3,7 +3,7 @@
 use serde::Deserialize;
 
 #[derive(Debug, Deserialize)]
-pub(super) struct ModelDescription {
+pub(crate) struct ModelDescription {
     #[serde(rename = "@fmiVersion")]
     pub fmi_version: Option<String>,
     #[serde(rename = "@modelName")]
@@ -39,7 +39,7 @@ pub(super) struct ModelDescription {
 }
 
 #[derive(Debug, Deserialize)]
-pub(super) struct CoSimulation {
+pub(crate) struct CoSimulation {
     #[serde(rename = "@modelIdentifier")]
     pub model_identifier: Option<String>,
     #[serde(rename = "@needsExecutionTool")]
@@ -65,13 +65,13 @@ pub(super) struct CoSimulation {
 }
 
 #[derive(Debug, Deserialize)]
-pub(super) struct UnitDefinitions {
+pub(crate) struct UnitDefinitions {
     #[serde(rename = "Unit", default)]
     pub units: Vec<Unit>,
 }
 
 #[derive(Debug, Deserialize)]
-pub(super) struct Unit {
+pub(crate) struct Unit {
     #[serde(rename = "@name")]
     pub name: Option<String>,
     #[serde(rename = "BaseUnit")]
@@ -81,7 +81,7 @@ pub(super) struct Unit {
 }
 
 #[derive(Debug, Deserialize)]
-pub(super) struct BaseUnit {
+pub(crate) struct BaseUnit {
     #[serde(rename = "@kg")]
     pub kg: Option<String>,
     #[serde(rename = "@m")]
@@ -105,7 +105,7 @@ pub(super) struct BaseUnit {
 }
 
 #[derive(Debug, Deserialize)]
-pub(super) struct DisplayUnit {
+pub(crate) struct DisplayUnit {
     #[serde(rename = "@name")]
     pub name: Option<String>,
     #[serde(rename = "@factor")]
@@ -115,13 +115,13 @@ pub(super) struct DisplayUnit {
 }
 
 #[derive(Debug, Deserialize)]
-pub(super) struct TypeDefinitions {
+pub(crate) struct TypeDefinitions {
     #[serde(rename = "SimpleType", default)]
     pub types: Vec<SimpleType>,
 }
 
 #[derive(Debug, Deserialize)]
-pub(super) struct SimpleType {
+pub(crate) struct SimpleType {
     #[serde(rename = "@name")]
     pub name: Option<String>,
     #[serde(rename = "@description")]
@@ -140,7 +140,7 @@ pub(super) struct SimpleType {
 
 /// The attributes of a type element, in a `<SimpleType>` or a `<ScalarVariable>`.
 #[derive(Debug, Deserialize, Default)]
-pub(super) struct TypeAttributes {
+pub(crate) struct TypeAttributes {
     #[serde(rename = "@declaredType")]
     pub declared_type: Option<String>,
     #[serde(rename = "@quantity")]
@@ -166,7 +166,7 @@ pub(super) struct TypeAttributes {
 }
 
 #[derive(Debug, Deserialize)]
-pub(super) struct Item {
+pub(crate) struct Item {
     #[serde(rename = "@name")]
     pub name: Option<String>,
     #[serde(rename = "@value")]
@@ -176,13 +176,13 @@ pub(super) struct Item {
 }
 
 #[derive(Debug, Deserialize)]
-pub(super) struct LogCategories {
+pub(crate) struct LogCategories {
     #[serde(rename = "Category", default)]
     pub categories: Vec<Category>,
 }
 
 #[derive(Debug, Deserialize)]
-pub(super) struct Category {
+pub(crate) struct Category {
     #[serde(rename = "@name")]
     pub name: Option<String>,
     #[serde(rename = "@description")]
@@ -190,7 +190,7 @@ pub(super) struct Category {
 }
 
 #[derive(Debug, Deserialize)]
-pub(super) struct DefaultExperiment {
+pub(crate) struct DefaultExperiment {
     #[serde(rename = "@startTime")]
     pub start_time: Option<String>,
     #[serde(rename = "@stopTime")]
@@ -202,13 +202,13 @@ pub(super) struct DefaultExperiment {
 }
 
 #[derive(Debug, Deserialize)]
-pub(super) struct ModelVariables {
+pub(crate) struct ModelVariables {
     #[serde(rename = "ScalarVariable", default)]
     pub variables: Vec<ScalarVariable>,
 }
 
 #[derive(Debug, Deserialize)]
-pub(super) struct ScalarVariable {
+pub(crate) struct ScalarVariable {
     #[serde(rename = "@name")]
     pub name: Option<String>,
     #[serde(rename = "@valueReference")]
@@ -234,7 +234,7 @@ pub(super) struct ScalarVariable {
 }
 
 #[derive(Debug, Deserialize)]
-pub(super) struct ModelStructure {
+pub(crate) struct ModelStructure {
     #[serde(rename = "Outputs")]
     pub outputs: Option<Unknowns>,
     #[serde(rename = "Derivatives")]
@@ -244,13 +244,13 @@ pub(super) struct ModelStructure {
 }
 
 #[derive(Debug, Deserialize)]
-pub(super) struct Unknowns {
+pub(crate) struct Unknowns {
     #[serde(rename = "Unknown", default)]
     pub unknowns: Vec<Unknown>,
 }
 
 #[derive(Debug, Deserialize)]
-pub(super) struct Unknown {
+pub(crate) struct Unknown {
     #[serde(rename = "@index")]
     pub index: Option<String>,
     #[serde(rename = "@dependencies")]

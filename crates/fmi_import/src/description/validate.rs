@@ -7,7 +7,7 @@ use std::str::FromStr;
 use super::*;
 use crate::error::{Fmi2Error, Result};
 
-fn parse_attr<T: FromStr>(
+pub(crate) fn parse_attr<T: FromStr>(
     element: &dyn Fn() -> String,
     attribute: &'static str,
     value: Option<&str>,
@@ -28,7 +28,7 @@ fn parse_attr<T: FromStr>(
     }
 }
 
-fn parse_f64(
+pub(crate) fn parse_f64(
     element: &dyn Fn() -> String,
     attribute: &'static str,
     value: Option<&str>,
@@ -36,7 +36,7 @@ fn parse_f64(
     parse_attr(element, attribute, value, "an xs:double")
 }
 
-fn parse_i32(
+pub(crate) fn parse_i32(
     element: &dyn Fn() -> String,
     attribute: &'static str,
     value: Option<&str>,
@@ -44,7 +44,7 @@ fn parse_i32(
     parse_attr(element, attribute, value, "an xs:int")
 }
 
-fn parse_u32(
+pub(crate) fn parse_u32(
     element: &dyn Fn() -> String,
     attribute: &'static str,
     value: Option<&str>,
@@ -53,7 +53,7 @@ fn parse_u32(
 }
 
 /// `xs:boolean`: `true`, `false`, `1`, `0`.
-fn parse_bool(
+pub(crate) fn parse_bool(
     element: &dyn Fn() -> String,
     attribute: &'static str,
     value: Option<&str>,
@@ -71,7 +71,7 @@ fn parse_bool(
     }
 }
 
-fn required<'a>(
+pub(crate) fn required<'a>(
     element: &dyn Fn() -> String,
     attribute: &'static str,
     value: Option<&'a str>,
@@ -82,7 +82,7 @@ fn required<'a>(
     })
 }
 
-fn enum_attr<T: Copy>(
+pub(crate) fn enum_attr<T: Copy>(
     element: &dyn Fn() -> String,
     attribute: &'static str,
     value: Option<&str>,
@@ -104,7 +104,7 @@ fn enum_attr<T: Copy>(
     }
 }
 
-fn is_c_identifier(s: &str) -> bool {
+pub(crate) fn is_c_identifier(s: &str) -> bool {
     let mut chars = s.chars();
     chars
         .next()
@@ -292,7 +292,7 @@ fn validate_co_simulation(cs: raw::CoSimulation) -> Result<CoSimulation> {
     })
 }
 
-fn validate_unit(u: raw::Unit) -> Result<Unit> {
+pub(crate) fn validate_unit(u: raw::Unit) -> Result<Unit> {
     let anonymous = || "UnitDefinitions/Unit".to_owned();
     let name = required(&anonymous, "name", u.name.as_deref())?.to_owned();
     let element = || format!("Unit {name:?}");
@@ -584,7 +584,7 @@ fn validate_variable(
     })
 }
 
-fn validate_unknowns(
+pub(crate) fn validate_unknowns(
     list: &'static str,
     raw: Option<raw::Unknowns>,
     count: usize,
@@ -624,26 +624,7 @@ fn validate_unknowns(
             let dependencies_kind = u
                 .dependencies_kind
                 .as_deref()
-                .map(|text| {
-                    text.split_whitespace()
-                        .map(|k| {
-                            enum_attr(
-                                &element,
-                                "dependenciesKind",
-                                Some(k),
-                                &[
-                                    ("dependent", DependencyKind::Dependent),
-                                    ("constant", DependencyKind::Constant),
-                                    ("fixed", DependencyKind::Fixed),
-                                    ("tunable", DependencyKind::Tunable),
-                                    ("discrete", DependencyKind::Discrete),
-                                ],
-                                "dependent, constant, fixed, tunable or discrete",
-                            )
-                            .map(|k| k.unwrap_or(DependencyKind::Dependent))
-                        })
-                        .collect::<Result<Vec<_>>>()
-                })
+                .map(|text| dependency_kinds(&element, text))
                 .transpose()?;
             let (nd, nk) = (
                 dependencies.as_ref().map_or(0, Vec::len),
@@ -662,6 +643,31 @@ fn validate_unknowns(
                 dependencies,
                 dependencies_kind,
             })
+        })
+        .collect()
+}
+
+/// A `dependenciesKind` list (both versions use the same five kinds).
+pub(crate) fn dependency_kinds(
+    element: &dyn Fn() -> String,
+    text: &str,
+) -> Result<Vec<DependencyKind>> {
+    text.split_whitespace()
+        .map(|k| {
+            enum_attr(
+                element,
+                "dependenciesKind",
+                Some(k),
+                &[
+                    ("dependent", DependencyKind::Dependent),
+                    ("constant", DependencyKind::Constant),
+                    ("fixed", DependencyKind::Fixed),
+                    ("tunable", DependencyKind::Tunable),
+                    ("discrete", DependencyKind::Discrete),
+                ],
+                "dependent, constant, fixed, tunable or discrete",
+            )
+            .map(|k| k.unwrap_or(DependencyKind::Dependent))
         })
         .collect()
 }

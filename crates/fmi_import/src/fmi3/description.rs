@@ -1,0 +1,894 @@
+//! An FMI 3.0 `modelDescription.xml`: the raw serde layer (`raw.rs`), then the checks of the
+//! 3.0 rules into [`ModelDescription3`]. Shared concepts (causality, variability, initial,
+//! units, the default experiment, dependency kinds) are the 2.0 types; what 3.0 adds (fourteen
+//! variable types, arrays with structural dimensions, value-reference based `<ModelStructure>`,
+//! the new `<CoSimulation>` flags) is here.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use super::raw;
+use crate::description::validate::{
+    dependency_kinds, enum_attr, is_c_identifier, parse_attr, parse_bool, parse_f64, parse_u32,
+    required, validate_unit,
+};
+use crate::description::{
+    check_depth, Causality, DefaultExperiment, DependencyKind, Initial, LogCategory, Unit,
+    Variability,
+};
+use crate::error::{Fmi2Error, Result};
+
+/// A parsed and checked FMI 3.0 model description (Co-Simulation).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelDescription3 {
+    /// `fmiVersion`, `3.0` or a 3.0.x revision.
+    pub fmi_version: String,
+    /// `modelName`.
+    pub model_name: String,
+    /// `instantiationToken`, passed to `fmi3InstantiateCoSimulation`.
+    pub instantiation_token: String,
+    /// `description`.
+    pub description: Option<String>,
+    /// `generationTool`.
+    pub generation_tool: Option<String>,
+    /// The `<CoSimulation>` element with the XSD defaults filled in.
+    pub co_simulation: CoSimulation3,
+    /// Whether the FMU also offers Model Exchange (not used by this importer).
+    pub has_model_exchange: bool,
+    /// Whether the FMU offers Scheduled Execution (not implemented by this importer).
+    pub has_scheduled_execution: bool,
+    /// `<UnitDefinitions>`.
+    pub units: Vec<Unit>,
+    /// `<LogCategories>`.
+    pub log_categories: Vec<LogCategory>,
+    /// `<DefaultExperiment>`.
+    pub default_experiment: Option<DefaultExperiment>,
+    /// `<ModelVariables>` in file order.
+    pub model_variables: Vec<Variable3>,
+    /// `<ModelStructure>`.
+    pub model_structure: ModelStructure3,
+    by_name: HashMap<String, usize>,
+    by_vr: HashMap<u32, usize>,
+}
+
+/// `<CoSimulation>` of FMI 3.0, XSD defaults (all false, no fixed step) filled in.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CoSimulation3 {
+    /// `modelIdentifier`: the binary's file name without suffix.
+    pub model_identifier: String,
+    /// `needsExecutionTool`.
+    pub needs_execution_tool: bool,
+    /// `canBeInstantiatedOnlyOncePerProcess`.
+    pub can_be_instantiated_only_once_per_process: bool,
+    /// `canGetAndSetFMUState`.
+    pub can_get_and_set_fmu_state: bool,
+    /// `canSerializeFMUState`.
+    pub can_serialize_fmu_state: bool,
+    /// `providesDirectionalDerivatives`.
+    pub provides_directional_derivatives: bool,
+    /// `canHandleVariableCommunicationStepSize`.
+    pub can_handle_variable_communication_step_size: bool,
+    /// `fixedInternalStepSize` (s), if the FMU integrates with one.
+    pub fixed_internal_step_size_s: Option<f64>,
+    /// `maxOutputDerivativeOrder`.
+    pub max_output_derivative_order: u32,
+    /// `providesIntermediateUpdate`.
+    pub provides_intermediate_update: bool,
+    /// `mightReturnEarlyFromDoStep`.
+    pub might_return_early_from_do_step: bool,
+    /// `canReturnEarlyAfterIntermediateUpdate`.
+    pub can_return_early_after_intermediate_update: bool,
+    /// `hasEventMode`.
+    pub has_event_mode: bool,
+}
+
+/// The type element of an FMI 3.0 variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum VariableType {
+    /// `Float32` (`f32`).
+    Float32,
+    /// `Float64` (`f64`).
+    Float64,
+    /// `Int8`.
+    Int8,
+    /// `UInt8`.
+    UInt8,
+    /// `Int16`.
+    Int16,
+    /// `UInt16`.
+    UInt16,
+    /// `Int32`.
+    Int32,
+    /// `UInt32`.
+    UInt32,
+    /// `Int64`.
+    Int64,
+    /// `UInt64`.
+    UInt64,
+    /// `Boolean` (`fmi3Boolean`, a C `bool`).
+    Boolean,
+    /// `String`.
+    String,
+    /// `Binary` (bytes; `start` in hex).
+    Binary,
+    /// `Enumeration` (get/set as `Int64`).
+    Enumeration,
+    /// `Clock` (Scheduled Execution and event mode only).
+    Clock,
+}
+
+impl VariableType {
+    /// The element name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Float32 => "Float32",
+            Self::Float64 => "Float64",
+            Self::Int8 => "Int8",
+            Self::UInt8 => "UInt8",
+            Self::Int16 => "Int16",
+            Self::UInt16 => "UInt16",
+            Self::Int32 => "Int32",
+            Self::UInt32 => "UInt32",
+            Self::Int64 => "Int64",
+            Self::UInt64 => "UInt64",
+            Self::Boolean => "Boolean",
+            Self::String => "String",
+            Self::Binary => "Binary",
+            Self::Enumeration => "Enumeration",
+            Self::Clock => "Clock",
+        }
+    }
+
+    /// Float32 or Float64.
+    pub fn is_float(self) -> bool {
+        matches!(self, Self::Float32 | Self::Float64)
+    }
+
+    /// One of the eight integer types or Enumeration.
+    pub fn is_integer(self) -> bool {
+        matches!(
+            self,
+            Self::Int8
+                | Self::UInt8
+                | Self::Int16
+                | Self::UInt16
+                | Self::Int32
+                | Self::UInt32
+                | Self::Int64
+                | Self::UInt64
+                | Self::Enumeration
+        )
+    }
+}
+
+/// One `<Dimension>` of an array variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dimension {
+    /// `start=n`: a fixed extent.
+    Fixed(u64),
+    /// `valueReference=vr`: the extent is the value of a structural parameter or constant.
+    Variable(u32),
+}
+
+/// One FMI 3.0 variable (scalar, or an array when `dimensions` is not empty).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variable3 {
+    /// `name`.
+    pub name: String,
+    /// `valueReference` (unique in FMI 3.0).
+    pub value_reference: u32,
+    /// `description`.
+    pub description: Option<String>,
+    /// The type element.
+    pub variable_type: VariableType,
+    /// `causality` (default local).
+    pub causality: Causality,
+    /// `variability` (default continuous for floats, discrete otherwise; fixed for structural
+    /// parameters is not defaulted: the standard requires it to be given).
+    pub variability: Variability,
+    /// `initial`, with the 3.0 table's default when absent (`None` for independent and clocks).
+    pub initial: Option<Initial>,
+    /// `<Dimension>` elements in order (row-major), empty for a scalar.
+    pub dimensions: Vec<Dimension>,
+    /// The start value(s) as written (`start` split at whitespace, or the `<Start value>`
+    /// children of String and Binary), checked to parse as the type.
+    pub start: Vec<String>,
+    /// `unit`.
+    pub unit: Option<String>,
+    /// `derivative`: the value reference of the state this is the derivative of.
+    pub derivative: Option<u32>,
+}
+
+/// `<ModelStructure>` of FMI 3.0 (every reference is a value reference).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ModelStructure3 {
+    /// `<Output>` elements.
+    pub outputs: Vec<Unknown3>,
+    /// `<ContinuousStateDerivative>` elements.
+    pub continuous_state_derivatives: Vec<Unknown3>,
+    /// `<InitialUnknown>` elements.
+    pub initial_unknowns: Vec<Unknown3>,
+    /// How many `<EventIndicator>` elements.
+    pub event_indicators: usize,
+}
+
+/// One element of a `<ModelStructure>` list.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Unknown3 {
+    /// `valueReference` of the unknown.
+    pub value_reference: u32,
+    /// `dependencies` (value references); `None` = attribute absent = depends on everything.
+    pub dependencies: Option<Vec<u32>>,
+    /// `dependenciesKind`, as long as `dependencies`.
+    pub dependencies_kind: Option<Vec<DependencyKind>>,
+}
+
+impl ModelDescription3 {
+    /// Parses and checks the text of an FMI 3.0 `modelDescription.xml`.
+    pub fn parse(xml: &str) -> Result<Self> {
+        check_depth(xml)?;
+        let raw: raw::ModelDescription =
+            quick_xml::de::from_str(xml).map_err(|source| Fmi2Error::MalformedXml {
+                file: "modelDescription.xml".into(),
+                source,
+            })?;
+        validate(raw)
+    }
+
+    /// Reads and checks the file at `path` (at most `max_bytes`).
+    pub fn from_file_with_limit(path: &Path, max_bytes: u64) -> Result<Self> {
+        let text = crate::description::read_limited(path, max_bytes)?;
+        Self::parse(&text).map_err(|e| match e {
+            Fmi2Error::MalformedXml { source, .. } => Fmi2Error::MalformedXml {
+                file: path.to_owned(),
+                source,
+            },
+            other => other,
+        })
+    }
+
+    /// The variable with this name.
+    pub fn variable(&self, name: &str) -> Option<&Variable3> {
+        self.by_name
+            .get(name)
+            .and_then(|&i| self.model_variables.get(i))
+    }
+
+    /// The variable with this value reference.
+    pub fn variable_by_vr(&self, vr: u32) -> Option<&Variable3> {
+        self.by_vr
+            .get(&vr)
+            .and_then(|&i| self.model_variables.get(i))
+    }
+
+    /// The variables with `causality="output"`, in file order.
+    pub fn outputs(&self) -> impl Iterator<Item = &Variable3> {
+        self.model_variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+    }
+
+    /// The number of elements of `v` with the structural parameters at their start values
+    /// (1 for a scalar); `None` if a dimension's parameter has no usable start value.
+    pub fn start_element_count(&self, v: &Variable3) -> Option<u64> {
+        v.dimensions.iter().try_fold(1_u64, |n, d| {
+            let extent = match *d {
+                Dimension::Fixed(e) => e,
+                Dimension::Variable(vr) => {
+                    let p = self.variable_by_vr(vr)?;
+                    p.start.first()?.parse::<u64>().ok()?
+                }
+            };
+            n.checked_mul(extent)
+        })
+    }
+}
+
+fn flag(element: &dyn Fn() -> String, attribute: &'static str, v: Option<&str>) -> Result<bool> {
+    Ok(parse_bool(element, attribute, v)?.unwrap_or(false))
+}
+
+fn validate_co_simulation(cs: raw::CoSimulation) -> Result<CoSimulation3> {
+    let e = || "CoSimulation".to_owned();
+    let model_identifier = required(&e, "modelIdentifier", cs.model_identifier.as_deref())?;
+    if !is_c_identifier(model_identifier) {
+        return Err(Fmi2Error::InvalidModelIdentifier {
+            identifier: model_identifier.to_owned(),
+        });
+    }
+    Ok(CoSimulation3 {
+        model_identifier: model_identifier.to_owned(),
+        needs_execution_tool: flag(&e, "needsExecutionTool", cs.needs_execution_tool.as_deref())?,
+        can_be_instantiated_only_once_per_process: flag(
+            &e,
+            "canBeInstantiatedOnlyOncePerProcess",
+            cs.can_be_instantiated_only_once_per_process.as_deref(),
+        )?,
+        can_get_and_set_fmu_state: flag(
+            &e,
+            "canGetAndSetFMUState",
+            cs.can_get_and_set_fmu_state.as_deref(),
+        )?,
+        can_serialize_fmu_state: flag(
+            &e,
+            "canSerializeFMUState",
+            cs.can_serialize_fmu_state.as_deref(),
+        )?,
+        provides_directional_derivatives: flag(
+            &e,
+            "providesDirectionalDerivatives",
+            cs.provides_directional_derivatives.as_deref(),
+        )?,
+        can_handle_variable_communication_step_size: flag(
+            &e,
+            "canHandleVariableCommunicationStepSize",
+            cs.can_handle_variable_communication_step_size.as_deref(),
+        )?,
+        fixed_internal_step_size_s: parse_f64(
+            &e,
+            "fixedInternalStepSize",
+            cs.fixed_internal_step_size.as_deref(),
+        )?,
+        max_output_derivative_order: parse_u32(
+            &e,
+            "maxOutputDerivativeOrder",
+            cs.max_output_derivative_order.as_deref(),
+        )?
+        .unwrap_or(0),
+        provides_intermediate_update: flag(
+            &e,
+            "providesIntermediateUpdate",
+            cs.provides_intermediate_update.as_deref(),
+        )?,
+        might_return_early_from_do_step: flag(
+            &e,
+            "mightReturnEarlyFromDoStep",
+            cs.might_return_early_from_do_step.as_deref(),
+        )?,
+        can_return_early_after_intermediate_update: flag(
+            &e,
+            "canReturnEarlyAfterIntermediateUpdate",
+            cs.can_return_early_after_intermediate_update.as_deref(),
+        )?,
+        has_event_mode: flag(&e, "hasEventMode", cs.has_event_mode.as_deref())?,
+    })
+}
+
+fn validate(raw: raw::ModelDescription) -> Result<ModelDescription3> {
+    let root = || "fmiModelDescription".to_owned();
+    let fmi_version = required(&root, "fmiVersion", raw.fmi_version.as_deref())?.to_owned();
+    if !(fmi_version == "3.0" || fmi_version.starts_with("3.0.")) {
+        return Err(Fmi2Error::UnsupportedFmiVersion { found: fmi_version });
+    }
+    let model_name = required(&root, "modelName", raw.model_name.as_deref())?.to_owned();
+    let instantiation_token = required(
+        &root,
+        "instantiationToken",
+        raw.instantiation_token.as_deref(),
+    )?
+    .to_owned();
+    let co_simulation = match raw.co_simulation {
+        Some(cs) => validate_co_simulation(cs)?,
+        None if raw.scheduled_execution.is_some() => {
+            return Err(Fmi2Error::Unsupported {
+                model: model_name,
+                reason: "the FMU offers Scheduled Execution (clocks) and no Co-Simulation; \
+                         this importer implements FMI 3.0 Co-Simulation only"
+                    .into(),
+            })
+        }
+        None => return Err(Fmi2Error::NotCoSimulation),
+    };
+    let units = raw
+        .unit_definitions
+        .map(|u| u.units)
+        .unwrap_or_default()
+        .into_iter()
+        .map(validate_unit)
+        .collect::<Result<Vec<_>>>()?;
+    let log_categories = raw
+        .log_categories
+        .map(|c| c.categories)
+        .unwrap_or_default()
+        .into_iter()
+        .map(|c| {
+            let element = || "LogCategories/Category".to_owned();
+            Ok(LogCategory {
+                name: required(&element, "name", c.name.as_deref())?.to_owned(),
+                description: c.description,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let default_experiment = raw
+        .default_experiment
+        .map(|d| {
+            let element = || "DefaultExperiment".to_owned();
+            Ok::<_, Fmi2Error>(DefaultExperiment {
+                start_time: parse_f64(&element, "startTime", d.start_time.as_deref())?,
+                stop_time: parse_f64(&element, "stopTime", d.stop_time.as_deref())?,
+                tolerance: parse_f64(&element, "tolerance", d.tolerance.as_deref())?,
+                step_size: parse_f64(&element, "stepSize", d.step_size.as_deref())?,
+            })
+        })
+        .transpose()?;
+
+    let raw_variables = raw
+        .model_variables
+        .ok_or_else(|| Fmi2Error::MissingElement {
+            element: "ModelVariables",
+            parent: root(),
+        })?
+        .variables;
+    let mut model_variables = Vec::with_capacity(raw_variables.len());
+    let mut by_name = HashMap::with_capacity(raw_variables.len());
+    let mut by_vr = HashMap::with_capacity(raw_variables.len());
+    for (i, v) in raw_variables.into_iter().enumerate() {
+        let variable = validate_variable(v, &units)?;
+        if by_name.insert(variable.name.clone(), i).is_some() {
+            return Err(Fmi2Error::DuplicateVariableName {
+                name: variable.name,
+            });
+        }
+        if by_vr.insert(variable.value_reference, i).is_some() {
+            return Err(rule(
+                &variable,
+                "valueReference",
+                variable.value_reference.to_string(),
+                "FMI 3.0 value references are unique (aliases are <Alias> children)",
+            ));
+        }
+        model_variables.push(variable);
+    }
+    let structure = raw.model_structure.unwrap_or(raw::ModelStructure {
+        outputs: Vec::new(),
+        continuous_state_derivatives: Vec::new(),
+        initial_unknowns: Vec::new(),
+        event_indicators: Vec::new(),
+    });
+    let mut md = ModelDescription3 {
+        fmi_version,
+        model_name,
+        instantiation_token,
+        description: raw.description,
+        generation_tool: raw.generation_tool,
+        co_simulation,
+        has_model_exchange: raw.model_exchange.is_some(),
+        has_scheduled_execution: raw.scheduled_execution.is_some(),
+        units,
+        log_categories,
+        default_experiment,
+        model_variables,
+        model_structure: ModelStructure3::default(),
+        by_name,
+        by_vr,
+    };
+    md.model_structure = ModelStructure3 {
+        outputs: validate_unknowns(&md, "Output", structure.outputs)?,
+        continuous_state_derivatives: validate_unknowns(
+            &md,
+            "ContinuousStateDerivative",
+            structure.continuous_state_derivatives,
+        )?,
+        initial_unknowns: validate_unknowns(&md, "InitialUnknown", structure.initial_unknowns)?,
+        event_indicators: structure.event_indicators.len(),
+    };
+    check_references(&md)?;
+    Ok(md)
+}
+
+fn rule(v: &Variable3, attribute: &'static str, value: String, text: &str) -> Fmi2Error {
+    Fmi2Error::RuleViolation {
+        element: format!("{} {:?}", v.variable_type.name(), v.name),
+        attribute,
+        value,
+        rule: text.to_owned(),
+    }
+}
+
+/// The 3.0 defaults: variability by type, initial by causality and variability.
+fn default_initial(causality: Causality, variability: Variability) -> Option<Initial> {
+    match (causality, variability) {
+        (Causality::Independent, _) => None,
+        (Causality::CalculatedParameter, _) => Some(Initial::Calculated),
+        (Causality::Parameter | Causality::StructuralParameter | Causality::Input, _) => {
+            Some(Initial::Exact)
+        }
+        (_, Variability::Constant) => Some(Initial::Exact),
+        (Causality::Output | Causality::Local, _) => Some(Initial::Calculated),
+    }
+}
+
+/// The `initial` values the 3.0 table allows for a causality and variability.
+fn allowed_initial(causality: Causality, variability: Variability) -> &'static [Initial] {
+    use Initial::{Approx, Calculated, Exact};
+    match (causality, variability) {
+        (Causality::Independent, _) => &[],
+        (Causality::Parameter | Causality::StructuralParameter | Causality::Input, _) => &[Exact],
+        (Causality::CalculatedParameter, _) => &[Calculated, Approx],
+        (_, Variability::Constant) => &[Exact],
+        (Causality::Local, Variability::Fixed | Variability::Tunable) => &[Calculated, Approx],
+        (Causality::Output | Causality::Local, _) => &[Calculated, Exact, Approx],
+    }
+}
+
+fn variable_type(v: raw::Variable) -> (VariableType, raw::Attributes) {
+    use raw::Variable as R;
+    use VariableType as T;
+    match v {
+        R::Float32(a) => (T::Float32, a),
+        R::Float64(a) => (T::Float64, a),
+        R::Int8(a) => (T::Int8, a),
+        R::UInt8(a) => (T::UInt8, a),
+        R::Int16(a) => (T::Int16, a),
+        R::UInt16(a) => (T::UInt16, a),
+        R::Int32(a) => (T::Int32, a),
+        R::UInt32(a) => (T::UInt32, a),
+        R::Int64(a) => (T::Int64, a),
+        R::UInt64(a) => (T::UInt64, a),
+        R::Boolean(a) => (T::Boolean, a),
+        R::String(a) => (T::String, a),
+        R::Binary(a) => (T::Binary, a),
+        R::Enumeration(a) => (T::Enumeration, a),
+        R::Clock(a) => (T::Clock, a),
+    }
+}
+
+/// Whether one start token parses as `ty`.
+fn start_token_ok(ty: VariableType, token: &str) -> bool {
+    use VariableType as T;
+    match ty {
+        T::Float32 => token.parse::<f32>().is_ok(),
+        T::Float64 => token.parse::<f64>().is_ok(),
+        T::Int8 => token.parse::<i8>().is_ok(),
+        T::UInt8 => token.parse::<u8>().is_ok(),
+        T::Int16 => token.parse::<i16>().is_ok(),
+        T::UInt16 => token.parse::<u16>().is_ok(),
+        T::Int32 => token.parse::<i32>().is_ok(),
+        T::UInt32 => token.parse::<u32>().is_ok(),
+        T::Int64 | T::Enumeration => token.parse::<i64>().is_ok(),
+        T::UInt64 => token.parse::<u64>().is_ok(),
+        T::Boolean => matches!(token, "true" | "false" | "1" | "0"),
+        T::Binary => token.len() % 2 == 0 && token.bytes().all(|b| b.is_ascii_hexdigit()),
+        T::String | T::Clock => true,
+    }
+}
+
+fn validate_variable(v: raw::Variable, units: &[Unit]) -> Result<Variable3> {
+    let (variable_type, a) = variable_type(v);
+    let anonymous = || format!("{} (unnamed)", variable_type.name());
+    let name = required(&anonymous, "name", a.name.as_deref())?.to_owned();
+    let element = || format!("{} {:?}", variable_type.name(), name);
+    let value_reference = parse_u32(&element, "valueReference", a.value_reference.as_deref())?
+        .ok_or_else(|| Fmi2Error::MissingAttribute {
+            element: element(),
+            attribute: "valueReference",
+        })?;
+    let causality = enum_attr(
+        &element,
+        "causality",
+        a.causality.as_deref(),
+        &[
+            ("parameter", Causality::Parameter),
+            ("calculatedParameter", Causality::CalculatedParameter),
+            ("structuralParameter", Causality::StructuralParameter),
+            ("input", Causality::Input),
+            ("output", Causality::Output),
+            ("local", Causality::Local),
+            ("independent", Causality::Independent),
+        ],
+        "parameter, calculatedParameter, structuralParameter, input, output, local or independent",
+    )?
+    .unwrap_or_default();
+    let default_variability = if variable_type.is_float() {
+        Variability::Continuous
+    } else {
+        Variability::Discrete
+    };
+    let variability = enum_attr(
+        &element,
+        "variability",
+        a.variability.as_deref(),
+        &[
+            ("constant", Variability::Constant),
+            ("fixed", Variability::Fixed),
+            ("tunable", Variability::Tunable),
+            ("discrete", Variability::Discrete),
+            ("continuous", Variability::Continuous),
+        ],
+        "constant, fixed, tunable, discrete or continuous",
+    )?
+    .unwrap_or(default_variability);
+    let initial_given = enum_attr(
+        &element,
+        "initial",
+        a.initial.as_deref(),
+        &[
+            ("exact", Initial::Exact),
+            ("approx", Initial::Approx),
+            ("calculated", Initial::Calculated),
+        ],
+        "exact, approx or calculated",
+    )?;
+    let start: Vec<String> = match variable_type {
+        VariableType::String | VariableType::Binary => a
+            .starts
+            .iter()
+            .map(|s| s.value.clone().unwrap_or_default())
+            .chain(a.start.clone())
+            .collect(),
+        _ => a
+            .start
+            .as_deref()
+            .map(|s| s.split_whitespace().map(str::to_owned).collect())
+            .unwrap_or_default(),
+    };
+    let dimensions = a
+        .dimensions
+        .iter()
+        .map(|d| {
+            let element = || format!("{}/Dimension", element());
+            match (
+                parse_attr::<u64>(&element, "start", d.start.as_deref(), "an xs:unsignedLong")?,
+                parse_u32(&element, "valueReference", d.value_reference.as_deref())?,
+            ) {
+                (Some(n), None) => Ok(Dimension::Fixed(n)),
+                (None, Some(vr)) => Ok(Dimension::Variable(vr)),
+                _ => Err(Fmi2Error::RuleViolation {
+                    element: element(),
+                    attribute: "start",
+                    value: format!("{:?} / valueReference={:?}", d.start, d.value_reference),
+                    rule: "a Dimension has exactly one of start and valueReference".into(),
+                }),
+            }
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let derivative = parse_u32(&element, "derivative", a.derivative.as_deref())?;
+    let variable = Variable3 {
+        name: name.clone(),
+        value_reference,
+        description: a.description,
+        variable_type,
+        causality,
+        variability,
+        initial: initial_given.or_else(|| default_initial(causality, variability)),
+        dimensions,
+        start,
+        unit: a.unit,
+        derivative,
+    };
+    check_variable(&variable, initial_given, units)?;
+    Ok(variable)
+}
+
+/// The 3.0 causality/variability/initial/start rules for one variable.
+fn check_variable(v: &Variable3, initial_given: Option<Initial>, units: &[Unit]) -> Result<()> {
+    if v.variability == Variability::Continuous && !v.variable_type.is_float() {
+        return Err(rule(
+            v,
+            "variability",
+            "continuous".into(),
+            "only Float32 and Float64 variables may be continuous",
+        ));
+    }
+    if v.causality == Causality::Independent
+        && (v.variable_type != VariableType::Float64 && v.variable_type != VariableType::Float32)
+    {
+        return Err(rule(
+            v,
+            "causality",
+            "independent".into(),
+            "the independent variable is a float",
+        ));
+    }
+    if v.causality == Causality::StructuralParameter && v.variable_type != VariableType::UInt64 {
+        // The standard allows any integer type; extents here must be unsigned 64-bit.
+        if !v.variable_type.is_integer() {
+            return Err(rule(
+                v,
+                "causality",
+                "structuralParameter".into(),
+                "a structural parameter is an integer",
+            ));
+        }
+    }
+    if let Some(given) = initial_given {
+        let allowed = allowed_initial(v.causality, v.variability);
+        if !allowed.contains(&given) {
+            return Err(rule(
+                v,
+                "initial",
+                format!("{given:?}").to_lowercase(),
+                &format!(
+                    "the FMI 3.0 table allows {allowed:?} for causality {:?} with variability {:?}",
+                    v.causality, v.variability
+                ),
+            ));
+        }
+    }
+    let needs_start = matches!(v.initial, Some(Initial::Exact | Initial::Approx))
+        && v.variable_type != VariableType::Clock;
+    if needs_start && v.start.is_empty() {
+        return Err(rule(
+            v,
+            "start",
+            String::new(),
+            &format!("initial={:?} requires a start value", v.initial),
+        ));
+    }
+    if !needs_start && !v.start.is_empty() {
+        return Err(rule(
+            v,
+            "start",
+            v.start.join(" "),
+            &format!(
+                "a start value is forbidden with initial={:?} (causality {:?})",
+                v.initial, v.causality
+            ),
+        ));
+    }
+    if let Some(bad) = v.start.iter().find(|t| !start_token_ok(v.variable_type, t)) {
+        return Err(rule(
+            v,
+            "start",
+            bad.clone(),
+            &format!("not a {} value", v.variable_type.name()),
+        ));
+    }
+    if v.dimensions.is_empty() && v.start.len() > 1 {
+        return Err(rule(
+            v,
+            "start",
+            v.start.join(" "),
+            "a scalar has one start value",
+        ));
+    }
+    if let Some(unit) = &v.unit {
+        if !units.iter().any(|u| &u.name == unit) {
+            return Err(Fmi2Error::UndefinedUnit {
+                variable: v.name.clone(),
+                unit: unit.clone(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Dimensions, derivatives and array start counts refer to variables that exist and fit.
+fn check_references(md: &ModelDescription3) -> Result<()> {
+    for v in &md.model_variables {
+        for d in &v.dimensions {
+            if let Dimension::Variable(vr) = *d {
+                let ok = md.variable_by_vr(vr).is_some_and(|p| {
+                    p.variable_type.is_integer()
+                        && (p.causality == Causality::StructuralParameter
+                            || p.variability == Variability::Constant)
+                });
+                if !ok {
+                    return Err(rule(
+                        v,
+                        "Dimension valueReference",
+                        vr.to_string(),
+                        "must be an integer structural parameter or constant",
+                    ));
+                }
+            }
+        }
+        if let Some(d) = v.derivative {
+            if md.variable_by_vr(d).is_none() {
+                return Err(rule(
+                    v,
+                    "derivative",
+                    d.to_string(),
+                    "no variable has this value reference",
+                ));
+            }
+        }
+        if !v.dimensions.is_empty() && !v.start.is_empty() {
+            if let Some(n) = md.start_element_count(v) {
+                if v.start.len() as u64 != n {
+                    return Err(rule(
+                        v,
+                        "start",
+                        format!("{} values", v.start.len()),
+                        &format!(
+                            "the array has {n} elements at the structural parameters' start values"
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    let listed: Vec<u32> = md
+        .model_structure
+        .outputs
+        .iter()
+        .map(|u| u.value_reference)
+        .collect();
+    for v in md.outputs() {
+        if !listed.contains(&v.value_reference) {
+            return Err(rule(
+                v,
+                "causality",
+                "output".into(),
+                "every output is listed in ModelStructure/Output",
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn validate_unknowns(
+    md: &ModelDescription3,
+    list: &'static str,
+    raw: Vec<raw::Unknown>,
+) -> Result<Vec<Unknown3>> {
+    raw.into_iter()
+        .map(|u| {
+            let element = || format!("ModelStructure/{list}");
+            let exists = |vr: u32| -> Result<u32> {
+                if md.variable_by_vr(vr).is_some() {
+                    Ok(vr)
+                } else {
+                    Err(Fmi2Error::RuleViolation {
+                        element: element(),
+                        attribute: "valueReference",
+                        value: vr.to_string(),
+                        rule: "no variable has this value reference".into(),
+                    })
+                }
+            };
+            let value_reference = exists(
+                parse_u32(&element, "valueReference", u.value_reference.as_deref())?.ok_or_else(
+                    || Fmi2Error::MissingAttribute {
+                        element: element(),
+                        attribute: "valueReference",
+                    },
+                )?,
+            )?;
+            if list == "Output"
+                && md.variable_by_vr(value_reference).map(|v| v.causality)
+                    != Some(Causality::Output)
+            {
+                return Err(Fmi2Error::RuleViolation {
+                    element: element(),
+                    attribute: "valueReference",
+                    value: value_reference.to_string(),
+                    rule: "an Output lists a variable with causality output".into(),
+                });
+            }
+            let dependencies = u
+                .dependencies
+                .as_deref()
+                .map(|text| {
+                    text.split_whitespace()
+                        .map(|d| {
+                            parse_u32(&element, "dependencies", Some(d))?.map_or(Ok(0), exists)
+                        })
+                        .collect::<Result<Vec<_>>>()
+                })
+                .transpose()?;
+            let dependencies_kind = u
+                .dependencies_kind
+                .as_deref()
+                .map(|text| dependency_kinds(&element, text))
+                .transpose()?;
+            let (nd, nk) = (
+                dependencies.as_ref().map_or(0, Vec::len),
+                dependencies_kind.as_ref().map_or(0, Vec::len),
+            );
+            if dependencies_kind.is_some() && nd != nk {
+                return Err(Fmi2Error::DependencyKindsLength {
+                    list,
+                    index: value_reference,
+                    dependencies: nd,
+                    kinds: nk,
+                });
+            }
+            Ok(Unknown3 {
+                value_reference,
+                dependencies,
+                dependencies_kind,
+            })
+        })
+        .collect()
+}
