@@ -154,31 +154,8 @@ pub(super) fn validate(raw: raw::ModelDescription) -> Result<ModelDescription> {
         .into_iter()
         .map(|t| validate_simple_type(t, &units))
         .collect::<Result<Vec<_>>>()?;
-    let log_categories = raw
-        .log_categories
-        .map(|c| c.categories)
-        .unwrap_or_default()
-        .into_iter()
-        .map(|c| {
-            let element = || "LogCategories/Category".to_owned();
-            Ok(LogCategory {
-                name: required(&element, "name", c.name.as_deref())?.to_owned(),
-                description: c.description,
-            })
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let default_experiment = raw
-        .default_experiment
-        .map(|d| {
-            let element = || "DefaultExperiment".to_owned();
-            Ok::<_, Fmi2Error>(DefaultExperiment {
-                start_time: parse_f64(&element, "startTime", d.start_time.as_deref())?,
-                stop_time: parse_f64(&element, "stopTime", d.stop_time.as_deref())?,
-                tolerance: parse_f64(&element, "tolerance", d.tolerance.as_deref())?,
-                step_size: parse_f64(&element, "stepSize", d.step_size.as_deref())?,
-            })
-        })
-        .transpose()?;
+    let log_categories = validate_log_categories(raw.log_categories)?;
+    let default_experiment = validate_default_experiment(raw.default_experiment)?;
 
     let raw_variables = raw
         .model_variables
@@ -670,4 +647,35 @@ pub(crate) fn dependency_kinds(
             .map(|k| k.unwrap_or(DependencyKind::Dependent))
         })
         .collect()
+}
+
+/// `<LogCategories>` (the same in both versions).
+pub(crate) fn validate_log_categories(raw: Option<raw::LogCategories>) -> Result<Vec<LogCategory>> {
+    raw.map(|c| c.categories)
+        .unwrap_or_default()
+        .into_iter()
+        .map(|c| {
+            let element = || "LogCategories/Category".to_owned();
+            Ok(LogCategory {
+                name: required(&element, "name", c.name.as_deref())?.to_owned(),
+                description: c.description,
+            })
+        })
+        .collect()
+}
+
+/// `<DefaultExperiment>` (the same in both versions).
+pub(crate) fn validate_default_experiment(
+    raw: Option<raw::DefaultExperiment>,
+) -> Result<Option<DefaultExperiment>> {
+    raw.map(|d| {
+        let element = || "DefaultExperiment".to_owned();
+        Ok(DefaultExperiment {
+            start_time: parse_f64(&element, "startTime", d.start_time.as_deref())?,
+            stop_time: parse_f64(&element, "stopTime", d.stop_time.as_deref())?,
+            tolerance: parse_f64(&element, "tolerance", d.tolerance.as_deref())?,
+            step_size: parse_f64(&element, "stepSize", d.step_size.as_deref())?,
+        })
+    })
+    .transpose()
 }

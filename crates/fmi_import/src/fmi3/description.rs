@@ -10,7 +10,7 @@ use std::path::Path;
 use super::raw;
 use crate::description::validate::{
     dependency_kinds, enum_attr, is_c_identifier, parse_attr, parse_bool, parse_f64, parse_u32,
-    required, validate_unit,
+    required, validate_default_experiment, validate_log_categories, validate_unit,
 };
 use crate::description::{
     check_depth, Causality, DefaultExperiment, DependencyKind, Initial, LogCategory, Unit,
@@ -386,31 +386,8 @@ fn validate(raw: raw::ModelDescription) -> Result<ModelDescription3> {
         .into_iter()
         .map(validate_unit)
         .collect::<Result<Vec<_>>>()?;
-    let log_categories = raw
-        .log_categories
-        .map(|c| c.categories)
-        .unwrap_or_default()
-        .into_iter()
-        .map(|c| {
-            let element = || "LogCategories/Category".to_owned();
-            Ok(LogCategory {
-                name: required(&element, "name", c.name.as_deref())?.to_owned(),
-                description: c.description,
-            })
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let default_experiment = raw
-        .default_experiment
-        .map(|d| {
-            let element = || "DefaultExperiment".to_owned();
-            Ok::<_, Fmi2Error>(DefaultExperiment {
-                start_time: parse_f64(&element, "startTime", d.start_time.as_deref())?,
-                stop_time: parse_f64(&element, "stopTime", d.stop_time.as_deref())?,
-                tolerance: parse_f64(&element, "tolerance", d.tolerance.as_deref())?,
-                step_size: parse_f64(&element, "stepSize", d.step_size.as_deref())?,
-            })
-        })
-        .transpose()?;
+    let log_categories = validate_log_categories(raw.log_categories)?;
+    let default_experiment = validate_default_experiment(raw.default_experiment)?;
 
     let raw_variables = raw
         .model_variables
