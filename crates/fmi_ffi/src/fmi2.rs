@@ -11,6 +11,8 @@
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
+use crate::{FunctionName, Interface};
+
 /// Opaque instance pointer handed to the importer.
 pub type fmi2Component = *mut c_void;
 /// The importer's pointer passed back in callbacks.
@@ -357,3 +359,55 @@ pub type fmi2GetBooleanStatusTYPE = unsafe extern "C" fn(
 /// `fmi2GetStringStatusTYPE` (Co-Simulation): the string is owned by the FMU.
 pub type fmi2GetStringStatusTYPE =
     unsafe extern "C" fn(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status;
+
+/// Every function of `fmi2Functions.h`, in the header's order, with its interface
+/// (`fmi2Instantiate` serves both interfaces and is common).
+pub const FUNCTION_NAMES: [FunctionName; 44] = [
+    FunctionName::new("fmi2GetTypesPlatform", Interface::Common),
+    FunctionName::new("fmi2GetVersion", Interface::Common),
+    FunctionName::new("fmi2SetDebugLogging", Interface::Common),
+    FunctionName::new("fmi2Instantiate", Interface::Common),
+    FunctionName::new("fmi2FreeInstance", Interface::Common),
+    FunctionName::new("fmi2SetupExperiment", Interface::Common),
+    FunctionName::new("fmi2EnterInitializationMode", Interface::Common),
+    FunctionName::new("fmi2ExitInitializationMode", Interface::Common),
+    FunctionName::new("fmi2Terminate", Interface::Common),
+    FunctionName::new("fmi2Reset", Interface::Common),
+    FunctionName::new("fmi2GetReal", Interface::Common),
+    FunctionName::new("fmi2GetInteger", Interface::Common),
+    FunctionName::new("fmi2GetBoolean", Interface::Common),
+    FunctionName::new("fmi2GetString", Interface::Common),
+    FunctionName::new("fmi2SetReal", Interface::Common),
+    FunctionName::new("fmi2SetInteger", Interface::Common),
+    FunctionName::new("fmi2SetBoolean", Interface::Common),
+    FunctionName::new("fmi2SetString", Interface::Common),
+    FunctionName::new("fmi2GetFMUstate", Interface::Common),
+    FunctionName::new("fmi2SetFMUstate", Interface::Common),
+    FunctionName::new("fmi2FreeFMUstate", Interface::Common),
+    FunctionName::new("fmi2SerializedFMUstateSize", Interface::Common),
+    FunctionName::new("fmi2SerializeFMUstate", Interface::Common),
+    FunctionName::new("fmi2DeSerializeFMUstate", Interface::Common),
+    FunctionName::new("fmi2GetDirectionalDerivative", Interface::Common),
+    FunctionName::new("fmi2EnterEventMode", Interface::ModelExchange),
+    FunctionName::new("fmi2NewDiscreteStates", Interface::ModelExchange),
+    FunctionName::new("fmi2EnterContinuousTimeMode", Interface::ModelExchange),
+    FunctionName::new("fmi2CompletedIntegratorStep", Interface::ModelExchange),
+    FunctionName::new("fmi2SetTime", Interface::ModelExchange),
+    FunctionName::new("fmi2SetContinuousStates", Interface::ModelExchange),
+    FunctionName::new("fmi2GetDerivatives", Interface::ModelExchange),
+    FunctionName::new("fmi2GetEventIndicators", Interface::ModelExchange),
+    FunctionName::new("fmi2GetContinuousStates", Interface::ModelExchange),
+    FunctionName::new(
+        "fmi2GetNominalsOfContinuousStates",
+        Interface::ModelExchange,
+    ),
+    FunctionName::new("fmi2SetRealInputDerivatives", Interface::CoSimulation),
+    FunctionName::new("fmi2GetRealOutputDerivatives", Interface::CoSimulation),
+    FunctionName::new("fmi2DoStep", Interface::CoSimulation),
+    FunctionName::new("fmi2CancelStep", Interface::CoSimulation),
+    FunctionName::new("fmi2GetStatus", Interface::CoSimulation),
+    FunctionName::new("fmi2GetRealStatus", Interface::CoSimulation),
+    FunctionName::new("fmi2GetIntegerStatus", Interface::CoSimulation),
+    FunctionName::new("fmi2GetBooleanStatus", Interface::CoSimulation),
+    FunctionName::new("fmi2GetStringStatus", Interface::CoSimulation),
+];
