@@ -407,6 +407,17 @@ pub enum Fmi2Error {
         /// The string.
         value: String,
     },
+    /// An FMI 3.0 function called in a state where the standard forbids it (refused before the
+    /// call reaches the FMU).
+    #[error("{function} is not allowed in state {state} (allowed: {allowed})")]
+    WrongState {
+        /// The function.
+        function: &'static str,
+        /// The instance's state.
+        state: &'static str,
+        /// The states that allow it.
+        allowed: &'static str,
+    },
     /// An [`crate::FmuState`] does not belong to this instance.
     #[error("the FMU state was saved by another instance")]
     ForeignFmuState,

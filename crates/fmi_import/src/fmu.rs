@@ -1,10 +1,10 @@
 //! [`Fmu`]: an unpacked, parsed and loaded FMU, the factory of instances.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::Ordering;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use crate::archive::{file_uri, platform_binary, unpack, Limits};
+use crate::archive::{file_uri, platform_binary, unpack, Limits, Unpacked};
 use crate::binding::{InstantiateArgs, Library, RawInstance};
 use crate::description::ModelDescription;
 use crate::error::{Fmi2Error, Result};
@@ -41,6 +41,11 @@ impl Fmu {
     /// As [`Fmu::from_file`], with explicit unpacking limits.
     pub fn from_file_with_limits(path: impl AsRef<Path>, limits: &Limits) -> Result<Self> {
         let unpacked = unpack(path.as_ref(), limits)?;
+        Self::from_unpacked(unpacked, path.as_ref(), limits)
+    }
+
+    /// Parses and loads an archive already unpacked from `path`.
+    pub(crate) fn from_unpacked(unpacked: Unpacked, path: &Path, limits: &Limits) -> Result<Self> {
         let folder = unpacked.dir.path().to_owned();
         let description = ModelDescription::from_file_with_limit(
             &folder.join("modelDescription.xml"),
@@ -48,7 +53,7 @@ impl Fmu {
         )
         .map_err(|e| {
             // Name the file inside the archive, not in the temporary folder.
-            let file = path.as_ref().join("modelDescription.xml");
+            let file = path.join("modelDescription.xml");
             match e {
                 Fmi2Error::MalformedXml { source, .. } => Fmi2Error::MalformedXml { file, source },
                 Fmi2Error::ModelDescriptionTooLarge { size, limit, .. } => {
@@ -132,15 +137,9 @@ impl Fmu {
                 function: "fmi2Instantiate",
             });
         }
-        let once = self
-            .description
-            .co_simulation
-            .can_be_instantiated_only_once_per_process;
-        if once && self.library.instantiated.swap(true, Ordering::AcqRel) {
-            return Err(Fmi2Error::InstantiatedOnlyOnce {
-                model_identifier: self.description.co_simulation.model_identifier.clone(),
-            });
-        }
+        let cs = &self.description.co_simulation;
+        let once = cs.can_be_instantiated_only_once_per_process;
+        claim_once(&self.library.instantiated, once, &cs.model_identifier)?;
         let raw = RawInstance::instantiate(
             &self.library,
             &InstantiateArgs {
@@ -154,11 +153,57 @@ impl Fmu {
         match raw {
             Ok(raw) => Ok(Instance::new(raw, Arc::clone(&self.description))),
             Err(e) => {
-                if once {
-                    self.library.instantiated.store(false, Ordering::Release);
-                }
+                release_once(&self.library.instantiated, once);
                 Err(e)
             }
         }
+    }
+}
+
+/// For `canBeInstantiatedOnlyOncePerProcess`: takes the library's flag, refused if taken.
+pub(crate) fn claim_once(flag: &AtomicBool, once: bool, model_identifier: &str) -> Result<()> {
+    if once && flag.swap(true, Ordering::AcqRel) {
+        return Err(Fmi2Error::InstantiatedOnlyOnce {
+            model_identifier: model_identifier.to_owned(),
+        });
+    }
+    Ok(())
+}
+
+/// Gives the flag back after a failed instantiation.
+pub(crate) fn release_once(flag: &AtomicBool, once: bool) {
+    if once {
+        flag.store(false, Ordering::Release);
+    }
+}
+
+/// An FMU of either version, as [`load`] found it.
+#[derive(Debug)]
+pub enum AnyFmu {
+    /// `fmiVersion="2.0"`.
+    Fmi2(Fmu),
+    /// `fmiVersion="3.0"`.
+    Fmi3(crate::fmi3::Fmu3),
+}
+
+/// Unpacks the `.fmu` at `path` once, reads its `fmiVersion` and loads it as FMI 2.0 or 3.0.
+pub fn load(path: impl AsRef<Path>) -> Result<AnyFmu> {
+    load_with_limits(path, &Limits::default())
+}
+
+/// As [`load`], with explicit unpacking limits.
+pub fn load_with_limits(path: impl AsRef<Path>, limits: &Limits) -> Result<AnyFmu> {
+    let path = path.as_ref();
+    let unpacked = unpack(path, limits)?;
+    let md = unpacked.dir.path().join("modelDescription.xml");
+    let text = crate::description::read_limited(&md, limits.max_model_description_bytes)?;
+    match crate::description::fmi_version(&text)?.as_str() {
+        "2.0" => Ok(AnyFmu::Fmi2(Fmu::from_unpacked(unpacked, path, limits)?)),
+        v if v == "3.0" || v.starts_with("3.0.") => Ok(AnyFmu::Fmi3(
+            crate::fmi3::Fmu3::from_unpacked(unpacked, path, limits)?,
+        )),
+        other => Err(Fmi2Error::UnsupportedFmiVersion {
+            found: other.to_owned(),
+        }),
     }
 }

@@ -215,15 +215,7 @@ impl<S: State> Instance<S> {
 
     /// `fmi2SetDebugLogging`: `categories` empty means all categories.
     pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[&str]) -> Result<Status> {
-        let categories = categories
-            .iter()
-            .map(|c| {
-                CString::new(*c).map_err(|_| Fmi2Error::NulInString {
-                    what: "log category",
-                    value: (*c).to_owned(),
-                })
-            })
-            .collect::<Result<Vec<_>>>()?;
+        let categories = c_strings("log category", categories)?;
         self.call("fmi2SetDebugLogging", |raw| {
             Ok(raw.set_debug_logging(logging_on, &categories))
         })
@@ -640,4 +632,17 @@ impl Instance<Stepping> {
         self.call("fmi2Terminate", |raw| Ok(raw.terminate()))?;
         Ok(self.into_state())
     }
+}
+
+/// C copies of `values`; a NUL inside one is refused, naming `what` and the value.
+pub(crate) fn c_strings(what: &'static str, values: &[&str]) -> Result<Vec<CString>> {
+    values
+        .iter()
+        .map(|v| {
+            CString::new(*v).map_err(|_| Fmi2Error::NulInString {
+                what,
+                value: (*v).to_owned(),
+            })
+        })
+        .collect()
 }

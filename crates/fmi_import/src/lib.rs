@@ -110,7 +110,7 @@ pub use description::{
 };
 pub use error::{Fmi2Error, Result};
 pub use fmi_ffi::fmi2 as ffi;
-pub use fmu::{Fmu, InstanceOptions};
+pub use fmu::{load, load_with_limits, AnyFmu, Fmu, InstanceOptions};
 pub use instance::{
     CanGet, CanSet, FmuState, Initializing, Instance, Instantiated, State, Status, Stepping,
     Terminated,

@@ -124,6 +124,27 @@ impl LogSink {
             .map(|(_, m)| m.text.clone())
     }
 
+    /// Stores a finished message (FMI 3.0's logger is not variadic: no formatting needed). The
+    /// 3.0 status codes 0..4 are the 2.0 ones, so [`LogMessage::status`] keeps its type.
+    ///
+    /// # Safety
+    /// `category` and `message` are NULL or NUL-terminated and valid during the call.
+    pub(crate) unsafe fn push_c(
+        &self,
+        status: c_int,
+        category: *const c_char,
+        message: *const c_char,
+    ) {
+        self.push(LogMessage {
+            status: fmi2Status(status),
+            // SAFETY: per the function's contract.
+            category: unsafe { copy_c_string(category) },
+            instance_name: String::new(),
+            // SAFETY: per the function's contract.
+            text: unsafe { copy_c_string(message) },
+        });
+    }
+
     pub(crate) fn snapshot(&self) -> Vec<LogMessage> {
         self.lock().iter().cloned().collect()
     }

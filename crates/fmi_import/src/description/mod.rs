@@ -469,6 +469,24 @@ pub(crate) fn check_depth(xml: &str) -> Result<()> {
     }
 }
 
+/// The `fmiVersion` attribute of a model description of any version.
+pub(crate) fn fmi_version(xml: &str) -> Result<String> {
+    #[derive(serde::Deserialize)]
+    struct Root {
+        #[serde(rename = "@fmiVersion")]
+        fmi_version: Option<String>,
+    }
+    check_depth(xml)?;
+    let root: Root = quick_xml::de::from_str(xml).map_err(|source| Fmi2Error::MalformedXml {
+        file: "modelDescription.xml".into(),
+        source,
+    })?;
+    root.fmi_version.ok_or_else(|| Fmi2Error::MissingAttribute {
+        element: "fmiModelDescription".into(),
+        attribute: "fmiVersion",
+    })
+}
+
 /// The text of `path`: at most `max_bytes`, UTF-8 (both FMI versions require it).
 pub(crate) fn read_limited(path: &Path, max_bytes: u64) -> Result<String> {
     let io = |action| {
