@@ -160,4 +160,23 @@ pub enum CosimError {
         /// The importer's error (function, status, FMU message; boxed: it is large).
         source: Box<fmi_import::Fmi2Error>,
     },
+    /// A component's variable cannot take part in the system as asked (an FMI 3.0 array in a
+    /// connection, a structural parameter as a start value, an extent not known at load).
+    #[error("component `{component}`: variable `{variable}`: {reason}")]
+    UnsupportedVariable {
+        /// The component.
+        component: String,
+        /// The variable.
+        variable: String,
+        /// Why.
+        reason: String,
+    },
+    /// An FMI 3.0 component asked to end the simulation (`terminateSimulation` from `fmi3DoStep`).
+    #[error("component `{component}` asked to terminate the simulation at t = {time_s} s")]
+    TerminationRequested {
+        /// The component.
+        component: String,
+        /// The communication point where the step began.
+        time_s: f64,
+    },
 }

@@ -19,11 +19,13 @@ use exo_sim::{ControllerOutput, SampledController, Scenario, SimError};
 use fmi_import::{Fmu, Instance, Stepping};
 
 mod error;
+pub mod instance;
 pub mod master;
 mod plant;
 pub mod system;
 
 pub use error::CosimError;
+pub use instance::{FmuInstance, LoadedFmu, Port, PortKind, StepOutcome};
 pub use master::{Master, RunSummary, Scheme, Trace};
 pub use plant::FmuPlant;
 pub use system::{

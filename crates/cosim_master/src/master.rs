@@ -23,10 +23,11 @@
 use std::io::Write as _;
 use std::path::Path;
 
-use fmi_import::{CanGet, CanSet, Causality, DataType, Fmu, Instance, Stepping};
+use fmi_import::{Causality, InstanceOptions};
 
 use exo_sim::{Budget, Limit};
 
+use crate::instance::{FmuInstance, LoadedFmu, PortKind};
 use crate::system::{Connection, SystemSpec, Value, ValueType};
 use crate::CosimError;
 
@@ -62,6 +63,10 @@ struct Outputs {
     real_cols: Vec<usize>,
     integer_vrs: Vec<u32>,
     integer_cols: Vec<usize>,
+    /// Scalar elements per component (arrays of FMI 3.0 take one column per element).
+    real_elements: usize,
+    integer_elements: usize,
+    boolean_elements: usize,
     boolean_vrs: Vec<u32>,
     boolean_cols: Vec<usize>,
 }
@@ -98,7 +103,7 @@ pub struct RunSummary {
 /// The loaded, initialized system, ready to step.
 pub struct Master {
     names: Vec<String>,
-    instances: Vec<Instance<Stepping>>,
+    instances: Vec<Box<dyn FmuInstance>>,
     /// Phase (1) then phase (2), already in execution order.
     plan: Vec<Link>,
     outputs: Vec<Outputs>,
@@ -108,7 +113,7 @@ pub struct Master {
     step_s: f64,
     scheme: Scheme,
     // The Fmus are kept so the unpacked folders live as long as the master.
-    _fmus: Vec<Fmu>,
+    _fmus: Vec<LoadedFmu>,
 }
 
 impl std::fmt::Debug for Master {
@@ -123,6 +128,7 @@ impl std::fmt::Debug for Master {
 fn causality_name(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
+        Causality::StructuralParameter => "structuralParameter",
         Causality::CalculatedParameter => "calculatedParameter",
         Causality::Input => "input",
         Causality::Output => "output",
@@ -131,46 +137,32 @@ fn causality_name(c: Causality) -> &'static str {
     }
 }
 
-fn matches_type(ty: ValueType, found: DataType) -> bool {
+fn matches_type(ty: ValueType, found: PortKind) -> bool {
     matches!(
         (ty, found),
-        (ValueType::Real, DataType::Real)
-            | (
-                ValueType::Integer,
-                DataType::Integer | DataType::Enumeration
-            )
-            | (ValueType::Boolean, DataType::Boolean)
+        (ValueType::Real, PortKind::Real)
+            | (ValueType::Integer, PortKind::Integer)
+            | (ValueType::Boolean, PortKind::Boolean)
     )
 }
 
-/// The 1-based `ModelVariables` index of a variable (as `<Unknown index>` uses).
-fn index_of(fmu: &Fmu, name: &str) -> Option<u32> {
-    let i = fmu
-        .description()
-        .model_variables
-        .iter()
-        .position(|v| v.name == name)?;
-    u32::try_from(i + 1).ok()
-}
-
-/// The input indices (1-based) the output `index` depends on: `<Unknown dependencies>` filtered
-/// to inputs, every input when the attribute is absent.
-fn input_dependencies(fmu: &Fmu, index: u32) -> Vec<u32> {
-    let md = fmu.description();
-    let is_input =
-        |i: &u32| md.variable_by_index(*i).map(|v| v.causality) == Some(Causality::Input);
-    let all_inputs = || {
-        (1..=md.model_variables.len())
-            .filter_map(|i| u32::try_from(i).ok())
-            .filter(is_input)
-            .collect()
+/// The input keys (2.0: 1-based indices, 3.0: value references) the output with `key` depends
+/// on: `<ModelStructure>` dependencies filtered to inputs, every input when absent.
+fn input_dependencies(fmu: &LoadedFmu, key: u32) -> Vec<u32> {
+    let inputs = || {
+        fmu.ports()
+            .iter()
+            .filter(|p| p.causality == Causality::Input)
+            .map(|p| p.key)
     };
-    match md.model_structure.outputs.iter().find(|u| u.index == index) {
-        Some(u) => match &u.dependencies {
-            Some(deps) => deps.iter().copied().filter(is_input).collect(),
-            None => all_inputs(),
-        },
-        None => all_inputs(),
+    match fmu
+        .ports()
+        .iter()
+        .find(|p| p.key == key)
+        .and_then(|p| p.dependencies.as_ref())
+    {
+        Some(deps) => inputs().filter(|k| deps.contains(k)).collect(),
+        None => inputs().collect(),
     }
 }
 
@@ -191,7 +183,7 @@ impl Master {
         let mut fmus = Vec::with_capacity(spec.components.len());
         for c in &spec.components {
             let path = dir.join(&c.source);
-            let fmu = Fmu::from_file(&path).map_err(|source| CosimError::LoadFmu {
+            let fmu = LoadedFmu::from_file(&path).map_err(|source| CosimError::LoadFmu {
                 component: c.name.clone(),
                 path: path.clone(),
                 source: Box::new(source),
@@ -219,8 +211,7 @@ impl Master {
                     component: end.component.clone(),
                 })?;
                 let v = fmus[c]
-                    .description()
-                    .variable(&end.variable)
+                    .port(&end.variable)
                     .ok_or_else(|| CosimError::UnknownVariable {
                         context: context.clone(),
                         component: end.component.clone(),
@@ -235,16 +226,25 @@ impl Master {
                         found: causality_name(v.causality).to_owned(),
                     });
                 }
-                if !matches_type(conn.value_type, v.data_type()) {
+                if !matches_type(conn.value_type, v.kind) {
                     return Err(CosimError::TypeMismatch {
                         context,
                         variable: end.to_string(),
                         expected: conn.value_type.name().to_owned(),
-                        found: v.data_type().to_string(),
+                        found: v.type_name.to_owned(),
                     });
                 }
-                let index = index_of(&fmus[c], &end.variable).unwrap_or_default();
-                ends[k] = (c, v.value_reference, index);
+                if v.elements != 1 {
+                    return Err(CosimError::UnsupportedVariable {
+                        component: end.component.clone(),
+                        variable: end.variable.clone(),
+                        reason: format!(
+                            "an array of {} elements cannot be connected (connectors are scalar)",
+                            v.elements
+                        ),
+                    });
+                }
+                ends[k] = (c, v.value_reference, v.key);
             }
             links.push(Link {
                 from: ends[0].0,
@@ -263,20 +263,42 @@ impl Master {
         let mut outputs = Vec::with_capacity(fmus.len());
         for (c, fmu) in fmus.iter().enumerate() {
             let mut o = Outputs::default();
-            for v in fmu.description().outputs() {
-                let col = columns.len();
-                let (vrs, cols) = match v.data_type() {
-                    DataType::Real => (&mut o.real_vrs, &mut o.real_cols),
-                    DataType::Integer | DataType::Enumeration => {
-                        (&mut o.integer_vrs, &mut o.integer_cols)
-                    }
-                    DataType::Boolean => (&mut o.boolean_vrs, &mut o.boolean_cols),
-                    // A String output has no number to record.
-                    DataType::String => continue,
+            for v in fmu.ports().iter().filter(|p| p.causality == Causality::Output) {
+                let (vrs, cols, elements) = match v.kind {
+                    PortKind::Real => (&mut o.real_vrs, &mut o.real_cols, &mut o.real_elements),
+                    PortKind::Integer => (
+                        &mut o.integer_vrs,
+                        &mut o.integer_cols,
+                        &mut o.integer_elements,
+                    ),
+                    PortKind::Boolean => (
+                        &mut o.boolean_vrs,
+                        &mut o.boolean_cols,
+                        &mut o.boolean_elements,
+                    ),
+                    // String, Binary and Clock outputs have no number to record.
+                    PortKind::String | PortKind::Other => continue,
                 };
+                if v.elements == 0 {
+                    return Err(CosimError::UnsupportedVariable {
+                        component: spec.components[c].name.clone(),
+                        variable: v.name.clone(),
+                        reason: "the array's extent is not known from the structural \
+                                 parameters' start values"
+                            .into(),
+                    });
+                }
                 vrs.push(v.value_reference);
-                cols.push(col);
-                columns.push(format!("{}.{}", spec.components[c].name, v.name));
+                *elements += v.elements;
+                let name = &spec.components[c].name;
+                for e in 0..v.elements {
+                    cols.push(columns.len());
+                    columns.push(if v.elements == 1 {
+                        format!("{name}.{}", v.name)
+                    } else {
+                        format!("{name}.{}[{}]", v.name, e + 1)
+                    });
+                }
             }
             outputs.push(o);
         }
@@ -290,11 +312,11 @@ impl Master {
         let mut initializing = Vec::with_capacity(fmus.len());
         for (c, (comp, fmu)) in spec.components.iter().zip(&fmus).enumerate() {
             let mut inst = fmu
-                .instantiate(&comp.name)
+                .instantiate(&comp.name, InstanceOptions::default())
                 .map_err(|e| component_error(c, e))?;
             for s in &comp.start_values {
                 let context = format!("start value {}.{}", comp.name, s.variable);
-                let v = fmu.description().variable(&s.variable).ok_or_else(|| {
+                let v = fmu.port(&s.variable).ok_or_else(|| {
                     CosimError::UnknownVariable {
                         context: context.clone(),
                         component: comp.name.clone(),
@@ -309,37 +331,39 @@ impl Master {
                         causality: causality_name(v.causality).to_owned(),
                     });
                 }
-                if !matches_type(s.value.value_type(), v.data_type()) {
+                if !matches_type(s.value.value_type(), v.kind) {
                     return Err(CosimError::TypeMismatch {
                         context,
                         variable,
                         expected: s.value.value_type().name().to_owned(),
-                        found: v.data_type().to_string(),
+                        found: v.type_name.to_owned(),
+                    });
+                }
+                if v.elements != 1 {
+                    return Err(CosimError::UnsupportedVariable {
+                        component: comp.name.clone(),
+                        variable: s.variable.clone(),
+                        reason: "a start value sets a scalar, this is an array".into(),
                     });
                 }
                 let vr = [v.value_reference];
                 match s.value {
                     Value::Real(x) => inst.set_real(&vr, &[x]),
-                    Value::Integer(x) => inst.set_integer(&vr, &[x]),
+                    Value::Integer(x) => inst.set_integer(&vr, &[i64::from(x)]),
                     Value::Boolean(x) => inst.set_boolean(&vr, &[x]),
                 }
                 .map_err(|e| component_error(c, e))?;
             }
-            inst.setup_experiment(None, spec.start_s, Some(spec.stop_s))
+            inst.enter_initialization(spec.start_s, Some(spec.stop_s))
                 .map_err(|e| component_error(c, e))?;
-            initializing.push(
-                inst.enter_initialization_mode()
-                    .map_err(|e| component_error(c, e))?,
-            );
+            initializing.push(inst);
         }
         let names: Vec<String> = spec.components.iter().map(|c| c.name.clone()).collect();
         exchange(&mut initializing, &plan, &names, None)?;
-        let mut instances = Vec::with_capacity(initializing.len());
-        for (c, inst) in initializing.into_iter().enumerate() {
-            instances.push(
-                inst.exit_initialization_mode()
-                    .map_err(|e| component_error(c, e))?,
-            );
+        let mut instances = initializing;
+        for (c, inst) in instances.iter_mut().enumerate() {
+            inst.exit_initialization()
+                .map_err(|e| component_error(c, e))?;
         }
         Ok(Self {
             names,
@@ -403,12 +427,12 @@ impl Master {
                     // Outputs as they are right after the step, before any input changes ...
                     self.read_outputs(t_next, &mut buffers)?;
                     for (l, v) in self.plan.iter().zip(held.iter_mut()) {
-                        *v = get(&mut self.instances[l.from], l)
+                        *v = get(self.instances[l.from].as_mut(), l)
                             .map_err(component_error(&self.names[l.from], Some(t_next)))?;
                     }
                     // ... then every input takes its output's value, for the next step.
                     for (l, v) in self.plan.iter().zip(&held) {
-                        set(&mut self.instances[l.to], l, *v)
+                        set(self.instances[l.to].as_mut(), l, *v)
                             .map_err(component_error(&self.names[l.to], Some(t_next)))?;
                     }
                     sink(t_next, &buffers.row)?;
@@ -416,7 +440,7 @@ impl Master {
             }
         }
         let end = grid(self.steps);
-        for (c, inst) in self.instances.into_iter().enumerate() {
+        for (c, inst) in self.instances.iter_mut().enumerate() {
             inst.terminate()
                 .map_err(component_error(&self.names[c], Some(end)))?;
         }
@@ -426,8 +450,15 @@ impl Master {
     /// `fmi2DoStep(t, h)` on every component, in spec order.
     fn step(&mut self, t: f64) -> Result<(), CosimError> {
         for (c, inst) in self.instances.iter_mut().enumerate() {
-            inst.do_step(t, self.step_s)
+            let outcome = inst
+                .do_step(t, self.step_s)
                 .map_err(component_error(&self.names[c], Some(t)))?;
+            if outcome.terminate_requested {
+                return Err(CosimError::TerminationRequested {
+                    component: self.names[c].clone(),
+                    time_s: t,
+                });
+            }
         }
         Ok(())
     }
@@ -438,21 +469,22 @@ impl Master {
             let o = &self.outputs[c];
             let err = component_error(&self.names[c], Some(t));
             if !o.real_vrs.is_empty() {
-                b.reals.resize(o.real_vrs.len(), 0.0);
+                b.reals.resize(o.real_elements, 0.0);
                 inst.get_real(&o.real_vrs, &mut b.reals).map_err(err)?;
                 for (col, v) in o.real_cols.iter().zip(&b.reals) {
                     b.row[*col] = *v;
                 }
             }
             if !o.integer_vrs.is_empty() {
-                b.ints.resize(o.integer_vrs.len(), 0);
+                b.ints.resize(o.integer_elements, 0);
                 inst.get_integer(&o.integer_vrs, &mut b.ints).map_err(err)?;
                 for (col, v) in o.integer_cols.iter().zip(&b.ints) {
-                    b.row[*col] = f64::from(*v);
+                    // Exact up to 2^53; FMI 2.0 integers (i32) always are.
+                    b.row[*col] = *v as f64;
                 }
             }
             if !o.boolean_vrs.is_empty() {
-                b.bools.resize(o.boolean_vrs.len(), false);
+                b.bools.resize(o.boolean_elements, false);
                 inst.get_boolean(&o.boolean_vrs, &mut b.bools)
                     .map_err(err)?;
                 for (col, v) in o.boolean_cols.iter().zip(&b.bools) {
@@ -469,7 +501,7 @@ impl Master {
 struct Buffers {
     row: Vec<f64>,
     reals: Vec<f64>,
-    ints: Vec<i32>,
+    ints: Vec<i64>,
     bools: Vec<bool>,
 }
 
@@ -477,7 +509,7 @@ struct Buffers {
 #[derive(Debug, Clone, Copy)]
 enum Held {
     Real(f64),
-    Integer(i32),
+    Integer(i64),
     Boolean(bool),
 }
 
@@ -492,7 +524,7 @@ fn component_error(
     }
 }
 
-fn get<S: CanGet>(inst: &mut Instance<S>, l: &Link) -> fmi_import::Result<Held> {
+fn get(inst: &mut dyn FmuInstance, l: &Link) -> fmi_import::Result<Held> {
     Ok(match l.ty {
         ValueType::Real => {
             let mut v = [0.0];
@@ -512,7 +544,7 @@ fn get<S: CanGet>(inst: &mut Instance<S>, l: &Link) -> fmi_import::Result<Held> 
     })
 }
 
-fn set<S: CanSet>(inst: &mut Instance<S>, l: &Link, v: Held) -> fmi_import::Result<()> {
+fn set(inst: &mut dyn FmuInstance, l: &Link, v: Held) -> fmi_import::Result<()> {
     match v {
         Held::Real(x) => inst.set_real(&[l.to_vr], &[x]),
         Held::Integer(x) => inst.set_integer(&[l.to_vr], &[x]),
@@ -527,7 +559,7 @@ fn set<S: CanSet>(inst: &mut Instance<S>, l: &Link, v: Held) -> fmi_import::Resu
 fn order(
     connections: &[Connection],
     links: &[Link],
-    fmus: &[Fmu],
+    fmus: &[LoadedFmu],
     from_index: &[u32],
     to_index: &[u32],
 ) -> Result<Vec<Link>, CosimError> {
@@ -596,15 +628,15 @@ fn order(
 
 /// Copies every planned connection, output → input, in plan order (each input is set before
 /// any output that depends on it is read).
-fn exchange<S: CanGet + CanSet>(
-    instances: &mut [Instance<S>],
+fn exchange(
+    instances: &mut [Box<dyn FmuInstance>],
     plan: &[Link],
     names: &[String],
     time_s: Option<f64>,
 ) -> Result<(), CosimError> {
     for l in plan {
-        let v = get(&mut instances[l.from], l).map_err(component_error(&names[l.from], time_s))?;
-        set(&mut instances[l.to], l, v).map_err(component_error(&names[l.to], time_s))?;
+        let v = get(instances[l.from].as_mut(), l).map_err(component_error(&names[l.from], time_s))?;
+        set(instances[l.to].as_mut(), l, v).map_err(component_error(&names[l.to], time_s))?;
     }
     Ok(())
 }

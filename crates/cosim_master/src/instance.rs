@@ -1,0 +1,665 @@
+//! [`FmuInstance`]: what a master needs of one Co-Simulation instance, whatever its FMI version,
+//! so that one master loop drives FMI 2.0 and 3.0 FMUs side by side (systems may mix them).
+//!
+//! The variables are seen as [`Port`]s with a coarse [`PortKind`] (the SSP/OSP connector types
+//! Real, Integer, Boolean, plus String); FMI 3.0's finer types are converted at the boundary:
+//! Float32 ↔ f64 exactly (f64 → f32 rounds to nearest), the integer types ↔ i64 (a value outside
+//! the FMU type's range is refused, never wrapped), Enumeration as Int64. Binary and Clock
+//! variables have no port kind the master can exchange or record.
+
+use std::path::Path;
+
+use fmi_import::fmi3::{Fmu3, Instance3, Variable3, VariableType};
+use fmi_import::{
+    AnyFmu, Causality, DataType, Fmi2Error, Fmu, InstanceOptions, Instantiated, Stepping,
+};
+
+/// The exchangeable kind of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PortKind {
+    /// 2.0 Real; 3.0 Float64 and Float32.
+    Real,
+    /// 2.0 Integer and Enumeration; 3.0 Int8 … UInt64 and Enumeration.
+    Integer,
+    /// Boolean.
+    Boolean,
+    /// String.
+    String,
+    /// 3.0 Binary and Clock: neither exchanged nor recorded.
+    Other,
+}
+
+/// One variable as the master sees it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Port {
+    /// The variable name.
+    pub name: String,
+    /// Its value reference.
+    pub value_reference: u32,
+    /// Its causality.
+    pub causality: Causality,
+    /// Its exchangeable kind.
+    pub kind: PortKind,
+    /// The FMI type name (`Real`, `Float32`, `UInt8`, …), for messages.
+    pub type_name: &'static str,
+    /// Scalar elements (1 for a scalar; an FMI 3.0 array's extent at the structural
+    /// parameters' start values).
+    pub elements: usize,
+    /// The key `<ModelStructure>` dependencies use: the 1-based variable index in 2.0, the
+    /// value reference in 3.0.
+    pub key: u32,
+    /// The keys of the inputs an output depends on; `None` = every input (attribute absent).
+    pub dependencies: Option<Vec<u32>>,
+}
+
+/// An FMU loaded from disk, of either version.
+#[derive(Debug)]
+pub struct LoadedFmu {
+    fmu: AnyFmu,
+    ports: Vec<Port>,
+}
+
+impl LoadedFmu {
+    /// Loads the `.fmu` at `path` (FMI 2.0 or 3.0, as its `fmiVersion` says). A 3.0 FMU with
+    /// Scheduled Execution only (the Reference FMUs' Clocks) is refused by the importer with
+    /// [`Fmi2Error::Unsupported`], naming the model and the reason.
+    pub fn from_file(path: &Path) -> Result<Self, Fmi2Error> {
+        let fmu = fmi_import::load(path)?;
+        let ports = match &fmu {
+            AnyFmu::Fmi2(f) => ports2(f),
+            AnyFmu::Fmi3(f) => ports3(f),
+        };
+        Ok(Self { fmu, ports })
+    }
+
+    /// `2` or `3`.
+    pub fn fmi_major_version(&self) -> u8 {
+        match self.fmu {
+            AnyFmu::Fmi2(_) => 2,
+            AnyFmu::Fmi3(_) => 3,
+        }
+    }
+
+    /// The model identifier of the Co-Simulation interface.
+    pub fn model_identifier(&self) -> &str {
+        match &self.fmu {
+            AnyFmu::Fmi2(f) => &f.description().co_simulation.model_identifier,
+            AnyFmu::Fmi3(f) => &f.description().co_simulation.model_identifier,
+        }
+    }
+
+    /// Every variable, in file order.
+    pub fn ports(&self) -> &[Port] {
+        &self.ports
+    }
+
+    /// The variable `name`.
+    pub fn port(&self, name: &str) -> Option<&Port> {
+        self.ports.iter().find(|p| p.name == name)
+    }
+
+    /// The FMI 2.0 FMU, if it is one.
+    pub fn as_fmi2(&self) -> Option<&Fmu> {
+        match &self.fmu {
+            AnyFmu::Fmi2(f) => Some(f),
+            AnyFmu::Fmi3(_) => None,
+        }
+    }
+
+    /// The FMI 3.0 FMU, if it is one.
+    pub fn as_fmi3(&self) -> Option<&Fmu3> {
+        match &self.fmu {
+            AnyFmu::Fmi2(_) => None,
+            AnyFmu::Fmi3(f) => Some(f),
+        }
+    }
+
+    /// Instantiates as Co-Simulation.
+    pub fn instantiate(
+        &self,
+        name: &str,
+        options: InstanceOptions,
+    ) -> Result<Box<dyn FmuInstance>, Fmi2Error> {
+        Ok(match &self.fmu {
+            AnyFmu::Fmi2(f) => Box::new(Fmi2Instance {
+                life: Life2::Instantiated(f.instantiate_with(name, options)?),
+                scratch: Vec::new(),
+            }),
+            AnyFmu::Fmi3(f) => Box::new(Fmi3Instance {
+                instance: f.instantiate_with(name, options)?,
+                types: self.ports.iter().map(|p| (p.value_reference, p.type_name, p.elements)).collect(),
+                scratch: Scratch::default(),
+            }),
+        })
+    }
+}
+
+fn ports2(fmu: &Fmu) -> Vec<Port> {
+    let md = fmu.description();
+    md.model_variables
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let key = u32::try_from(i + 1).unwrap_or(u32::MAX);
+            let (kind, type_name) = match v.data_type() {
+                DataType::Real => (PortKind::Real, "Real"),
+                DataType::Integer => (PortKind::Integer, "Integer"),
+                DataType::Enumeration => (PortKind::Integer, "Enumeration"),
+                DataType::Boolean => (PortKind::Boolean, "Boolean"),
+                DataType::String => (PortKind::String, "String"),
+            };
+            let dependencies = md
+                .model_structure
+                .outputs
+                .iter()
+                .find(|u| u.index == key)
+                .and_then(|u| u.dependencies.clone());
+            Port {
+                name: v.name.clone(),
+                value_reference: v.value_reference,
+                causality: v.causality,
+                kind,
+                type_name,
+                elements: 1,
+                key,
+                dependencies,
+            }
+        })
+        .collect()
+}
+
+fn kind3(t: VariableType) -> PortKind {
+    match t {
+        VariableType::Float32 | VariableType::Float64 => PortKind::Real,
+        VariableType::Boolean => PortKind::Boolean,
+        VariableType::String => PortKind::String,
+        VariableType::Binary | VariableType::Clock => PortKind::Other,
+        _ => PortKind::Integer,
+    }
+}
+
+fn ports3(fmu: &Fmu3) -> Vec<Port> {
+    let md = fmu.description();
+    md.model_variables
+        .iter()
+        .map(|v: &Variable3| Port {
+            name: v.name.clone(),
+            value_reference: v.value_reference,
+            causality: v.causality,
+            kind: kind3(v.variable_type),
+            type_name: v.variable_type.name(),
+            elements: md
+                .start_element_count(v)
+                .and_then(|n| usize::try_from(n).ok())
+                .unwrap_or(0),
+            key: v.value_reference,
+            dependencies: md
+                .model_structure
+                .outputs
+                .iter()
+                .find(|u| u.value_reference == v.value_reference)
+                .and_then(|u| u.dependencies.clone()),
+        })
+        .collect()
+}
+
+/// What [`FmuInstance::do_step`] reports besides success.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct StepOutcome {
+    /// The FMU asks to end the simulation (3.0 `terminateSimulation`).
+    pub terminate_requested: bool,
+}
+
+/// One Co-Simulation instance of either version, with the lifecycle checked at run time. Value
+/// slices hold every element of every referenced variable (arrays in row-major order).
+pub trait FmuInstance: Send + std::fmt::Debug {
+    /// Setup (2.0: `fmi2SetupExperiment` + `fmi2EnterInitializationMode`; 3.0:
+    /// `fmi3EnterInitializationMode(tolerance, start, stop)`).
+    fn enter_initialization(&mut self, start_s: f64, stop_s: Option<f64>)
+        -> Result<(), Fmi2Error>;
+    /// `ExitInitializationMode`.
+    fn exit_initialization(&mut self) -> Result<(), Fmi2Error>;
+    /// `DoStep(t, h)`.
+    fn do_step(&mut self, t_s: f64, h_s: f64) -> Result<StepOutcome, Fmi2Error>;
+    /// `Terminate`.
+    fn terminate(&mut self) -> Result<(), Fmi2Error>;
+    /// Reals (3.0: Float64 or Float32, converted).
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), Fmi2Error>;
+    /// Sets reals.
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Fmi2Error>;
+    /// Integers of any width, as i64.
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i64]) -> Result<(), Fmi2Error>;
+    /// Sets integers; a value outside the variable's type is refused.
+    fn set_integer(&mut self, vrs: &[u32], values: &[i64]) -> Result<(), Fmi2Error>;
+    /// Booleans.
+    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), Fmi2Error>;
+    /// Sets booleans.
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), Fmi2Error>;
+    /// Strings.
+    fn get_string(&mut self, vrs: &[u32], out: &mut [String]) -> Result<(), Fmi2Error>;
+    /// Sets strings.
+    fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<(), Fmi2Error>;
+}
+
+// ===== FMI 2.0 ==================================================================================
+
+/// The 2.0 typestate held at run time.
+#[derive(Debug)]
+enum Life2 {
+    Instantiated(fmi_import::Instance<Instantiated>),
+    Initializing(fmi_import::Instance<fmi_import::Initializing>),
+    Stepping(fmi_import::Instance<Stepping>),
+    Terminated(fmi_import::Instance<fmi_import::Terminated>),
+    /// A transition failed: the instance was consumed and freed.
+    Gone,
+}
+
+#[derive(Debug)]
+struct Fmi2Instance {
+    life: Life2,
+    scratch: Vec<i32>,
+}
+
+fn wrong2(function: &'static str, life: &Life2, allowed: &'static str) -> Fmi2Error {
+    let state = match life {
+        Life2::Instantiated(_) => "Instantiated",
+        Life2::Initializing(_) => "InitializationMode",
+        Life2::Stepping(_) => "StepComplete",
+        Life2::Terminated(_) => "Terminated",
+        Life2::Gone => "freed after a failed transition",
+    };
+    Fmi2Error::WrongState {
+        function,
+        state,
+        allowed,
+    }
+}
+
+macro_rules! in_set_state {
+    ($self:ident, $f:literal, $i:ident => $body:expr) => {
+        match &mut $self.life {
+            Life2::Instantiated($i) => $body,
+            Life2::Initializing($i) => $body,
+            Life2::Stepping($i) => $body,
+            other => {
+                return Err(wrong2(
+                    $f,
+                    other,
+                    "Instantiated, InitializationMode, StepComplete",
+                ))
+            }
+        }
+    };
+}
+
+macro_rules! in_get_state {
+    ($self:ident, $f:literal, $i:ident => $body:expr) => {
+        match &mut $self.life {
+            Life2::Initializing($i) => $body,
+            Life2::Stepping($i) => $body,
+            Life2::Terminated($i) => $body,
+            other => {
+                return Err(wrong2(
+                    $f,
+                    other,
+                    "InitializationMode, StepComplete, Terminated",
+                ))
+            }
+        }
+    };
+}
+
+fn to_i32(function: &'static str, v: i64) -> Result<i32, Fmi2Error> {
+    i32::try_from(v).map_err(|_| Fmi2Error::ContractViolation {
+        function,
+        problem: "value outside the range of an FMI 2.0 Integer (i32)",
+    })
+}
+
+impl FmuInstance for Fmi2Instance {
+    fn enter_initialization(
+        &mut self,
+        start_s: f64,
+        stop_s: Option<f64>,
+    ) -> Result<(), Fmi2Error> {
+        match std::mem::replace(&mut self.life, Life2::Gone) {
+            Life2::Instantiated(mut i) => {
+                i.setup_experiment(None, start_s, stop_s)?;
+                self.life = Life2::Initializing(i.enter_initialization_mode()?);
+                Ok(())
+            }
+            other => {
+                let e = wrong2("fmi2EnterInitializationMode", &other, "Instantiated");
+                self.life = other;
+                Err(e)
+            }
+        }
+    }
+
+    fn exit_initialization(&mut self) -> Result<(), Fmi2Error> {
+        match std::mem::replace(&mut self.life, Life2::Gone) {
+            Life2::Initializing(i) => {
+                self.life = Life2::Stepping(i.exit_initialization_mode()?);
+                Ok(())
+            }
+            other => {
+                let e = wrong2("fmi2ExitInitializationMode", &other, "InitializationMode");
+                self.life = other;
+                Err(e)
+            }
+        }
+    }
+
+    fn do_step(&mut self, t_s: f64, h_s: f64) -> Result<StepOutcome, Fmi2Error> {
+        match &mut self.life {
+            Life2::Stepping(i) => {
+                i.do_step(t_s, h_s)?;
+                Ok(StepOutcome::default())
+            }
+            other => Err(wrong2("fmi2DoStep", other, "StepComplete")),
+        }
+    }
+
+    fn terminate(&mut self) -> Result<(), Fmi2Error> {
+        match std::mem::replace(&mut self.life, Life2::Gone) {
+            Life2::Stepping(i) => {
+                self.life = Life2::Terminated(i.terminate()?);
+                Ok(())
+            }
+            other => {
+                let e = wrong2("fmi2Terminate", &other, "StepComplete");
+                self.life = other;
+                Err(e)
+            }
+        }
+    }
+
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), Fmi2Error> {
+        in_get_state!(self, "fmi2GetReal", i => i.get_real(vrs, out)?);
+        Ok(())
+    }
+
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Fmi2Error> {
+        in_set_state!(self, "fmi2SetReal", i => i.set_real(vrs, values)?);
+        Ok(())
+    }
+
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i64]) -> Result<(), Fmi2Error> {
+        self.scratch.resize(out.len(), 0);
+        let scratch = &mut self.scratch;
+        in_get_state!(self, "fmi2GetInteger", i => i.get_integer(vrs, scratch)?);
+        for (o, v) in out.iter_mut().zip(scratch.iter()) {
+            *o = i64::from(*v);
+        }
+        Ok(())
+    }
+
+    fn set_integer(&mut self, vrs: &[u32], values: &[i64]) -> Result<(), Fmi2Error> {
+        self.scratch.clear();
+        for v in values {
+            self.scratch.push(to_i32("fmi2SetInteger", *v)?);
+        }
+        let scratch = &self.scratch;
+        in_set_state!(self, "fmi2SetInteger", i => i.set_integer(vrs, scratch)?);
+        Ok(())
+    }
+
+    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), Fmi2Error> {
+        in_get_state!(self, "fmi2GetBoolean", i => i.get_boolean(vrs, out)?);
+        Ok(())
+    }
+
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), Fmi2Error> {
+        in_set_state!(self, "fmi2SetBoolean", i => i.set_boolean(vrs, values)?);
+        Ok(())
+    }
+
+    fn get_string(&mut self, vrs: &[u32], out: &mut [String]) -> Result<(), Fmi2Error> {
+        let values = in_get_state!(self, "fmi2GetString", i => i.get_string(vrs)?);
+        for (o, v) in out.iter_mut().zip(values) {
+            *o = v;
+        }
+        Ok(())
+    }
+
+    fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<(), Fmi2Error> {
+        in_set_state!(self, "fmi2SetString", i => i.set_string(vrs, values)?);
+        Ok(())
+    }
+}
+
+// ===== FMI 3.0 ==================================================================================
+
+/// Reused conversion buffers (no allocation per step once grown).
+#[derive(Debug, Default)]
+struct Scratch {
+    f32s: Vec<f32>,
+}
+
+/// Integer variables up to this many elements convert through the stack (no allocation per
+/// step); larger integer arrays through a temporary vector.
+const STACK_ELEMENTS: usize = 16;
+
+/// The first `n` elements of `stack`, or of `heap` grown to `n` when `n` is larger.
+fn buffer<'a, T: Copy + Default>(stack: &'a mut [T], heap: &'a mut Vec<T>, n: usize) -> &'a mut [T] {
+    if n <= stack.len() {
+        &mut stack[..n]
+    } else {
+        heap.resize(n, T::default());
+        heap
+    }
+}
+
+#[derive(Debug)]
+struct Fmi3Instance {
+    instance: Instance3,
+    /// Value reference → (type name, elements), from the ports.
+    types: Vec<(u32, &'static str, usize)>,
+    scratch: Scratch,
+}
+
+impl Fmi3Instance {
+    fn type_of(&self, function: &'static str, vr: u32) -> Result<(&'static str, usize), Fmi2Error> {
+        self.types
+            .iter()
+            .find(|(v, _, _)| *v == vr)
+            .map(|(_, t, n)| (*t, *n))
+            .ok_or(Fmi2Error::ContractViolation {
+                function,
+                problem: "value reference not in the model description",
+            })
+    }
+}
+
+fn range_error(function: &'static str) -> Fmi2Error {
+    Fmi2Error::ContractViolation {
+        function,
+        problem: "value outside the range of the variable's integer type",
+    }
+}
+
+macro_rules! int_types {
+    ($m:ident) => {
+        $m! {
+            "Int8" => i8, get_int8, set_int8;
+            "UInt8" => u8, get_uint8, set_uint8;
+            "Int16" => i16, get_int16, set_int16;
+            "UInt16" => u16, get_uint16, set_uint16;
+            "Int32" => i32, get_int32, set_int32;
+            "UInt32" => u32, get_uint32, set_uint32;
+            "Int64" => i64, get_int64, set_int64;
+            "Enumeration" => i64, get_int64, set_int64;
+        }
+    };
+}
+
+impl FmuInstance for Fmi3Instance {
+    fn enter_initialization(
+        &mut self,
+        start_s: f64,
+        stop_s: Option<f64>,
+    ) -> Result<(), Fmi2Error> {
+        self.instance
+            .enter_initialization_mode(None, start_s, stop_s)
+            .map(|_| ())
+    }
+
+    fn exit_initialization(&mut self) -> Result<(), Fmi2Error> {
+        self.instance.exit_initialization_mode().map(|_| ())
+    }
+
+    fn do_step(&mut self, t_s: f64, h_s: f64) -> Result<StepOutcome, Fmi2Error> {
+        let r = self.instance.do_step(t_s, h_s)?;
+        Ok(StepOutcome {
+            terminate_requested: r.terminate_simulation,
+        })
+    }
+
+    fn terminate(&mut self) -> Result<(), Fmi2Error> {
+        self.instance.terminate().map(|_| ())
+    }
+
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), Fmi2Error> {
+        let mut at = 0;
+        for &vr in vrs {
+            let (t, n) = self.type_of("fmi3GetFloat64", vr)?;
+            let len = out.len();
+            let slot = out.get_mut(at..at + n).ok_or(Fmi2Error::LengthMismatch {
+                function: "fmi3GetFloat64",
+                references: vrs.len(),
+                values: len,
+            })?;
+            if t == "Float32" {
+                self.scratch.f32s.resize(n, 0.0);
+                self.instance.get_float32(&[vr], &mut self.scratch.f32s)?;
+                for (o, v) in slot.iter_mut().zip(&self.scratch.f32s) {
+                    *o = f64::from(*v);
+                }
+            } else {
+                self.instance.get_float64(&[vr], slot)?;
+            }
+            at += n;
+        }
+        Ok(())
+    }
+
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Fmi2Error> {
+        let mut at = 0;
+        for &vr in vrs {
+            let (t, n) = self.type_of("fmi3SetFloat64", vr)?;
+            let slot = values.get(at..at + n).ok_or(Fmi2Error::LengthMismatch {
+                function: "fmi3SetFloat64",
+                references: vrs.len(),
+                values: values.len(),
+            })?;
+            if t == "Float32" {
+                self.scratch.f32s.clear();
+                // Rounds to the nearest f32: FMI 3.0 gives the variable that precision.
+                self.scratch.f32s.extend(slot.iter().map(|v| *v as f32));
+                self.instance.set_float32(&[vr], &self.scratch.f32s)?;
+            } else {
+                self.instance.set_float64(&[vr], slot)?;
+            }
+            at += n;
+        }
+        Ok(())
+    }
+
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i64]) -> Result<(), Fmi2Error> {
+        let mut at = 0;
+        for &vr in vrs {
+            let (t, n) = self.type_of("fmi3GetInt64", vr)?;
+            let len = out.len();
+            let slot = out.get_mut(at..at + n).ok_or(Fmi2Error::LengthMismatch {
+                function: "fmi3GetInt64",
+                references: vrs.len(),
+                values: len,
+            })?;
+            macro_rules! get {
+                ($($name:literal => $ty:ty, $get:ident, $set:ident;)*) => {
+                    match t {
+                        $($name => {
+                            let mut stack = [<$ty>::default(); STACK_ELEMENTS];
+                            let mut heap = Vec::new();
+                            let buf = buffer(&mut stack, &mut heap, n);
+                            self.instance.$get(&[vr], buf)?;
+                            for (o, v) in slot.iter_mut().zip(buf.iter()) {
+                                *o = i64::from(*v);
+                            }
+                        })*
+                        "UInt64" => {
+                            let mut stack = [0_u64; STACK_ELEMENTS];
+                            let mut heap = Vec::new();
+                            let buf = buffer(&mut stack, &mut heap, n);
+                            self.instance.get_uint64(&[vr], buf)?;
+                            for (o, v) in slot.iter_mut().zip(buf.iter()) {
+                                *o = i64::try_from(*v).map_err(|_| range_error("fmi3GetUInt64"))?;
+                            }
+                        }
+                        _ => return Err(range_error("fmi3GetInt64")),
+                    }
+                };
+            }
+            int_types!(get);
+            at += n;
+        }
+        Ok(())
+    }
+
+    fn set_integer(&mut self, vrs: &[u32], values: &[i64]) -> Result<(), Fmi2Error> {
+        let mut at = 0;
+        for &vr in vrs {
+            let (t, n) = self.type_of("fmi3SetInt64", vr)?;
+            let slot = values.get(at..at + n).ok_or(Fmi2Error::LengthMismatch {
+                function: "fmi3SetInt64",
+                references: vrs.len(),
+                values: values.len(),
+            })?;
+            macro_rules! set {
+                ($($name:literal => $ty:ty, $get:ident, $set:ident;)*) => {
+                    match t {
+                        $($name => {
+                            let mut stack = [<$ty>::default(); STACK_ELEMENTS];
+                            let mut heap = Vec::new();
+                            let buf = buffer(&mut stack, &mut heap, n);
+                            for (b, v) in buf.iter_mut().zip(slot) {
+                                *b = <$ty>::try_from(*v)
+                                    .map_err(|_| range_error(concat!("fmi3", stringify!($set))))?;
+                            }
+                            self.instance.$set(&[vr], buf)?;
+                        })*
+                        "UInt64" => {
+                            let mut stack = [0_u64; STACK_ELEMENTS];
+                            let mut heap = Vec::new();
+                            let buf = buffer(&mut stack, &mut heap, n);
+                            for (b, v) in buf.iter_mut().zip(slot) {
+                                *b = u64::try_from(*v).map_err(|_| range_error("fmi3SetUInt64"))?;
+                            }
+                            self.instance.set_uint64(&[vr], buf)?;
+                        }
+                        _ => return Err(range_error("fmi3SetInt64")),
+                    }
+                };
+            }
+            int_types!(set);
+            at += n;
+        }
+        Ok(())
+    }
+
+    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), Fmi2Error> {
+        self.instance.get_boolean(vrs, out).map(|_| ())
+    }
+
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), Fmi2Error> {
+        self.instance.set_boolean(vrs, values).map(|_| ())
+    }
+
+    fn get_string(&mut self, vrs: &[u32], out: &mut [String]) -> Result<(), Fmi2Error> {
+        self.instance.get_string(vrs, out).map(|_| ())
+    }
+
+    fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<(), Fmi2Error> {
+        self.instance.set_string(vrs, values).map(|_| ())
+    }
+}
