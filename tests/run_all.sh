@@ -36,6 +36,12 @@ target/py-venv/bin/python tests/python/pinocchio_golden.py --out target/golden/p
 export EXO_PINOCCHIO_GOLDEN="$PWD/target/golden/pinocchio-puma560-5dof.json"
 echo "== cargo test"
 cargo test --release --workspace --locked
+# ---- issue 19 (import): the Reference FMUs, FMI 2.0 and 3.0 -------------------------------------
+# Our master's result equals fmpy's bit for bit on every Co-Simulation Reference FMU of both
+# versions, and the reference CSV inside each archive; Clocks (Scheduled Execution) is refused.
+echo "== Reference FMUs: our master = fmpy (FMI 2.0 and 3.0)"
+bash tests/reference/run.sh
+# ---- end issue 19 (import) ------------------------------------------------------------------------
 # ---- issue 22: exofmu as an installed tool --------------------------------------------------------
 # `cargo install` (reusing the release build above) into target/install, `exofmu reproduce` from an
 # empty folder, and the README's main command in the repository: the two summary.json must be the

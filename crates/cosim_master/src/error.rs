@@ -171,12 +171,4 @@ pub enum CosimError {
         /// Why.
         reason: String,
     },
-    /// An FMI 3.0 component asked to end the simulation (`terminateSimulation` from `fmi3DoStep`).
-    #[error("component `{component}` asked to terminate the simulation at t = {time_s} s")]
-    TerminationRequested {
-        /// The component.
-        component: String,
-        /// The communication point where the step began.
-        time_s: f64,
-    },
 }

@@ -127,7 +127,11 @@ impl LoadedFmu {
             }),
             AnyFmu::Fmi3(f) => Box::new(Fmi3Instance {
                 instance: f.instantiate_with(name, options)?,
-                types: self.ports.iter().map(|p| (p.value_reference, p.type_name, p.elements)).collect(),
+                types: self
+                    .ports
+                    .iter()
+                    .map(|p| (p.value_reference, p.type_name, p.elements))
+                    .collect(),
                 scratch: Scratch::default(),
             }),
         })
@@ -204,10 +208,13 @@ fn ports3(fmu: &Fmu3) -> Vec<Port> {
 }
 
 /// What [`FmuInstance::do_step`] reports besides success.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StepOutcome {
-    /// The FMU asks to end the simulation (3.0 `terminateSimulation`).
+    /// The FMU asks to end the simulation: 3.0 `terminateSimulation`, or 2.0 `fmi2Discard`
+    /// with `fmi2GetBooleanStatus(fmi2Terminated)` true.
     pub terminate_requested: bool,
+    /// Where a terminating 2.0 step stopped (`fmi2LastSuccessfulTime`); `None` = t + h.
+    pub last_successful_time_s: Option<f64>,
 }
 
 /// One Co-Simulation instance of either version, with the lifecycle checked at run time. Value
@@ -215,8 +222,7 @@ pub struct StepOutcome {
 pub trait FmuInstance: Send + std::fmt::Debug {
     /// Setup (2.0: `fmi2SetupExperiment` + `fmi2EnterInitializationMode`; 3.0:
     /// `fmi3EnterInitializationMode(tolerance, start, stop)`).
-    fn enter_initialization(&mut self, start_s: f64, stop_s: Option<f64>)
-        -> Result<(), Fmi2Error>;
+    fn enter_initialization(&mut self, start_s: f64, stop_s: Option<f64>) -> Result<(), Fmi2Error>;
     /// `ExitInitializationMode`.
     fn exit_initialization(&mut self) -> Result<(), Fmi2Error>;
     /// `DoStep(t, h)`.
@@ -317,11 +323,7 @@ fn to_i32(function: &'static str, v: i64) -> Result<i32, Fmi2Error> {
 }
 
 impl FmuInstance for Fmi2Instance {
-    fn enter_initialization(
-        &mut self,
-        start_s: f64,
-        stop_s: Option<f64>,
-    ) -> Result<(), Fmi2Error> {
+    fn enter_initialization(&mut self, start_s: f64, stop_s: Option<f64>) -> Result<(), Fmi2Error> {
         match std::mem::replace(&mut self.life, Life2::Gone) {
             Life2::Instantiated(mut i) => {
                 i.setup_experiment(None, start_s, stop_s)?;
@@ -352,10 +354,22 @@ impl FmuInstance for Fmi2Instance {
 
     fn do_step(&mut self, t_s: f64, h_s: f64) -> Result<StepOutcome, Fmi2Error> {
         match &mut self.life {
-            Life2::Stepping(i) => {
-                i.do_step(t_s, h_s)?;
-                Ok(StepOutcome::default())
-            }
+            Life2::Stepping(i) => match i.do_step(t_s, h_s) {
+                Ok(_) => Ok(StepOutcome::default()),
+                // FMI 2.0's way to end a simulation: Discard, then the Terminated status (the
+                // Reference FMUs' Stair does this; fmpy reads both and stops).
+                Err(e @ Fmi2Error::Discard { .. }) => {
+                    if i.terminated()? {
+                        Ok(StepOutcome {
+                            terminate_requested: true,
+                            last_successful_time_s: Some(i.last_successful_time()?),
+                        })
+                    } else {
+                        Err(e)
+                    }
+                }
+                Err(e) => Err(e),
+            },
             other => Err(wrong2("fmi2DoStep", other, "StepComplete")),
         }
     }
@@ -441,7 +455,11 @@ struct Scratch {
 const STACK_ELEMENTS: usize = 16;
 
 /// The first `n` elements of `stack`, or of `heap` grown to `n` when `n` is larger.
-fn buffer<'a, T: Copy + Default>(stack: &'a mut [T], heap: &'a mut Vec<T>, n: usize) -> &'a mut [T] {
+fn buffer<'a, T: Copy + Default>(
+    stack: &'a mut [T],
+    heap: &'a mut Vec<T>,
+    n: usize,
+) -> &'a mut [T] {
     if n <= stack.len() {
         &mut stack[..n]
     } else {
@@ -494,11 +512,7 @@ macro_rules! int_types {
 }
 
 impl FmuInstance for Fmi3Instance {
-    fn enter_initialization(
-        &mut self,
-        start_s: f64,
-        stop_s: Option<f64>,
-    ) -> Result<(), Fmi2Error> {
+    fn enter_initialization(&mut self, start_s: f64, stop_s: Option<f64>) -> Result<(), Fmi2Error> {
         self.instance
             .enter_initialization_mode(None, start_s, stop_s)
             .map(|_| ())
@@ -512,6 +526,7 @@ impl FmuInstance for Fmi3Instance {
         let r = self.instance.do_step(t_s, h_s)?;
         Ok(StepOutcome {
             terminate_requested: r.terminate_simulation,
+            last_successful_time_s: None,
         })
     }
 

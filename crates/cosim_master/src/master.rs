@@ -8,7 +8,8 @@
 //!     exchange: (1) connections whose output does not depend on a connected input, in spec order
 //!               (2) feedthrough connections, each after the inputs its output depends on
 //!     record every output of every component at t_k
-//!     if k < N: fmi2DoStep(t_k, h) on every component, in spec order
+//!     if k < N: DoStep(t_k, h) on every component, in spec order (FMI 2.0 or 3.0); a 3.0
+//!               terminateSimulation makes t_k+1 the last point
 //! terminate every component
 //! ```
 //!
@@ -109,6 +110,8 @@ pub struct Master {
     outputs: Vec<Outputs>,
     columns: Vec<String>,
     steps: u64,
+    /// The last grid index recorded: `steps`, or earlier if a component asked to terminate.
+    end_k: u64,
     start_s: f64,
     step_s: f64,
     scheme: Scheme,
@@ -263,7 +266,11 @@ impl Master {
         let mut outputs = Vec::with_capacity(fmus.len());
         for (c, fmu) in fmus.iter().enumerate() {
             let mut o = Outputs::default();
-            for v in fmu.ports().iter().filter(|p| p.causality == Causality::Output) {
+            for v in fmu
+                .ports()
+                .iter()
+                .filter(|p| p.causality == Causality::Output)
+            {
                 let (vrs, cols, elements) = match v.kind {
                     PortKind::Real => (&mut o.real_vrs, &mut o.real_cols, &mut o.real_elements),
                     PortKind::Integer => (
@@ -316,14 +323,14 @@ impl Master {
                 .map_err(|e| component_error(c, e))?;
             for s in &comp.start_values {
                 let context = format!("start value {}.{}", comp.name, s.variable);
-                let v = fmu.port(&s.variable).ok_or_else(|| {
-                    CosimError::UnknownVariable {
+                let v = fmu
+                    .port(&s.variable)
+                    .ok_or_else(|| CosimError::UnknownVariable {
                         context: context.clone(),
                         component: comp.name.clone(),
                         fmu: comp.source.clone(),
                         variable: s.variable.clone(),
-                    }
-                })?;
+                    })?;
                 let variable = format!("{}.{}", comp.name, s.variable);
                 if !matches!(v.causality, Causality::Parameter | Causality::Input) {
                     return Err(CosimError::NotSettable {
@@ -372,6 +379,7 @@ impl Master {
             outputs,
             columns,
             steps,
+            end_k: steps,
             start_s: spec.start_s,
             step_s: spec.step_s,
             scheme,
@@ -390,7 +398,9 @@ impl Master {
     }
 
     /// Runs t_0 … t_N, handing `sink` the time and every output (in [`Master::columns`] order)
-    /// at each point, then terminates every component.
+    /// at each point, then terminates every component. If an FMI 3.0 component's step returns
+    /// `terminateSimulation`, the point that step reached is the last one recorded (fmpy does
+    /// the same), so the run may end before t_N.
     pub fn run(
         mut self,
         mut sink: impl FnMut(f64, &[f64]) -> Result<(), CosimError>,
@@ -405,25 +415,39 @@ impl Master {
         let grid = move |k: u64| start_s + k as f64 * h;
         match self.scheme {
             Scheme::Ordered => {
-                for k in 0..=self.steps {
-                    let t = grid(k);
+                let mut last = self.steps;
+                let mut end_s = None;
+                let mut k = 0;
+                while k <= last {
+                    let t = if k == last {
+                        end_s.unwrap_or(grid(k))
+                    } else {
+                        grid(k)
+                    };
                     exchange(&mut self.instances, &self.plan, &self.names, Some(t))?;
                     self.read_outputs(t, &mut buffers)?;
                     sink(t, &buffers.row)?;
-                    if k < self.steps {
-                        self.step(t)?;
+                    if k < last {
+                        if let Some(stop) = self.step(t)? {
+                            // Record the point the terminating step reached, then stop (as fmpy).
+                            last = k + 1;
+                            end_s = stop;
+                        }
                     }
+                    k += 1;
                 }
+                self.end_k = last;
             }
             Scheme::Jacobi => {
                 // Initialization already set every input from a consistent set of outputs.
                 self.read_outputs(grid(0), &mut buffers)?;
                 sink(grid(0), &buffers.row)?;
                 let mut held = vec![Held::Real(0.0); self.plan.len()];
+                self.end_k = self.steps;
                 for k in 0..self.steps {
                     let t = grid(k);
-                    self.step(t)?;
-                    let t_next = grid(k + 1);
+                    let terminating = self.step(t)?;
+                    let t_next = terminating.flatten().unwrap_or(grid(k + 1));
                     // Outputs as they are right after the step, before any input changes ...
                     self.read_outputs(t_next, &mut buffers)?;
                     for (l, v) in self.plan.iter().zip(held.iter_mut()) {
@@ -436,10 +460,16 @@ impl Master {
                             .map_err(component_error(&self.names[l.to], Some(t_next)))?;
                     }
                     sink(t_next, &buffers.row)?;
+                    if terminating.is_some() {
+                        self.end_k = k + 1;
+                        break;
+                    }
                 }
             }
         }
-        let end = grid(self.steps);
+        let end = grid(self.end_k);
+        // A 2.0 component that ended the run with fmi2Discard is in StepFailed: fmi2Terminate
+        // is allowed there.
         for (c, inst) in self.instances.iter_mut().enumerate() {
             inst.terminate()
                 .map_err(component_error(&self.names[c], Some(end)))?;
@@ -447,20 +477,24 @@ impl Master {
         Ok(())
     }
 
-    /// `fmi2DoStep(t, h)` on every component, in spec order.
-    fn step(&mut self, t: f64) -> Result<(), CosimError> {
+    /// `DoStep(t, h)` on every component, in spec order. `Some` if one asked to terminate the
+    /// simulation: the run then ends at t + h, or at the earliest `fmi2LastSuccessfulTime`
+    /// (the inner `Some`) of a 2.0 component that stopped short.
+    fn step(&mut self, t: f64) -> Result<Option<Option<f64>>, CosimError> {
+        let mut terminate: Option<Option<f64>> = None;
         for (c, inst) in self.instances.iter_mut().enumerate() {
             let outcome = inst
                 .do_step(t, self.step_s)
                 .map_err(component_error(&self.names[c], Some(t)))?;
             if outcome.terminate_requested {
-                return Err(CosimError::TerminationRequested {
-                    component: self.names[c].clone(),
-                    time_s: t,
-                });
+                let earliest = match (terminate.flatten(), outcome.last_successful_time_s) {
+                    (Some(a), Some(b)) => Some(a.min(b)),
+                    (a, b) => a.or(b),
+                };
+                terminate = Some(earliest);
             }
         }
-        Ok(())
+        Ok(terminate)
     }
 
     /// Every output of every component into `b.row`.
@@ -635,7 +669,8 @@ fn exchange(
     time_s: Option<f64>,
 ) -> Result<(), CosimError> {
     for l in plan {
-        let v = get(instances[l.from].as_mut(), l).map_err(component_error(&names[l.from], time_s))?;
+        let v =
+            get(instances[l.from].as_mut(), l).map_err(component_error(&names[l.from], time_s))?;
         set(instances[l.to].as_mut(), l, v).map_err(component_error(&names[l.to], time_s))?;
     }
     Ok(())

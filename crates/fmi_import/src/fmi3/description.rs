@@ -197,6 +197,8 @@ pub struct Variable3 {
     pub unit: Option<String>,
     /// `derivative`: the value reference of the state this is the derivative of.
     pub derivative: Option<u32>,
+    /// The names of its `<Alias>` elements (same value reference, same value).
+    pub aliases: Vec<String>,
 }
 
 /// `<ModelStructure>` of FMI 3.0 (every reference is a value reference).
@@ -247,7 +249,7 @@ impl ModelDescription3 {
         })
     }
 
-    /// The variable with this name.
+    /// The variable with this name or alias.
     pub fn variable(&self, name: &str) -> Option<&Variable3> {
         self.by_name
             .get(name)
@@ -401,10 +403,10 @@ fn validate(raw: raw::ModelDescription) -> Result<ModelDescription3> {
     let mut by_vr = HashMap::with_capacity(raw_variables.len());
     for (i, v) in raw_variables.into_iter().enumerate() {
         let variable = validate_variable(v, &units)?;
-        if by_name.insert(variable.name.clone(), i).is_some() {
-            return Err(Fmi2Error::DuplicateVariableName {
-                name: variable.name,
-            });
+        for name in std::iter::once(&variable.name).chain(&variable.aliases) {
+            if by_name.insert(name.clone(), i).is_some() {
+                return Err(Fmi2Error::DuplicateVariableName { name: name.clone() });
+            }
         }
         if by_vr.insert(variable.value_reference, i).is_some() {
             return Err(rule(
@@ -632,6 +634,11 @@ fn validate_variable(v: raw::Variable, units: &[Unit]) -> Result<Variable3> {
         start,
         unit: a.unit,
         derivative,
+        aliases: a
+            .aliases
+            .iter()
+            .map(|al| required(&element, "Alias name", al.name.as_deref()).map(str::to_owned))
+            .collect::<Result<_>>()?,
     };
     check_variable(&variable, initial_given, units)?;
     Ok(variable)

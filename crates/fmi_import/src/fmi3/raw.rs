@@ -116,9 +116,18 @@ pub(crate) struct Attributes {
     pub derivative: Option<String>,
     #[serde(rename = "Dimension", default)]
     pub dimensions: Vec<Dimension>,
+    /// `<Alias name=..>` children: other names of the same variable.
+    #[serde(rename = "Alias", default)]
+    pub aliases: Vec<Alias>,
     /// `<Start value=..>` children of String and Binary variables (one per array element).
     #[serde(rename = "Start", default)]
     pub starts: Vec<StartValue>,
+}
+
+#[derive(Debug, Deserialize)]
+pub(crate) struct Alias {
+    #[serde(rename = "@name")]
+    pub name: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]

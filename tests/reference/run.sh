@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# The Reference-FMU comparison (FMI 2.0 and 3.0): our master vs fmpy, bit for bit, and vs the
+# reference CSV in each archive. Needs the Reference FMUs ($EXO_REFERENCE_FMUS, else
+# ../shared/reference-fmus or /work/shared/reference-fmus). Extra arguments go to pytest.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+
+cargo build --release --locked -q -p cosim_master --example run_fmu
+bash tests/python/setup_venv.sh
+export PYTHONDONTWRITEBYTECODE=1
+exec target/py-venv/bin/python -m pytest -q -s -p no:cacheprovider tests/reference "$@"
