@@ -6,6 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 
 cargo build --release --locked -q -p cosim_master --example run_fmu
+cargo build --release --locked -q -p exo_cli
 bash tests/python/setup_venv.sh
 export PYTHONDONTWRITEBYTECODE=1
 exec target/py-venv/bin/python -m pytest -q -s -p no:cacheprovider tests/reference "$@"

@@ -34,6 +34,7 @@ from fmpy import simulate_fmu
 
 ROOT = Path(__file__).resolve().parents[2]
 RUN_FMU = ROOT / "target" / "release" / "examples" / "run_fmu"
+EXOFMU = ROOT / "target" / "release" / "exofmu"
 
 MODELS = {
     "fmi2": ["BouncingBall", "Dahlquist", "Feedthrough", "Stair", "VanDerPol"],
@@ -87,6 +88,28 @@ def ours(fmu: Path, step: float, stop: float, out: Path):
         rows = list(csv.reader(f))
     header, data = rows[0], np.array([[float(x) for x in r] for r in rows[1:]])
     return header, data
+
+
+def ours_cli(fmu: Path, start: float, step: float, stop: float, out: Path):
+    if not EXOFMU.is_file():
+        raise RuntimeError(f"{EXOFMU} missing: cargo build --release -p exo_cli")
+    subprocess.run([str(EXOFMU), "simulate", str(fmu), "--start-time", repr(start), "--stop-time",
+                    repr(stop), "--step", repr(step), "--output", str(out)],
+                   check=True, capture_output=True, text=True)
+    with open(out, newline="") as f:
+        rows = list(csv.reader(f))
+    header = rows[0]
+    keep = [j for j, name in enumerate(header) if j == 0 or _numeric(rows[1][j])]
+    data = np.array([[float(r[j]) for j in keep] for r in rows[1:]])
+    return [header[j] for j in keep], data
+
+
+def _numeric(cell: str) -> bool:
+    try:
+        float(cell)
+        return True
+    except ValueError:
+        return False
 
 
 def fmpy_columns(result, model: str):
@@ -155,6 +178,14 @@ def test_master_equals_fmpy_and_the_reference(version, model, tmp_path):
     differing = [c for j, c in enumerate(header[1:], start=1)
                  if not np.array_equal(data[:, j].view(np.uint64), theirs[c].view(np.uint64))]
     assert not differing, f"not bit-identical to fmpy: {differing}"
+
+    # `exofmu simulate` (its own fmpy-like loop over the same importer): the same numbers.
+    header_cli, data_cli = ours_cli(fmu, start, step, stop, tmp_path / "cli.csv")
+    assert np.array_equal(data_cli[:, 0], result["time"]), "exofmu simulate: time grids differ"
+    for j, c in enumerate(header_cli[1:], start=1):
+        assert np.array_equal(data_cli[:, j].view(np.uint64), theirs[f"{model}.{c}"].view(np.uint64)), \
+            f"exofmu simulate: {c} not bit-identical to fmpy"
+    assert len(header_cli) == len(header), "exofmu simulate records the same outputs"
 
     # The archive's reference result, where its times are on our grid.
     worst, compared = 0.0, 0

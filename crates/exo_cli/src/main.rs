@@ -144,7 +144,7 @@ enum Command {
     /// The controller FMU compiled into exofmu.
     #[command(subcommand)]
     Fmu(FmuCommand),
-    /// Run any FMI 2.0 Co-Simulation FMU with inputs from CSV and outputs to CSV (like `fmpy simulate`).
+    /// Run any FMI 2.0 or 3.0 Co-Simulation FMU with inputs from CSV and outputs to CSV (like `fmpy simulate`).
     Simulate {
         /// The `.fmu` file.
         fmu: PathBuf,

@@ -1,10 +1,13 @@
-//! `exofmu simulate`: run any FMI 2.0 Co-Simulation FMU with inputs from CSV and outputs to CSV,
-//! in the calling sequence of `fmpy simulate` (fmi.md §b), so that the two can be compared.
+//! `exofmu simulate`: run any FMI 2.0 or 3.0 Co-Simulation FMU with inputs from CSV and outputs
+//! to CSV, in the calling sequence of `fmpy simulate` (fmi.md §b), so that the two can be
+//! compared. Both versions go through `cosim_master`'s [`FmuInstance`]; an FMI 3.0 array takes
+//! one CSV column per element (`y[1]`, `y[2]`, …); Binary and Clock outputs are not recorded.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-use fmi_import::{Causality, DataType, Fmu, Instance, ScalarVariable, Stepping};
+use cosim_master::{FmuInstance, LoadedFmu, Port, PortKind};
+use fmi_import::Causality;
 
 /// What to run.
 pub struct SimulateArgs {
@@ -30,12 +33,12 @@ pub struct SimulateArgs {
 
 /// Inputs as a table: times and one column per input variable.
 struct Inputs {
-    variables: Vec<ScalarVariable>,
+    variables: Vec<Port>,
     times: Vec<f64>,
     rows: Vec<Vec<String>>,
 }
 
-fn read_inputs(fmu: &Fmu, path: &Path) -> Result<Inputs> {
+fn read_inputs(fmu: &LoadedFmu, path: &Path) -> Result<Inputs> {
     let context = || format!("input file {}", path.display());
     let mut reader = csv::Reader::from_path(path).with_context(context)?;
     let header: Vec<String> = reader
@@ -52,7 +55,7 @@ fn read_inputs(fmu: &Fmu, path: &Path) -> Result<Inputs> {
     }
     let mut variables = Vec::new();
     for name in &header[1..] {
-        let v = fmu.description().variable(name).with_context(|| {
+        let v = fmu.port(name).with_context(|| {
             format!(
                 "input file {}: column `{name}` is not a variable of the FMU",
                 path.display()
@@ -95,62 +98,36 @@ fn read_inputs(fmu: &Fmu, path: &Path) -> Result<Inputs> {
     })
 }
 
-fn set_value(instance: &mut impl Setter, v: &ScalarVariable, text: &str) -> Result<()> {
-    let bad = || format!("value `{text}` for `{}` ({})", v.name, v.data_type());
+fn set_value(instance: &mut dyn FmuInstance, v: &Port, text: &str) -> Result<()> {
+    let bad = || format!("value `{text}` for `{}` ({})", v.name, v.type_name);
+    if v.elements != 1 {
+        bail!(
+            "`{}` is an array of {} elements: set a scalar",
+            v.name,
+            v.elements
+        );
+    }
     let vr = [v.value_reference];
-    match v.data_type() {
-        DataType::Real => instance.real(&vr, &[text.parse::<f64>().with_context(bad)?])?,
-        DataType::Integer | DataType::Enumeration => {
-            instance.integer(&vr, &[text.parse::<i32>().with_context(bad)?])?
+    match v.kind {
+        PortKind::Real => instance.set_real(&vr, &[text.parse::<f64>().with_context(bad)?])?,
+        PortKind::Integer => {
+            instance.set_integer(&vr, &[text.parse::<i64>().with_context(bad)?])?
         }
-        DataType::Boolean => {
+        PortKind::Boolean => {
             let value = match text.to_ascii_lowercase().as_str() {
                 "true" | "1" => true,
                 "false" | "0" => false,
                 _ => bail!("{}: expected true, false, 1 or 0", bad()),
             };
-            instance.boolean(&vr, &[value])?
+            instance.set_boolean(&vr, &[value])?
         }
-        DataType::String => instance.string(&vr, &[text])?,
+        PortKind::String => instance.set_string(&vr, &[text])?,
+        PortKind::Other => bail!("`{}` is a {}: not settable here", v.name, v.type_name),
     }
     Ok(())
 }
 
-/// The setters of whichever lifecycle state allows them.
-trait Setter {
-    fn real(&mut self, vr: &[u32], v: &[f64]) -> Result<()>;
-    fn integer(&mut self, vr: &[u32], v: &[i32]) -> Result<()>;
-    fn boolean(&mut self, vr: &[u32], v: &[bool]) -> Result<()>;
-    fn string(&mut self, vr: &[u32], v: &[&str]) -> Result<()>;
-}
-
-macro_rules! setter {
-    ($state:ty) => {
-        impl Setter for Instance<$state> {
-            fn real(&mut self, vr: &[u32], v: &[f64]) -> Result<()> {
-                self.set_real(vr, v)?;
-                Ok(())
-            }
-            fn integer(&mut self, vr: &[u32], v: &[i32]) -> Result<()> {
-                self.set_integer(vr, v)?;
-                Ok(())
-            }
-            fn boolean(&mut self, vr: &[u32], v: &[bool]) -> Result<()> {
-                self.set_boolean(vr, v)?;
-                Ok(())
-            }
-            fn string(&mut self, vr: &[u32], v: &[&str]) -> Result<()> {
-                self.set_string(vr, v)?;
-                Ok(())
-            }
-        }
-    };
-}
-setter!(fmi_import::Instantiated);
-setter!(fmi_import::Initializing);
-setter!(Stepping);
-
-fn apply_inputs(instance: &mut impl Setter, inputs: &Inputs, t: f64) -> Result<()> {
+fn apply_inputs(instance: &mut dyn FmuInstance, inputs: &Inputs, t: f64) -> Result<()> {
     // Zero-order hold: the last row at or before t.
     let k = inputs.times.partition_point(|&x| x <= t);
     let Some(row) = k.checked_sub(1).and_then(|k| inputs.rows.get(k)) else {
@@ -162,40 +139,90 @@ fn apply_inputs(instance: &mut impl Setter, inputs: &Inputs, t: f64) -> Result<(
     Ok(())
 }
 
+/// Reused buffers of [`record`].
+#[derive(Default)]
+struct Buffers {
+    reals: Vec<f64>,
+    ints: Vec<i64>,
+    bools: Vec<bool>,
+    strings: Vec<String>,
+}
+
 fn record(
-    instance: &mut Instance<Stepping>,
-    outputs: &[ScalarVariable],
+    instance: &mut dyn FmuInstance,
+    outputs: &[Port],
     t: f64,
     row: &mut Vec<String>,
+    b: &mut Buffers,
 ) -> Result<()> {
     row.clear();
     row.push(format!("{t:?}"));
     for v in outputs {
         let vr = [v.value_reference];
-        row.push(match v.data_type() {
-            DataType::Real => {
-                let mut x = [0.0];
-                instance.get_real(&vr, &mut x)?;
-                format!("{:?}", x[0])
+        let n = v.elements;
+        match v.kind {
+            PortKind::Real => {
+                b.reals.resize(n, 0.0);
+                instance.get_real(&vr, &mut b.reals)?;
+                row.extend(b.reals.iter().map(|x| format!("{x:?}")));
             }
-            DataType::Integer | DataType::Enumeration => {
-                let mut x = [0];
-                instance.get_integer(&vr, &mut x)?;
-                x[0].to_string()
+            PortKind::Integer => {
+                b.ints.resize(n, 0);
+                instance.get_integer(&vr, &mut b.ints)?;
+                row.extend(b.ints.iter().map(i64::to_string));
             }
-            DataType::Boolean => {
-                let mut x = [false];
-                instance.get_boolean(&vr, &mut x)?;
-                u8::from(x[0]).to_string()
+            PortKind::Boolean => {
+                b.bools.resize(n, false);
+                instance.get_boolean(&vr, &mut b.bools)?;
+                row.extend(b.bools.iter().map(|x| u8::from(*x).to_string()));
             }
-            DataType::String => instance
-                .get_string(&vr)?
-                .into_iter()
-                .next()
-                .unwrap_or_default(),
-        });
+            PortKind::String => {
+                b.strings.resize(n, String::new());
+                instance.get_string(&vr, &mut b.strings)?;
+                row.extend(b.strings.iter().cloned());
+            }
+            PortKind::Other => {}
+        }
     }
     Ok(())
+}
+
+/// The CSV header names of the recorded variables (arrays: `name[i]`, 1-based).
+fn header_names(outputs: &[Port]) -> Vec<String> {
+    let mut names = vec!["time".to_owned()];
+    for v in outputs {
+        if v.elements == 1 {
+            names.push(v.name.clone());
+        } else {
+            names.extend((1..=v.elements).map(|i| format!("{}[{i}]", v.name)));
+        }
+    }
+    names
+}
+
+/// The variables to record: `--outputs`, or every output that has a CSV form.
+fn chosen_outputs(fmu: &LoadedFmu, requested: &[String]) -> Result<Vec<Port>> {
+    if requested.is_empty() {
+        return Ok(fmu
+            .ports()
+            .iter()
+            .filter(|v| v.causality == Causality::Output && v.kind != PortKind::Other)
+            .cloned()
+            .collect());
+    }
+    requested
+        .iter()
+        .map(|name| {
+            let v = fmu
+                .port(name)
+                .cloned()
+                .with_context(|| format!("--outputs: `{name}` is not a variable of the FMU"))?;
+            if v.kind == PortKind::Other {
+                bail!("--outputs: `{name}` is a {}: no CSV form", v.type_name);
+            }
+            Ok(v)
+        })
+        .collect()
 }
 
 /// Runs the FMU and writes the CSV.
@@ -212,25 +239,16 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
     if (steps_f - steps).abs() > 1e-6 * steps.max(1.0) {
         bail!("--step {h} must divide the interval [{t0}, {t1}] into whole steps");
     }
-    let fmu =
-        Fmu::from_file(&args.fmu).with_context(|| format!("loading {}", args.fmu.display()))?;
-    let md = fmu.description();
-    let outputs: Vec<ScalarVariable> = if args.outputs.is_empty() {
-        md.model_variables
-            .iter()
-            .filter(|v| v.causality == Causality::Output)
-            .cloned()
-            .collect()
-    } else {
-        args.outputs
-            .iter()
-            .map(|name| {
-                md.variable(name)
-                    .cloned()
-                    .with_context(|| format!("--outputs: `{name}` is not a variable of the FMU"))
-            })
-            .collect::<Result<_>>()?
-    };
+    let fmu = LoadedFmu::from_file(&args.fmu)
+        .with_context(|| format!("loading {}", args.fmu.display()))?;
+    let outputs = chosen_outputs(&fmu, &args.outputs)?;
+    if let Some(v) = outputs.iter().find(|v| v.elements == 0) {
+        bail!(
+            "`{}`: the array's extent is not known from the structural parameters' start values",
+            v.name
+        );
+    }
+    let columns: usize = outputs.iter().map(|v| v.elements).sum();
     let (keys, values) = (
         "--start-time, --stop-time, --step",
         format!(
@@ -242,12 +260,12 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
     );
     args.budget
         .check(exo_sim::Limit::Steps, steps, keys, &values)?;
-    let csv_bytes = (steps + 1.0) * (outputs.len() as f64 + 1.0) * exo_sim::CSV_BYTES_PER_VALUE;
+    let csv_bytes = (steps + 1.0) * (columns as f64 + 1.0) * exo_sim::CSV_BYTES_PER_VALUE;
     args.budget.check(
         exo_sim::Limit::Csv,
         csv_bytes,
         &format!("{keys}, --outputs"),
-        &format!("{values}, {} variables", outputs.len()),
+        &format!("{values}, {columns} values per row"),
     )?;
     let inputs = match &args.input {
         Some(path) => Some(read_inputs(&fmu, path)?),
@@ -260,19 +278,19 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
         visible: false,
         logging_on: true,
     };
-    let mut instance = fmu.instantiate_with(&md.co_simulation.model_identifier, options)?;
+    let mut instance = fmu.instantiate(fmu.model_identifier(), options)?;
     for (name, value) in &args.start_values {
-        let v = md
-            .variable(name)
+        let v = fmu
+            .port(name)
             .with_context(|| format!("--start: `{name}` is not a variable of the FMU"))?;
-        set_value(&mut instance, v, value).with_context(|| format!("--start {name}={value}"))?;
+        set_value(instance.as_mut(), v, value)
+            .with_context(|| format!("--start {name}={value}"))?;
     }
-    instance.setup_experiment(None, t0, Some(t1))?;
-    let mut init = instance.enter_initialization_mode()?;
+    instance.enter_initialization(t0, Some(t1))?;
     if let Some(inputs) = &inputs {
-        apply_inputs(&mut init, inputs, t0)?;
+        apply_inputs(instance.as_mut(), inputs, t0)?;
     }
-    let mut instance = init.exit_initialization_mode()?;
+    instance.exit_initialization()?;
 
     // A file output is written under `<output>.partial` and renamed when the run is complete, so
     // a failed or interrupted run never leaves a CSV that looks finished.
@@ -289,23 +307,28 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
     };
     let mut writer = csv::Writer::from_writer(sink);
     let mut run = || -> Result<()> {
-        let header: Vec<&str> = std::iter::once("time")
-            .chain(outputs.iter().map(|v| v.name.as_str()))
-            .collect();
-        writer.write_record(&header)?;
-        let mut row = Vec::with_capacity(header.len());
-        record(&mut instance, &outputs, t0, &mut row)?;
+        writer.write_record(header_names(&outputs))?;
+        let mut row = Vec::with_capacity(columns + 1);
+        let mut buffers = Buffers::default();
+        record(instance.as_mut(), &outputs, t0, &mut row, &mut buffers)?;
         writer.write_record(&row)?;
         for k in 0..steps as u64 {
             let t = t0 + k as f64 * h;
             if let Some(inputs) = &inputs {
-                apply_inputs(&mut instance, inputs, t)?;
+                apply_inputs(instance.as_mut(), inputs, t)?;
             }
-            instance
+            let outcome = instance
                 .do_step(t, h)
-                .with_context(|| format!("fmi2DoStep at t = {t}"))?;
-            record(&mut instance, &outputs, t + h, &mut row)?;
+                .with_context(|| format!("DoStep at t = {t}"))?;
+            // The grid point, as fmpy computes it (no running sum); the point a terminating
+            // step reached is the last row (as fmpy).
+            let next = t0 + (k + 1) as f64 * h;
+            let reached = outcome.last_successful_time_s.unwrap_or(next);
+            record(instance.as_mut(), &outputs, reached, &mut row, &mut buffers)?;
             writer.write_record(&row)?;
+            if outcome.terminate_requested {
+                break;
+            }
         }
         writer.flush()?;
         Ok(())

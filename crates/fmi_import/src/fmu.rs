@@ -197,7 +197,15 @@ pub fn load_with_limits(path: impl AsRef<Path>, limits: &Limits) -> Result<AnyFm
     let unpacked = unpack(path, limits)?;
     let md = unpacked.dir.path().join("modelDescription.xml");
     let text = crate::description::read_limited(&md, limits.max_model_description_bytes)?;
-    match crate::description::fmi_version(&text)?.as_str() {
+    let version = crate::description::fmi_version(&text).map_err(|e| match e {
+        // Name the file inside the archive, not in the temporary folder.
+        Fmi2Error::MalformedXml { source, .. } => Fmi2Error::MalformedXml {
+            file: path.join("modelDescription.xml"),
+            source,
+        },
+        other => other,
+    })?;
+    match version.as_str() {
         "2.0" => Ok(AnyFmu::Fmi2(Fmu::from_unpacked(unpacked, path, limits)?)),
         v if v == "3.0" || v.starts_with("3.0.") => Ok(AnyFmu::Fmi3(
             crate::fmi3::Fmu3::from_unpacked(unpacked, path, limits)?,
