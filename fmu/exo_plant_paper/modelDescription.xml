@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="exo_plant_paper" guid="{4924656c-b632-0e14-85ca-d45b47b61af6}" description="The 5-DOF upper-limb exoskeleton arm of Zhang et al. (2020), closed-form corrected model integrated with RK4, under the paper's disturbance and human interaction torque" author="exofmu" version="0.1.0" generationTool="exofmu fmi_export" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="exo_plant_paper" guid="{a15df7cd-2164-d4e4-1526-22b0eaf12223}" description="The 5-DOF upper-limb exoskeleton arm of Zhang et al. (2020), closed-form corrected model integrated with RK4, under the paper's disturbance and human interaction torque" author="exofmu" version="0.1.0" generationTool="exofmu fmi_export" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="exo_plant_paper" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad"><BaseUnit rad="1"/></Unit>

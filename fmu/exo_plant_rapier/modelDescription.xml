@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="exo_plant_rapier" guid="{5ea820b2-dfda-116f-bab0-ba4cf7f4ebac}" description="The 5-DOF upper-limb exoskeleton arm (PUMA 560-class URDF + arm file) as a Rapier reduced-coordinate multibody, under the paper's disturbance and human interaction torque" author="exofmu" version="0.1.0" generationTool="exofmu fmi_export" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="exo_plant_rapier" guid="{9e49c3dd-88d3-b7ca-92a7-f6ad901ef225}" description="The 5-DOF upper-limb exoskeleton arm (PUMA 560-class URDF + arm file) as a Rapier reduced-coordinate multibody, under the paper's disturbance and human interaction torque" author="exofmu" version="0.1.0" generationTool="exofmu fmi_export" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="exo_plant_rapier" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad"><BaseUnit rad="1"/></Unit>

@@ -263,6 +263,59 @@ impl<S> Table<S> {
     }
 }
 
+/// The value reference of the independent variable `time` in FMI 3.0 (FMI 3.0 requires one
+/// independent variable; FMI 2.0 has none in this table).
+pub const TIME_VR: u32 = 0;
+
+/// One FMI 3.0 variable: a group of the table, as an array of `len` elements (1 for scalars)
+/// whose element `j` is the FMI 2.0 scalar `first_vr + j`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Array {
+    /// The FMI 3.0 value reference (group position + 1; 0 is `time`).
+    pub vr: u32,
+    /// The FMI 2.0 value reference of element 0.
+    pub first_vr: u32,
+    /// Number of elements (1 for a scalar).
+    pub len: usize,
+    /// Base type.
+    pub ty: Type,
+    /// Name without index.
+    pub name: &'static str,
+    /// Whether it is an array (`<Dimension>` in the XML), even of one element.
+    pub per_joint: bool,
+}
+
+impl<S> Table<S> {
+    /// The FMI 3.0 variable with value reference `vr` (not [`TIME_VR`]): group `vr - 1`. The
+    /// lookup is sorted by group, so its elements are found by bisection (no allocation, O(log n)).
+    #[inline]
+    pub fn array(&self, vr: u32) -> Option<Array> {
+        let g = usize::try_from(vr.checked_sub(1)?).ok()?;
+        let group = self.groups.get(g)?;
+        let first = self.lookup.partition_point(|(gi, _)| usize::from(*gi) < g);
+        let end = self.lookup.partition_point(|(gi, _)| usize::from(*gi) <= g);
+        Some(Array {
+            vr,
+            first_vr: u32::try_from(first).ok()?,
+            len: end - first,
+            ty: group.ty,
+            name: group.name,
+            per_joint: group.per_joint,
+        })
+    }
+
+    /// Every FMI 3.0 variable after `time`, in value-reference order.
+    pub fn arrays(&self) -> impl Iterator<Item = Array> + '_ {
+        (1..=self.groups.len() as u32).filter_map(|vr| self.array(vr))
+    }
+
+    /// The FMI 3.0 value reference of the array that holds FMI 2.0 scalar `vr2`.
+    pub fn array_of(&self, vr2: u32) -> Option<u32> {
+        let (g, _) = *self.lookup.get(vr2 as usize)?;
+        Some(u32::from(g) + 1)
+    }
+}
+
 impl<S: PartialEq> Table<S> {
     /// The 1-based index of the variable in `slot` at `joint`.
     pub fn index_of(&self, slot: &S, joint: usize) -> Option<usize> {
@@ -309,6 +362,37 @@ pub struct ModelDescription<S: 'static> {
     pub initial_dependencies: fn(&Variable<S>) -> Vec<usize>,
 }
 
+/// `{` + the first 16 bytes of SHA-256(`text`), as a UUID, `}`.
+fn uuid_of(text: &str) -> String {
+    let digest = Sha256::digest(text.as_bytes());
+    let h: String = digest.iter().take(16).map(|b| format!("{b:02x}")).collect();
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &h[0..8],
+        &h[8..12],
+        &h[12..16],
+        &h[16..20],
+        &h[20..32]
+    )
+}
+
+/// `causality`, `variability` and the `initial` attribute (with its leading space) of a group;
+/// the same in both versions (non-Real parameters are `fixed`).
+fn attributes<S>(g: &Group<S>) -> (&'static str, &'static str, &'static str) {
+    let (causality, variability, initial) = match g.role {
+        Role::Input => ("input", "continuous", ""),
+        Role::Output => ("output", "continuous", r#" initial="calculated""#),
+        Role::Parameter => ("parameter", "fixed", r#" initial="exact""#),
+        Role::Tunable => ("parameter", "tunable", r#" initial="exact""#),
+    };
+    let variability = if g.ty == Type::Real {
+        variability
+    } else {
+        "fixed"
+    };
+    (causality, variability, initial)
+}
+
 /// Escapes text for an XML attribute or HTML.
 pub fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
@@ -333,43 +417,11 @@ impl<S> ModelDescription<S> {
             w,
             r#"  <CoSimulation modelIdentifier="{id}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
         );
-        let _ = writeln!(w, "  <UnitDefinitions>");
-        for (name, base) in self.units {
-            let _ = writeln!(
-                w,
-                r#"    <Unit name="{}"><BaseUnit {base}/></Unit>"#,
-                escape(name)
-            );
-        }
-        let _ = writeln!(w, "  </UnitDefinitions>");
-        let _ = writeln!(w, "  <LogCategories>");
-        for (name, description) in LOG_CATEGORIES {
-            let _ = writeln!(
-                w,
-                r#"    <Category name="{name}" description="{}"/>"#,
-                escape(description)
-            );
-        }
-        let _ = writeln!(w, "  </LogCategories>");
-        let [start, stop, step] = self.default_experiment;
-        let _ = writeln!(
-            w,
-            r#"  <DefaultExperiment startTime="{start:?}" stopTime="{stop:?}" stepSize="{step:?}"/>"#
-        );
+        self.write_units_categories_experiment(w);
         let _ = writeln!(w, "  <ModelVariables>");
         for v in self.table.all() {
             let g = v.group;
-            let (causality, variability, initial) = match g.role {
-                Role::Input => ("input", "continuous", ""),
-                Role::Output => ("output", "continuous", r#" initial="calculated""#),
-                Role::Parameter => ("parameter", "fixed", r#" initial="exact""#),
-                Role::Tunable => ("parameter", "tunable", r#" initial="exact""#),
-            };
-            let variability = if g.ty == Type::Real {
-                variability
-            } else {
-                "fixed"
-            };
+            let (causality, variability, initial) = attributes(g);
             let _ = writeln!(
                 w,
                 r#"    <!-- {} --><ScalarVariable name="{}" valueReference="{}" causality="{causality}" variability="{variability}"{initial} description="{}">"#,
@@ -419,18 +471,153 @@ impl<S> ModelDescription<S> {
         x
     }
 
+    /// The FMI 3.0 description: the same table with each group as one variable (the joint
+    /// vectors as arrays with `<Dimension start="n"/>`), `time` as the independent variable at
+    /// value reference 0, and the ModelStructure's dependencies as FMI 3.0 value references.
+    fn write3(&self, token: &str) -> String {
+        let id = self.model_identifier;
+        let mut x = String::new();
+        let w = &mut x;
+        let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+        let _ = writeln!(
+            w,
+            r#"<fmiModelDescription fmiVersion="3.0" modelName="{id}" instantiationToken="{token}" description="{}" author="exofmu" version="{}" generationTool="exofmu fmi_export" variableNamingConvention="structured">"#,
+            escape(self.description),
+            self.version
+        );
+        let _ = writeln!(
+            w,
+            r#"  <CoSimulation modelIdentifier="{id}" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>"#
+        );
+        self.write_units_categories_experiment(w);
+        let _ = writeln!(w, "  <ModelVariables>");
+        let time_unit = if self.units.iter().any(|(u, _)| *u == "s") {
+            r#" unit="s""#
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            w,
+            r#"    <Float64 name="time" valueReference="{TIME_VR}" causality="independent" variability="continuous" description="Simulation time"{time_unit}/>"#
+        );
+        for a in self.table.arrays() {
+            let Some(v) = self.table.variable(a.first_vr) else {
+                continue;
+            };
+            let g = v.group;
+            let (causality, variability, initial) = attributes(g);
+            let tag = match g.ty {
+                Type::Real => "Float64",
+                Type::Integer => "Int32",
+                Type::Boolean => "Boolean",
+            };
+            let unit = g
+                .unit
+                .map(|u| format!(r#" unit="{}""#, escape(u)))
+                .unwrap_or_default();
+            let starts: Vec<String> = (a.first_vr..a.first_vr + a.len as u32)
+                .filter_map(|vr| self.table.variable(vr))
+                .filter_map(|e| e.start().map(|s| e.format(s)))
+                .collect();
+            let start = if starts.is_empty() {
+                String::new()
+            } else {
+                format!(r#" start="{}""#, starts.join(" "))
+            };
+            let head = format!(
+                r#"    <{tag} name="{}" valueReference="{}" causality="{causality}" variability="{variability}"{initial} description="{}"{unit}{start}"#,
+                a.name,
+                a.vr,
+                escape(g.description)
+            );
+            if a.per_joint {
+                let _ = writeln!(
+                    w,
+                    "{head}>\n      <Dimension start=\"{}\"/>\n    </{tag}>",
+                    a.len
+                );
+            } else {
+                let _ = writeln!(w, "{head}/>");
+            }
+        }
+        let _ = writeln!(w, "  </ModelVariables>");
+        let _ = writeln!(w, "  <ModelStructure>");
+        for (element, dependencies) in [
+            ("Output", self.output_dependencies),
+            ("InitialUnknown", self.initial_dependencies),
+        ] {
+            for a in self.table.arrays() {
+                let Some(v) = self.table.variable(a.first_vr) else {
+                    continue;
+                };
+                if v.group.role != Role::Output {
+                    continue;
+                }
+                // An array depends on every array one of its elements depends on (FMI 3.0
+                // dependencies name whole variables unless per-element dependencies are given).
+                let mut deps: Vec<u32> = (a.first_vr..a.first_vr + a.len as u32)
+                    .filter_map(|vr| self.table.variable(vr))
+                    .flat_map(|e| dependencies(&e))
+                    .filter_map(|index| self.table.array_of(index as u32 - 1))
+                    .collect();
+                deps.sort_unstable();
+                deps.dedup();
+                let list: Vec<String> = deps.iter().map(|d| d.to_string()).collect();
+                let kinds = vec!["dependent"; deps.len()].join(" ");
+                let _ = writeln!(
+                    w,
+                    r#"    <{element} valueReference="{}" dependencies="{}" dependenciesKind="{kinds}"/>"#,
+                    a.vr,
+                    list.join(" ")
+                );
+            }
+        }
+        let _ = writeln!(w, "  </ModelStructure>");
+        let _ = writeln!(w, "</fmiModelDescription>");
+        x
+    }
+
+    /// `<UnitDefinitions>`, `<LogCategories>` and `<DefaultExperiment>`: the same elements in both
+    /// versions.
+    fn write_units_categories_experiment(&self, w: &mut String) {
+        let _ = writeln!(w, "  <UnitDefinitions>");
+        for (name, base) in self.units {
+            let _ = writeln!(
+                w,
+                r#"    <Unit name="{}"><BaseUnit {base}/></Unit>"#,
+                escape(name)
+            );
+        }
+        let _ = writeln!(w, "  </UnitDefinitions>");
+        let _ = writeln!(w, "  <LogCategories>");
+        for (name, description) in LOG_CATEGORIES {
+            let _ = writeln!(
+                w,
+                r#"    <Category name="{name}" description="{}"/>"#,
+                escape(description)
+            );
+        }
+        let _ = writeln!(w, "  </LogCategories>");
+        let [start, stop, step] = self.default_experiment;
+        let _ = writeln!(
+            w,
+            r#"  <DefaultExperiment startTime="{start:?}" stopTime="{stop:?}" stepSize="{step:?}"/>"#
+        );
+    }
+
+    /// The FMI 3.0 `instantiationToken`: made like [`Self::guid`] from the FMI 3.0 description.
+    pub fn instantiation_token(&self) -> String {
+        uuid_of(&self.write3(""))
+    }
+
+    /// The complete FMI 3.0 `modelDescription.xml`.
+    pub fn xml3(&self) -> String {
+        self.write3(&self.instantiation_token())
+    }
+
     /// The GUID: `{` + the first 16 bytes of SHA-256(description with an empty GUID), as a UUID, `}`.
     pub fn guid(&self) -> String {
-        let digest = Sha256::digest(self.write("").as_bytes());
-        let h: String = digest.iter().take(16).map(|b| format!("{b:02x}")).collect();
-        format!(
-            "{{{}-{}-{}-{}-{}}}",
-            &h[0..8],
-            &h[8..12],
-            &h[12..16],
-            &h[16..20],
-            &h[20..32]
-        )
+        uuid_of(&self.write(""))
     }
 
     /// The complete `modelDescription.xml`.

@@ -21,6 +21,7 @@
 
 pub mod description;
 pub mod entry;
+mod export3;
 mod logger;
 mod model;
 pub mod package;
@@ -29,15 +30,20 @@ mod state;
 mod uri;
 
 pub use fmi_ffi::fmi2 as ffi;
+pub use fmi_ffi::fmi3 as ffi3;
 pub use logger::{Logger, LOG_CATEGORIES};
-pub use model::{CoSimulationModel, FmuError, InstantiationContext};
+pub use model::{CoSimulationModel, Fmi3Model, FmuError, InstantiationContext};
 pub use serial::{StateReader, StateWriter};
-pub use state::{mask, ModelState};
+pub use state::{mask, mask3, ModelState};
 pub use uri::resource_folder;
 
 /// The functions [`export_fmi2!`] exports: all 44 of FMI 2.0 (common, Co-Simulation and Model
 /// Exchange; the Model Exchange ones log and return `fmi2Error`).
 pub const EXPORTED_FUNCTIONS: &[fmi_ffi::FunctionName] = &fmi_ffi::fmi2::FUNCTION_NAMES;
+
+/// The functions [`export_fmi3!`] exports: all 75 of FMI 3.0 (only Co-Simulation implemented; the
+/// rest log and return `fmi3Error`, the other two instantiate functions NULL).
+pub const EXPORTED_FUNCTIONS_FMI3: &[fmi_ffi::FunctionName] = &fmi_ffi::fmi3::FUNCTION_NAMES;
 
 /// Emits the 44 `fmi2*` functions of an FMI 2.0 FMU for a [`CoSimulationModel`].
 ///
@@ -48,7 +54,7 @@ pub const EXPORTED_FUNCTIONS: &[fmi_ffi::FunctionName] = &fmi_ffi::fmi2::FUNCTIO
 macro_rules! export_fmi2 {
     ($model:ty) => {
         use ::std::ffi::{c_char, c_void};
-        use $crate::entry as e;
+        use $crate::entry::fmi2 as e;
         use $crate::ffi::{
             fmi2Boolean as Bool, fmi2Byte as Byte, fmi2CallbackFunctions as Callbacks,
             fmi2Component as Comp, fmi2FMUstate as State, fmi2Integer as Int, fmi2Real as Real,

@@ -1,10 +1,12 @@
-//! The host's logger, copied out of `fmi2CallbackFunctions` at instantiation.
+//! The host's logger, copied at instantiation: FMI 2.0's variadic `fmi2CallbackLogger` (out of
+//! `fmi2CallbackFunctions`) or FMI 3.0's non-variadic `fmi3LogMessageCallback`.
 
 #![allow(unsafe_code)]
 
 use std::ffi::{c_void, CString};
 
 use fmi_ffi::fmi2::{fmi2CallbackLogger, fmi2Status};
+use fmi_ffi::fmi3::{fmi3LogMessageCallback, fmi3Status};
 
 /// Log categories this layer declares (`<LogCategories>`).
 pub const LOG_CATEGORIES: [(&str, &str); 3] = [
@@ -22,10 +24,19 @@ pub const LOG_CATEGORIES: [(&str, &str); 3] = [
     ),
 ];
 
+/// The host's callback, of either version.
+#[derive(Debug, Clone, Copy)]
+pub enum Callback {
+    /// FMI 2.0: `(env, instanceName, status, category, format, ...)`.
+    Fmi2(fmi2CallbackLogger),
+    /// FMI 3.0: `(env, status, category, message)`.
+    Fmi3(fmi3LogMessageCallback),
+}
+
 /// Sends messages to the host.
 #[derive(Debug)]
 pub struct Logger {
-    callback: Option<fmi2CallbackLogger>,
+    callback: Option<Callback>,
     environment: *mut c_void,
     instance_name: CString,
     /// Debug logging switched on by the host (`loggingOn`, `fmi2SetDebugLogging`).
@@ -42,7 +53,7 @@ fn c_string(text: &str) -> CString {
 impl Logger {
     /// A logger calling `callback(environment, instance_name, ...)`.
     pub fn new(
-        callback: Option<fmi2CallbackLogger>,
+        callback: Option<Callback>,
         environment: *mut c_void,
         instance_name: &str,
         logging_on: bool,
@@ -70,19 +81,32 @@ impl Logger {
         }
         let category = c_string(category);
         let message = c_string(message);
-        // SAFETY: `callback` is the host's fmi2CallbackLogger, copied at instantiation, which the
-        // standard requires to stay valid for the instance's life. Every string argument is a valid
-        // NUL-terminated CString that outlives the call, and the format is the literal "%s" with
-        // exactly one string argument, so the host's vsnprintf reads nothing else.
-        unsafe {
-            callback(
-                self.environment,
-                self.instance_name.as_ptr(),
-                status,
-                category.as_ptr(),
-                c"%s".as_ptr(),
-                message.as_ptr(),
-            );
+        match callback {
+            // SAFETY: `callback` is the host's fmi2CallbackLogger, copied at instantiation, which
+            // the standard requires to stay valid for the instance's life. Every string argument is
+            // a valid NUL-terminated CString that outlives the call, and the format is the literal
+            // "%s" with exactly one string argument, so the host's vsnprintf reads nothing else.
+            Callback::Fmi2(f) => unsafe {
+                f(
+                    self.environment,
+                    self.instance_name.as_ptr(),
+                    status,
+                    category.as_ptr(),
+                    c"%s".as_ptr(),
+                    message.as_ptr(),
+                );
+            },
+            // SAFETY: as above for the host's fmi3LogMessageCallback (valid for the instance's
+            // life); the strings are NUL-terminated CStrings that outlive the call. fmi3Status has
+            // fmi2Status's codes 0..4, which is all this layer logs.
+            Callback::Fmi3(f) => unsafe {
+                f(
+                    self.environment,
+                    fmi3Status(status.0),
+                    category.as_ptr(),
+                    message.as_ptr(),
+                );
+            },
         }
     }
 

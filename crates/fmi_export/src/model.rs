@@ -106,3 +106,16 @@ pub trait CoSimulationModel: Sized + Clone + 'static {
     /// Reads what [`Self::serialize`] wrote, into this instance.
     fn deserialize(&mut self, input: &mut StateReader<'_>) -> Result<(), String>;
 }
+
+/// What FMI 3.0 adds to [`CoSimulationModel`]: the FMI 3.0 description's own instantiation token,
+/// and the variables as FMI 3.0 sees them (one value reference per group, the joint vectors as
+/// arrays). Values still go through the [`CoSimulationModel`] getters and setters element by
+/// element, so both versions run the same code on the same numbers.
+pub trait Fmi3Model: CoSimulationModel {
+    /// The `instantiationToken` of the FMI 3.0 modelDescription.
+    fn instantiation_token() -> String;
+
+    /// The FMI 3.0 variable with value reference `vr` (`time`, value reference 0, is handled by
+    /// the export layer).
+    fn array(vr: u32) -> Option<crate::description::Array>;
+}

@@ -97,13 +97,66 @@ impl Platform {
     }
 }
 
-/// Reads the packager's arguments `OUT_DIR PLATFORM=LIBRARY...`, where PLATFORM is a folder
-/// name (`win64`) or a Rust target triple (`x86_64-pc-windows-gnu`; what a native build passes,
-/// so the folder follows the target, not the host); at least one binary, each platform once.
-fn parse_binaries(args: &[String]) -> Result<(String, Vec<(Platform, String)>), String> {
+/// The FMI 3.0 platform tuples (FMI 3.0.2 §2.5.1.1): `<arch>-<os>`, one folder per architecture
+/// (darwin too: two thin binaries, not a universal one).
+pub const PLATFORMS_FMI3: [Platform; 5] = [
+    Platform::new("x86_64-linux", "so", &["x86_64-unknown-linux-gnu"]),
+    Platform::new(
+        "x86_64-windows",
+        "dll",
+        &["x86_64-pc-windows-gnu", "x86_64-pc-windows-msvc"],
+    ),
+    Platform::new("x86_64-darwin", "dylib", &["x86_64-apple-darwin"]),
+    Platform::new("aarch64-darwin", "dylib", &["aarch64-apple-darwin"]),
+    Platform::new("aarch64-linux", "so", &["aarch64-unknown-linux-gnu"]),
+];
+
+/// The FMI 3.0 platform of an FMI 2.0 folder that holds one architecture (not `darwin64`, a
+/// universal binary).
+fn fmi3_of_fmi2_folder(folder: &str) -> Option<Platform> {
+    let tuple = match folder {
+        "linux64" => "x86_64-linux",
+        "win64" => "x86_64-windows",
+        "aarch64-linux" => "aarch64-linux",
+        _ => return None,
+    };
+    PLATFORMS_FMI3.into_iter().find(|p| p.folder == tuple)
+}
+
+/// The binaries of each version's archive.
+#[derive(Debug, Default, PartialEq)]
+struct Binaries {
+    fmi2: Vec<(Platform, String)>,
+    fmi3: Vec<(Platform, String)>,
+}
+
+fn add(
+    list: &mut Vec<(Platform, String)>,
+    platform: Platform,
+    library: &str,
+    pair: &str,
+) -> Result<(), String> {
+    if list.iter().any(|(p, _)| *p == platform) {
+        return Err(format!(
+            "argument `{pair}`: platform `{}` given twice",
+            platform.folder
+        ));
+    }
+    list.push((platform, library.to_owned()));
+    Ok(())
+}
+
+/// Reads the packager's arguments `OUT_DIR PLATFORM=LIBRARY...`. PLATFORM is a Rust target triple
+/// (what a native build passes: the binary goes into both archives, so the folders follow the
+/// target, not the host; a darwin triple's thin binary goes into darwin64 too), an FMI 2.0 folder (`linux64`, `win64`, `aarch64-linux`: both archives;
+/// `darwin64`, a universal binary: the FMI 2.0 archive only) or an FMI 3.0 tuple (`x86_64-darwin`,
+/// `aarch64-darwin`, ...: the FMI 3.0 archive only). At least one binary; each platform once per
+/// archive.
+fn parse_binaries(args: &[String]) -> Result<(String, Binaries), String> {
     let names = || {
         PLATFORMS
             .iter()
+            .chain(PLATFORMS_FMI3.iter())
             .map(|p| p.folder)
             .collect::<Vec<_>>()
             .join(", ")
@@ -114,36 +167,104 @@ fn parse_binaries(args: &[String]) -> Result<(String, Vec<(Platform, String)>), 
     if pairs.is_empty() {
         return Err("missing the binaries: give at least one PLATFORM=LIBRARY".into());
     }
-    let mut binaries: Vec<(Platform, String)> = Vec::new();
+    let mut binaries = Binaries::default();
     for pair in pairs {
-        let Some((folder, library)) = pair.split_once('=') else {
+        let Some((name, library)) = pair.split_once('=') else {
             return Err(format!("argument `{pair}` is not PLATFORM=LIBRARY"));
         };
-        let Some(platform) = Platform::of_folder(folder).or_else(|| Platform::of_target(folder))
-        else {
+        let by_target = (
+            Platform::of_target(name),
+            PLATFORMS_FMI3
+                .into_iter()
+                .find(|p| p.targets.contains(&name)),
+        );
+        let (fmi2, fmi3) = match by_target {
+            (None, None) => (
+                Platform::of_folder(name),
+                PLATFORMS_FMI3
+                    .into_iter()
+                    .find(|p| p.folder == name)
+                    .or_else(|| fmi3_of_fmi2_folder(name)),
+            ),
+            found => found,
+        };
+        if fmi2.is_none() && fmi3.is_none() {
             return Err(format!(
-                "argument `{pair}`: unknown platform `{folder}` (one of the folders {} or their Rust target triples)",
+                "argument `{pair}`: unknown platform `{name}` (one of the folders {} or their Rust target triples)",
                 names()
             ));
-        };
-        if binaries.iter().any(|(p, _)| *p == platform) {
-            return Err(format!(
-                "argument `{pair}`: platform `{folder}` given twice"
-            ));
         }
-        binaries.push((platform, library.to_owned()));
+        if let Some(p) = fmi2 {
+            add(&mut binaries.fmi2, p, library, pair)?;
+        }
+        if let Some(p) = fmi3 {
+            add(&mut binaries.fmi3, p, library, pair)?;
+        }
     }
     Ok((out_dir.clone(), binaries))
 }
 
+/// The descriptions of an FMU, one per FMI version.
+pub struct Descriptions {
+    /// FMI 2.0 `modelDescription.xml`.
+    pub fmi2: String,
+    /// FMI 3.0 `modelDescription.xml`.
+    pub fmi3: String,
+}
+
+/// Writes one archive: the description, the documentation, the binaries and the files.
+fn write_archive(
+    out: &Path,
+    model_identifier: &str,
+    description: &str,
+    documentation: &str,
+    binaries: &[(Platform, String)],
+    files: &[(&str, &Path)],
+) -> Result<(), String> {
+    let read = |path: &Path, what: &str| {
+        std::fs::read(path).map_err(|e| format!("cannot read {what} {}: {e}", path.display()))
+    };
+    let mut entries = vec![
+        Entry {
+            path: "modelDescription.xml".into(),
+            bytes: description.as_bytes().to_vec(),
+            mode: 0o644,
+        },
+        Entry {
+            path: "documentation/index.html".into(),
+            bytes: documentation.as_bytes().to_vec(),
+            mode: 0o644,
+        },
+    ];
+    for (platform, library) in binaries {
+        entries.push(Entry {
+            path: platform.binary_path(model_identifier),
+            bytes: read(Path::new(library), "the FMU binary")?,
+            mode: 0o755,
+        });
+    }
+    for (inside, file) in files {
+        entries.push(Entry {
+            path: (*inside).to_owned(),
+            bytes: read(file, "the resource")?,
+            mode: 0o644,
+        });
+    }
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
+    }
+    write_fmu(out, entries).map_err(|e| format!("writing {}: {e}", out.display()))
+}
+
 /// The `main` of an FMU's packager binary: `<binary name> OUT_DIR PLATFORM=LIBRARY...` (e.g.
 /// `target/fmu linux64=target/release/libexo_controller.so win64=.../exo_controller.dll`) writes
-/// `OUT_DIR/<id>.fmu` with the description, each binary as `binaries/<PLATFORM>/<id>.<suffix>`
+/// `OUT_DIR/<id>.fmu` (FMI 2.0) and `OUT_DIR/<id>-fmi3.fmu` (FMI 3.0, when a binary has an FMI 3.0
+/// platform), each with its description, the binaries as `binaries/<PLATFORM>/<id>.<suffix>`
 /// (the suffix follows the platform, not the host), `documentation/index.html` and each
-/// `(path in the FMU, file)` of `files` (e.g. `resources/arm.toml`), and prints its path.
+/// `(path in the FMU, file)` of `files` (e.g. `resources/arm.toml`), and prints their paths.
 pub fn packager_main(
     model_identifier: &str,
-    model_description: String,
+    descriptions: Descriptions,
     documentation: String,
     files: &[(&str, &Path)],
 ) -> std::process::ExitCode {
@@ -153,55 +274,35 @@ pub fn packager_main(
         Ok(parsed) => parsed,
         Err(e) => {
             eprintln!(
-                "error: {e}\nusage: package-{} OUT_DIR PLATFORM=LIBRARY... (PLATFORM: {})",
+                "error: {e}\nusage: package-{} OUT_DIR PLATFORM=LIBRARY... (PLATFORM: a Rust target triple, {} or {})",
                 model_identifier.replace('_', "-"),
-                PLATFORMS.map(|p| p.folder).join(", ")
+                PLATFORMS.map(|p| p.folder).join(", "),
+                PLATFORMS_FMI3.map(|p| p.folder).join(", ")
             );
             return ExitCode::FAILURE;
         }
     };
-    let read = |path: &Path, what: &str| {
-        std::fs::read(path)
-            .map_err(|e| eprintln!("error: cannot read {what} {}: {e}", path.display()))
-    };
-    let mut entries = vec![
-        Entry {
-            path: "modelDescription.xml".into(),
-            bytes: model_description.into_bytes(),
-            mode: 0o644,
-        },
-        Entry {
-            path: "documentation/index.html".into(),
-            bytes: documentation.into_bytes(),
-            mode: 0o644,
-        },
-    ];
-    for (platform, library) in &binaries {
-        let Ok(bytes) = read(Path::new(library), "the FMU binary") else {
+    for (suffix, description, list) in [
+        ("", &descriptions.fmi2, &binaries.fmi2),
+        ("-fmi3", &descriptions.fmi3, &binaries.fmi3),
+    ] {
+        if list.is_empty() {
+            continue;
+        }
+        let out = Path::new(&out_dir).join(format!("{model_identifier}{suffix}.fmu"));
+        if let Err(e) = write_archive(
+            &out,
+            model_identifier,
+            description,
+            &documentation,
+            list,
+            files,
+        ) {
+            eprintln!("error: {e}");
             return ExitCode::FAILURE;
-        };
-        entries.push(Entry {
-            path: platform.binary_path(model_identifier),
-            bytes,
-            mode: 0o755,
-        });
+        }
+        println!("{}", out.display());
     }
-    for (inside, file) in files {
-        let Ok(bytes) = read(file, "the resource") else {
-            return ExitCode::FAILURE;
-        };
-        entries.push(Entry {
-            path: (*inside).to_owned(),
-            bytes,
-            mode: 0o644,
-        });
-    }
-    let out = Path::new(&out_dir).join(format!("{model_identifier}.fmu"));
-    if let Err(e) = std::fs::create_dir_all(&out_dir).and_then(|()| write_fmu(&out, entries)) {
-        eprintln!("error: writing {}: {e}", out.display());
-        return ExitCode::FAILURE;
-    }
-    println!("{}", out.display());
     ExitCode::SUCCESS
 }
 
@@ -268,7 +369,55 @@ mod tests {
         ]))
         .unwrap_or_default();
         assert_eq!(out, "out");
-        assert_eq!(bins.len(), 2);
-        assert_eq!(bins[1].0.folder, "win64");
+        assert_eq!(bins.fmi2.len(), 2);
+        assert_eq!(bins.fmi2[1].0.folder, "win64");
+        assert_eq!(bins.fmi3[1].0.folder, "x86_64-windows");
+    }
+
+    /// cross.sh's arguments: FMI 2.0 gets the universal darwin binary, FMI 3.0 the two thin ones.
+    #[test]
+    fn darwin_is_universal_in_fmi2_and_two_folders_in_fmi3() {
+        let (_, bins) = parse_binaries(&args(&[
+            "out",
+            "linux64=l.so",
+            "darwin64=u.dylib",
+            "x86_64-darwin=x.dylib",
+            "aarch64-darwin=a.dylib",
+            "aarch64-linux=al.so",
+        ]))
+        .unwrap_or_default();
+        let folders = |l: &[(Platform, String)]| -> Vec<(String, String)> {
+            l.iter()
+                .map(|(p, f)| (p.folder.to_owned(), f.clone()))
+                .collect()
+        };
+        let pairs = |v: &[(&str, &str)]| -> Vec<(String, String)> {
+            v.iter()
+                .map(|(a, b)| ((*a).to_owned(), (*b).to_owned()))
+                .collect()
+        };
+        assert_eq!(
+            folders(&bins.fmi2),
+            pairs(&[
+                ("linux64", "l.so"),
+                ("darwin64", "u.dylib"),
+                ("aarch64-linux", "al.so")
+            ])
+        );
+        assert_eq!(
+            folders(&bins.fmi3),
+            pairs(&[
+                ("x86_64-linux", "l.so"),
+                ("x86_64-darwin", "x.dylib"),
+                ("aarch64-darwin", "a.dylib"),
+                ("aarch64-linux", "al.so")
+            ])
+        );
+        // A native build on a Mac passes its triple: its thin binary goes to darwin64 (it runs on
+        // that Mac) and to its FMI 3.0 folder.
+        let (_, mac) =
+            parse_binaries(&args(&["out", "aarch64-apple-darwin=m.dylib"])).unwrap_or_default();
+        assert_eq!(mac.fmi2[0].0.folder, "darwin64");
+        assert_eq!(mac.fmi3[0].0.folder, "aarch64-darwin");
     }
 }

@@ -1,5 +1,9 @@
-//! The FMI 2.0 Co-Simulation state machine as data, after the masks of Reference-FMUs
-//! (`src/fmi2Functions.c`): each function has the set of states in which it may be called.
+//! The FMI 2.0 and FMI 3.0 Co-Simulation state machines as data, after the masks of Reference-FMUs
+//! (`src/fmi2Functions.c`, `src/fmi3Functions.c`): each function has the set of states in which it
+//! may be called. Both versions use the same states: FMI 3.0's Step Mode is [`ModelState::STEP_COMPLETE`]
+//! (so a serialized FMU state is the same bytes in both versions); FMI 3.0's Event, Configuration,
+//! Clock Activation and Intermediate Update modes are never entered (no events, no structural
+//! parameters, no clocks).
 
 /// A set of instance states (bit flags).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -98,4 +102,26 @@ pub mod mask {
     pub const ANY_BUT_BUSY: S = INST.or(INIT).or(DONE).or(FAIL).or(CANC).or(TERM);
     /// `fmi2SetDebugLogging`.
     pub const ALWAYS: S = ANY_BUT_BUSY.or(BUSY);
+}
+
+/// Where each FMI 3.0 Co-Simulation function may be called (FMI 3.0.2 §4.2, without event mode),
+/// where it differs from FMI 2.0. The functions shared with FMI 2.0 (exit initialization,
+/// terminate, reset, debug logging, FMU states) use [`super::mask`]: on the states FMI 3.0 enters
+/// (Instantiated, Initialization, Step, Terminated, Fatal) those sets are FMI 3.0's too.
+pub mod mask3 {
+    use super::ModelState as S;
+
+    const INST: S = S::INSTANTIATED;
+    const INIT: S = S::INITIALIZATION_MODE;
+    const STEP: S = S::STEP_COMPLETE;
+    const TERM: S = S::TERMINATED;
+
+    /// `fmi3EnterInitializationMode` (it also carries FMI 2.0's `fmi2SetupExperiment`).
+    pub const ENTER_INITIALIZATION: S = INST;
+    /// `fmi3Get*` (no StepFailed state in FMI 3.0: a discarded step stays in Step Mode).
+    pub const GET: S = INIT.or(STEP).or(TERM);
+    /// `fmi3Set*`: which variables may change in which state is the model's check.
+    pub const SET: S = INST.or(INIT).or(STEP);
+    /// `fmi3DoStep`.
+    pub const DO_STEP: S = STEP;
 }

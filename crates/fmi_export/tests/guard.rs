@@ -113,7 +113,7 @@ fn instance() -> fmi2Component {
     );
     // SAFETY: valid strings and callbacks for the duration of the call.
     let c = unsafe {
-        entry::instantiate::<Fragile>(
+        entry::fmi2::instantiate::<Fragile>(
             name.as_ptr(),
             fmi2Type::CoSimulation,
             guid.as_ptr(),
@@ -133,11 +133,11 @@ fn stepping() -> fmi2Component {
     // SAFETY: `c` is a live Fragile instance used by this thread only.
     unsafe {
         assert_eq!(
-            entry::enter_initialization_mode::<Fragile>(c),
+            entry::fmi2::enter_initialization_mode::<Fragile>(c),
             fmi2Status::OK
         );
         assert_eq!(
-            entry::exit_initialization_mode::<Fragile>(c),
+            entry::fmi2::exit_initialization_mode::<Fragile>(c),
             fmi2Status::OK
         );
     }
@@ -150,44 +150,44 @@ fn a_panic_in_the_model_is_an_error_status_and_terminates_the_instance() {
     // SAFETY: `c` is a live Fragile instance used by this thread only; arrays outlive the calls.
     unsafe {
         assert_eq!(
-            entry::do_step::<Fragile>(c, 0.0, 0.5, fmi2True),
+            entry::fmi2::do_step::<Fragile>(c, 0.0, 0.5, fmi2True),
             fmi2Status::OK
         );
         assert_eq!(
-            entry::set_real::<Fragile>(c, [0].as_ptr(), 1, [5.0].as_ptr()),
+            entry::fmi2::set_real::<Fragile>(c, [0].as_ptr(), 1, [5.0].as_ptr()),
             fmi2Status::OK
         );
         // The model panics inside: the host sees fmi2Error and keeps running.
         assert_eq!(
-            entry::do_step::<Fragile>(c, 0.5, 0.5, fmi2True),
+            entry::fmi2::do_step::<Fragile>(c, 0.5, 0.5, fmi2True),
             fmi2Status::Error
         );
         // Escalated to Terminated: stepping is illegal, reading and resetting are allowed.
         assert_eq!(
-            entry::do_step::<Fragile>(c, 0.5, 0.5, fmi2True),
+            entry::fmi2::do_step::<Fragile>(c, 0.5, 0.5, fmi2True),
             fmi2Status::Error
         );
         let mut x = [0.0];
         assert_eq!(
-            entry::get_real::<Fragile>(c, [0].as_ptr(), 1, x.as_mut_ptr()),
+            entry::fmi2::get_real::<Fragile>(c, [0].as_ptr(), 1, x.as_mut_ptr()),
             fmi2Status::OK
         );
         // Terminate after an error (a host's cleanup) is a no-op with a warning, not a refusal:
         // OMSimulator aborts its process when an FMU refuses it.
         for _ in 0..2 {
-            assert_eq!(entry::terminate::<Fragile>(c), fmi2Status::Warning);
+            assert_eq!(entry::fmi2::terminate::<Fragile>(c), fmi2Status::Warning);
             assert_eq!(
-                entry::do_step::<Fragile>(c, 0.5, 0.5, fmi2True),
+                entry::fmi2::do_step::<Fragile>(c, 0.5, 0.5, fmi2True),
                 fmi2Status::Error,
                 "still Terminated"
             );
         }
-        assert_eq!(entry::reset::<Fragile>(c), fmi2Status::OK);
+        assert_eq!(entry::fmi2::reset::<Fragile>(c), fmi2Status::OK);
         assert_eq!(
-            entry::enter_initialization_mode::<Fragile>(c),
+            entry::fmi2::enter_initialization_mode::<Fragile>(c),
             fmi2Status::OK
         );
-        entry::free_instance::<Fragile>(c);
+        entry::fmi2::free_instance::<Fragile>(c);
     }
 }
 
@@ -197,35 +197,35 @@ fn fatal_stays_fatal() {
     // SAFETY: as above.
     unsafe {
         assert_eq!(
-            entry::set_real::<Fragile>(c, [0].as_ptr(), 1, [20.0].as_ptr()),
+            entry::fmi2::set_real::<Fragile>(c, [0].as_ptr(), 1, [20.0].as_ptr()),
             fmi2Status::OK
         );
         assert_eq!(
-            entry::do_step::<Fragile>(c, 0.0, 0.5, fmi2True),
+            entry::fmi2::do_step::<Fragile>(c, 0.0, 0.5, fmi2True),
             fmi2Status::Fatal
         );
         // Calls that run in the Fatal state and fail (an unsupported function, freeing a
         // state that is not the instance's) must not de-escalate it to Terminated.
         assert_eq!(
-            entry::unsupported::<Fragile>(c, "fmi2SetTime"),
+            entry::fmi2::unsupported::<Fragile>(c, "fmi2SetTime"),
             fmi2Status::Error
         );
         let mut garbage = 0x10 as fmi_export::ffi::fmi2FMUstate;
         assert_eq!(
-            entry::free_fmu_state::<Fragile>(c, &mut garbage),
+            entry::fmi2::free_fmu_state::<Fragile>(c, &mut garbage),
             fmi2Status::Error
         );
         assert_eq!(
-            entry::reset::<Fragile>(c),
+            entry::fmi2::reset::<Fragile>(c),
             fmi2Status::Error,
             "reset after fmi2Fatal"
         );
         let mut x = [0.0];
         assert_eq!(
-            entry::get_real::<Fragile>(c, [0].as_ptr(), 1, x.as_mut_ptr()),
+            entry::fmi2::get_real::<Fragile>(c, [0].as_ptr(), 1, x.as_mut_ptr()),
             fmi2Status::Error
         );
-        entry::free_instance::<Fragile>(c);
+        entry::fmi2::free_instance::<Fragile>(c);
     }
 }
 
@@ -235,50 +235,50 @@ fn calls_out_of_sequence_are_refused() {
     // SAFETY: as above.
     unsafe {
         assert_eq!(
-            entry::exit_initialization_mode::<Fragile>(c),
+            entry::fmi2::exit_initialization_mode::<Fragile>(c),
             fmi2Status::Error,
             "exit before enter"
         );
         assert_eq!(
-            entry::do_step::<Fragile>(c, 0.0, 0.1, fmi2True),
+            entry::fmi2::do_step::<Fragile>(c, 0.0, 0.1, fmi2True),
             fmi2Status::Error,
             "step while Instantiated"
         );
         let mut x = [0.0];
         assert_eq!(
-            entry::get_real::<Fragile>(c, [0].as_ptr(), 1, x.as_mut_ptr()),
+            entry::fmi2::get_real::<Fragile>(c, [0].as_ptr(), 1, x.as_mut_ptr()),
             fmi2Status::Error,
             "get while Instantiated"
         );
-        assert_eq!(entry::terminate::<Fragile>(c), fmi2Status::Error);
+        assert_eq!(entry::fmi2::terminate::<Fragile>(c), fmi2Status::Error);
         assert_eq!(
-            entry::enter_initialization_mode::<Fragile>(c),
+            entry::fmi2::enter_initialization_mode::<Fragile>(c),
             fmi2Status::OK
         );
         assert_eq!(
-            entry::setup_experiment::<Fragile>(c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
+            entry::fmi2::setup_experiment::<Fragile>(c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
             fmi2Status::Error,
             "setup in init mode"
         );
         assert_eq!(
-            entry::exit_initialization_mode::<Fragile>(c),
+            entry::fmi2::exit_initialization_mode::<Fragile>(c),
             fmi2Status::OK
         );
         assert_eq!(
-            entry::do_step::<Fragile>(c, 0.0, f64::NAN, fmi2True),
+            entry::fmi2::do_step::<Fragile>(c, 0.0, f64::NAN, fmi2True),
             fmi2Status::Error,
             "NaN step"
         );
         assert_eq!(
-            entry::cancel_step::<Fragile>(c),
+            entry::fmi2::cancel_step::<Fragile>(c),
             fmi2Status::Error,
             "nothing to cancel"
         );
         assert_eq!(
-            entry::unsupported::<Fragile>(c, "fmi2GetDerivatives"),
+            entry::fmi2::unsupported::<Fragile>(c, "fmi2GetDerivatives"),
             fmi2Status::Error
         );
-        entry::free_instance::<Fragile>(c);
+        entry::fmi2::free_instance::<Fragile>(c);
     }
     // Wrong type and wrong GUID give NULL.
     let callbacks = fmi2CallbackFunctions {
@@ -295,7 +295,7 @@ fn calls_out_of_sequence_are_refused() {
     );
     // SAFETY: valid strings and callbacks.
     unsafe {
-        assert!(entry::instantiate::<Fragile>(
+        assert!(entry::fmi2::instantiate::<Fragile>(
             name.as_ptr(),
             fmi2Type::ModelExchange,
             guid.as_ptr(),
@@ -305,7 +305,7 @@ fn calls_out_of_sequence_are_refused() {
             0
         )
         .is_null());
-        assert!(entry::instantiate::<Fragile>(
+        assert!(entry::fmi2::instantiate::<Fragile>(
             name.as_ptr(),
             fmi2Type::CoSimulation,
             bad.as_ptr(),
@@ -315,7 +315,7 @@ fn calls_out_of_sequence_are_refused() {
             0
         )
         .is_null());
-        assert!(entry::instantiate::<Fragile>(
+        assert!(entry::fmi2::instantiate::<Fragile>(
             std::ptr::null(),
             fmi2Type::CoSimulation,
             guid.as_ptr(),
@@ -326,7 +326,7 @@ fn calls_out_of_sequence_are_refused() {
         )
         .is_null());
         // No callbacks at all is legal (nothing can be logged).
-        let c = entry::instantiate::<Fragile>(
+        let c = entry::fmi2::instantiate::<Fragile>(
             name.as_ptr(),
             fmi2Type::CoSimulation,
             guid.as_ptr(),
@@ -336,7 +336,7 @@ fn calls_out_of_sequence_are_refused() {
             0,
         );
         assert!(!c.is_null());
-        entry::free_instance::<Fragile>(c);
+        entry::fmi2::free_instance::<Fragile>(c);
     }
 }
 

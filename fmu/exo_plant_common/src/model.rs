@@ -392,6 +392,16 @@ impl<K: PlantKind> PlantFmu<K> {
     }
 }
 
+impl<K: PlantKind> fmi_export::Fmi3Model for PlantFmu<K> {
+    fn instantiation_token() -> String {
+        description::<K>().instantiation_token()
+    }
+
+    fn array(vr: u32) -> Option<fmi_export::description::Array> {
+        K::table().array(vr)
+    }
+}
+
 impl<K: PlantKind> CoSimulationModel for PlantFmu<K> {
     const MODEL_IDENTIFIER: &'static str = K::MODEL_IDENTIFIER;
 

@@ -103,6 +103,11 @@ impl PlantKind for PaperArm {
     }
 }
 
+/// The FMI 3.0 `modelDescription.xml` (the joint vectors as arrays).
+pub fn model_description_fmi3() -> String {
+    exo_plant_common::description::<PaperArm>().xml3()
+}
+
 /// `modelDescription.xml`.
 pub fn model_description() -> String {
     exo_plant_common::description::<PaperArm>().xml()
@@ -129,4 +134,10 @@ pub fn documentation() -> String {
 #[allow(unsafe_code, missing_docs)]
 pub mod exports {
     fmi_export::export_fmi2!(crate::PaperPlantFmu);
+}
+
+/// The 75 `fmi3*` functions, from the same model (the names do not clash with `fmi2*`).
+#[allow(unsafe_code, missing_docs)]
+pub mod exports3 {
+    fmi_export::export_fmi3!(crate::PaperPlantFmu);
 }

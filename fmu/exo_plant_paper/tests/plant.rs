@@ -76,3 +76,9 @@ fn bad_calls_are_errors_with_a_message() {
 fn divergence_is_an_error_with_a_message() {
     testing::divergence_is_an_error(&testing::open::<PaperArm>(), &[]);
 }
+
+#[test]
+fn fmi3_model_description_matches_the_golden_file() {
+    let path = format!("{}/modelDescription-fmi3.xml", env!("CARGO_MANIFEST_DIR"));
+    fmi_export::description::check_golden(&path, &exo_plant_paper::model_description_fmi3());
+}

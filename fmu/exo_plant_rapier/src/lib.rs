@@ -192,6 +192,11 @@ impl PlantKind for RapierKind {
     }
 }
 
+/// The FMI 3.0 `modelDescription.xml` (the joint vectors as arrays).
+pub fn model_description_fmi3() -> String {
+    exo_plant_common::description::<RapierKind>().xml3()
+}
+
 /// `modelDescription.xml`.
 pub fn model_description() -> String {
     exo_plant_common::description::<RapierKind>().xml()
@@ -218,4 +223,10 @@ pub fn documentation() -> String {
 #[allow(unsafe_code, missing_docs)]
 pub mod exports {
     fmi_export::export_fmi2!(crate::RapierPlantFmu);
+}
+
+/// The 75 `fmi3*` functions, from the same model (the names do not clash with `fmi2*`).
+#[allow(unsafe_code, missing_docs)]
+pub mod exports3 {
+    fmi_export::export_fmi3!(crate::RapierPlantFmu);
 }

@@ -80,3 +80,9 @@ fn a_missing_resource_is_an_instantiation_error_naming_the_file() {
 fn divergence_is_an_error_with_a_message() {
     testing::divergence_is_an_error(&testing::open::<RapierKind>(), &[]);
 }
+
+#[test]
+fn fmi3_model_description_matches_the_golden_file() {
+    let path = format!("{}/modelDescription-fmi3.xml", env!("CARGO_MANIFEST_DIR"));
+    fmi_export::description::check_golden(&path, &exo_plant_rapier::model_description_fmi3());
+}
