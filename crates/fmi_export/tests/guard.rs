@@ -369,3 +369,123 @@ fn packaging_is_deterministic() {
     let second = bytes.windows(4).position(|w| w == b"mode").unwrap();
     assert!(first < second, "entries are sorted by path");
 }
+
+/// Fragile as an FMI 3.0 model: one scalar Float64 `x` at FMI 3.0 value reference 1 (FMI 2.0's 0).
+impl fmi_export::Fmi3Model for Fragile {
+    fn instantiation_token() -> String {
+        "{fragile-3}".into()
+    }
+    fn array(vr: u32) -> Option<fmi_export::description::Array> {
+        (vr == 1).then_some(fmi_export::description::Array {
+            vr,
+            first_vr: 0,
+            len: 1,
+            ty: fmi_export::description::Type::Real,
+            name: "x",
+            per_joint: false,
+        })
+    }
+}
+
+fn instance3() -> *mut std::ffi::c_void {
+    let (name, token) = (
+        CString::new("f").unwrap(),
+        CString::new("{fragile-3}").unwrap(),
+    );
+    // SAFETY: valid strings for the duration of the call; no callbacks.
+    let c = unsafe {
+        entry::fmi3::instantiate_co_simulation::<Fragile>(
+            name.as_ptr(),
+            token.as_ptr(),
+            std::ptr::null(),
+            false,
+            false,
+            false,
+            false,
+            std::ptr::null(),
+            0,
+            null_mut(),
+            None,
+            None,
+        )
+    };
+    assert!(!c.is_null());
+    c
+}
+
+#[test]
+fn fmi3_a_panic_in_the_model_is_fmi3_error_and_the_out_arguments_are_written() {
+    use fmi_export::ffi3::fmi3Status;
+    let c = instance3();
+    let (mut event, mut terminate, mut early, mut last) = (true, true, true, -1.0);
+    // SAFETY: `c` is a live Fragile instance used by this thread only; locals outlive the calls.
+    unsafe {
+        let step = |c, t: f64, e: &mut bool, term: &mut bool, early: &mut bool, last: &mut f64| {
+            entry::fmi3::do_step::<Fragile>(c, t, 0.5, true, e, term, early, last)
+        };
+        // Illegal before initialization.
+        assert_eq!(
+            step(c, 0.0, &mut event, &mut terminate, &mut early, &mut last),
+            fmi3Status::Error
+        );
+        assert_eq!(entry::fmi3::reset::<Fragile>(c), fmi3Status::OK);
+        assert_eq!(
+            entry::fmi3::enter_initialization_mode::<Fragile>(c, false, 0.0, 0.0, false, 0.0),
+            fmi3Status::OK
+        );
+        assert_eq!(
+            entry::fmi3::exit_initialization_mode::<Fragile>(c),
+            fmi3Status::OK
+        );
+        assert_eq!(
+            step(c, 0.0, &mut event, &mut terminate, &mut early, &mut last),
+            fmi3Status::OK
+        );
+        assert_eq!((event, terminate, early, last), (false, false, false, 0.5));
+        // NULL out-argument: an error before the model steps.
+        assert_eq!(
+            entry::fmi3::do_step::<Fragile>(
+                c,
+                0.5,
+                0.5,
+                true,
+                null_mut(),
+                &mut terminate,
+                &mut early,
+                &mut last
+            ),
+            fmi3Status::Error
+        );
+        assert_eq!(entry::fmi3::reset::<Fragile>(c), fmi3Status::OK);
+        assert_eq!(
+            entry::fmi3::enter_initialization_mode::<Fragile>(c, false, 0.0, 0.0, false, 0.0),
+            fmi3Status::OK
+        );
+        assert_eq!(
+            entry::fmi3::set_float64::<Fragile>(c, [1].as_ptr(), 1, [5.0].as_ptr(), 1),
+            fmi3Status::OK
+        );
+        assert_eq!(
+            entry::fmi3::exit_initialization_mode::<Fragile>(c),
+            fmi3Status::OK
+        );
+        // The model panics inside (x > 1): fmi3Error, terminateSimulation, no abort.
+        assert_eq!(
+            step(c, 0.0, &mut event, &mut terminate, &mut early, &mut last),
+            fmi3Status::Error
+        );
+        assert!(terminate);
+        // Terminated: stepping is illegal, reading is allowed, time (vr 0) too.
+        assert_eq!(
+            step(c, 0.0, &mut event, &mut terminate, &mut early, &mut last),
+            fmi3Status::Error
+        );
+        let mut x = [0.0; 2];
+        assert_eq!(
+            entry::fmi3::get_float64::<Fragile>(c, [0, 1].as_ptr(), 2, x.as_mut_ptr(), 2),
+            fmi3Status::OK
+        );
+        assert_eq!(x[1], 5.0);
+        entry::fmi3::free_instance::<Fragile>(c);
+    }
+}

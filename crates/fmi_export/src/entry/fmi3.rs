@@ -341,8 +341,8 @@ pub unsafe fn no_variables_of_type<M: Fmi3Model>(
     })
 }
 
-/// `fmi3DoStep`: never an event, never early; `terminateSimulation` is false unless the step
-/// fails; `lastSuccessfulTime` is the model time after the call.
+/// `fmi3DoStep`: never an event, never early; `terminateSimulation` is true when the step ends
+/// in `fmi3Error` or a panic; `lastSuccessfulTime` is the model time after the call.
 ///
 /// # Safety
 /// See `with_instance` (c is NULL or a live instance of this model, one thread at a time); the
@@ -367,13 +367,17 @@ pub unsafe fn do_step<M: Fmi3Model>(
             let terminate = output(terminate_simulation, 1, "terminateSimulation")?;
             let early = output(early_return, 1, "earlyReturn")?;
             let last = output(last_successful_time, 1, "lastSuccessfulTime")?;
+            // Written before stepping, so that a panic inside the model (caught by the guard)
+            // leaves "terminate, nothing done" rather than stale values.
+            event[0] = false;
+            early[0] = false;
+            terminate[0] = true;
+            last[0] = inst.model.time_s();
             let result = super::step(
                 &mut inst.model,
                 current_communication_point,
                 communication_step_size,
             );
-            event[0] = false;
-            early[0] = false;
             terminate[0] = result
                 .as_ref()
                 .is_err_and(|e| e.status >= fmi2Status::Error);
