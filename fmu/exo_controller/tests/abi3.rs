@@ -203,10 +203,8 @@ fn fmi3_equals_fmi2_bit_for_bit_and_serializes_the_same_bytes() {
         );
         assert_eq!(step3(c3, t), fmi3Status::OK);
         // SAFETY: live instance.
-        assert_eq!(
-            unsafe { v2::fmi2DoStep(c2, t, DT, fmi2True) },
-            fmi2Status::OK
-        );
+        let s2 = unsafe { v2::fmi2DoStep(c2, t, DT, fmi2True) };
+        assert_eq!(s2, fmi2Status::OK);
     }
     // time (vr 0) and an array in one call: nValues = 1 + 5.
     let both = get3(c3, &[0, vr3("tau")], 6).unwrap();
