@@ -5,7 +5,10 @@
 # load), binaries/win64/*.dll (Rust's x86_64-pc-windows-gnu, linked by Debian's mingw-w64),
 # binaries/darwin64/*.dylib (one universal Mach-O: x86_64-apple-darwin + aarch64-apple-darwin,
 # linked by ld64.lld, joined by llvm-lipo) and binaries/aarch64-linux/*.so (aarch64-unknown-linux-gnu,
-# glibc >= 2.17, linked by zig; FMI 2.0 has no name for this platform, see fmu/README.md).
+# glibc >= 2.17, linked by zig; FMI 2.0 has no name for this platform, see fmu/README.md), and
+# target/fmu-all/<model>-fmi3.fmu with the same binaries in FMI 3.0's folders: x86_64-linux,
+# x86_64-windows, x86_64-darwin and aarch64-darwin (two thin Mach-Os: FMI 3.0 has no universal
+# folder), aarch64-linux. Each library exports both the fmi2* and the fmi3* functions.
 # Needs tests/platforms/setup.sh's installs and the three target/fmu/*.fmu builds first.
 # Usage: bash fmu/cross.sh (prints each target's build time).
 #
@@ -39,7 +42,7 @@ build aarch64-unknown-linux-gnu.2.17 zigbuild debuginfo
 
 # macOS: linked by LLVM's ld64.lld (Debian's lld-14), not by zig. zig's Mach-O linker ignores
 # -exported_symbols_list (cargo-zigbuild drops it: rust-cross/cargo-zigbuild#171, #273), so a
-# zig-linked dylib exported ~2700 Rust-internal symbols beside the 44 fmi2*; ld64.lld honours
+# zig-linked dylib exported ~2700 Rust-internal symbols beside the fmi2*/fmi3*; ld64.lld honours
 # rustc's list. It links against the libSystem stub that zig ships, with its arm64e targets
 # renamed arm64 (lld 14 does not match an arm64 link against arm64e; libc and libm are libSystem
 # on macOS). ld64.lld signs the arm64 slice ad hoc (arm64 macOS loads only signed code), so the
@@ -79,5 +82,7 @@ for m in "${models[@]}"; do
         "linux64=target/fmu/stripped/lib$m.so" \
         "win64=target/cross/stripped/$m.dll" \
         "darwin64=$out/lib$m.dylib" \
-        "aarch64-linux=target/cross/aarch64-unknown-linux-gnu/release/lib$m.so"
+        "aarch64-linux=target/cross/aarch64-unknown-linux-gnu/release/lib$m.so" \
+        "x86_64-darwin=target/cross/x86_64-apple-darwin/release/lib$m.dylib" \
+        "aarch64-darwin=target/cross/aarch64-apple-darwin/release/lib$m.dylib"
 done

@@ -36,24 +36,34 @@ x86_64-w64-mingw32-gcc -O2 -Wall -Werror -shared -o "$hosts/bcryptprimitives.dll
 target/platforms-venv/bin/python -m ziglang cc -target aarch64-linux-gnu.2.17 -O2 -std=c11 -Wall \
     -Wextra -Werror -o "$hosts/cosim_host-aarch64" tests/platforms/cosim_host.c
 
-echo "== platforms: the archives"
+echo "== platforms: the archives (FMI 2.0 <model>.fmu, FMI 3.0 <model>-fmi3.fmu)"
 for f in target/fmu-all/*.fmu; do
-    m="$(basename "$f" .fmu)"
-    python3 -m zipfile -e "$f" "$work/extracted/$m"
-    printf '%-22s %9d bytes:' "$m.fmu" "$(stat -c %s "$f")"
-    (cd "$work/extracted/$m/binaries" && for b in */*; do printf ' %s (%d)' "$b" "$(stat -c %s "$b")"; done)
+    n="$(basename "$f" .fmu)"
+    m="${n%-fmi3}"
+    python3 -m zipfile -e "$f" "$work/extracted/$n"
+    printf '%-27s %9d bytes:' "$n.fmu" "$(stat -c %s "$f")"
+    (cd "$work/extracted/$n/binaries" && for b in */*; do printf ' %s (%d)' "$b" "$(stat -c %s "$b")"; done)
     echo
-    for b in linux64/$m.so win64/$m.dll darwin64/$m.dylib aarch64-linux/$m.so; do
-        [[ -f "$work/extracted/$m/binaries/$b" ]] || { echo "FAIL: $f has no binaries/$b"; exit 1; }
+    if [[ "$n" == *-fmi3 ]]; then
+        want=(x86_64-linux/$m.so x86_64-windows/$m.dll x86_64-darwin/$m.dylib aarch64-darwin/$m.dylib aarch64-linux/$m.so)
+    else
+        want=(linux64/$m.so win64/$m.dll darwin64/$m.dylib aarch64-linux/$m.so)
+    fi
+    for b in "${want[@]}"; do
+        [[ -f "$work/extracted/$n/binaries/$b" ]] || { echo "FAIL: $f has no binaries/$b"; exit 1; }
     done
 done
 
-echo "== platforms: darwin64 by its symbols (llvm-nm, llvm-objdump)"
+echo "== platforms: darwin64 (universal) and FMI 3.0's x86_64-darwin, aarch64-darwin (thin) by their symbols (llvm-nm, llvm-objdump)"
 bash tests/platforms/check_darwin.sh "$work/extracted"
 
 echo "== platforms: fmpy info and fmpy validate (fmpy 0.3.32, target/py-venv)"
 bash tests/python/setup_venv.sh
+for f in target/fmu-all/*-fmi3.fmu; do
+    target/py-venv/bin/fmpy validate "$f"
+done
 for f in target/fmu-all/*.fmu; do
+    [[ "$f" == *-fmi3.fmu ]] && continue
     info="$(target/py-venv/bin/fmpy info "$f")"
     platforms="$(grep -E '^ *Platforms' <<<"$info")"
     echo "$(basename "$f"): $platforms"

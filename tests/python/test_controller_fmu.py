@@ -153,14 +153,29 @@ fmi2GetBooleanStatus fmi2GetStringStatus
 """.split())
 
 
-def test_binary_exports_exactly_the_44_fmi2_functions(fmu):
+def fmi3_functions() -> list[str]:
+    """The FMI 3.0 API from the header fmpy ships (`FMI3_Export fmi3XTYPE fmi3X;`): a list
+    independent of the Rust table it checks."""
+    import fmpy
+
+    header = Path(fmpy.__file__).parent / "c-code" / "fmi3Functions.h"
+    names = re.findall(r"^FMI3_Export\s+fmi3\w+TYPE\s+(fmi3\w+);", header.read_text(), re.M)
+    assert len(names) == 75, f"{header}: {len(names)} functions"
+    return sorted(names)
+
+
+# One library carries both versions: the 44 fmi2* and the 75 fmi3* functions, nothing else.
+EXPORTED_FUNCTIONS = sorted(FMI2_FUNCTIONS + fmi3_functions())
+
+
+def test_binary_exports_exactly_the_fmi2_and_fmi3_functions(fmu):
     fmu.require()
     assert len(FMI2_FUNCTIONS) == 44
     binary = Path(fmu.unzipdir) / "binaries" / "linux64" / f"{fmu.md.coSimulation.modelIdentifier}.so"
     nm = subprocess.run(["nm", "-D", "--defined-only", str(binary)], capture_output=True, text=True)
     assert nm.returncode == 0, nm.stderr
     symbols = sorted(line.split()[-1] for line in nm.stdout.splitlines() if line.strip())
-    assert symbols == FMI2_FUNCTIONS
+    assert symbols == EXPORTED_FUNCTIONS
 
 
 # ---------------------------------------------------------------------------------------------

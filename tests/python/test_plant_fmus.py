@@ -28,7 +28,7 @@ from fmu_support import (
     new_slave,
     value_refs,
 )
-from test_controller_fmu import FMI2_FUNCTIONS, assert_logged, dispose
+from test_controller_fmu import EXPORTED_FUNCTIONS, assert_logged, dispose
 
 PLANTS = ["exo_plant_paper", "exo_plant_rapier"]
 
@@ -75,11 +75,11 @@ def test_validate_fmu_reports_no_problems(plant):
     assert problems == [], "fmpy.validation.validate_fmu found:\n" + "\n".join(problems)
 
 
-def test_binary_exports_exactly_the_44_fmi2_functions(plant):
+def test_binary_exports_exactly_the_fmi2_and_fmi3_functions(plant):
     binary = Path(plant.unzipdir) / "binaries" / "linux64" / f"{plant.md.coSimulation.modelIdentifier}.so"
     nm = subprocess.run(["nm", "-D", "--defined-only", str(binary)], capture_output=True, text=True)
     assert nm.returncode == 0, nm.stderr
-    assert sorted(line.split()[-1] for line in nm.stdout.splitlines() if line.strip()) == FMI2_FUNCTIONS
+    assert sorted(line.split()[-1] for line in nm.stdout.splitlines() if line.strip()) == EXPORTED_FUNCTIONS
 
 
 def test_simulate_fmu_one_second_with_zero_torque(plant):
