@@ -50,6 +50,8 @@ pub struct Port {
     pub key: u32,
     /// The keys of the inputs an output depends on; `None` = every input (attribute absent).
     pub dependencies: Option<Vec<u32>>,
+    /// FMI 3.0: the start value(s) as written (one per array element); empty for 2.0.
+    pub start: Vec<String>,
 }
 
 /// An FMU loaded from disk, of either version.
@@ -167,6 +169,7 @@ fn ports2(fmu: &Fmu) -> Vec<Port> {
                 elements: 1,
                 key,
                 dependencies,
+                start: Vec::new(),
             }
         })
         .collect()
@@ -203,6 +206,7 @@ fn ports3(fmu: &Fmu3) -> Vec<Port> {
                 .iter()
                 .find(|u| u.value_reference == v.value_reference)
                 .and_then(|u| u.dependencies.clone()),
+            start: v.start.clone(),
         })
         .collect()
 }

@@ -28,7 +28,7 @@ use fmi_import::{Causality, InstanceOptions};
 
 use exo_sim::{Budget, Limit};
 
-use crate::instance::{FmuInstance, LoadedFmu, PortKind};
+use crate::instance::{FmuInstance, LoadedFmu, Port, PortKind};
 use crate::system::{Connection, SystemSpec, Value, ValueType};
 use crate::CosimError;
 
@@ -40,6 +40,41 @@ struct Link {
     to: usize,
     to_vr: u32,
     ty: ValueType,
+    /// The output is element `index` of an FMI 3.0 Real array of `len` elements.
+    from_element: Option<Element>,
+    /// The input is an element of an FMI 3.0 Real array, cached in `Arrays::inputs[slot]`.
+    to_element: Option<Element>,
+}
+
+/// One element of an FMI 3.0 array, addressed as `name[i]` (1-based) in a connection.
+#[derive(Debug, Clone, Copy)]
+struct Element {
+    index: usize,
+    len: usize,
+    slot: usize,
+}
+
+/// FMI 3.0 gets and sets whole arrays: an element output is read with the whole array into
+/// `scratch`; an element input is written into its cached array (the start values first, then
+/// what the master last set), which is then set whole. Sized once, so stepping allocates nothing.
+#[derive(Debug, Default)]
+struct Arrays {
+    inputs: Vec<Vec<f64>>,
+    /// (component, value reference) of each cached input array.
+    owners: Vec<(usize, u32)>,
+    scratch: Vec<f64>,
+}
+
+/// The port `name`, or element `i - 1` of the array port `base` for `base[i]` (an FMI 3.0 array
+/// connected element by element, as FMI 2.0 names its scalars).
+fn resolve<'a>(fmu: &'a LoadedFmu, name: &str) -> Option<(&'a Port, Option<usize>)> {
+    if let Some(p) = fmu.port(name) {
+        return Some((p, None));
+    }
+    let (base, rest) = name.rsplit_once('[')?;
+    let i: usize = rest.strip_suffix(']')?.parse().ok()?;
+    let p = fmu.port(base)?;
+    (p.elements > 1 && (1..=p.elements).contains(&i)).then_some((p, Some(i - 1)))
 }
 
 /// How outputs reach inputs during a step.
@@ -55,6 +90,37 @@ pub enum Scheme {
     /// step. A feedthrough output therefore reaches its input one step late (for
     /// controller + plant: τ applied over [t_k, t_k+1] was computed from q(t_k-1)).
     Jacobi,
+}
+
+/// The element `index` of array port `v` of component `c`; an input array gets a cache slot
+/// holding its start values.
+fn element_of(arrays: &mut Arrays, c: usize, v: &Port, index: usize, input: bool) -> Element {
+    arrays
+        .scratch
+        .resize(arrays.scratch.len().max(v.elements), 0.0);
+    let slot = if input {
+        match arrays
+            .owners
+            .iter()
+            .position(|o| *o == (c, v.value_reference))
+        {
+            Some(slot) => slot,
+            None => {
+                let mut start: Vec<f64> = v.start.iter().filter_map(|t| t.parse().ok()).collect();
+                start.resize(v.elements, 0.0);
+                arrays.inputs.push(start);
+                arrays.owners.push((c, v.value_reference));
+                arrays.inputs.len() - 1
+            }
+        }
+    } else {
+        0
+    };
+    Element {
+        index,
+        len: v.elements,
+        slot,
+    }
 }
 
 /// The outputs of one component, grouped by type, with their recording columns.
@@ -115,6 +181,7 @@ pub struct Master {
     start_s: f64,
     step_s: f64,
     scheme: Scheme,
+    arrays: Arrays,
     // The Fmus are kept so the unpacked folders live as long as the master.
     _fmus: Vec<LoadedFmu>,
 }
@@ -196,11 +263,12 @@ impl Master {
         let position = |name: &str| spec.components.iter().position(|c| c.name == name);
 
         // Resolve the connections; remember each destination's variable index for the ordering.
+        let mut arrays = Arrays::default();
         let mut links = Vec::with_capacity(spec.connections.len());
         let mut to_index = Vec::with_capacity(spec.connections.len());
         let mut from_index = Vec::with_capacity(spec.connections.len());
         for conn in &spec.connections {
-            let mut ends = [(0, 0, 0); 2];
+            let mut ends = [(0, 0, 0, None); 2];
             for (k, (end, expected)) in [
                 (&conn.from, Causality::Output),
                 (&conn.to, Causality::Input),
@@ -213,14 +281,14 @@ impl Master {
                     context: context.clone(),
                     component: end.component.clone(),
                 })?;
-                let v = fmus[c]
-                    .port(&end.variable)
-                    .ok_or_else(|| CosimError::UnknownVariable {
+                let (v, element) = resolve(&fmus[c], &end.variable).ok_or_else(|| {
+                    CosimError::UnknownVariable {
                         context: context.clone(),
                         component: end.component.clone(),
                         fmu: spec.components[c].source.clone(),
                         variable: end.variable.clone(),
-                    })?;
+                    }
+                })?;
                 if v.causality != expected {
                     return Err(CosimError::CausalityMismatch {
                         connection: conn.to_string(),
@@ -237,17 +305,31 @@ impl Master {
                         found: v.type_name.to_owned(),
                     });
                 }
-                if v.elements != 1 {
-                    return Err(CosimError::UnsupportedVariable {
-                        component: end.component.clone(),
-                        variable: end.variable.clone(),
-                        reason: format!(
-                            "an array of {} elements cannot be connected (connectors are scalar)",
-                            v.elements
-                        ),
-                    });
-                }
-                ends[k] = (c, v.value_reference, v.key);
+                let element = match element {
+                    None if v.elements != 1 => {
+                        return Err(CosimError::UnsupportedVariable {
+                            component: end.component.clone(),
+                            variable: end.variable.clone(),
+                            reason: format!(
+                                "an array of {} elements: connect its elements, `{}[1]` …",
+                                v.elements, v.name
+                            ),
+                        })
+                    }
+                    None => None,
+                    Some(_) if v.kind != PortKind::Real => {
+                        return Err(CosimError::UnsupportedVariable {
+                            component: end.component.clone(),
+                            variable: end.variable.clone(),
+                            reason: format!(
+                                "only Float32/Float64 arrays connect element-wise, this is {}",
+                                v.type_name
+                            ),
+                        })
+                    }
+                    Some(index) => Some(element_of(&mut arrays, c, v, index, k == 1)),
+                };
+                ends[k] = (c, v.value_reference, v.key, element);
             }
             links.push(Link {
                 from: ends[0].0,
@@ -255,6 +337,8 @@ impl Master {
                 to: ends[1].0,
                 to_vr: ends[1].1,
                 ty: conn.value_type,
+                from_element: ends[0].3,
+                to_element: ends[1].3,
             });
             from_index.push(ends[0].2);
             to_index.push(ends[1].2);
@@ -366,7 +450,7 @@ impl Master {
             initializing.push(inst);
         }
         let names: Vec<String> = spec.components.iter().map(|c| c.name.clone()).collect();
-        exchange(&mut initializing, &plan, &names, None)?;
+        exchange(&mut initializing, &plan, &names, None, &mut arrays)?;
         let mut instances = initializing;
         for (c, inst) in instances.iter_mut().enumerate() {
             inst.exit_initialization()
@@ -383,6 +467,7 @@ impl Master {
             start_s: spec.start_s,
             step_s: spec.step_s,
             scheme,
+            arrays,
             _fmus: fmus,
         })
     }
@@ -424,7 +509,13 @@ impl Master {
                     } else {
                         grid(k)
                     };
-                    exchange(&mut self.instances, &self.plan, &self.names, Some(t))?;
+                    exchange(
+                        &mut self.instances,
+                        &self.plan,
+                        &self.names,
+                        Some(t),
+                        &mut self.arrays,
+                    )?;
                     self.read_outputs(t, &mut buffers)?;
                     sink(t, &buffers.row)?;
                     if k < last {
@@ -451,12 +542,12 @@ impl Master {
                     // Outputs as they are right after the step, before any input changes ...
                     self.read_outputs(t_next, &mut buffers)?;
                     for (l, v) in self.plan.iter().zip(held.iter_mut()) {
-                        *v = get(self.instances[l.from].as_mut(), l)
+                        *v = get(self.instances[l.from].as_mut(), l, &mut self.arrays)
                             .map_err(component_error(&self.names[l.from], Some(t_next)))?;
                     }
                     // ... then every input takes its output's value, for the next step.
                     for (l, v) in self.plan.iter().zip(&held) {
-                        set(self.instances[l.to].as_mut(), l, *v)
+                        set(self.instances[l.to].as_mut(), l, *v, &mut self.arrays)
                             .map_err(component_error(&self.names[l.to], Some(t_next)))?;
                     }
                     sink(t_next, &buffers.row)?;
@@ -558,7 +649,12 @@ fn component_error(
     }
 }
 
-fn get(inst: &mut dyn FmuInstance, l: &Link) -> fmi_import::Result<Held> {
+fn get(inst: &mut dyn FmuInstance, l: &Link, arrays: &mut Arrays) -> fmi_import::Result<Held> {
+    if let (ValueType::Real, Some(e)) = (l.ty, l.from_element) {
+        let whole = &mut arrays.scratch[..e.len];
+        inst.get_real(&[l.from_vr], whole)?;
+        return Ok(Held::Real(whole[e.index]));
+    }
     Ok(match l.ty {
         ValueType::Real => {
             let mut v = [0.0];
@@ -578,7 +674,17 @@ fn get(inst: &mut dyn FmuInstance, l: &Link) -> fmi_import::Result<Held> {
     })
 }
 
-fn set(inst: &mut dyn FmuInstance, l: &Link, v: Held) -> fmi_import::Result<()> {
+fn set(
+    inst: &mut dyn FmuInstance,
+    l: &Link,
+    v: Held,
+    arrays: &mut Arrays,
+) -> fmi_import::Result<()> {
+    if let (Held::Real(x), Some(e)) = (v, l.to_element) {
+        let cached = &mut arrays.inputs[e.slot];
+        cached[e.index] = x;
+        return inst.set_real(&[l.to_vr], cached);
+    }
     match v {
         Held::Real(x) => inst.set_real(&[l.to_vr], &[x]),
         Held::Integer(x) => inst.set_integer(&[l.to_vr], &[x]),
@@ -667,11 +773,13 @@ fn exchange(
     plan: &[Link],
     names: &[String],
     time_s: Option<f64>,
+    arrays: &mut Arrays,
 ) -> Result<(), CosimError> {
     for l in plan {
-        let v =
-            get(instances[l.from].as_mut(), l).map_err(component_error(&names[l.from], time_s))?;
-        set(instances[l.to].as_mut(), l, v).map_err(component_error(&names[l.to], time_s))?;
+        let v = get(instances[l.from].as_mut(), l, arrays)
+            .map_err(component_error(&names[l.from], time_s))?;
+        set(instances[l.to].as_mut(), l, v, arrays)
+            .map_err(component_error(&names[l.to], time_s))?;
     }
     Ok(())
 }
