@@ -17,8 +17,8 @@
 //! survives spec → SSD → spec exactly.
 
 use std::fmt::Write as _;
-use std::io::{Read, Write as _};
-use std::path::{Component as PathComponent, Path, PathBuf};
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
@@ -822,78 +822,24 @@ impl SystemSpec {
             archive: path.to_owned(),
             reason,
         };
-        let file = std::fs::File::open(path).map_err(|source| CosimError::Io {
-            action: "open",
-            path: path.to_owned(),
-            source,
-        })?;
-        let mut zip = zip::ZipArchive::new(std::io::BufReader::new(file))
-            .map_err(|e| archive_error(format!("not a readable zip archive: {e}")))?;
-        let dir = tempfile::Builder::new()
-            .prefix("exofmu-ssp-")
-            .tempdir()
-            .map_err(|source| CosimError::Io {
-                action: "create a temporary folder for",
-                path: path.to_owned(),
-                source,
-            })?;
-        let mut total: u64 = 0;
-        for i in 0..zip.len() {
-            let mut entry = zip
-                .by_index(i)
-                .map_err(|e| archive_error(format!("entry {i}: {e}")))?;
-            let name = entry.name().to_owned();
-            if entry.is_symlink() {
-                return Err(archive_error(format!("entry `{name}` is a symbolic link")));
-            }
-            let relative = entry
-                .enclosed_name()
-                .filter(|p| {
-                    p.components()
-                        .all(|c| matches!(c, PathComponent::Normal(_)))
-                })
-                .ok_or_else(|| {
-                    archive_error(format!("entry `{name}` leaves the archive's folder"))
-                })?;
-            let target = dir.path().join(relative);
-            if entry.is_dir() {
-                std::fs::create_dir_all(&target).map_err(|source| CosimError::Io {
-                    action: "create",
-                    path: target.clone(),
+        // The importer's unpacking, with every check it makes for a `.fmu`.
+        let limits = fmi_import::Limits {
+            max_unpacked_bytes: MAX_SSP_UNPACKED_BYTES,
+            ..fmi_import::Limits::default()
+        };
+        let dir =
+            fmi_import::unpack_archive(path, &limits, "exofmu-ssp-").map_err(|e| match e {
+                fmi_import::Fmi2Error::Io {
+                    action,
+                    path,
                     source,
-                })?;
-                continue;
-            }
-            total = total.saturating_add(entry.size());
-            if total > MAX_SSP_UNPACKED_BYTES {
-                return Err(archive_error(format!(
-                    "more than {MAX_SSP_UNPACKED_BYTES} bytes unpacked"
-                )));
-            }
-            if let Some(parent) = target.parent() {
-                std::fs::create_dir_all(parent).map_err(|source| CosimError::Io {
-                    action: "create",
-                    path: parent.to_owned(),
+                } => CosimError::Io {
+                    action,
+                    path,
                     source,
-                })?;
-            }
-            let mut bytes = Vec::new();
-            // Read at most the limit, so a lying size header does not help.
-            (&mut entry)
-                .take(MAX_SSP_UNPACKED_BYTES + 1)
-                .read_to_end(&mut bytes)
-                .map_err(|e| archive_error(format!("entry `{name}`: {e}")))?;
-            if bytes.len() as u64 > entry.size() {
-                return Err(archive_error(format!(
-                    "entry `{name}` inflates beyond its declared size"
-                )));
-            }
-            std::fs::write(&target, &bytes).map_err(|source| CosimError::Io {
-                action: "write",
-                path: target.clone(),
-                source,
+                },
+                other => archive_error(other.to_string()),
             })?;
-        }
         let ssd = dir.path().join(SSD_FILE);
         if !ssd.is_file() {
             return Err(archive_error(format!(
@@ -1269,6 +1215,6 @@ mod tests {
         zip.write_all(b"x").unwrap();
         zip.finish().unwrap();
         let e = SystemSpec::from_ssp_file(&evil).unwrap_err().to_string();
-        assert!(e.contains("leaves the archive's folder"), "{e}");
+        assert!(e.contains("escapes the extraction folder"), "{e}");
     }
 }

@@ -70,8 +70,25 @@ fn checked_entry_path(name: &str) -> Result<PathBuf> {
     Ok(path)
 }
 
-/// Unpacks `archive` into a new private temporary folder.
+/// Unpacks a `.fmu` into a new private temporary folder; it must hold `modelDescription.xml`.
 pub(crate) fn unpack(archive: &Path, limits: &Limits) -> Result<Unpacked> {
+    let dir = unpack_archive(archive, limits, "fmi_import-")?;
+    if !dir.path().join("modelDescription.xml").is_file() {
+        return Err(Fmi2Error::MissingModelDescription {
+            archive: archive.to_owned(),
+        });
+    }
+    Ok(Unpacked { dir })
+}
+
+/// Unpacks any zip archive (a `.fmu`, a `.ssp`) into a new private temporary folder (mode 0700,
+/// name starting with `prefix`, deleted on drop), refusing before anything is written every
+/// entry that could leave the folder (`..`, absolute paths, drive letters, backslash tricks),
+/// symbolic links, more than `limits.max_entries` entries and more than
+/// `limits.max_unpacked_bytes` declared; and while inflating, an entry that grows past its
+/// declared size or the total budget (a zip bomb with lying headers stops one byte later).
+/// The one unpacking function of the workspace: the importer and the SSP reader both use it.
+pub fn unpack_archive(archive: &Path, limits: &Limits, prefix: &str) -> Result<tempfile::TempDir> {
     let zip_error = |entry: Option<String>| {
         let archive = archive.to_owned();
         move |source| Fmi2Error::Zip {
@@ -119,7 +136,7 @@ pub(crate) fn unpack(archive: &Path, limits: &Limits) -> Result<Unpacked> {
     }
 
     let dir = tempfile::Builder::new()
-        .prefix("fmi_import-")
+        .prefix(prefix)
         .tempdir()
         .map_err(|source| Fmi2Error::Io {
             action: "create a temporary folder in",
@@ -183,12 +200,7 @@ pub(crate) fn unpack(archive: &Path, limits: &Limits) -> Result<Unpacked> {
         out.flush().map_err(io_error("write", &target))?;
     }
 
-    if !dir.path().join("modelDescription.xml").is_file() {
-        return Err(Fmi2Error::MissingModelDescription {
-            archive: archive.to_owned(),
-        });
-    }
-    Ok(Unpacked { dir })
+    Ok(dir)
 }
 
 /// The FMI 2.0 binary folder and library suffix of this platform.

@@ -98,7 +98,9 @@ mod fmu;
 mod instance;
 mod logger;
 
-pub use archive::{Limits, MAX_ENTRIES, MAX_MODEL_DESCRIPTION_BYTES, MAX_UNPACKED_BYTES};
+pub use archive::{
+    unpack_archive, Limits, MAX_ENTRIES, MAX_MODEL_DESCRIPTION_BYTES, MAX_UNPACKED_BYTES,
+};
 pub use binding::COSIMULATION_FUNCTIONS;
 pub use description::MAX_XML_DEPTH;
 pub use description::{
