@@ -16,6 +16,7 @@ use fmi_ffi::fmi2::{
     fmi2Boolean, fmi2CallbackFunctions, fmi2FMUstate, fmi2False, fmi2Integer, fmi2Real, fmi2Status,
     fmi2StatusKind, fmi2String, fmi2True, fmi2Type,
 };
+use fmi_ffi::{names_of, Interface};
 
 use crate::error::{Fmi2Error, Result};
 use crate::logger::LogSink;
@@ -151,11 +152,22 @@ impl Library {
                 path: path.to_owned(),
                 source,
             })?;
-        let functions =
-            Functions::resolve(&library).map_err(|missing| Fmi2Error::MissingSymbols {
-                library: path.to_owned(),
-                missing,
-            })?;
+        // The missing ones are named from fmi_ffi's one table of FMI 2.0 names; the typed
+        // binding below then resolves the same 34 (a unit test keeps the two lists equal).
+        let missing: Vec<&'static str> = names_of(&ffi::FUNCTION_NAMES, Interface::Common)
+            .chain(names_of(&ffi::FUNCTION_NAMES, Interface::CoSimulation))
+            // SAFETY: only the presence of the symbol is tested; the pointer is not used.
+            .filter(|name| unsafe { library.get::<*const c_void>(name.as_bytes()) }.is_err())
+            .collect();
+        let functions = match Functions::resolve(&library) {
+            Ok(f) if missing.is_empty() => f,
+            _ => {
+                return Err(Fmi2Error::MissingSymbols {
+                    library: path.to_owned(),
+                    missing,
+                })
+            }
+        };
         Ok(Self {
             functions,
             fatal: AtomicBool::new(false),
@@ -683,5 +695,19 @@ impl Drop for RawInstance {
         // during the call (fields drop after this body).
         unsafe { (self.f().free_instance)(self.c()) };
         self.library.instantiated.store(false, Ordering::Release);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The typed binding's names are exactly fmi_ffi's common + Co-Simulation FMI 2.0 names.
+    #[test]
+    fn the_bound_functions_are_the_tables_co_simulation_functions() {
+        let table: Vec<&str> = names_of(&ffi::FUNCTION_NAMES, Interface::Common)
+            .chain(names_of(&ffi::FUNCTION_NAMES, Interface::CoSimulation))
+            .collect();
+        assert_eq!(table, COSIMULATION_FUNCTIONS);
     }
 }

@@ -21,6 +21,10 @@ macro_rules! functions {
             $(pub $field: $ty,)*
         }
 
+        /// The symbols bound, in binding order (checked against fmi_ffi's table in a test).
+        #[cfg(test)]
+        const BOUND_NAMES: &[&str] = &[$($name,)*];
+
         impl Functions {
             fn resolve(library: &libloading::Library, path: &Path) -> Result<Self, StressError> {
                 Ok(Self {
@@ -270,3 +274,19 @@ pub fn check(
 
 /// A NULL component, for the calls that must refuse it.
 pub const NULL_COMPONENT: fmi2Component = null_mut();
+
+#[cfg(test)]
+mod names_tests {
+    /// Every symbol the stress tests bind is an FMI 2.0 name of fmi_ffi's one table.
+    #[test]
+    fn bound_names_are_in_the_fmi2_table() {
+        for name in super::BOUND_NAMES {
+            assert!(
+                fmi_ffi::fmi2::FUNCTION_NAMES
+                    .iter()
+                    .any(|f| f.name == *name),
+                "{name} is not in fmi_ffi::fmi2::FUNCTION_NAMES"
+            );
+        }
+    }
+}
