@@ -1,0 +1,371 @@
+//! `SystemStructure.ssd` (SSP 1.0): written by [`SystemSpec::to_ssd_xml`], read by
+//! [`SystemSpec::from_ssd`] over the raw serde layer (`raw.rs`).
+
+use std::fmt::Write as _;
+
+use super::*;
+
+impl SystemSpec {
+    /// `SystemStructure.ssd` (SSP 1.0, fmi.md appendix B): components with their connectors
+    /// (kind and type from the connections) and start values as an inline `ssv:ParameterSet`,
+    /// the connections, and `<ssd:DefaultExperiment>` with start/stop time and the OSP
+    /// fixed-step annotation carrying the step size.
+    pub fn to_ssd_xml(&self) -> String {
+        let mut x = String::new();
+        let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+        let _ = writeln!(
+            x,
+            r#"<ssd:SystemStructureDescription name="{}" version="1.0""#,
+            esc(&self.name)
+        );
+        let _ = writeln!(
+            x,
+            r#"    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription""#
+        );
+        let _ = writeln!(
+            x,
+            r#"    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon""#
+        );
+        let _ = writeln!(
+            x,
+            r#"    xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues""#
+        );
+        let _ = writeln!(
+            x,
+            r#"    xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations""#
+        );
+        let _ = writeln!(x, r#"    xmlns:oms="{OMS_NAMESPACE}">"#);
+        let _ = writeln!(x, r#"  <ssd:System name="{}">"#, esc(&self.name));
+        let _ = writeln!(x, "    <ssd:Elements>");
+        for c in &self.components {
+            let _ = writeln!(
+                x,
+                r#"      <ssd:Component name="{}" type="{FMU_COMPONENT_TYPE}" source="{}">"#,
+                esc(&c.name),
+                esc(&c.source)
+            );
+            // Connectors: every connected variable once, outputs and inputs in connection order.
+            let mut connectors: Vec<(&str, &str, ValueType)> = Vec::new();
+            for conn in &self.connections {
+                for (end, kind) in [(&conn.from, "output"), (&conn.to, "input")] {
+                    if end.component == c.name
+                        && !connectors.iter().any(|(n, _, _)| *n == end.variable)
+                    {
+                        connectors.push((&end.variable, kind, conn.value_type));
+                    }
+                }
+            }
+            if !connectors.is_empty() {
+                let _ = writeln!(x, "        <ssd:Connectors>");
+                for (name, kind, ty) in connectors {
+                    let _ = writeln!(
+                        x,
+                        r#"          <ssd:Connector name="{}" kind="{kind}"><ssc:{}/></ssd:Connector>"#,
+                        esc(name),
+                        ty.name()
+                    );
+                }
+                let _ = writeln!(x, "        </ssd:Connectors>");
+            }
+            if !c.start_values.is_empty() {
+                let _ = writeln!(
+                    x,
+                    "        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>"
+                );
+                let _ = writeln!(
+                    x,
+                    r#"          <ssv:ParameterSet version="1.0" name="initialValues"><ssv:Parameters>"#
+                );
+                for s in &c.start_values {
+                    let _ = writeln!(
+                        x,
+                        r#"            <ssv:Parameter name="{}"><ssv:{ty} value="{}"/></ssv:Parameter>"#,
+                        esc(&s.variable),
+                        esc(&s.value.text()),
+                        ty = s.value.value_type().name()
+                    );
+                }
+                let _ = writeln!(x, "          </ssv:Parameters></ssv:ParameterSet>");
+                let _ = writeln!(
+                    x,
+                    "        </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>"
+                );
+            }
+            let _ = writeln!(x, "      </ssd:Component>");
+        }
+        let _ = writeln!(x, "    </ssd:Elements>");
+        if !self.connections.is_empty() {
+            let _ = writeln!(x, "    <ssd:Connections>");
+            for c in &self.connections {
+                let _ = writeln!(
+                    x,
+                    r#"      <ssd:Connection startElement="{}" startConnector="{}" endElement="{}" endConnector="{}"/>"#,
+                    esc(&c.from.component),
+                    esc(&c.from.variable),
+                    esc(&c.to.component),
+                    esc(&c.to.variable)
+                );
+            }
+            let _ = writeln!(x, "    </ssd:Connections>");
+        }
+        // The step again in the form OMSimulator writes and reads (its SSD export: the system's
+        // org.openmodelica annotation); without it OMSimulator steps at its default 1e-3 s.
+        let _ = writeln!(
+            x,
+            r#"    <ssd:Annotations><ssc:Annotation type="org.openmodelica"><oms:Annotations><oms:SimulationInformation><oms:FixedStepMaster description="oms-ma" stepSize="{}"/></oms:SimulationInformation></oms:Annotations></ssc:Annotation></ssd:Annotations>"#,
+            self.step_s
+        );
+        let _ = writeln!(x, "  </ssd:System>");
+        let _ = writeln!(
+            x,
+            r#"  <ssd:DefaultExperiment startTime="{}" stopTime="{}">"#,
+            self.start_s, self.stop_s
+        );
+        let _ = writeln!(
+            x,
+            r#"    <ssd:Annotations><ssc:Annotation type="com.opensimulationplatform"><osp:Algorithm><osp:FixedStepAlgorithm baseStepSize="{}"/></osp:Algorithm></ssc:Annotation></ssd:Annotations>"#,
+            self.step_s
+        );
+        let _ = writeln!(x, "  </ssd:DefaultExperiment>");
+        let _ = writeln!(x, "</ssd:SystemStructureDescription>");
+        x
+    }
+
+    /// Reads a `SystemStructure.ssd` (the text): one system of FMU components, inline
+    /// parameter sets, connections and the default experiment. `file` names it in errors.
+    ///
+    /// Prefixes are matched as written by [`SystemSpec::to_ssd_xml`] and libcosim's examples
+    /// (`ssd:`, `ssc:`, `ssv:`, `osp:`), or without a prefix.
+    pub fn from_ssd(text: &str, file: &str) -> Result<Self, CosimError> {
+        let malformed =
+            |element: &str, attribute: Option<&str>, reason: String| CosimError::MalformedSystem {
+                file: file.to_owned(),
+                element: element.to_owned(),
+                attribute: attribute.map(str::to_owned),
+                reason,
+            };
+        let raw: raw::Ssd = quick_xml::de::from_str(text)
+            .map_err(|e| malformed("ssd:SystemStructureDescription", None, e.to_string()))?;
+        let required = |v: Option<String>, element: &str, attribute: &str| {
+            v.ok_or_else(|| malformed(element, Some(attribute), "missing".into()))
+        };
+        let number =
+            |v: Option<String>, element: &str, attribute: &str| -> Result<f64, CosimError> {
+                let text = required(v, element, attribute)?;
+                text.trim()
+                    .parse::<f64>()
+                    .map_err(|e| malformed(element, Some(attribute), format!("`{text}`: {e}")))
+            };
+        let system = raw
+            .system
+            .ok_or_else(|| malformed("ssd:System", None, "missing".into()))?;
+        let name = raw.name.or(system.name).ok_or_else(|| {
+            malformed(
+                "ssd:SystemStructureDescription",
+                Some("name"),
+                "missing".into(),
+            )
+        })?;
+
+        let mut components = Vec::new();
+        let mut connector_types: Vec<(String, String, ValueType)> = Vec::new();
+        for c in system.elements.map(|e| e.components).unwrap_or_default() {
+            let cname = required(c.name, "ssd:Component", "name")?;
+            let source = required(c.source, "ssd:Component", "source")?;
+            // SSP 1.0's default type is an FMU; any other (a nested SSP, a model) is not run here.
+            if let Some(ty) = c.component_type.filter(|t| t != FMU_COMPONENT_TYPE) {
+                return Err(malformed(
+                    "ssd:Component",
+                    Some("type"),
+                    format!("`{ty}` of component `{cname}`: only `{FMU_COMPONENT_TYPE}` (an FMU) can be run"),
+                ));
+            }
+            for k in c.connectors.map(|k| k.connectors).unwrap_or_default() {
+                let kname = required(k.name, "ssd:Connector", "name")?;
+                let ty =
+                    match (k.real, k.integer, k.boolean) {
+                        (Some(_), None, None) => ValueType::Real,
+                        (None, Some(_), None) => ValueType::Integer,
+                        (None, None, Some(_)) => ValueType::Boolean,
+                        _ => return Err(malformed(
+                            &format!("ssd:Connector name=\"{kname}\""),
+                            None,
+                            "needs exactly one type element: ssc:Real, ssc:Integer or ssc:Boolean"
+                                .into(),
+                        )),
+                    };
+                connector_types.push((cname.clone(), kname, ty));
+            }
+            let mut start_values = Vec::new();
+            for b in c.bindings.map(|b| b.bindings).unwrap_or_default() {
+                if let Some(src) = b.source {
+                    return Err(malformed(
+                        "ssd:ParameterBinding",
+                        Some("source"),
+                        format!("external parameter file `{src}` of component `{cname}` is not supported (use inline ssd:ParameterValues)"),
+                    ));
+                }
+                let Some(set) = b.values.and_then(|v| v.set) else {
+                    continue;
+                };
+                for p in set.parameters.map(|p| p.parameters).unwrap_or_default() {
+                    let pname = required(p.name, "ssv:Parameter", "name")?;
+                    let pel = format!("ssv:Parameter name=\"{pname}\"");
+                    let value = match (p.real, p.integer, p.boolean) {
+                        (Some(v), None, None) => {
+                            Value::Real(number(v.value, &format!("{pel}/ssv:Real"), "value")?)
+                        }
+                        (None, Some(v), None) => {
+                            let t = required(v.value, &pel, "value")?;
+                            Value::Integer(t.trim().parse().map_err(|e| {
+                                malformed(
+                                    &format!("{pel}/ssv:Integer"),
+                                    Some("value"),
+                                    format!("`{t}`: {e}"),
+                                )
+                            })?)
+                        }
+                        (None, None, Some(v)) => {
+                            let t = required(v.value, &pel, "value")?;
+                            Value::Boolean(match t.trim() {
+                                "true" | "1" => true,
+                                "false" | "0" => false,
+                                other => {
+                                    return Err(malformed(
+                                        &format!("{pel}/ssv:Boolean"),
+                                        Some("value"),
+                                        format!("`{other}` is not true/false"),
+                                    ))
+                                }
+                            })
+                        }
+                        _ => return Err(malformed(
+                            &pel,
+                            None,
+                            "needs exactly one value element: ssv:Real, ssv:Integer or ssv:Boolean"
+                                .into(),
+                        )),
+                    };
+                    start_values.push(StartValue {
+                        variable: pname,
+                        value,
+                    });
+                }
+            }
+            components.push(Component {
+                name: cname,
+                source,
+                start_values,
+            });
+        }
+
+        let mut connections = Vec::new();
+        for c in system
+            .connections
+            .map(|c| c.connections)
+            .unwrap_or_default()
+        {
+            let end = |e: Option<String>,
+                       k: Option<String>,
+                       which: &str|
+             -> Result<Endpoint, CosimError> {
+                Ok(Endpoint {
+                    component: required(e, "ssd:Connection", &format!("{which}Element"))?,
+                    variable: required(k, "ssd:Connection", &format!("{which}Connector"))?,
+                })
+            };
+            let from = end(c.start_element, c.start_connector, "start")?;
+            let to = end(c.end_element, c.end_connector, "end")?;
+            for e in [&from, &to] {
+                if !components.iter().any(|k: &Component| k.name == e.component) {
+                    return Err(CosimError::UnknownComponent {
+                        context: format!("{file}: ssd:Connection {from} -> {to}"),
+                        component: e.component.clone(),
+                    });
+                }
+            }
+            let type_of = |e: &Endpoint| {
+                connector_types
+                    .iter()
+                    .find(|(c, k, _)| *c == e.component && *k == e.variable)
+                    .map(|(_, _, t)| *t)
+            };
+            let (Some(a), Some(b)) = (type_of(&from), type_of(&to)) else {
+                let missing = if type_of(&from).is_none() { &from } else { &to };
+                return Err(malformed(
+                    "ssd:Connection",
+                    None,
+                    format!("{from} -> {to}: `{missing}` is not a declared ssd:Connector of its component"),
+                ));
+            };
+            if a != b {
+                return Err(malformed(
+                    "ssd:Connection",
+                    None,
+                    format!(
+                        "{from} -> {to}: connector types differ ({} vs {})",
+                        a.name(),
+                        b.name()
+                    ),
+                ));
+            }
+            connections.push(Connection {
+                from,
+                to,
+                value_type: a,
+            });
+        }
+
+        let experiment = raw.default_experiment.ok_or_else(|| {
+            malformed(
+                "ssd:DefaultExperiment",
+                None,
+                "missing (it carries the stop time and step size)".into(),
+            )
+        })?;
+        let start_s = match experiment.start_time {
+            Some(t) => number(Some(t), "ssd:DefaultExperiment", "startTime")?,
+            None => 0.0,
+        };
+        let stop_s = number(experiment.stop_time, "ssd:DefaultExperiment", "stopTime")?;
+        let step = experiment
+            .annotations
+            .into_iter()
+            .flat_map(|a| a.annotations)
+            .filter(|a| a.kind.as_deref() == Some("com.opensimulationplatform"))
+            .filter_map(|a| a.algorithm.and_then(|al| al.fixed_step))
+            .next()
+            .ok_or_else(|| {
+                malformed(
+                    "ssd:DefaultExperiment",
+                    None,
+                    "no step size: expected ssd:Annotations/ssc:Annotation[type=com.opensimulationplatform]/osp:Algorithm/osp:FixedStepAlgorithm".into(),
+                )
+            })?;
+        let step_s = number(
+            step.base_step_size,
+            "osp:FixedStepAlgorithm",
+            "baseStepSize",
+        )?;
+        let spec = SystemSpec {
+            name,
+            components,
+            connections,
+            step_s,
+            start_s,
+            stop_s,
+        };
+        spec.validate()?;
+        Ok(spec)
+    }
+
+    /// Reads `SystemStructure.ssd` from a file.
+    pub fn from_ssd_file(path: &Path) -> Result<Self, CosimError> {
+        let text = std::fs::read_to_string(path).map_err(|source| CosimError::Io {
+            action: "read",
+            path: path.to_owned(),
+            source,
+        })?;
+        Self::from_ssd(&text, &path.display().to_string())
+    }
+}
