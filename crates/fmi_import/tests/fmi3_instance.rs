@@ -104,8 +104,22 @@ fn wrong_state_calls_are_refused_before_the_fmu() {
         ),
         "{err}"
     );
+    let err = i.terminate().expect_err("not stepping");
+    assert!(
+        matches!(
+            err,
+            Fmi2Error::WrongState {
+                function: "fmi3Terminate",
+                ..
+            }
+        ),
+        "{err}"
+    );
+    // Getting in Instantiated is allowed (the Reference FMUs' mask): the start value.
     let mut x = [0.0];
-    assert!(i.get_float64(&[vr(&fmu, "x")], &mut x).is_err());
+    i.get_float64(&[vr(&fmu, "x")], &mut x)
+        .expect("get in Instantiated");
+    assert_eq!(x, [1.0]);
 }
 
 #[test]

@@ -56,18 +56,17 @@ pub struct Instance3 {
     state: State3,
 }
 
+// The Co-Simulation states of the Reference FMUs' masks (`fmi3Functions.c`,
+// MASK_fmi3GetFloat64 and MASK_fmi3SetInt8, the narrower of the Set masks).
 const SETTABLE: &[State3] = &[
     State3::Instantiated,
     State3::InitializationMode,
     State3::StepMode,
-];
-const GETTABLE: &[State3] = &[
-    State3::InitializationMode,
-    State3::StepMode,
     State3::Terminated,
 ];
-const SETTABLE_NAMES: &str = "Instantiated, InitializationMode, StepMode";
-const GETTABLE_NAMES: &str = "InitializationMode, StepMode, Terminated";
+const GETTABLE: &[State3] = SETTABLE;
+const SETTABLE_NAMES: &str = "Instantiated, InitializationMode, StepMode, Terminated";
+const GETTABLE_NAMES: &str = SETTABLE_NAMES;
 
 macro_rules! typed {
     ($($get:ident, $set:ident: $t:ty, $gname:literal, $sname:literal;)*) => {
