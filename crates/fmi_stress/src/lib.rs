@@ -23,6 +23,7 @@
 pub mod closed_loop;
 pub mod cycles;
 pub mod fuzz;
+pub mod fuzz3;
 pub mod raw;
 pub mod states;
 

@@ -1,0 +1,291 @@
+//! A seeded call-sequence fuzzer for FMI 3.0 Co-Simulation FMUs, through their raw C symbols,
+//! with its own model of the 3.0 state machine: the Co-Simulation states of the Reference FMUs'
+//! masks (`fmi3Functions.c`: EnterInitializationMode in Instantiated, ExitInitializationMode in
+//! InitializationMode, DoStep and Terminate in StepMode, Reset and FreeInstance anywhere,
+//! GetFloat64/SetFloat64 in Instantiated, InitializationMode, StepMode and Terminated).
+//!
+//! An allowed call must return OK or Warning (and every Float64 output it reads must be
+//! finite); a call the model forbids must return fmi3Error, after which the model is in
+//! Terminated (as the Reference FMUs: an fmi3Error leaves Reset, FreeInstance and the FMU-state
+//! functions; get/set stay allowed there by their masks). Each disagreement is a violation, reported with the
+//! call number, the state and the function. The alphabet is the lifecycle plus Float64 get/set
+//! of the model's own variables (start values for inputs), so a violation is a state-machine
+//! defect, not a value the model refuses.
+
+#![allow(unsafe_code)]
+
+use std::ffi::CString;
+use std::path::{Path, PathBuf};
+use std::ptr::null;
+
+use fmi_ffi::fmi3 as ffi;
+use fmi_ffi::fmi3::{fmi3Instance, fmi3Status};
+use fmi_import::fmi3::{Fmu3, VariableType};
+use fmi_import::Causality;
+use rand::{Rng, SeedableRng};
+
+use crate::StressError;
+
+/// The model's states (no instance, then the four Co-Simulation states it reaches).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum State {
+    None,
+    Instantiated,
+    InitializationMode,
+    StepMode,
+    Terminated,
+}
+
+/// The fuzzer's alphabet.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Call {
+    Instantiate,
+    Free,
+    EnterInit,
+    ExitInit,
+    DoStep,
+    Terminate,
+    Reset,
+    Get,
+    Set,
+}
+
+const CALLS: [Call; 9] = [
+    Call::Instantiate,
+    Call::Free,
+    Call::EnterInit,
+    Call::ExitInit,
+    Call::DoStep,
+    Call::Terminate,
+    Call::Reset,
+    Call::Get,
+    Call::Set,
+];
+
+/// What a run found.
+#[derive(Debug, Clone, Default)]
+pub struct Report3 {
+    /// Calls made into the FMU.
+    pub calls: u64,
+    /// Calls the model forbids (each must have returned fmi3Error).
+    pub forbidden: u64,
+    /// Disagreements with the model, at most 20 kept.
+    pub violations: Vec<String>,
+}
+
+struct Functions {
+    instantiate: ffi::fmi3InstantiateCoSimulationTYPE,
+    free: ffi::fmi3FreeInstanceTYPE,
+    enter_init: ffi::fmi3EnterInitializationModeTYPE,
+    exit_init: ffi::fmi3ExitInitializationModeTYPE,
+    do_step: ffi::fmi3DoStepTYPE,
+    terminate: ffi::fmi3TerminateTYPE,
+    reset: ffi::fmi3ResetTYPE,
+    get: ffi::fmi3GetFloat64TYPE,
+    set: ffi::fmi3SetFloat64TYPE,
+}
+
+fn bind(library: &libloading::Library, path: &Path) -> Result<Functions, StressError> {
+    macro_rules! sym {
+        ($name:literal) => {
+            // SAFETY: looked up with the C type of fmi3FunctionTypes.h; used only while
+            // `library` stays loaded (the whole run).
+            *unsafe { library.get($name.as_bytes()) }.map_err(|_| StressError::MissingSymbol {
+                path: path.to_owned(),
+                symbol: $name,
+            })?
+        };
+    }
+    Ok(Functions {
+        instantiate: sym!("fmi3InstantiateCoSimulation"),
+        free: sym!("fmi3FreeInstance"),
+        enter_init: sym!("fmi3EnterInitializationMode"),
+        exit_init: sym!("fmi3ExitInitializationMode"),
+        do_step: sym!("fmi3DoStep"),
+        terminate: sym!("fmi3Terminate"),
+        reset: sym!("fmi3Reset"),
+        get: sym!("fmi3GetFloat64"),
+        set: sym!("fmi3SetFloat64"),
+    })
+}
+
+/// A logger that drops every message (the fuzzer judges statuses, not texts).
+unsafe extern "C" fn quiet(
+    _env: ffi::fmi3InstanceEnvironment,
+    _status: fmi3Status,
+    _category: ffi::fmi3String,
+    _message: ffi::fmi3String,
+) {
+}
+
+/// The model: the state after `call` from `state` if allowed, `None` if forbidden.
+fn next(state: State, call: Call) -> Option<State> {
+    use State as S;
+    match (call, state) {
+        (Call::Instantiate, S::None) => Some(S::Instantiated),
+        (Call::Instantiate, _) | (_, S::None) => None,
+        (Call::Free, _) => Some(S::None),
+        (Call::EnterInit, S::Instantiated) => Some(S::InitializationMode),
+        (Call::ExitInit, S::InitializationMode) => Some(S::StepMode),
+        (Call::DoStep, S::StepMode) => Some(S::StepMode),
+        (Call::Terminate, S::StepMode) => Some(S::Terminated),
+        (Call::Reset, _) => Some(S::Instantiated),
+        (Call::Get | Call::Set, s) => Some(s),
+        _ => None,
+    }
+}
+
+/// Runs `calls` seeded calls against the FMI 3.0 `.fmu` at `path`, stepping by `step_s`.
+pub fn run(path: &Path, seed: u64, calls: u64, step_s: f64) -> Result<Report3, StressError> {
+    let fmu = Fmu3::from_file(path).map_err(|source| StressError::Import {
+        path: path.to_owned(),
+        source,
+    })?;
+    let md = fmu.description();
+    let float64 = |c: Causality| {
+        md.model_variables
+            .iter()
+            .filter(move |v| v.variable_type == VariableType::Float64 && v.causality == c)
+            .filter_map(|v| {
+                Some((
+                    v.value_reference,
+                    usize::try_from(md.start_element_count(v)?).ok()?,
+                ))
+            })
+            .collect::<Vec<_>>()
+    };
+    let outputs = float64(Causality::Output);
+    let inputs: Vec<(u32, Vec<f64>)> = md
+        .model_variables
+        .iter()
+        .filter(|v| v.variable_type == VariableType::Float64 && v.causality == Causality::Input)
+        .map(|v| {
+            (
+                v.value_reference,
+                v.start.iter().filter_map(|t| t.parse().ok()).collect(),
+            )
+        })
+        .collect();
+    let binary: PathBuf = fmu.binary_path().to_owned();
+    // SAFETY: the same binary the importer loaded; its initialisers already ran.
+    let library =
+        unsafe { libloading::Library::new(&binary) }.map_err(|source| StressError::Load {
+            path: binary.clone(),
+            source,
+        })?;
+    let f = bind(&library, &binary)?;
+    let nul = |what| move |_| StressError::Nul { what };
+    let name = CString::new("fuzz3").map_err(nul("instance name"))?;
+    let token =
+        CString::new(md.instantiation_token.as_str()).map_err(nul("instantiation token"))?;
+    let resources = CString::new(fmu.resource_path()).map_err(nul("resource path"))?;
+
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+    let mut report = Report3::default();
+    let mut state = State::None;
+    let mut instance: fmi3Instance = std::ptr::null_mut();
+    let mut t = 0.0_f64;
+    let mut values = vec![0.0; outputs.iter().map(|o| o.1).max().unwrap_or(0)];
+    for k in 0..calls {
+        let call = CALLS[rng.random_range(0..CALLS.len())];
+        let expected = next(state, call);
+        // Without an instance only Instantiate can be called; with one, Instantiate would make
+        // a second instance (allowed by FMI), not a state-machine call: both are skipped.
+        if (state == State::None) != (call == Call::Instantiate) {
+            continue;
+        }
+        report.calls += 1;
+        // SAFETY: `instance` is live whenever state != None (it came from Instantiate and is
+        // freed only by Free, after which state is None); pointers passed are to live locals.
+        let status = unsafe {
+            match call {
+                Call::Instantiate => {
+                    instance = (f.instantiate)(
+                        name.as_ptr(),
+                        token.as_ptr(),
+                        resources.as_ptr(),
+                        false,
+                        false,
+                        false,
+                        false,
+                        null(),
+                        0,
+                        std::ptr::null_mut(),
+                        Some(quiet),
+                        None,
+                    );
+                    if instance.is_null() {
+                        fmi3Status::Error
+                    } else {
+                        fmi3Status::OK
+                    }
+                }
+                Call::Free => {
+                    (f.free)(instance);
+                    instance = std::ptr::null_mut();
+                    fmi3Status::OK
+                }
+                Call::EnterInit => {
+                    t = 0.0;
+                    (f.enter_init)(instance, false, 0.0, 0.0, false, 0.0)
+                }
+                Call::ExitInit => (f.exit_init)(instance),
+                Call::DoStep => {
+                    let (mut a, mut b, mut c, mut last) = (false, false, false, 0.0);
+                    let s =
+                        (f.do_step)(instance, t, step_s, true, &mut a, &mut b, &mut c, &mut last);
+                    if s == fmi3Status::OK {
+                        t += step_s;
+                    }
+                    s
+                }
+                Call::Terminate => (f.terminate)(instance),
+                Call::Reset => (f.reset)(instance),
+                Call::Get => match outputs.get(rng.random_range(0..outputs.len().max(1))) {
+                    Some(&(vr, n)) => {
+                        let s = (f.get)(instance, &vr, 1, values.as_mut_ptr(), n);
+                        if s == fmi3Status::OK && values[..n].iter().any(|v| !v.is_finite()) {
+                            report.violations.push(format!(
+                                "call {k}: fmi3GetFloat64(vr {vr}) in {state:?} returned a non-finite value"
+                            ));
+                        }
+                        s
+                    }
+                    None => fmi3Status::OK,
+                },
+                Call::Set => match inputs.get(rng.random_range(0..inputs.len().max(1))) {
+                    Some((vr, start)) => (f.set)(instance, vr, 1, start.as_ptr(), start.len()),
+                    None => fmi3Status::OK,
+                },
+            }
+        };
+        let ok = status == fmi3Status::OK || status == fmi3Status::Warning;
+        match expected {
+            Some(s) if ok => state = s,
+            Some(_) => report.violations.push(format!(
+                "call {k}: {call:?} in {state:?} is allowed but returned status {}",
+                status.0
+            )),
+            None => {
+                report.forbidden += 1;
+                // fmi3Error leaves only Reset, FreeInstance and the FMU-state functions: the
+                // Reference FMUs (CALL(Error) in fmi3Functions.c) move to Terminated.
+                state = State::Terminated;
+                if status != fmi3Status::Error {
+                    report.violations.push(format!(
+                        "call {k}: {call:?} in {state:?} is forbidden but returned status {} (expected fmi3Error)",
+                        status.0
+                    ));
+                }
+            }
+        }
+        if report.violations.len() >= 20 {
+            break;
+        }
+    }
+    if !instance.is_null() {
+        // SAFETY: live instance, freed once.
+        unsafe { (f.free)(instance) };
+    }
+    Ok(report)
+}
