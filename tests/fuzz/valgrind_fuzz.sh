@@ -4,15 +4,30 @@
 # fails unless valgrind reports 0 errors (no invalid read or write in the FMU) and 0 bytes
 # definitely lost. Usage: bash tests/fuzz/valgrind_fuzz.sh [CALLS [SEED]]
 # (default 20000 calls per FMU, about 75 s in all; the test command runs 3000.)
-# Needs the FMUs: bash fmu/NAME/build.sh.
+# FMI 3.0: the fmi3 fuzzer (fuzz3-calls) on our three -fmi3.fmu (memory only: their
+# state-machine differences are reported, see crates/fmi_stress/tests/fuzz3_calls.rs) and on the
+# 3.0 Reference FMUs (memory and state machine).
+# Needs the FMUs: bash fmu/NAME/build.sh; the Reference FMUs: $EXO_REFERENCE_FMUS, else
+# ../shared/reference-fmus or /work/shared/reference-fmus.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 calls="${1:-20000}"
 seed="${2:-77}"
-cargo build --release --locked -q -p fmi_stress --bin fuzz-calls
+cargo build --release --locked -q -p fmi_stress --bin fuzz-calls --bin fuzz3-calls
 mkdir -p target/fuzz
 . tests/fuzz/valgrind_common.sh
 status=0
 run_checked "fuzz-calls $calls $seed" "target/fuzz/valgrind-fuzz-$calls-$seed.log" \
     target/release/fuzz-calls "$calls" "$seed"
+reference="${EXO_REFERENCE_FMUS:-}"
+for candidate in "$reference" "$(cd .. && pwd)/shared/reference-fmus" /work/shared/reference-fmus; do
+    if [ -n "$candidate" ] && [ -d "$candidate/fmi3" ]; then reference="$candidate"; break; fi
+done
+[ -d "$reference/fmi3" ] || { echo "FAIL: no Reference FMUs (set EXO_REFERENCE_FMUS)" >&2; exit 1; }
+run_checked "fuzz3-calls $calls $seed (our FMI 3.0 FMUs)" "target/fuzz/valgrind-fuzz3-ours-$calls-$seed.log" \
+    target/release/fuzz3-calls "$calls" "$seed" 1.25e-4 --allow-violations \
+    target/fmu/exo_controller-fmi3.fmu target/fmu/exo_plant_paper-fmi3.fmu target/fmu/exo_plant_rapier-fmi3.fmu
+run_checked "fuzz3-calls $calls $seed (FMI 3.0 Reference FMUs)" "target/fuzz/valgrind-fuzz3-reference-$calls-$seed.log" \
+    target/release/fuzz3-calls "$calls" "$seed" 0.01 \
+    "$reference"/fmi3/{BouncingBall,Dahlquist,Feedthrough,Stair,VanDerPol,StateSpace}.fmu
 exit $status

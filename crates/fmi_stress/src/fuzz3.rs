@@ -69,7 +69,9 @@ pub struct Report3 {
     pub calls: u64,
     /// Calls the model forbids (each must have returned fmi3Error).
     pub forbidden: u64,
-    /// Disagreements with the model, at most 20 kept.
+    /// Disagreements with the model.
+    pub violation_count: u64,
+    /// The first 20 of them.
     pub violations: Vec<String>,
 }
 
@@ -279,10 +281,9 @@ pub fn run(path: &Path, seed: u64, calls: u64, step_s: f64) -> Result<Report3, S
                 }
             }
         }
-        if report.violations.len() >= 20 {
-            break;
-        }
     }
+    report.violation_count = report.violations.len() as u64;
+    report.violations.truncate(20);
     if !instance.is_null() {
         // SAFETY: live instance, freed once.
         unsafe { (f.free)(instance) };
