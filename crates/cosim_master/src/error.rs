@@ -160,4 +160,15 @@ pub enum CosimError {
         /// The importer's error (function, status, FMU message; boxed: it is large).
         source: Box<fmi_import::Fmi2Error>,
     },
+    /// A component's variable cannot take part in the system as asked (an FMI 3.0 array in a
+    /// connection, a structural parameter as a start value, an extent not known at load).
+    #[error("component `{component}`: variable `{variable}`: {reason}")]
+    UnsupportedVariable {
+        /// The component.
+        component: String,
+        /// The variable.
+        variable: String,
+        /// Why.
+        reason: String,
+    },
 }

@@ -8,7 +8,8 @@
 //!     exchange: (1) connections whose output does not depend on a connected input, in spec order
 //!               (2) feedthrough connections, each after the inputs its output depends on
 //!     record every output of every component at t_k
-//!     if k < N: fmi2DoStep(t_k, h) on every component, in spec order
+//!     if k < N: DoStep(t_k, h) on every component, in spec order (FMI 2.0 or 3.0); a 3.0
+//!               terminateSimulation makes t_k+1 the last point
 //! terminate every component
 //! ```
 //!
@@ -23,10 +24,11 @@
 use std::io::Write as _;
 use std::path::Path;
 
-use fmi_import::{CanGet, CanSet, Causality, DataType, Fmu, Instance, Stepping};
+use fmi_import::{Causality, InstanceOptions};
 
 use exo_sim::{Budget, Limit};
 
+use crate::instance::{FmuInstance, LoadedFmu, Port, PortKind};
 use crate::system::{Connection, SystemSpec, Value, ValueType};
 use crate::CosimError;
 
@@ -38,6 +40,41 @@ struct Link {
     to: usize,
     to_vr: u32,
     ty: ValueType,
+    /// The output is element `index` of an FMI 3.0 Real array of `len` elements.
+    from_element: Option<Element>,
+    /// The input is an element of an FMI 3.0 Real array, cached in `Arrays::inputs[slot]`.
+    to_element: Option<Element>,
+}
+
+/// One element of an FMI 3.0 array, addressed as `name[i]` (1-based) in a connection.
+#[derive(Debug, Clone, Copy)]
+struct Element {
+    index: usize,
+    len: usize,
+    slot: usize,
+}
+
+/// FMI 3.0 gets and sets whole arrays: an element output is read with the whole array into
+/// `scratch`; an element input is written into its cached array (the start values first, then
+/// what the master last set), which is then set whole. Sized once, so stepping allocates nothing.
+#[derive(Debug, Default)]
+struct Arrays {
+    inputs: Vec<Vec<f64>>,
+    /// (component, value reference) of each cached input array.
+    owners: Vec<(usize, u32)>,
+    scratch: Vec<f64>,
+}
+
+/// The port `name`, or element `i - 1` of the array port `base` for `base[i]` (an FMI 3.0 array
+/// connected element by element, as FMI 2.0 names its scalars).
+fn resolve<'a>(fmu: &'a LoadedFmu, name: &str) -> Option<(&'a Port, Option<usize>)> {
+    if let Some(p) = fmu.port(name) {
+        return Some((p, None));
+    }
+    let (base, rest) = name.rsplit_once('[')?;
+    let i: usize = rest.strip_suffix(']')?.parse().ok()?;
+    let p = fmu.port(base)?;
+    (p.elements > 1 && (1..=p.elements).contains(&i)).then_some((p, Some(i - 1)))
 }
 
 /// How outputs reach inputs during a step.
@@ -55,6 +92,37 @@ pub enum Scheme {
     Jacobi,
 }
 
+/// The element `index` of array port `v` of component `c`; an input array gets a cache slot
+/// holding its start values.
+fn element_of(arrays: &mut Arrays, c: usize, v: &Port, index: usize, input: bool) -> Element {
+    arrays
+        .scratch
+        .resize(arrays.scratch.len().max(v.elements), 0.0);
+    let slot = if input {
+        match arrays
+            .owners
+            .iter()
+            .position(|o| *o == (c, v.value_reference))
+        {
+            Some(slot) => slot,
+            None => {
+                let mut start: Vec<f64> = v.start.iter().filter_map(|t| t.parse().ok()).collect();
+                start.resize(v.elements, 0.0);
+                arrays.inputs.push(start);
+                arrays.owners.push((c, v.value_reference));
+                arrays.inputs.len() - 1
+            }
+        }
+    } else {
+        0
+    };
+    Element {
+        index,
+        len: v.elements,
+        slot,
+    }
+}
+
 /// The outputs of one component, grouped by type, with their recording columns.
 #[derive(Debug, Default)]
 struct Outputs {
@@ -62,6 +130,10 @@ struct Outputs {
     real_cols: Vec<usize>,
     integer_vrs: Vec<u32>,
     integer_cols: Vec<usize>,
+    /// Scalar elements per component (arrays of FMI 3.0 take one column per element).
+    real_elements: usize,
+    integer_elements: usize,
+    boolean_elements: usize,
     boolean_vrs: Vec<u32>,
     boolean_cols: Vec<usize>,
 }
@@ -98,17 +170,20 @@ pub struct RunSummary {
 /// The loaded, initialized system, ready to step.
 pub struct Master {
     names: Vec<String>,
-    instances: Vec<Instance<Stepping>>,
+    instances: Vec<Box<dyn FmuInstance>>,
     /// Phase (1) then phase (2), already in execution order.
     plan: Vec<Link>,
     outputs: Vec<Outputs>,
     columns: Vec<String>,
     steps: u64,
+    /// The last grid index recorded: `steps`, or earlier if a component asked to terminate.
+    end_k: u64,
     start_s: f64,
     step_s: f64,
     scheme: Scheme,
+    arrays: Arrays,
     // The Fmus are kept so the unpacked folders live as long as the master.
-    _fmus: Vec<Fmu>,
+    _fmus: Vec<LoadedFmu>,
 }
 
 impl std::fmt::Debug for Master {
@@ -123,6 +198,7 @@ impl std::fmt::Debug for Master {
 fn causality_name(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
+        Causality::StructuralParameter => "structuralParameter",
         Causality::CalculatedParameter => "calculatedParameter",
         Causality::Input => "input",
         Causality::Output => "output",
@@ -131,46 +207,32 @@ fn causality_name(c: Causality) -> &'static str {
     }
 }
 
-fn matches_type(ty: ValueType, found: DataType) -> bool {
+fn matches_type(ty: ValueType, found: PortKind) -> bool {
     matches!(
         (ty, found),
-        (ValueType::Real, DataType::Real)
-            | (
-                ValueType::Integer,
-                DataType::Integer | DataType::Enumeration
-            )
-            | (ValueType::Boolean, DataType::Boolean)
+        (ValueType::Real, PortKind::Real)
+            | (ValueType::Integer, PortKind::Integer)
+            | (ValueType::Boolean, PortKind::Boolean)
     )
 }
 
-/// The 1-based `ModelVariables` index of a variable (as `<Unknown index>` uses).
-fn index_of(fmu: &Fmu, name: &str) -> Option<u32> {
-    let i = fmu
-        .description()
-        .model_variables
-        .iter()
-        .position(|v| v.name == name)?;
-    u32::try_from(i + 1).ok()
-}
-
-/// The input indices (1-based) the output `index` depends on: `<Unknown dependencies>` filtered
-/// to inputs, every input when the attribute is absent.
-fn input_dependencies(fmu: &Fmu, index: u32) -> Vec<u32> {
-    let md = fmu.description();
-    let is_input =
-        |i: &u32| md.variable_by_index(*i).map(|v| v.causality) == Some(Causality::Input);
-    let all_inputs = || {
-        (1..=md.model_variables.len())
-            .filter_map(|i| u32::try_from(i).ok())
-            .filter(is_input)
-            .collect()
+/// The input keys (2.0: 1-based indices, 3.0: value references) the output with `key` depends
+/// on: `<ModelStructure>` dependencies filtered to inputs, every input when absent.
+fn input_dependencies(fmu: &LoadedFmu, key: u32) -> Vec<u32> {
+    let inputs = || {
+        fmu.ports()
+            .iter()
+            .filter(|p| p.causality == Causality::Input)
+            .map(|p| p.key)
     };
-    match md.model_structure.outputs.iter().find(|u| u.index == index) {
-        Some(u) => match &u.dependencies {
-            Some(deps) => deps.iter().copied().filter(is_input).collect(),
-            None => all_inputs(),
-        },
-        None => all_inputs(),
+    match fmu
+        .ports()
+        .iter()
+        .find(|p| p.key == key)
+        .and_then(|p| p.dependencies.as_ref())
+    {
+        Some(deps) => inputs().filter(|k| deps.contains(k)).collect(),
+        None => inputs().collect(),
     }
 }
 
@@ -191,7 +253,7 @@ impl Master {
         let mut fmus = Vec::with_capacity(spec.components.len());
         for c in &spec.components {
             let path = dir.join(&c.source);
-            let fmu = Fmu::from_file(&path).map_err(|source| CosimError::LoadFmu {
+            let fmu = LoadedFmu::from_file(&path).map_err(|source| CosimError::LoadFmu {
                 component: c.name.clone(),
                 path: path.clone(),
                 source: Box::new(source),
@@ -201,11 +263,12 @@ impl Master {
         let position = |name: &str| spec.components.iter().position(|c| c.name == name);
 
         // Resolve the connections; remember each destination's variable index for the ordering.
+        let mut arrays = Arrays::default();
         let mut links = Vec::with_capacity(spec.connections.len());
         let mut to_index = Vec::with_capacity(spec.connections.len());
         let mut from_index = Vec::with_capacity(spec.connections.len());
         for conn in &spec.connections {
-            let mut ends = [(0, 0, 0); 2];
+            let mut ends = [(0, 0, 0, None); 2];
             for (k, (end, expected)) in [
                 (&conn.from, Causality::Output),
                 (&conn.to, Causality::Input),
@@ -218,15 +281,14 @@ impl Master {
                     context: context.clone(),
                     component: end.component.clone(),
                 })?;
-                let v = fmus[c]
-                    .description()
-                    .variable(&end.variable)
-                    .ok_or_else(|| CosimError::UnknownVariable {
+                let (v, element) = resolve(&fmus[c], &end.variable).ok_or_else(|| {
+                    CosimError::UnknownVariable {
                         context: context.clone(),
                         component: end.component.clone(),
                         fmu: spec.components[c].source.clone(),
                         variable: end.variable.clone(),
-                    })?;
+                    }
+                })?;
                 if v.causality != expected {
                     return Err(CosimError::CausalityMismatch {
                         connection: conn.to_string(),
@@ -235,16 +297,39 @@ impl Master {
                         found: causality_name(v.causality).to_owned(),
                     });
                 }
-                if !matches_type(conn.value_type, v.data_type()) {
+                if !matches_type(conn.value_type, v.kind) {
                     return Err(CosimError::TypeMismatch {
                         context,
                         variable: end.to_string(),
                         expected: conn.value_type.name().to_owned(),
-                        found: v.data_type().to_string(),
+                        found: v.type_name.to_owned(),
                     });
                 }
-                let index = index_of(&fmus[c], &end.variable).unwrap_or_default();
-                ends[k] = (c, v.value_reference, index);
+                let element = match element {
+                    None if v.elements != 1 => {
+                        return Err(CosimError::UnsupportedVariable {
+                            component: end.component.clone(),
+                            variable: end.variable.clone(),
+                            reason: format!(
+                                "an array of {} elements: connect its elements, `{}[1]` …",
+                                v.elements, v.name
+                            ),
+                        })
+                    }
+                    None => None,
+                    Some(_) if v.kind != PortKind::Real => {
+                        return Err(CosimError::UnsupportedVariable {
+                            component: end.component.clone(),
+                            variable: end.variable.clone(),
+                            reason: format!(
+                                "only Float32/Float64 arrays connect element-wise, this is {}",
+                                v.type_name
+                            ),
+                        })
+                    }
+                    Some(index) => Some(element_of(&mut arrays, c, v, index, k == 1)),
+                };
+                ends[k] = (c, v.value_reference, v.key, element);
             }
             links.push(Link {
                 from: ends[0].0,
@@ -252,6 +337,8 @@ impl Master {
                 to: ends[1].0,
                 to_vr: ends[1].1,
                 ty: conn.value_type,
+                from_element: ends[0].3,
+                to_element: ends[1].3,
             });
             from_index.push(ends[0].2);
             to_index.push(ends[1].2);
@@ -263,20 +350,46 @@ impl Master {
         let mut outputs = Vec::with_capacity(fmus.len());
         for (c, fmu) in fmus.iter().enumerate() {
             let mut o = Outputs::default();
-            for v in fmu.description().outputs() {
-                let col = columns.len();
-                let (vrs, cols) = match v.data_type() {
-                    DataType::Real => (&mut o.real_vrs, &mut o.real_cols),
-                    DataType::Integer | DataType::Enumeration => {
-                        (&mut o.integer_vrs, &mut o.integer_cols)
-                    }
-                    DataType::Boolean => (&mut o.boolean_vrs, &mut o.boolean_cols),
-                    // A String output has no number to record.
-                    DataType::String => continue,
+            for v in fmu
+                .ports()
+                .iter()
+                .filter(|p| p.causality == Causality::Output)
+            {
+                let (vrs, cols, elements) = match v.kind {
+                    PortKind::Real => (&mut o.real_vrs, &mut o.real_cols, &mut o.real_elements),
+                    PortKind::Integer => (
+                        &mut o.integer_vrs,
+                        &mut o.integer_cols,
+                        &mut o.integer_elements,
+                    ),
+                    PortKind::Boolean => (
+                        &mut o.boolean_vrs,
+                        &mut o.boolean_cols,
+                        &mut o.boolean_elements,
+                    ),
+                    // String, Binary and Clock outputs have no number to record.
+                    PortKind::String | PortKind::Other => continue,
                 };
+                if v.elements == 0 {
+                    return Err(CosimError::UnsupportedVariable {
+                        component: spec.components[c].name.clone(),
+                        variable: v.name.clone(),
+                        reason: "the array's extent is not known from the structural \
+                                 parameters' start values"
+                            .into(),
+                    });
+                }
                 vrs.push(v.value_reference);
-                cols.push(col);
-                columns.push(format!("{}.{}", spec.components[c].name, v.name));
+                *elements += v.elements;
+                let name = &spec.components[c].name;
+                for e in 0..v.elements {
+                    cols.push(columns.len());
+                    columns.push(if v.elements == 1 {
+                        format!("{name}.{}", v.name)
+                    } else {
+                        format!("{name}.{}[{}]", v.name, e + 1)
+                    });
+                }
             }
             outputs.push(o);
         }
@@ -290,18 +403,18 @@ impl Master {
         let mut initializing = Vec::with_capacity(fmus.len());
         for (c, (comp, fmu)) in spec.components.iter().zip(&fmus).enumerate() {
             let mut inst = fmu
-                .instantiate(&comp.name)
+                .instantiate(&comp.name, InstanceOptions::default())
                 .map_err(|e| component_error(c, e))?;
             for s in &comp.start_values {
                 let context = format!("start value {}.{}", comp.name, s.variable);
-                let v = fmu.description().variable(&s.variable).ok_or_else(|| {
-                    CosimError::UnknownVariable {
+                let v = fmu
+                    .port(&s.variable)
+                    .ok_or_else(|| CosimError::UnknownVariable {
                         context: context.clone(),
                         component: comp.name.clone(),
                         fmu: comp.source.clone(),
                         variable: s.variable.clone(),
-                    }
-                })?;
+                    })?;
                 let variable = format!("{}.{}", comp.name, s.variable);
                 if !matches!(v.causality, Causality::Parameter | Causality::Input) {
                     return Err(CosimError::NotSettable {
@@ -309,37 +422,39 @@ impl Master {
                         causality: causality_name(v.causality).to_owned(),
                     });
                 }
-                if !matches_type(s.value.value_type(), v.data_type()) {
+                if !matches_type(s.value.value_type(), v.kind) {
                     return Err(CosimError::TypeMismatch {
                         context,
                         variable,
                         expected: s.value.value_type().name().to_owned(),
-                        found: v.data_type().to_string(),
+                        found: v.type_name.to_owned(),
+                    });
+                }
+                if v.elements != 1 {
+                    return Err(CosimError::UnsupportedVariable {
+                        component: comp.name.clone(),
+                        variable: s.variable.clone(),
+                        reason: "a start value sets a scalar, this is an array".into(),
                     });
                 }
                 let vr = [v.value_reference];
                 match s.value {
                     Value::Real(x) => inst.set_real(&vr, &[x]),
-                    Value::Integer(x) => inst.set_integer(&vr, &[x]),
+                    Value::Integer(x) => inst.set_integer(&vr, &[i64::from(x)]),
                     Value::Boolean(x) => inst.set_boolean(&vr, &[x]),
                 }
                 .map_err(|e| component_error(c, e))?;
             }
-            inst.setup_experiment(None, spec.start_s, Some(spec.stop_s))
+            inst.enter_initialization(spec.start_s, Some(spec.stop_s))
                 .map_err(|e| component_error(c, e))?;
-            initializing.push(
-                inst.enter_initialization_mode()
-                    .map_err(|e| component_error(c, e))?,
-            );
+            initializing.push(inst);
         }
         let names: Vec<String> = spec.components.iter().map(|c| c.name.clone()).collect();
-        exchange(&mut initializing, &plan, &names, None)?;
-        let mut instances = Vec::with_capacity(initializing.len());
-        for (c, inst) in initializing.into_iter().enumerate() {
-            instances.push(
-                inst.exit_initialization_mode()
-                    .map_err(|e| component_error(c, e))?,
-            );
+        exchange(&mut initializing, &plan, &names, None, &mut arrays)?;
+        let mut instances = initializing;
+        for (c, inst) in instances.iter_mut().enumerate() {
+            inst.exit_initialization()
+                .map_err(|e| component_error(c, e))?;
         }
         Ok(Self {
             names,
@@ -348,9 +463,11 @@ impl Master {
             outputs,
             columns,
             steps,
+            end_k: steps,
             start_s: spec.start_s,
             step_s: spec.step_s,
             scheme,
+            arrays,
             _fmus: fmus,
         })
     }
@@ -366,7 +483,9 @@ impl Master {
     }
 
     /// Runs t_0 … t_N, handing `sink` the time and every output (in [`Master::columns`] order)
-    /// at each point, then terminates every component.
+    /// at each point, then terminates every component. If an FMI 3.0 component's step returns
+    /// `terminateSimulation`, the point that step reached is the last one recorded (fmpy does
+    /// the same), so the run may end before t_N.
     pub fn run(
         mut self,
         mut sink: impl FnMut(f64, &[f64]) -> Result<(), CosimError>,
@@ -381,55 +500,92 @@ impl Master {
         let grid = move |k: u64| start_s + k as f64 * h;
         match self.scheme {
             Scheme::Ordered => {
-                for k in 0..=self.steps {
-                    let t = grid(k);
-                    exchange(&mut self.instances, &self.plan, &self.names, Some(t))?;
+                let mut last = self.steps;
+                let mut end_s = None;
+                let mut k = 0;
+                while k <= last {
+                    let t = if k == last {
+                        end_s.unwrap_or(grid(k))
+                    } else {
+                        grid(k)
+                    };
+                    exchange(
+                        &mut self.instances,
+                        &self.plan,
+                        &self.names,
+                        Some(t),
+                        &mut self.arrays,
+                    )?;
                     self.read_outputs(t, &mut buffers)?;
                     sink(t, &buffers.row)?;
-                    if k < self.steps {
-                        self.step(t)?;
+                    if k < last {
+                        if let Some(stop) = self.step(t)? {
+                            // Record the point the terminating step reached, then stop (as fmpy).
+                            last = k + 1;
+                            end_s = stop;
+                        }
                     }
+                    k += 1;
                 }
+                self.end_k = last;
             }
             Scheme::Jacobi => {
                 // Initialization already set every input from a consistent set of outputs.
                 self.read_outputs(grid(0), &mut buffers)?;
                 sink(grid(0), &buffers.row)?;
                 let mut held = vec![Held::Real(0.0); self.plan.len()];
+                self.end_k = self.steps;
                 for k in 0..self.steps {
                     let t = grid(k);
-                    self.step(t)?;
-                    let t_next = grid(k + 1);
+                    let terminating = self.step(t)?;
+                    let t_next = terminating.flatten().unwrap_or(grid(k + 1));
                     // Outputs as they are right after the step, before any input changes ...
                     self.read_outputs(t_next, &mut buffers)?;
                     for (l, v) in self.plan.iter().zip(held.iter_mut()) {
-                        *v = get(&mut self.instances[l.from], l)
+                        *v = get(self.instances[l.from].as_mut(), l, &mut self.arrays)
                             .map_err(component_error(&self.names[l.from], Some(t_next)))?;
                     }
                     // ... then every input takes its output's value, for the next step.
                     for (l, v) in self.plan.iter().zip(&held) {
-                        set(&mut self.instances[l.to], l, *v)
+                        set(self.instances[l.to].as_mut(), l, *v, &mut self.arrays)
                             .map_err(component_error(&self.names[l.to], Some(t_next)))?;
                     }
                     sink(t_next, &buffers.row)?;
+                    if terminating.is_some() {
+                        self.end_k = k + 1;
+                        break;
+                    }
                 }
             }
         }
-        let end = grid(self.steps);
-        for (c, inst) in self.instances.into_iter().enumerate() {
+        let end = grid(self.end_k);
+        // A 2.0 component that ended the run with fmi2Discard is in StepFailed: fmi2Terminate
+        // is allowed there.
+        for (c, inst) in self.instances.iter_mut().enumerate() {
             inst.terminate()
                 .map_err(component_error(&self.names[c], Some(end)))?;
         }
         Ok(())
     }
 
-    /// `fmi2DoStep(t, h)` on every component, in spec order.
-    fn step(&mut self, t: f64) -> Result<(), CosimError> {
+    /// `DoStep(t, h)` on every component, in spec order. `Some` if one asked to terminate the
+    /// simulation: the run then ends at t + h, or at the earliest `fmi2LastSuccessfulTime`
+    /// (the inner `Some`) of a 2.0 component that stopped short.
+    fn step(&mut self, t: f64) -> Result<Option<Option<f64>>, CosimError> {
+        let mut terminate: Option<Option<f64>> = None;
         for (c, inst) in self.instances.iter_mut().enumerate() {
-            inst.do_step(t, self.step_s)
+            let outcome = inst
+                .do_step(t, self.step_s)
                 .map_err(component_error(&self.names[c], Some(t)))?;
+            if outcome.terminate_requested {
+                let earliest = match (terminate.flatten(), outcome.last_successful_time_s) {
+                    (Some(a), Some(b)) => Some(a.min(b)),
+                    (a, b) => a.or(b),
+                };
+                terminate = Some(earliest);
+            }
         }
-        Ok(())
+        Ok(terminate)
     }
 
     /// Every output of every component into `b.row`.
@@ -438,21 +594,22 @@ impl Master {
             let o = &self.outputs[c];
             let err = component_error(&self.names[c], Some(t));
             if !o.real_vrs.is_empty() {
-                b.reals.resize(o.real_vrs.len(), 0.0);
+                b.reals.resize(o.real_elements, 0.0);
                 inst.get_real(&o.real_vrs, &mut b.reals).map_err(err)?;
                 for (col, v) in o.real_cols.iter().zip(&b.reals) {
                     b.row[*col] = *v;
                 }
             }
             if !o.integer_vrs.is_empty() {
-                b.ints.resize(o.integer_vrs.len(), 0);
+                b.ints.resize(o.integer_elements, 0);
                 inst.get_integer(&o.integer_vrs, &mut b.ints).map_err(err)?;
                 for (col, v) in o.integer_cols.iter().zip(&b.ints) {
-                    b.row[*col] = f64::from(*v);
+                    // Exact up to 2^53; FMI 2.0 integers (i32) always are.
+                    b.row[*col] = *v as f64;
                 }
             }
             if !o.boolean_vrs.is_empty() {
-                b.bools.resize(o.boolean_vrs.len(), false);
+                b.bools.resize(o.boolean_elements, false);
                 inst.get_boolean(&o.boolean_vrs, &mut b.bools)
                     .map_err(err)?;
                 for (col, v) in o.boolean_cols.iter().zip(&b.bools) {
@@ -469,7 +626,7 @@ impl Master {
 struct Buffers {
     row: Vec<f64>,
     reals: Vec<f64>,
-    ints: Vec<i32>,
+    ints: Vec<i64>,
     bools: Vec<bool>,
 }
 
@@ -477,7 +634,7 @@ struct Buffers {
 #[derive(Debug, Clone, Copy)]
 enum Held {
     Real(f64),
-    Integer(i32),
+    Integer(i64),
     Boolean(bool),
 }
 
@@ -492,7 +649,12 @@ fn component_error(
     }
 }
 
-fn get<S: CanGet>(inst: &mut Instance<S>, l: &Link) -> fmi_import::Result<Held> {
+fn get(inst: &mut dyn FmuInstance, l: &Link, arrays: &mut Arrays) -> fmi_import::Result<Held> {
+    if let (ValueType::Real, Some(e)) = (l.ty, l.from_element) {
+        let whole = &mut arrays.scratch[..e.len];
+        inst.get_real(&[l.from_vr], whole)?;
+        return Ok(Held::Real(whole[e.index]));
+    }
     Ok(match l.ty {
         ValueType::Real => {
             let mut v = [0.0];
@@ -512,7 +674,17 @@ fn get<S: CanGet>(inst: &mut Instance<S>, l: &Link) -> fmi_import::Result<Held> 
     })
 }
 
-fn set<S: CanSet>(inst: &mut Instance<S>, l: &Link, v: Held) -> fmi_import::Result<()> {
+fn set(
+    inst: &mut dyn FmuInstance,
+    l: &Link,
+    v: Held,
+    arrays: &mut Arrays,
+) -> fmi_import::Result<()> {
+    if let (Held::Real(x), Some(e)) = (v, l.to_element) {
+        let cached = &mut arrays.inputs[e.slot];
+        cached[e.index] = x;
+        return inst.set_real(&[l.to_vr], cached);
+    }
     match v {
         Held::Real(x) => inst.set_real(&[l.to_vr], &[x]),
         Held::Integer(x) => inst.set_integer(&[l.to_vr], &[x]),
@@ -527,7 +699,7 @@ fn set<S: CanSet>(inst: &mut Instance<S>, l: &Link, v: Held) -> fmi_import::Resu
 fn order(
     connections: &[Connection],
     links: &[Link],
-    fmus: &[Fmu],
+    fmus: &[LoadedFmu],
     from_index: &[u32],
     to_index: &[u32],
 ) -> Result<Vec<Link>, CosimError> {
@@ -596,15 +768,18 @@ fn order(
 
 /// Copies every planned connection, output → input, in plan order (each input is set before
 /// any output that depends on it is read).
-fn exchange<S: CanGet + CanSet>(
-    instances: &mut [Instance<S>],
+fn exchange(
+    instances: &mut [Box<dyn FmuInstance>],
     plan: &[Link],
     names: &[String],
     time_s: Option<f64>,
+    arrays: &mut Arrays,
 ) -> Result<(), CosimError> {
     for l in plan {
-        let v = get(&mut instances[l.from], l).map_err(component_error(&names[l.from], time_s))?;
-        set(&mut instances[l.to], l, v).map_err(component_error(&names[l.to], time_s))?;
+        let v = get(instances[l.from].as_mut(), l, arrays)
+            .map_err(component_error(&names[l.from], time_s))?;
+        set(instances[l.to].as_mut(), l, v, arrays)
+            .map_err(component_error(&names[l.to], time_s))?;
     }
     Ok(())
 }

@@ -21,6 +21,7 @@
 
 pub mod description;
 pub mod entry;
+mod export3;
 mod logger;
 mod model;
 pub mod package;
@@ -29,60 +30,20 @@ mod state;
 mod uri;
 
 pub use fmi_ffi::fmi2 as ffi;
+pub use fmi_ffi::fmi3 as ffi3;
 pub use logger::{Logger, LOG_CATEGORIES};
-pub use model::{CoSimulationModel, FmuError, InstantiationContext};
+pub use model::{CoSimulationModel, Fmi3Model, FmuError, InstantiationContext};
 pub use serial::{StateReader, StateWriter};
-pub use state::{mask, ModelState};
+pub use state::{mask, mask3, ModelState};
 pub use uri::resource_folder;
 
-/// The names of the 44 functions [`export_fmi2!`] exports (common, Co-Simulation and Model
+/// The functions [`export_fmi2!`] exports: all 44 of FMI 2.0 (common, Co-Simulation and Model
 /// Exchange; the Model Exchange ones log and return `fmi2Error`).
-pub const EXPORTED_FUNCTIONS: [&str; 44] = [
-    "fmi2GetTypesPlatform",
-    "fmi2GetVersion",
-    "fmi2SetDebugLogging",
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative",
-    "fmi2EnterEventMode",
-    "fmi2NewDiscreteStates",
-    "fmi2EnterContinuousTimeMode",
-    "fmi2CompletedIntegratorStep",
-    "fmi2SetTime",
-    "fmi2SetContinuousStates",
-    "fmi2GetDerivatives",
-    "fmi2GetEventIndicators",
-    "fmi2GetContinuousStates",
-    "fmi2GetNominalsOfContinuousStates",
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-];
+pub const EXPORTED_FUNCTIONS: &[fmi_ffi::FunctionName] = &fmi_ffi::fmi2::FUNCTION_NAMES;
+
+/// The functions [`export_fmi3!`] exports: all 75 of FMI 3.0 (only Co-Simulation implemented; the
+/// rest log and return `fmi3Error`, the other two instantiate functions NULL).
+pub const EXPORTED_FUNCTIONS_FMI3: &[fmi_ffi::FunctionName] = &fmi_ffi::fmi3::FUNCTION_NAMES;
 
 /// Emits the 44 `fmi2*` functions of an FMI 2.0 FMU for a [`CoSimulationModel`].
 ///
@@ -93,7 +54,7 @@ pub const EXPORTED_FUNCTIONS: [&str; 44] = [
 macro_rules! export_fmi2 {
     ($model:ty) => {
         use ::std::ffi::{c_char, c_void};
-        use $crate::entry as e;
+        use $crate::entry::fmi2 as e;
         use $crate::ffi::{
             fmi2Boolean as Bool, fmi2Byte as Byte, fmi2CallbackFunctions as Callbacks,
             fmi2Component as Comp, fmi2FMUstate as State, fmi2Integer as Int, fmi2Real as Real,

@@ -93,11 +93,14 @@ mod archive;
 mod binding;
 mod description;
 mod error;
+pub mod fmi3;
 mod fmu;
 mod instance;
 mod logger;
 
-pub use archive::{Limits, MAX_ENTRIES, MAX_MODEL_DESCRIPTION_BYTES, MAX_UNPACKED_BYTES};
+pub use archive::{
+    unpack_archive, Limits, MAX_ENTRIES, MAX_MODEL_DESCRIPTION_BYTES, MAX_UNPACKED_BYTES,
+};
 pub use binding::COSIMULATION_FUNCTIONS;
 pub use description::MAX_XML_DEPTH;
 pub use description::{
@@ -109,7 +112,7 @@ pub use description::{
 };
 pub use error::{Fmi2Error, Result};
 pub use fmi_ffi::fmi2 as ffi;
-pub use fmu::{Fmu, InstanceOptions};
+pub use fmu::{load, load_with_limits, AnyFmu, Fmu, InstanceOptions};
 pub use instance::{
     CanGet, CanSet, FmuState, Initializing, Instance, Instantiated, State, Status, Stepping,
     Terminated,
