@@ -1,21 +1,25 @@
-//! A safe layer for exporting FMI 2.0 Co-Simulation FMUs from Rust.
+//! A safe layer for exporting FMI 2.0 and FMI 3.0 Co-Simulation FMUs from Rust, from one model.
 //!
-//! An FMU implements [`CoSimulationModel`] (its physics and variable access) and invokes
-//! [`export_fmi2!`], which emits the 44 `fmi2*` C functions and nothing else. The layer below them
-//! ([`entry`]) does what every FMU needs and is easy to get wrong:
-//! - the state machine as data ([`ModelState`], [`mask`]), after Reference-FMUs: an illegal call
-//!   sequence is `fmi2Error` plus a log line;
+//! An FMU implements [`CoSimulationModel`] (its physics and variable access, shared by both
+//! versions) and [`Fmi3Model`] (FMI 3.0's token and array layout), and invokes [`export_fmi2!`]
+//! (the 44 `fmi2*` C functions) and [`export_fmi3!`] (the 75 `fmi3*`) in two modules of one
+//! library. The layer below them ([`entry`]: shared parts, `entry::fmi2`, `entry::fmi3`) does what
+//! every FMU needs and is easy to get wrong:
+//! - the state machines as data ([`ModelState`], [`mask`], [`mask3`]), after Reference-FMUs: an
+//!   illegal call sequence is `fmi2Error`/`fmi3Error` plus a log line;
 //! - status escalation: `fmi2Error` → Terminated, `fmi2Fatal` → unusable;
 //! - `catch_unwind` around every entry point: a panic is `fmi2Error` and a log line, never an abort
 //!   of the host;
 //! - NULL checks on every pointer, copies of every incoming string;
-//! - the logger called with the format `"%s"` ([`Logger`]);
+//! - the logger: FMI 2.0's variadic one called with the format `"%s"`, FMI 3.0's with the message
+//!   ([`Logger`]);
 //! - FMU states: Get/Set/Free, and an explicit, versioned, little-endian serialization
 //!   ([`StateWriter`], [`StateReader`]) that restores in another process;
 //! - the resource URI parsed tolerantly ([`resource_folder`]);
 //! - deterministic `.fmu` packaging ([`package`]);
-//! - one variable table per FMU that writes `modelDescription.xml` (GUID = hash of its content)
-//!   and drives get/set dispatch, and the host-grid clock ([`description`]).
+//! - one variable table per FMU that writes both `modelDescription.xml` versions (GUID and
+//!   instantiation token = hashes of their content; the joint vectors as FMI 3.0 arrays) and
+//!   drives get/set dispatch, and the host-grid clock ([`description`]).
 //!
 //! There are no globals and no thread-locals: all state lives in the instance.
 
