@@ -154,7 +154,7 @@ macro_rules! export_fmi3 {
         /// # Safety
         /// The host keeps the FMI 3.0 calling contract for every pointer argument.
         #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetBoolean(c: Inst, vr: *const Vr, nvr: usize, v: *const Bool, nv: usize) -> Status {
+        pub unsafe extern "C" fn fmi3SetBoolean(c: Inst, vr: *const Vr, nvr: usize, v: *const u8, nv: usize) -> Status {
             unsafe { e::set_boolean::<$model>(c, vr, nvr, v, nv) }
         }
         /// # Safety

@@ -78,8 +78,10 @@ fn ready3() -> *mut c_void {
     // SAFETY: live instance; arrays outlive the calls.
     unsafe {
         let internal = [vr3("use_internal_reference")];
+        // A non-canonical true (2): read as a byte, any non-zero is true (the FMI 2.0 twin of
+        // this instance sets fmi2True, and the runs must agree).
         assert_eq!(
-            v3::fmi3SetBoolean(c, internal.as_ptr(), 1, [true].as_ptr(), 1),
+            v3::fmi3SetBoolean(c, internal.as_ptr(), 1, [2u8].as_ptr(), 1),
             fmi3Status::OK
         );
         assert_eq!(

@@ -257,6 +257,28 @@ macro_rules! getter3 {
     };
 }
 
+/// A value as the host passes it, read into the model's type. Booleans arrive as bytes: a C
+/// `bool` array from a careless host may hold bytes other than 0 and 1, which a Rust `bool` must
+/// never hold, so any non-zero byte is true.
+trait FromHost<T> {
+    fn value(self) -> T;
+}
+impl FromHost<f64> for f64 {
+    fn value(self) -> f64 {
+        self
+    }
+}
+impl FromHost<i32> for i32 {
+    fn value(self) -> i32 {
+        self
+    }
+}
+impl FromHost<bool> for u8 {
+    fn value(self) -> bool {
+        self != 0
+    }
+}
+
 macro_rules! setter3 {
     ($(#[$doc:meta])* $name:ident, $c_name:literal, $ty:expr, $type_name:literal, $t:ty, $method:ident) => {
         $(#[$doc])*
@@ -289,7 +311,7 @@ macro_rules! setter3 {
                     for &v in vrs {
                         let a = typed::<M>(v, $ty, $type_name)?;
                         for (j, x) in values[k..k + a.len].iter().enumerate() {
-                            inst.model.$method(state, a.first_vr + j as u32, (*x).into())?;
+                            inst.model.$method(state, a.first_vr + j as u32, FromHost::value(*x))?;
                         }
                         k += a.len;
                     }
@@ -310,8 +332,8 @@ setter3!(/// `fmi3SetFloat64`.
     set_float64, "fmi3SetFloat64", Type::Real, "Float64", fmi3Float64, set_real);
 setter3!(/// `fmi3SetInt32`.
     set_int32, "fmi3SetInt32", Type::Integer, "Int32", fmi3Int32, set_integer);
-setter3!(/// `fmi3SetBoolean`.
-    set_boolean, "fmi3SetBoolean", Type::Boolean, "Boolean", fmi3Boolean, set_boolean);
+setter3!(/// `fmi3SetBoolean` (the values read as bytes, see `FromHost`).
+    set_boolean, "fmi3SetBoolean", Type::Boolean, "Boolean", u8, set_boolean);
 
 /// Get or Set of a type the model has no variables of (Float32, the 8/16/64-bit and unsigned
 /// integers, String, Binary, Clock): OK for no references, else `fmi3Error` naming the first one.
