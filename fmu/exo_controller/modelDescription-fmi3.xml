@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="exo_controller" instantiationToken="{327d474f-b907-0d9c-537f-458c234a8519}" description="Fixed-time disturbance observer (FTDO) and non-singular terminal sliding-mode fixed-time controller (NTSMC) for a 5-DOF upper-limb exoskeleton (Zhang et al. 2020)" author="exofmu" version="0.1.0" generationTool="exofmu fmi_export" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="exo_controller" instantiationToken="{cc8f13f1-b4ad-c709-f8cf-db4f252ef7e3}" description="Fixed-time disturbance observer (FTDO) and non-singular terminal sliding-mode fixed-time controller (NTSMC) for a 5-DOF upper-limb exoskeleton (Zhang et al. 2020)" author="exofmu" version="0.1.0" generationTool="exofmu fmi_export" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="exo_controller" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="rad"><BaseUnit rad="1"/></Unit>
@@ -82,7 +82,7 @@
     <Float64 name="tau_max" valueReference="37" causality="parameter" variability="fixed" initial="exact" description="Torque limit of the joint (&gt; 0; used when torque_limited)" unit="N.m" start="97.6 186.4 89.4 24.2 20.1">
       <Dimension start="5"/>
     </Float64>
-    <Int32 name="switching" valueReference="38" causality="parameter" variability="fixed" initial="exact" description="Switching term of the law: 0 -k1 sgn(s) (paper), 1 boundary layer -k1 sat(s/Phi), 2 super-twisting -k_a |s|^(1/2) sgn(s) + nu, nu' = -k_b sgn(s)" start="0"/>
+    <Int32 name="switching" valueReference="38" causality="parameter" variability="fixed" initial="exact" description="Switching term of the law: 0 -k1 sgn(s) (paper), 1 boundary layer -k1 sat(s/Phi), 2 super-twisting -k_a |s|^(1/2) sgn(s) + nu, nu' = -k_b sgn(s), 3 implicit Euler -k1 Sgn(s(k+1)) with the observer's implicit step" start="0"/>
     <Float64 name="boundary_layer_width" valueReference="39" causality="parameter" variability="fixed" initial="exact" description="Boundary-layer width Phi (&gt; 0; used when switching = 1)" start="0.1"/>
     <Float64 name="super_twisting_k_sqrt" valueReference="40" causality="parameter" variability="fixed" initial="exact" description="Super-twisting gain k_a (&gt; 0; used when switching = 2)" unit="rad/s2" start="1.5"/>
     <Float64 name="super_twisting_k_int" valueReference="41" causality="parameter" variability="fixed" initial="exact" description="Super-twisting integral gain k_b (&gt; 0; used when switching = 2)" unit="rad/s3" start="1.1"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="exo_controller" guid="{d5793e04-530d-4104-9fc7-bfc2f299dd42}" description="Fixed-time disturbance observer (FTDO) and non-singular terminal sliding-mode fixed-time controller (NTSMC) for a 5-DOF upper-limb exoskeleton (Zhang et al. 2020)" author="exofmu" version="0.1.0" generationTool="exofmu fmi_export" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="exo_controller" guid="{36ff197a-a864-9036-7240-7955f14adae4}" description="Fixed-time disturbance observer (FTDO) and non-singular terminal sliding-mode fixed-time controller (NTSMC) for a 5-DOF upper-limb exoskeleton (Zhang et al. 2020)" author="exofmu" version="0.1.0" generationTool="exofmu fmi_export" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="exo_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad"><BaseUnit rad="1"/></Unit>
@@ -295,7 +295,7 @@
     <!-- 93 --><ScalarVariable name="tau_max[5]" valueReference="92" causality="parameter" variability="fixed" initial="exact" description="Torque limit of the joint (&gt; 0; used when torque_limited)">
       <Real unit="N.m" start="20.1"/>
     </ScalarVariable>
-    <!-- 94 --><ScalarVariable name="switching" valueReference="93" causality="parameter" variability="fixed" initial="exact" description="Switching term of the law: 0 -k1 sgn(s) (paper), 1 boundary layer -k1 sat(s/Phi), 2 super-twisting -k_a |s|^(1/2) sgn(s) + nu, nu' = -k_b sgn(s)">
+    <!-- 94 --><ScalarVariable name="switching" valueReference="93" causality="parameter" variability="fixed" initial="exact" description="Switching term of the law: 0 -k1 sgn(s) (paper), 1 boundary layer -k1 sat(s/Phi), 2 super-twisting -k_a |s|^(1/2) sgn(s) + nu, nu' = -k_b sgn(s), 3 implicit Euler -k1 Sgn(s(k+1)) with the observer's implicit step">
       <Integer start="0"/>
     </ScalarVariable>
     <!-- 95 --><ScalarVariable name="boundary_layer_width" valueReference="94" causality="parameter" variability="fixed" initial="exact" description="Boundary-layer width Phi (&gt; 0; used when switching = 1)">

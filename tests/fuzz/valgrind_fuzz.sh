@@ -4,9 +4,9 @@
 # fails unless valgrind reports 0 errors (no invalid read or write in the FMU) and 0 bytes
 # definitely lost. Usage: bash tests/fuzz/valgrind_fuzz.sh [CALLS [SEED]]
 # (default 20000 calls per FMU, about 75 s in all; the test command runs 3000.)
-# FMI 3.0: the fmi3 fuzzer (fuzz3-calls) on our three -fmi3.fmu (memory only: their
-# state-machine differences are reported, see crates/fmi_stress/tests/fuzz3_calls.rs) and on the
-# 3.0 Reference FMUs (memory and state machine).
+# FMI 3.0: the fmi3 fuzzer (fuzz3-calls) on our three -fmi3.fmu (memory, and the state machine
+# against exofmu's documented FMI 3.0 rules, fmi_stress::fuzz3::Rules::Exofmu) and on the 3.0
+# Reference FMUs (memory, and the state machine against their own masks).
 # Needs the FMUs: bash fmu/NAME/build.sh; the Reference FMUs: $EXO_REFERENCE_FMUS, else
 # ../shared/reference-fmus or /work/shared/reference-fmus.
 set -euo pipefail
@@ -25,7 +25,7 @@ for candidate in "$reference" "$(cd .. && pwd)/shared/reference-fmus" /work/shar
 done
 [ -d "$reference/fmi3" ] || { echo "FAIL: no Reference FMUs (set EXO_REFERENCE_FMUS)" >&2; exit 1; }
 run_checked "fuzz3-calls $calls $seed (our FMI 3.0 FMUs)" "target/fuzz/valgrind-fuzz3-ours-$calls-$seed.log" \
-    target/release/fuzz3-calls "$calls" "$seed" 1.25e-4 --allow-violations \
+    target/release/fuzz3-calls "$calls" "$seed" 1.25e-4 --exofmu-rules \
     target/fmu/exo_controller-fmi3.fmu target/fmu/exo_plant_paper-fmi3.fmu target/fmu/exo_plant_rapier-fmi3.fmu
 run_checked "fuzz3-calls $calls $seed (FMI 3.0 Reference FMUs)" "target/fuzz/valgrind-fuzz3-reference-$calls-$seed.log" \
     target/release/fuzz3-calls "$calls" "$seed" 0.01 \

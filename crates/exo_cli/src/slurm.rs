@@ -14,8 +14,8 @@ use std::process::Command;
 
 use anyhow::{bail, Context, Result};
 
-use crate::models::ModelFile;
 use crate::files::write_atomically;
+use crate::models::ModelFile;
 use crate::sweep::load_campaign;
 
 /// The options of `exofmu sweep slurm`.

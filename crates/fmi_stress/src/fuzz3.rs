@@ -11,6 +11,13 @@
 //! call number, the state and the function. The alphabet is the lifecycle plus Float64 get/set
 //! of the model's own variables (start values for inputs), so a violation is a state-machine
 //! defect, not a value the model refuses.
+//!
+//! Two rule sets ([`Rules`]): the Reference FMUs' ([`Rules::Reference`], above), and exofmu's own
+//! documented ones ([`Rules::Exofmu`], `fmi_export::mask3`): Get in Initialization, Step and
+//! Terminated only, Set in Instantiated, Initialization and Step; `fmi3Terminate` in Terminated is
+//! a no-op answered with fmi3Warning (as in FMI 2.0, for hosts that terminate twice); and an
+//! illegal call sequence is fmi3Error that leaves the state as it was (the FMI 2.0 layer's rule;
+//! FMI 3.0 lets an FMU be more lenient than the standard's importer rules after an error).
 
 #![allow(unsafe_code)]
 
@@ -120,9 +127,25 @@ unsafe extern "C" fn quiet(
 ) {
 }
 
+/// Which state-machine rules the fuzzer checks an FMU against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Rules {
+    /// The Reference FMUs' masks; after fmi3Error the model is in Terminated.
+    Reference,
+    /// exofmu's FMI 3.0 layer (`fmi_export::mask3`); after an illegal call the state is unchanged.
+    Exofmu,
+}
+
 /// The model: the state after `call` from `state` if allowed, `None` if forbidden.
-fn next(state: State, call: Call) -> Option<State> {
+fn next(rules: Rules, state: State, call: Call) -> Option<State> {
     use State as S;
+    if rules == Rules::Exofmu {
+        match (call, state) {
+            (Call::Get, S::Instantiated) | (Call::Set, S::Terminated) => return None,
+            (Call::Terminate, S::Terminated) => return Some(S::Terminated),
+            _ => {}
+        }
+    }
     match (call, state) {
         (Call::Instantiate, S::None) => Some(S::Instantiated),
         (Call::Instantiate, _) | (_, S::None) => None,
@@ -138,7 +161,13 @@ fn next(state: State, call: Call) -> Option<State> {
 }
 
 /// Runs `calls` seeded calls against the FMI 3.0 `.fmu` at `path`, stepping by `step_s`.
-pub fn run(path: &Path, seed: u64, calls: u64, step_s: f64) -> Result<Report3, StressError> {
+pub fn run(
+    path: &Path,
+    seed: u64,
+    calls: u64,
+    step_s: f64,
+    rules: Rules,
+) -> Result<Report3, StressError> {
     let fmu = Fmu3::from_file(path).map_err(|source| StressError::Import {
         path: path.to_owned(),
         source,
@@ -190,7 +219,7 @@ pub fn run(path: &Path, seed: u64, calls: u64, step_s: f64) -> Result<Report3, S
     let mut values = vec![0.0; outputs.iter().map(|o| o.1).max().unwrap_or(0)];
     for k in 0..calls {
         let call = CALLS[rng.random_range(0..CALLS.len())];
-        let expected = next(state, call);
+        let expected = next(rules, state, call);
         // Without an instance only Instantiate can be called; with one, Instantiate would make
         // a second instance (allowed by FMI), not a state-machine call: both are skipped.
         if (state == State::None) != (call == Call::Instantiate) {
@@ -228,15 +257,19 @@ pub fn run(path: &Path, seed: u64, calls: u64, step_s: f64) -> Result<Report3, S
                     fmi3Status::OK
                 }
                 Call::EnterInit => {
-                    t = 0.0;
-                    (f.enter_init)(instance, false, 0.0, 0.0, false, 0.0)
+                    let s = (f.enter_init)(instance, false, 0.0, 0.0, false, 0.0);
+                    // A refused call leaves the FMU's time where it was.
+                    if s == fmi3Status::OK || s == fmi3Status::Warning {
+                        t = 0.0;
+                    }
+                    s
                 }
                 Call::ExitInit => (f.exit_init)(instance),
                 Call::DoStep => {
                     let (mut a, mut b, mut c, mut last) = (false, false, false, 0.0);
                     let s =
                         (f.do_step)(instance, t, step_s, true, &mut a, &mut b, &mut c, &mut last);
-                    if s == fmi3Status::OK {
+                    if s == fmi3Status::OK || s == fmi3Status::Warning {
                         t += step_s;
                     }
                     s
@@ -271,8 +304,11 @@ pub fn run(path: &Path, seed: u64, calls: u64, step_s: f64) -> Result<Report3, S
             None => {
                 report.forbidden += 1;
                 // fmi3Error leaves only Reset, FreeInstance and the FMU-state functions: the
-                // Reference FMUs (CALL(Error) in fmi3Functions.c) move to Terminated.
-                state = State::Terminated;
+                // Reference FMUs (CALL(Error) in fmi3Functions.c) move to Terminated; exofmu's
+                // layer refuses the call and keeps its state.
+                if rules == Rules::Reference {
+                    state = State::Terminated;
+                }
                 if status != fmi3Status::Error {
                     report.violations.push(format!(
                         "call {k}: {call:?} in {state:?} is forbidden but returned status {} (expected fmi3Error)",

@@ -10,11 +10,13 @@
 
 use std::path::{Path, PathBuf};
 
+use fmi_stress::fuzz3::Rules;
+
 const CALLS: u64 = 20_000;
 
-fn check(fmu: &Path, step_s: f64) {
+fn check(fmu: &Path, step_s: f64, rules: Rules) {
     assert!(fmu.is_file(), "{} is missing", fmu.display());
-    let r = fmi_stress::fuzz3::run(fmu, 19, CALLS, step_s).unwrap();
+    let r = fmi_stress::fuzz3::run(fmu, 19, CALLS, step_s, rules).unwrap();
     assert!(
         r.violations.is_empty(),
         "{}: {:#?}",
@@ -41,16 +43,21 @@ fn reference() -> PathBuf {
     .expect("no Reference FMUs: set EXO_REFERENCE_FMUS")
 }
 
-/// Ignored until the export side decides: our FMI 3.0 FMUs refuse fmi3GetFloat64 in
-/// Instantiated (the Reference masks allow it), stay usable after an fmi3Error (the Reference
-/// FMUs move to Terminated) and answer fmi3Terminate in Terminated with fmi3Warning.
-/// `cargo test --release -p fmi_stress --test fuzz3_calls -- --ignored` lists the calls.
+/// Our FMI 3.0 FMUs against exofmu's documented rules (`Rules::Exofmu`: they differ from the
+/// Reference FMUs' in three places, listed in `fmi_stress::fuzz3`), and the proof that the
+/// difference is exactly those rules: against `Rules::Reference` they do disagree.
 #[test]
-#[ignore = "our FMI 3.0 FMUs differ from the Reference FMUs' masks after fmi3Error (issue 19 export side)"]
 fn our_fmi3_fmus_follow_the_state_machine() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/fmu");
     for model in ["exo_controller", "exo_plant_paper", "exo_plant_rapier"] {
-        check(&dir.join(format!("{model}-fmi3.fmu")), 1.25e-4);
+        let fmu = dir.join(format!("{model}-fmi3.fmu"));
+        check(&fmu, 1.25e-4, Rules::Exofmu);
+        let strict = fmi_stress::fuzz3::run(&fmu, 19, CALLS, 1.25e-4, Rules::Reference).unwrap();
+        assert!(
+            strict.violation_count > 0,
+            "{}: no disagreement with the Reference rules: Rules::Exofmu is out of date",
+            fmu.display()
+        );
     }
 }
 
@@ -64,6 +71,10 @@ fn the_fmi3_reference_fmus_follow_the_state_machine() {
         "VanDerPol",
         "StateSpace",
     ] {
-        check(&reference().join("fmi3").join(format!("{model}.fmu")), 0.01);
+        check(
+            &reference().join("fmi3").join(format!("{model}.fmu")),
+            0.01,
+            Rules::Reference,
+        );
     }
 }
