@@ -81,14 +81,8 @@ echo "== leak check: 300 lifecycle cycles of each FMU under valgrind (10^5: bash
 bash tests/fuzz/valgrind_cycles.sh 300
 echo "== the call-sequence fuzzer under valgrind: 3000 calls per FMU (more: bash tests/fuzz/valgrind_fuzz.sh)"
 bash tests/fuzz/valgrind_fuzz.sh 3000
-echo "== controller FMU in fmpy (pinned venv in target/py-venv)"
+echo "== the FMUs in fmpy, FMI 2.0 and 3.0 (pinned venv in target/py-venv; the 3.0 ones: tests/python/test_fmi3_fmus.py)"
 bash tests/python/run.sh
-# ---- FMI 3.0 export (issue 19): the <model>-fmi3.fmu archives in fmpy (their tests run in the step
-# above, tests/python/test_fmi3_fmus.py); here the Rust side: the 3.0 ABI in-process and goldens ----
-echo "== FMI 3.0 export: fmi3* ABI in-process (= fmi2* bit for bit), guard, FMI 3.0 goldens"
-cargo test --release --locked -q -p exo_controller --test abi3
-cargo test --release --locked -q -p fmi_export --test guard
-# ---- end of the FMI 3.0 export block ----
 # ---- 3D viewer (issue 25): the page in headless chromium (tests/view/; installs chromium) ----
 echo "== 3D viewer: exofmu view of 4.1 in headless chromium (poses against exo_rigid's FK, screenshots)"
 bash tests/view/run.sh

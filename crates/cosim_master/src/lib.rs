@@ -86,6 +86,17 @@ impl FmuController {
                 control.law.kind
             )));
         }
+        // The FMU has no parameter of its own for the observer's discretization: its switching
+        // code selects it (ObserverDiscretization::implied_by). A scenario that pairs them
+        // otherwise would run another controller in the FMU than natively: refused.
+        let v = &control.variant;
+        let implied = exo_control::ObserverDiscretization::implied_by(v.switching);
+        if v.observer_discretization != implied {
+            return Err(unsupported(format!(
+                "variant.observer_discretization = {:?} with variant.switching = {:?}: in the FMU the switching code selects the observer's discretization ({implied:?})",
+                v.observer_discretization, v.switching
+            )));
+        }
         let mut c = fmu.instantiate(&format!("controller-{}", scenario.id))?;
         set_controller(&mut c, control).map_err(|e| match e {
             ParameterError::TooWide { name, value } => unsupported(format!(

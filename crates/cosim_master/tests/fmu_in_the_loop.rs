@@ -72,7 +72,8 @@ fn the_fto_and_torque_limits_also_match() {
 }
 
 /// The practical variants are FMU parameters too: each one, run through the FMU at 1 kHz with the
-/// torque limits, equals the native run bit for bit (super-twisting also checks that ν is stepped).
+/// torque limits, equals the native run bit for bit (super-twisting also checks that ν is stepped;
+/// the implicit law, its root search and the implicit observer step).
 #[test]
 fn the_practical_variants_match_through_the_fmu() {
     let limits = "[actuator]\ntorque_limits_nm = [97.6, 186.4, 89.4, 24.2, 20.1]\n[simulation]\ncontrol_period_s = 1e-3\nplant_substeps = 8\n";
@@ -80,6 +81,7 @@ fn the_practical_variants_match_through_the_fmu() {
         "switching = \"boundary_layer\"\nboundary_layer_width = 0.1\nobserver_boundary_layer = 0.01",
         "switching = \"super_twisting\"\nsuper_twisting_k_sqrt = 1.5\nsuper_twisting_k_int = 1.1",
         "phi = \"smoothed\"\nphi_epsilon = 0.3",
+        "switching = \"implicit\"\nobserver_discretization = \"implicit\"",
     ] {
         compare(&format!("duration_s = 2.0\n{limits}[variant]\n{variant}\n"));
     }
@@ -134,4 +136,20 @@ fn scenario_load(sc: &Scenario) -> exo_sim::PlantLoad {
         interaction: sc.interaction,
         human_intent: sc.reference,
     }
+}
+
+/// The implicit switching term with the explicit observer has no FMU parameters (the switching
+/// code selects the observer's discretization): refused, naming both keys, not run differently.
+#[test]
+fn implicit_switching_with_the_explicit_observer_is_refused_for_the_fmu() {
+    let (sc, k) = scenario("duration_s = 0.1\n[variant]\nswitching = \"implicit\"\n");
+    let fmu = controller_fmu();
+    let Err(err) = FmuController::for_scenario(&fmu, &sc, &k.name) else {
+        panic!("implicit switching with the explicit observer was accepted for the FMU");
+    };
+    let text = err.to_string();
+    assert!(
+        text.contains("variant.observer_discretization") && text.contains("variant.switching"),
+        "{text}"
+    );
 }

@@ -322,8 +322,8 @@ fn simulate_runs_an_fmu_from_csv_to_csv() {
     ]);
     assert!(!o.status.success());
     assert!(
-        stderr(&o).contains("controller.m1"),
-        "the FMU's own message reaches the user: {}",
+        stderr(&o).contains("invalid gain `m1`"),
+        "the FMU's own message, naming its parameter, reaches the user: {}",
         stderr(&o)
     );
 }

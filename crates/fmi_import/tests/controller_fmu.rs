@@ -192,11 +192,11 @@ fn the_fmus_log_reaches_the_error() {
             last_message: Some(text),
         } => {
             assert_eq!(*function, "fmi2ExitInitializationMode");
-            assert!(text.contains("controller.m1"), "{text}");
+            assert!(text.contains("invalid gain `m1`"), "{text}");
         }
         other => panic!("expected Fmi2Error::Error with a log message, got {other:?}"),
     }
-    assert!(message.contains("controller.m1"), "{message}");
+    assert!(message.contains("invalid gain `m1`"), "{message}");
     eprintln!("{message}");
 
     // Misuse the safe layer can't prevent statically: a fixed parameter after initialization.

@@ -22,6 +22,7 @@
 
 pub mod closed_loop;
 pub mod cycles;
+pub mod cycles3;
 pub mod fuzz;
 pub mod fuzz3;
 pub mod raw;

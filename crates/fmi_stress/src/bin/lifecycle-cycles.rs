@@ -1,10 +1,11 @@
 //! `lifecycle-cycles FMU_NAME CYCLES`: CYCLES instantiate / setup / step / FMU-state / free
 //! cycles of `target/fmu/FMU_NAME.fmu` (see `fmi_stress::cycles`), for
-//! `bash tests/fuzz/valgrind_cycles.sh`.
+//! `bash tests/fuzz/valgrind_cycles.sh`. A name ending in `-fmi3` is an FMI 3.0 archive, cycled by
+//! `fmi_stress::cycles3`.
 
 use std::process::ExitCode;
 
-use fmi_stress::{built_fmu, cycles, FmuUnderTest};
+use fmi_stress::{built_fmu, cycles, cycles3, FmuUnderTest};
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -15,7 +16,12 @@ fn main() -> ExitCode {
         eprintln!("usage: lifecycle-cycles FMU_NAME CYCLES");
         return ExitCode::from(2);
     };
-    let result = FmuUnderTest::open(&built_fmu(name)).and_then(|fmu| cycles::run(&fmu, count));
+    let path = built_fmu(name);
+    let result = if name.ends_with("-fmi3") {
+        cycles3::run(&path, count)
+    } else {
+        FmuUnderTest::open(&path).and_then(|fmu| cycles::run(&fmu, count))
+    };
     match result {
         Ok(()) => {
             println!("{name}: {count} cycles done");
