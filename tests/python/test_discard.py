@@ -13,11 +13,12 @@ DISCARD_MESSAGE) the step at t_k = 0.5 and every later one. Observed:
   self.log messages are forwarded only with debug logging on (loggingOn). In a Python host the
   exception path also damages the shared interpreter (a later GC segfaults), so the probe of
   test_pythonfmu_do_step_result_to_status runs in a child Python.
-- `exofmu simulate` stops at once with exit status 1 and an error that names the step's time, the
-  status and the plant's own message (it instantiates with debug logging on, so pythonfmu forwards
-  it). With --output, the rows written before the discard (t = 0 .. 0.5) are kept under
-  `<output>.partial`, which the error names; no file `<output>` appears, so a failed run never
-  leaves a CSV that looks complete.
+- `exofmu simulate` reads fmi2Terminated after the Discard, as FMI 2.0 asks a master to: true is
+  the slave's request to end the simulation, so it ends there, like fmpy, with exit status 0, the
+  same rows as fmpy's (t = 0 .. 0.5, then the sample at fmi2LastSuccessfulTime) and one note on
+  stderr naming the time, the stop time and the plant's own message (it instantiates with debug
+  logging on, so pythonfmu forwards it). A Discard with fmi2Terminated false is still an error
+  (exit 1, the rows so far in `<output>.partial`).
 - fmpy's FMU2Slave.doStep raises FMICallException(fmi2DoStep, status 2); simulate_fmu does not
   raise: it asks fmi2Terminated (true), records a last sample at fmi2LastSuccessfulTime and returns
   the rows up to 0.5 (0.5 twice), as if the run had ended normally.
@@ -164,39 +165,38 @@ def test_pythonfmu_do_step_result_to_status(discarding_fmu, tmp_path, refuse_wit
 # exofmu simulate
 
 
-def test_exofmu_stops_on_discard_with_a_clear_error(discard_run):
+def test_exofmu_ends_where_the_fmu_asks_and_says_so(discard_run):
+    """After fmi2Discard the plant reports fmi2Terminated = true: FMI 2.0's way for a slave to ask
+    the master to end the simulation (the Reference FMUs' Stair ends so). exofmu ends there, as
+    fmpy's simulate_fmu does, with exit status 0, but never silently: one note on stderr names the
+    time, the stop time and the plant's own message (debug logging is on, so pythonfmu forwards
+    it)."""
     p, _, cmd = discard_run
     print(f"{cmd}\nexit {p.returncode}\nstderr:\n{p.stderr}")
-    assert p.returncode == 1, f"{cmd}: exit {p.returncode}, expected 1\n{p.stderr}"
+    assert p.returncode == 0, f"{cmd}: exit {p.returncode}, expected 0\n{p.stderr}"
     lines = p.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: "), p.stderr
-    # where the partial rows are, simulate's context (the step's time), then Fmi2Error::Discard's text.
-    assert "(incomplete)" in lines[0] and ".partial" in lines[0], p.stderr
-    assert f"fmi2DoStep at t = {DISCARD_TIME}: fmi2DoStep returned fmi2Discard" in lines[0], (
-        p.stderr
-    )
+    assert len(lines) == 1 and lines[0].startswith("note: "), p.stderr
+    assert f"at t = {DISCARD_TIME} s (stop time {STOP:g} s)" in lines[0], p.stderr
+    assert f"FMU log: {DISCARD_MESSAGE}" in lines[0], p.stderr
 
 
-def test_exofmu_discard_keeps_the_rows_before_it(discard_run):
-    """`<output>.partial` holds the header and exactly the rows up to the discard (t = 0 .. 0.5):
-    nothing after the refused step, nothing lost before it; `<output>` itself is not written."""
+def test_exofmu_rows_end_where_fmpy_ends_them(discard_run, discarding_fmu):
+    """`<output>` holds exactly the rows of fmpy's simulate_fmu on the same grid: t = 0 .. 0.5, then
+    the sample at fmi2LastSuccessfulTime (0.5 again); nothing after the refused step."""
     p, out, cmd = discard_run
-    assert p.returncode != 0, cmd
-    assert not out.exists(), f"{cmd}: {out} exists although the run failed"
-    out = out.with_name(out.name + ".partial")
-    assert out.is_file(), f"{cmd}: no {out} after the discard"
+    assert p.returncode == 0, cmd
+    assert out.is_file(), f"{cmd}: no {out}"
+    assert not out.with_name(out.name + ".partial").exists(), "the .partial file was left behind"
     header, values = read_csv(out)
     assert header == ["time", "steps", "t_end"], header
+    result = simulate_fmu(str(discarding_fmu), stop_time=STOP, output_interval=H)
+    fmpy_rows = np.column_stack([result["time"], result["steps"], result["t_end"]])
     want = expected_rows()
+    want = np.vstack([want, want[-1:]])
+    assert np.array_equal(fmpy_rows, want), f"fmpy:\n{fmpy_rows}"
     assert values.shape == want.shape, f"{out}:\n{out.read_text()}"
     assert np.array_equal(values, want), f"{out}:\n{out.read_text()}"
     assert out.read_text().endswith("\n"), "the last row is cut"
-
-
-def test_exofmu_discard_error_carries_the_fmu_log_message(discard_run):
-    p, _, cmd = discard_run
-    assert p.returncode == 1, f"{cmd}: exit {p.returncode}\n{p.stderr}"
-    assert f"fmi2Discard: FMU log: {DISCARD_MESSAGE}" in p.stderr, p.stderr
 
 
 # ---------------------------------------------------------------------------------------------

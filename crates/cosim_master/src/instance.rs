@@ -212,13 +212,15 @@ fn ports3(fmu: &Fmu3) -> Vec<Port> {
 }
 
 /// What [`FmuInstance::do_step`] reports besides success.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct StepOutcome {
     /// The FMU asks to end the simulation: 3.0 `terminateSimulation`, or 2.0 `fmi2Discard`
     /// with `fmi2GetBooleanStatus(fmi2Terminated)` true.
     pub terminate_requested: bool,
     /// Where a terminating 2.0 step stopped (`fmi2LastSuccessfulTime`); `None` = t + h.
     pub last_successful_time_s: Option<f64>,
+    /// The FMU's last log message with a terminating 2.0 step (what it said with the Discard).
+    pub message: Option<String>,
 }
 
 /// One Co-Simulation instance of either version, with the lifecycle checked at run time. Value
@@ -362,14 +364,21 @@ impl FmuInstance for Fmi2Instance {
                 Ok(_) => Ok(StepOutcome::default()),
                 // FMI 2.0's way to end a simulation: Discard, then the Terminated status (the
                 // Reference FMUs' Stair does this; fmpy reads both and stops).
-                Err(e @ Fmi2Error::Discard { .. }) => {
+                Err(Fmi2Error::Discard {
+                    function,
+                    last_message,
+                }) => {
                     if i.terminated()? {
                         Ok(StepOutcome {
                             terminate_requested: true,
                             last_successful_time_s: Some(i.last_successful_time()?),
+                            message: last_message,
                         })
                     } else {
-                        Err(e)
+                        Err(Fmi2Error::Discard {
+                            function,
+                            last_message,
+                        })
                     }
                 }
                 Err(e) => Err(e),
@@ -531,6 +540,7 @@ impl FmuInstance for Fmi3Instance {
         Ok(StepOutcome {
             terminate_requested: r.terminate_simulation,
             last_successful_time_s: None,
+            message: None,
         })
     }
 

@@ -306,6 +306,8 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
         None => Box::new(std::io::stdout()),
     };
     let mut writer = csv::Writer::from_writer(sink);
+    // Where the FMU ended the run itself, and what it said (FMI's request to terminate).
+    let mut ended_by_fmu: Option<(f64, Option<String>)> = None;
     let mut run = || -> Result<()> {
         writer.write_record(header_names(&outputs))?;
         let mut row = Vec::with_capacity(columns + 1);
@@ -327,6 +329,7 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
             record(instance.as_mut(), &outputs, reached, &mut row, &mut buffers)?;
             writer.write_record(&row)?;
             if outcome.terminate_requested {
+                ended_by_fmu = Some((reached, outcome.message));
                 break;
             }
         }
@@ -334,6 +337,16 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
         Ok(())
     };
     let result = run();
+    if let (Ok(()), Some((t_s, message))) = (&result, &ended_by_fmu) {
+        // Not an error (FMI 2.0's Discard + fmi2Terminated, FMI 3.0's terminateSimulation: the
+        // FMU asks to end, and fmpy ends there too), but never silent: the rows stop early.
+        let said = message
+            .as_deref()
+            .map_or(String::new(), |m| format!("; FMU log: {m}"));
+        eprintln!(
+            "note: the FMU asked to end the simulation at t = {t_s} s (stop time {t1} s); the output ends there{said}"
+        );
+    }
     match (result, &args.output, &partial) {
         (Ok(()), Some(output), Some(partial)) => std::fs::rename(partial, output)
             .with_context(|| format!("renaming {} to {}", partial.display(), output.display())),
