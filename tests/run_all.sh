@@ -30,10 +30,14 @@ bash fmu/exo_plant_paper/build.sh
 bash fmu/exo_plant_rapier/build.sh
 echo "== system files: target/system/ (OSP, SSD, .ssp + FMUs) for the libcosim tests"
 cargo run --release --locked -q -p cosim_master --example write_system -- target/system
-echo "== Pinocchio golden: target/golden/pinocchio-puma560-5dof.json (pinned venv in target/py-venv)"
+echo "== Pinocchio goldens: target/golden/pinocchio-{puma560-5dof,panda,planar-2link}.json (pinned venv in target/py-venv)"
 bash tests/python/setup_venv.sh
 target/py-venv/bin/python tests/python/pinocchio_golden.py --out target/golden/pinocchio-puma560-5dof.json
+target/py-venv/bin/python tests/python/pinocchio_golden.py --golden panda --out target/golden/pinocchio-panda.json
+target/py-venv/bin/python tests/python/pinocchio_golden.py --golden planar-2link --out target/golden/pinocchio-planar-2link.json
 export EXO_PINOCCHIO_GOLDEN="$PWD/target/golden/pinocchio-puma560-5dof.json"
+export EXO_PINOCCHIO_GOLDEN_PANDA="$PWD/target/golden/pinocchio-panda.json"
+export EXO_PINOCCHIO_GOLDEN_PLANAR_2LINK="$PWD/target/golden/pinocchio-planar-2link.json"
 echo "== cargo test"
 cargo test --release --workspace --locked
 # ---- issue 19 (import): the Reference FMUs, FMI 2.0 and 3.0 -------------------------------------

@@ -1,9 +1,11 @@
-"""The Pinocchio golden of the rigid 5-DOF arm (tests/golden/pinocchio-puma560-5dof.json).
+"""The Pinocchio goldens of the rigid arms (tests/golden/pinocchio-<golden>.json): the paper's
+5-DOF PUMA, the planar two-link arm and the Franka Emika Panda.
 
-(a) pinocchio_golden.py, run again, writes the committed file: the states bit for bit, every
+(a) pinocchio_golden.py, run again, writes each committed file: the states bit for bit, every
 computed number to REGEN_RTOL, so a stale golden, a changed URDF or arm file, or another Pinocchio
 fails here; (b) the golden obeys Pinocchio's own identities (M symmetric positive definite,
-C v = Cv, RNEA = M a + Cv + G, ABA inverts it, armature only on M's diagonal); (c) the paper arm's
+C v = Cv, RNEA = M a + Cv + G, ABA inverts it, armature only on M's diagonal), for every golden;
+(c) the paper arm's
 reversed joint 1 really is reversed: M_paper(q) = D M_armstrong(D q) D with D = diag(-1, 1, 1, 1,
 1), and likewise for every other quantity.
 
@@ -26,9 +28,23 @@ import pytest
 
 import pinocchio_golden as pg
 
-GOLDEN = pg.REPO_ROOT / "tests" / "golden" / "pinocchio-puma560-5dof.json"
+NAMES = sorted(pg.GOLDENS)
+
+
+def golden_path(name: str) -> Path:
+    return pg.REPO_ROOT / "tests" / "golden" / f"pinocchio-{name}.json"
+
+
+GOLDEN = golden_path(pg.DEFAULT_GOLDEN)
 SCRIPT = Path(pg.__file__).resolve()
-CASES = [(f.removesuffix(".toml"), armature) for f in pg.ARM_FILES for armature in (True, False)]
+
+
+def cases_of(name: str) -> list[tuple[str, bool]]:
+    spec = pg.GOLDENS[name]
+    return [(f.removesuffix(".toml"), a) for f in spec["arm_files"] for a in spec["armature"]]
+
+
+CASES = cases_of(pg.DEFAULT_GOLDEN)
 # Copied from the arm files, or the script's inputs: compared exactly.
 EXACT_KEYS = {"q", "v", "a", "tau_test", "armature_kg_m2", "gravity_m_s2"}
 # Regenerated vs committed, elementwise: |x - y| <= REGEN_RTOL * max(1, |y|). The same Pinocchio
@@ -81,8 +97,8 @@ def states(doc: dict, arm: str, armature: bool) -> list[dict[str, np.ndarray]]:
     return [{k: np.array(x) for k, x in s.items()} for s in case(doc, arm, armature)["states"]]
 
 
-def all_states(doc: dict):
-    for arm, armature in CASES:
+def all_states(doc: dict, cases=CASES):
+    for arm, armature in cases:
         for i, s in enumerate(states(doc, arm, armature)):
             yield f"{arm}, armature {armature}, state {i}", s
 
@@ -92,23 +108,36 @@ def golden() -> dict:
     return json.loads(GOLDEN.read_text())
 
 
+@pytest.fixture(scope="module")
+def goldens() -> dict[str, dict]:
+    return {name: json.loads(golden_path(name).read_text()) for name in NAMES}
+
+
 # ---------------------------------------------------------------------------------------------
 # (a) the committed file is the script's output
 
 
-def test_golden_is_what_the_script_writes(golden, tmp_path):
+@pytest.mark.parametrize("name", NAMES)
+def test_golden_is_what_the_script_writes(goldens, name, tmp_path):
     out = tmp_path / "sub" / "golden.json"
     # From another directory: the script finds the models from its own location.
-    p = subprocess.run([sys.executable, str(SCRIPT), "--out", str(out)], cwd=tmp_path,
-                       capture_output=True, text=True)  # fmt: skip
+    p = subprocess.run([sys.executable, str(SCRIPT), "--golden", name, "--out", str(out)],
+                       cwd=tmp_path, capture_output=True, text=True)  # fmt: skip
     assert p.returncode == 0, f"pinocchio_golden.py failed:\n{p.stderr}"
-    bad = mismatches(json.loads(out.read_text()), golden)
+    committed = golden_path(name).relative_to(pg.REPO_ROOT)
+    bad = mismatches(json.loads(out.read_text()), goldens[name])
     assert not bad, (
-        f"{len(bad)} values differ from {GOLDEN.relative_to(pg.REPO_ROOT)}, e.g.\n"
+        f"{len(bad)} values differ from {committed}, e.g.\n"
         + "\n".join(bad[:10])
         + "\nregenerate it: target/py-venv/bin/python tests/python/pinocchio_golden.py "
-        "--out tests/golden/pinocchio-puma560-5dof.json"
+        f"--golden {name} --out {committed}"
     )
+
+
+def test_default_golden_is_the_puma():
+    """run_all.sh and the docs call the script without --golden for the PUMA golden."""
+    assert pg.DEFAULT_GOLDEN == "puma560-5dof"
+    assert [n for n in NAMES if n != pg.DEFAULT_GOLDEN] == ["panda", "planar-2link"]
 
 
 def bump(x: float) -> float:
@@ -136,13 +165,17 @@ def test_comparison_catches_one_change(golden, path, change):
     assert len(mismatches(changed, golden)) == 1
 
 
-def test_cases_share_the_states(golden):
-    assert golden["joint_names"] == pg.JOINT_NAMES
-    assert [(c["arm"], c["armature"]) for c in golden["cases"]] == CASES
+@pytest.mark.parametrize("name", NAMES)
+def test_cases_share_the_states(goldens, name):
+    golden = goldens[name]
+    n = len(pg.GOLDENS[name]["joint_names"])
+    assert golden["joint_names"] == pg.GOLDENS[name]["joint_names"]
+    assert [(c["arm"], c["armature"]) for c in golden["cases"]] == cases_of(name)
     inputs = [[{k: s[k] for k in ("q", "v", "a", "tau_test")} for s in c["states"]]
               for c in golden["cases"]]  # fmt: skip
     assert len(inputs[0]) == pg.N_STATES
     assert all(i == inputs[0] for i in inputs)
+    assert all(len(s["q"]) == n and len(s["M"]) == n for c in golden["cases"] for s in c["states"])
     for c in golden["cases"]:
         assert (max(c["armature_kg_m2"]) > 0) == c["armature"]
 
@@ -151,15 +184,16 @@ def test_cases_share_the_states(golden):
 # (b) Pinocchio's identities on the golden
 
 
-def test_mass_matrix_is_symmetric_positive_definite(golden):
+@pytest.mark.parametrize("name", NAMES)
+def test_mass_matrix_is_symmetric_positive_definite(goldens, name):
     smallest = math.inf
-    for where, s in all_states(golden):
+    for where, s in all_states(goldens[name], cases_of(name)):
         M = s["M"]
         assert np.array_equal(M, M.T), f"{where}: M is not symmetric"
         eig = np.linalg.eigvalsh(M)
         assert eig[0] > 0, f"{where}: eig(M) = {eig}"
         smallest = min(smallest, eig[0])
-    print(f"smallest eigenvalue of M: {smallest:.3e} kg m^2")
+    print(f"{name}: smallest eigenvalue of M: {smallest:.3e} kg m^2")
 
 
 @pytest.mark.parametrize(
@@ -173,9 +207,11 @@ def test_mass_matrix_is_symmetric_positive_definite(golden):
     ],
     ids=["coriolis", "rnea", "aba"],
 )  # fmt: skip
-def test_identity(golden, name, lhs, rhs):
-    worst = max(residual(lhs(s), rhs(s)) for _, s in all_states(golden))
-    print(f"{name}: worst residual {worst:.2e}")
+@pytest.mark.parametrize("golden_name", NAMES)
+def test_identity(goldens, golden_name, name, lhs, rhs):
+    worst = max(residual(lhs(s), rhs(s))
+                for _, s in all_states(goldens[golden_name], cases_of(golden_name)))  # fmt: skip
+    print(f"{golden_name}, {name}: worst residual {worst:.2e}")
     assert worst <= IDENTITY_RTOL, f"{name}: residual {worst:.2e} > {IDENTITY_RTOL:g}"
 
 

@@ -4,6 +4,8 @@
 
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use exo_model::{ArmDynamics, ArmState, JointMatrix, JointVector, PaperArm, PaperConstants};
@@ -106,17 +108,6 @@ fn two_link_arm_matches_the_textbook_closed_form() {
     }
 }
 
-/// ∂M/∂q_k by a 5-point central difference.
-fn dmass_dq(model: &RigidBodyModel<5>, q: &JointVector, k: usize) -> JointMatrix {
-    let h = 1e-3;
-    let at = |d: f64| {
-        let mut qq = *q;
-        qq[k] += d;
-        model.mass_matrix(&qq)
-    };
-    (at(-2.0 * h) - at(-h) * 8.0 + at(h) * 8.0 - at(2.0 * h)) / (12.0 * h)
-}
-
 #[test]
 fn coriolis_matrix_is_the_christoffel_one_and_makes_mdot_minus_2c_skew() {
     for name in ["puma560-5dof-paper", "puma560-5dof-armstrong"] {
@@ -125,18 +116,11 @@ fn coriolis_matrix_is_the_christoffel_one_and_makes_mdot_minus_2c_skew() {
         let mut worst = [0.0_f64; 3];
         for _ in 0..30 {
             let (q, qd) = random_state(&mut rng);
+            let (christoffel, skew) = common::christoffel_and_skew_defects(&model, &q, &qd);
+            worst[0] = worst[0].max(christoffel);
+            worst[1] = worst[1].max(skew);
             let c = model.coriolis_matrix(&q, &qd);
-            let dm: Vec<JointMatrix> = (0..5).map(|k| dmass_dq(&model, &q, k)).collect();
-            let christoffel = JointMatrix::from_fn(|i, j| {
-                (0..5)
-                    .map(|k| 0.5 * (dm[k][(i, j)] + dm[j][(i, k)] - dm[i][(j, k)]) * qd[k])
-                    .sum()
-            });
-            let mdot: JointMatrix = (0..5).map(|k| dm[k] * qd[k]).sum();
-            let n = mdot - c * 2.0;
             let scale = model.mass_matrix(&q).amax() * qd.amax();
-            worst[0] = worst[0].max((c - christoffel).amax() / scale);
-            worst[1] = worst[1].max((n + n.transpose()).amax() / scale);
             worst[2] = worst[2].max((c * qd - model.velocity_torque(&q, &qd)).amax() / scale);
         }
         // Finite differences limit the first two to ~1e-10; C q̇ against RNEA is exact.

@@ -2,11 +2,12 @@
 //! elbow manipulator: Spong, Hutchinson & Vidyasagar, *Robot Modeling and Control* (Wiley, 2006),
 //! section 7.4.2, written out below with the link data of the URDF. Also the invariants the
 //! controller's proof leans on, on this arm: M symmetric positive definite, Ṁ − 2C skew-symmetric,
-//! and the energy balance dE/dt = q̇ᵀτ along a simulated motion.
+//! and the energy balance dE/dt = q̇ᵀτ along a simulated motion; and Pinocchio's golden
+//! (`tests/golden/pinocchio-planar-2link.json`, `EXO_PINOCCHIO_GOLDEN_PLANAR_2LINK` in CI).
 
 #![allow(clippy::unwrap_used)]
 
-use std::path::Path;
+mod common;
 
 use exo_rigid::{ArmDescription, RigidBodyModel};
 use nalgebra::{SMatrix, SVector};
@@ -30,7 +31,7 @@ const G: f64 = 9.81;
 const TOL: f64 = 1e-12;
 
 fn model() -> RigidBodyModel<2> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models/arms/planar-2link.toml");
+    let path = common::repo("models/arms/planar-2link.toml");
     RigidBodyModel::new(&ArmDescription::load(&path).unwrap()).unwrap()
 }
 
@@ -192,13 +193,32 @@ fn energy_changes_by_the_work_of_the_joint_torques() {
 
 #[test]
 fn no_call_allocates() {
+    common::assert_no_allocation(&model(), &V2::new(0.1, 0.2), &V2::new(0.3, -0.4));
+}
+
+#[test]
+fn urdf_model_agrees_with_pinocchio() {
+    let (golden, path) = common::load(
+        "EXO_PINOCCHIO_GOLDEN_PLANAR_2LINK",
+        "pinocchio-planar-2link.json",
+    );
+    println!("golden: {}", path.display());
+    assert_eq!(golden.joint_names, ["joint1", "joint2"]);
+    assert_eq!(golden.cases.len(), 1);
+    let case = &golden.cases[0];
+    assert_eq!(case.arm, "planar-2link");
+    assert!(case.states.len() >= 20);
     let model = model();
-    let (q, qd) = (V2::new(0.1, 0.2), V2::new(0.3, -0.4));
-    let info = allocation_counter::measure(|| {
-        std::hint::black_box(model.mass_matrix(&q));
-        std::hint::black_box(model.coriolis_matrix(&q, &qd));
-        std::hint::black_box(model.inverse_dynamics(&q, &qd, &qd));
-        std::hint::black_box(model.potential_energy(&q));
+    let worst = common::worst_errors(&model, case, |q, v, tau| {
+        common::forward_dynamics(&model, q, v, tau)
     });
-    assert_eq!(info.count_total, 0);
+    // Relative to each state's largest component: where C q̇ nearly vanishes (7e-3 N·m at one
+    // state) both codes carry ~1.5e-15 N·m of rounding, 2e-13 of it; hence 1e-12, not 1e-13.
+    common::assert_within("planar-2link", &worst, 1e-12, 1e-12);
+    // Pinocchio's M equals the closed form too: the three agree with each other.
+    for s in &case.states {
+        let q = common::vector::<2>(&s.q);
+        assert!((mass(&q) - common::matrix::<2>(&s.M)).amax() <= TOL);
+        assert!((gravity(&q) - common::vector::<2>(&s.G)).amax() <= TOL);
+    }
 }
