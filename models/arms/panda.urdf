@@ -17,8 +17,8 @@
           xyz = (a_{i-1}, -d_i sin(alpha_{i-1}), d_i cos(alpha_{i-1})), rpy = (alpha_{i-1}, 0, 0),
       axis +z; link frames are the DH frames, so the paper's link-frame data apply unchanged.
   Not modelled (and not in this file): the paper's identified joint friction (its own model, not a
-  rigid-body term), the motor-rotor inertia (the paper identifies none; the arm file sets no
-  armature), the gripper. Link 1's centre-of-mass z and Ixx, Iyy do not enter any joint torque (link
+  rigid-body term), a separate motor-rotor inertia (the published parameter set has no such entry;
+  the arm file sets no armature), the gripper. Link 1's centre-of-mass z and Ixx, Iyy do not enter any joint torque (link
   1 only turns about its own z axis); they are the published values anyway.
   Joint limits: Franka's published position, velocity and torque limits (FCI documentation,
   "Robot and interface specifications"), for information: no plant of this project enforces them.

@@ -22,6 +22,10 @@ macro_rules! embed {
 /// Every embedded file: (path below the repository root, text). `tests` checks that this is
 /// exactly the `models/` folder, byte for byte.
 pub const FILES: &[(&str, &str)] = embed!(
+    "models/arms/panda.toml",
+    "models/arms/panda.urdf",
+    "models/arms/planar-2link.toml",
+    "models/arms/planar-2link.urdf",
     "models/arms/puma560-5dof-armstrong.toml",
     "models/arms/puma560-5dof-paper.toml",
     "models/arms/puma560-5dof.urdf",
