@@ -10,7 +10,10 @@
       variables m, CoM_l and Il; the file says they are tables VIII and IX of the paper's
       supplementary material). Il's rows are (Ixx, Ixy, Ixz, Iyy, Iyz, Izz) about the link's centre
       of mass, axes parallel to the link frame ("barycentral", as the script's comment says);
-      CoM_l is in the link frame. Copied digit for digit below.
+      CoM_l is in the link frame. Copied digit for digit below. (The script's vec2sm is not in the
+      repository; the other common order, xx yy zz xy xz yz, would give link 1 a negative Iyy,
+      while the paper's point is that its parameters are physically feasible: every tensor below
+      is positive definite and obeys the triangle inequality, which the parser checks.)
     - kinematics: matlab/utils/Load_Franka_DH.m, Franka's modified (Craig) Denavit-Hartenberg table,
       also published by Franka Emika in the FCI documentation ("Robot and interface
       specifications"). Joint origin of link i in link i-1, as in puma560-5dof.urdf:
