@@ -183,3 +183,65 @@ fn no_call_allocates() {
     let q = V7::from_fn(|i, _| 0.5 * (LOWER[i] + UPPER[i]));
     common::assert_no_allocation(&model(), &q, &V7::from_element(0.3));
 }
+
+/// The paper's gains (Table 1, section 4.1's FTDO) as the 4.1 scenario states them.
+fn paper_gains() -> (exo_control::NtsmcGains, exo_control::FtdoGains) {
+    let path = common::repo("models/scenarios/4.1-fixed-time-tracking.toml");
+    let table: toml::Table = toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let controller = table["controller"].clone().try_into().unwrap();
+    let observer = table["observer"]["fixed_time"].clone().try_into().unwrap();
+    (controller, observer)
+}
+
+/// The paper's FTDO gains cannot follow the paper's 0.5 N·m disturbance on the Panda: already at
+/// Franka's ready pose ω ‖M⁻¹ A‖ is far above g / 4, and the bound refuses them naming g and the
+/// rule; the gains docs/own-arm.md proposes pass, with the NTSMC bounds the paper prints.
+#[test]
+fn paper_observer_gains_are_refused_on_the_panda_by_rule() {
+    use exo_control::{ControlError, FixedTimeBounds, FtdoGains};
+    let (controller, observer) = paper_gains();
+    let ready = V7::from(AUTHORS_GRAVITY[1].0);
+    let m = model().mass_matrix(&ready);
+    // τ_d = 0.5 sin t on every joint: ḋ ∋ −cos t M⁻¹ A.
+    let rate = m.cholesky().unwrap().solve(&V7::from_element(0.5)).norm();
+    println!(
+        "ready pose: |M^-1 A| = {rate:.1} rad/s^3 (paper: g = {})",
+        observer.g
+    );
+    assert!(4.0 * rate > observer.g);
+    match FixedTimeBounds::compute(&controller, &observer, rate, 7) {
+        Err(ControlError::InvalidGain { field, rule, .. }) => {
+            assert_eq!(field, "g");
+            assert!(rule.contains("g > 4 L"), "{rule}");
+        }
+        other => panic!("expected g > 4 L to refuse the paper's gains, got {other:?}"),
+    }
+    // docs/own-arm.md's Panda proposal, from the data the page prints.
+    let figures: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(common::repo("docs/own-arm/gain-figures.json")).unwrap(),
+    )
+    .unwrap();
+    let panda = figures["arms"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|a| a["name"] == "panda")
+        .unwrap();
+    let l = panda["gains"]["proposed"]["disturbance_rate_bound"]
+        .as_f64()
+        .unwrap();
+    let proposed: FtdoGains =
+        serde_json::from_value(panda["gains"]["proposed"]["ftdo"].clone()).unwrap();
+    // Its L covers 1.5 × the grid's maximum rate, so 1.5 × this one configuration's too.
+    assert!(l >= 1.5 * rate, "{l} vs {rate}");
+    let b = FixedTimeBounds::compute(&controller, &proposed, l, 7).unwrap();
+    println!(
+        "proposed: T_o {:.3} s, T_r {:.3} s, T_s {:.3} s, T {:.3} s",
+        b.t_observer, b.t_reach, b.t_sliding, b.t_total_eq48
+    );
+    // T_r and T_s are the paper's 3.109 s and 3.107 s whatever the arm.
+    assert_eq!(
+        format!("{:.3} {:.3}", b.t_reach, b.t_sliding),
+        "3.109 3.107"
+    );
+}
