@@ -36,7 +36,7 @@ mod uri;
 pub use fmi_ffi::fmi2 as ffi;
 pub use fmi_ffi::fmi3 as ffi3;
 pub use logger::{Logger, LOG_CATEGORIES};
-pub use model::{CoSimulationModel, Fmi3Model, FmuError, InstantiationContext};
+pub use model::{run_vr, CoSimulationModel, Fmi3Model, FmuError, InstantiationContext};
 pub use serial::{StateReader, StateWriter};
 pub use state::{mask, mask3, ModelState};
 pub use uri::resource_folder;

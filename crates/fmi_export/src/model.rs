@@ -40,6 +40,24 @@ impl FmuError {
     }
 }
 
+/// The value reference `first_vr + k` of a run; an error past `u32::MAX` (a run the export layer
+/// built never gets there: its references are the host's).
+#[inline]
+pub fn run_vr(first_vr: u32, k: usize) -> Result<u32, FmuError> {
+    u32::try_from(k)
+        .ok()
+        .and_then(|k| first_vr.checked_add(k))
+        .ok_or_else(|| past_last_vr(first_vr, k))
+}
+
+#[cold]
+#[inline(never)]
+fn past_last_vr(first_vr: u32, k: usize) -> FmuError {
+    FmuError::error(format!(
+        "value reference {first_vr} + {k} is past the largest value reference"
+    ))
+}
+
 /// What `fmi2Instantiate` passes, already copied and checked.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InstantiationContext {
@@ -78,6 +96,33 @@ pub trait CoSimulationModel: Sized + Clone + 'static {
 
     /// Sets a Real variable; `state` tells which variables may change now.
     fn set_real(&mut self, state: ModelState, vr: u32, value: f64) -> Result<(), FmuError>;
+
+    /// The Real variables `first_vr`, `first_vr + 1`, .. into `out`: a run of consecutive value
+    /// references, as hosts pass a joint vector (the export layer splits every Get into runs).
+    /// On an error the values before the failing one are written, as element by element.
+    /// The default reads element by element; a model overrides it to look its table up once per
+    /// run.
+    fn get_real_run(&mut self, first_vr: u32, out: &mut [f64]) -> Result<(), FmuError> {
+        for (k, slot) in out.iter_mut().enumerate() {
+            *slot = self.get_real(run_vr(first_vr, k)?)?;
+        }
+        Ok(())
+    }
+
+    /// Sets the Real variables `first_vr`, `first_vr + 1`, .. to `values` (see
+    /// [`Self::get_real_run`]); on an error the values before the refused one are set, as element
+    /// by element.
+    fn set_real_run(
+        &mut self,
+        state: ModelState,
+        first_vr: u32,
+        values: &[f64],
+    ) -> Result<(), FmuError> {
+        for (k, value) in values.iter().enumerate() {
+            self.set_real(state, run_vr(first_vr, k)?, *value)?;
+        }
+        Ok(())
+    }
 
     /// The value of an Integer variable.
     fn get_integer(&mut self, vr: u32) -> Result<i32, FmuError>;

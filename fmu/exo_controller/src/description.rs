@@ -5,7 +5,7 @@
 
 use fmi_export::description::{ModelDescription, VARIABLE_TABLE_HEADER};
 
-use crate::variables::{Slot, Variable, TABLE};
+use crate::variables::{RealField as R, Slot, Variable, TABLE};
 use crate::MODEL_IDENTIFIER;
 
 /// Default communication step (s): the control period of section 4.1's converged run.
@@ -22,26 +22,26 @@ const UNITS: [(&str, &str); 6] = [
 
 /// 1-based indices of the inputs an output depends on.
 fn dependencies(v: &Variable) -> Vec<usize> {
-    let index = |slot: Slot, joint: usize| TABLE.index_of(&slot, joint);
-    let same_joint = |slots: &[Slot]| {
+    let index = |field: R, joint: usize| TABLE.index_of(&Slot::Real(field), joint);
+    let same_joint = |slots: &[R]| {
         slots
             .iter()
             .filter_map(|s| index(*s, v.joint))
             .collect::<Vec<_>>()
     };
-    let every_joint = |slots: &[Slot]| {
+    let every_joint = |slots: &[R]| {
         (0..exo_model::N_JOINTS)
             .flat_map(|j| slots.iter().filter_map(move |s| index(*s, j)))
             .collect::<Vec<_>>()
     };
     let mut deps = match v.group.slot {
-        Slot::E1 => same_joint(&[Slot::Q, Slot::QRef]),
-        Slot::E2 => same_joint(&[Slot::Qd, Slot::QdRef]),
-        Slot::S => same_joint(&[Slot::Q, Slot::QRef, Slot::Qd, Slot::QdRef]),
+        Slot::Real(R::E1) => same_joint(&[R::Q, R::QRef]),
+        Slot::Real(R::E2) => same_joint(&[R::Qd, R::QdRef]),
+        Slot::Real(R::S) => same_joint(&[R::Q, R::QRef, R::Qd, R::QdRef]),
         // ‖s_o‖ couples the joints.
-        Slot::VO | Slot::SO => every_joint(&[Slot::Qd, Slot::QdRef]),
+        Slot::Real(R::VO | R::SO) => every_joint(&[R::Qd, R::QdRef]),
         // M(q) couples the joints.
-        _ => every_joint(&[Slot::Q, Slot::Qd, Slot::QRef, Slot::QdRef, Slot::QddRef]),
+        _ => every_joint(&[R::Q, R::Qd, R::QRef, R::QdRef, R::QddRef]),
     };
     deps.sort_unstable();
     deps

@@ -3,7 +3,9 @@
 //!
 //! - [`variables`]: the variable table; it generates the modelDescription and drives get/set;
 //! - [`description`]: `modelDescription.xml` (GUID = hash of its content) and the HTML documentation;
-//! - [`ControllerFmu`]: the model behind the FMI functions (`exo_control` does the control);
+//! - [`ControllerFmu`]: the model behind the FMI functions (`exo_control` does the control); its
+//!   get/set (`access`) write each variable's field directly, a joint vector at a time, and refuse
+//!   with an [`AccessError`] naming the variable and the rule;
 //! - the `fmi2*` symbols come from `fmi_export::export_fmi2!`, the `fmi3*` ones from
 //!   `fmi_export::export_fmi3!`.
 //!
@@ -13,10 +15,12 @@
 //!
 //! Build the `.fmu` with `bash fmu/exo_controller/build.sh` (writes `target/fmu/exo_controller.fmu`).
 
+mod access;
 pub mod description;
 mod model;
 pub mod variables;
 
+pub use access::AccessError;
 pub use model::ControllerFmu;
 
 /// The FMU's `modelIdentifier` and binary name.

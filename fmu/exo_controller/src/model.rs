@@ -11,29 +11,49 @@ use fmi_export::{
     CoSimulationModel, FmuError, InstantiationContext, ModelState, StateReader, StateWriter,
 };
 
-use crate::variables::{all, Role, Slot, Type, TABLE};
 use crate::MODEL_IDENTIFIER;
 
 const PAPER_CONSTANTS: &str = include_str!("../../../models/constants/paper.toml");
 const ARMSTRONG_CONSTANTS: &str = include_str!("../../../models/constants/armstrong.toml");
 
-/// Parameter values (all `fixed`).
+/// Parameter values, one field per parameter (a [`crate::variables::Slot`] names its field),
+/// in the FMU's types: Integer as i32, Boolean as bool. The names are the configuration's
+/// ([`ControllerConfig`]); `config` maps them, with the enumerations' codes.
 #[derive(Debug, Clone, PartialEq)]
-struct Parameters {
-    use_internal_reference: bool,
-    observer_kind: i32,
-    constant_set: i32,
-    exponents: [i32; 6],
-    ntsmc: [f64; 4],
-    observer: [f64; 8],
-    disturbance_rate_bound: f64,
-    w0: [f64; N_JOINTS],
-    z0: [f64; N_JOINTS],
-    torque_limited: bool,
-    tau_max: [f64; N_JOINTS],
-    switching: i32,
-    phi_form: i32,
-    variant: [f64; 5],
+pub(crate) struct Parameters {
+    pub(crate) use_internal_reference: bool,
+    pub(crate) observer_kind: i32,
+    pub(crate) constant_set: i32,
+    pub(crate) m1: i32,
+    pub(crate) n1: i32,
+    pub(crate) m2: i32,
+    pub(crate) n2: i32,
+    pub(crate) m3: i32,
+    pub(crate) n3: i32,
+    pub(crate) a: f64,
+    pub(crate) b: f64,
+    pub(crate) eta: f64,
+    pub(crate) k1: f64,
+    pub(crate) lambda1: f64,
+    pub(crate) lambda2: f64,
+    pub(crate) p: f64,
+    pub(crate) g: f64,
+    pub(crate) kf1: f64,
+    pub(crate) kf2: f64,
+    pub(crate) kf3: f64,
+    pub(crate) kf4: f64,
+    pub(crate) disturbance_rate_bound: f64,
+    pub(crate) w0: [f64; N_JOINTS],
+    pub(crate) z0: [f64; N_JOINTS],
+    pub(crate) torque_limited: bool,
+    pub(crate) tau_max: [f64; N_JOINTS],
+    pub(crate) switching: i32,
+    pub(crate) phi_form: i32,
+    pub(crate) boundary_layer_width: f64,
+    pub(crate) super_twisting_k_sqrt: f64,
+    pub(crate) super_twisting_k_int: f64,
+    pub(crate) phi_epsilon: f64,
+    pub(crate) observer_boundary_layer: f64,
 }
 
 /// The FMU's message for a configuration error: the FMU's parameters carry the configuration's
@@ -60,111 +80,41 @@ fn parameter_error(e: exo_control::ControlError) -> FmuError {
 
 /// Input values.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct Inputs {
-    q: JointVector,
-    qd: JointVector,
-    q_ref: JointVector,
-    qd_ref: JointVector,
-    qdd_ref: JointVector,
+pub(crate) struct Inputs {
+    pub(crate) q: JointVector,
+    pub(crate) qd: JointVector,
+    pub(crate) q_ref: JointVector,
+    pub(crate) qd_ref: JointVector,
+    pub(crate) qdd_ref: JointVector,
 }
 
 /// The controller FMU's instance data.
 #[derive(Debug, Clone)]
 pub struct ControllerFmu {
-    parameters: Parameters,
-    inputs: Inputs,
+    pub(crate) parameters: Parameters,
+    pub(crate) inputs: Inputs,
     /// Built from the parameters at the end of initialization (or on first use during it).
-    controller: Option<FixedTimeController<ClosedFormArm>>,
+    pub(crate) controller: Option<FixedTimeController<ClosedFormArm>>,
     /// The paper's reference for `use_internal_reference`, built once: building it takes the
     /// sines and cosines of the joints' phases (five `sincos`).
-    internal_reference: SinusoidReference,
-    data: ControllerData,
-    start_time_s: f64,
-    time_s: f64,
+    pub(crate) internal_reference: SinusoidReference,
+    pub(crate) data: ControllerData,
+    pub(crate) start_time_s: f64,
+    pub(crate) time_s: f64,
     /// A run of equal steps: time = anchor + count · step, as a fixed-step host computes its grid
     /// (k · h), instead of the running sum t + h, which rounds differently every few steps.
-    grid: Grid,
-}
-
-fn start_values() -> (Parameters, Inputs) {
-    let mut p = Parameters {
-        use_internal_reference: false,
-        observer_kind: 0,
-        constant_set: 0,
-        exponents: [0; 6],
-        ntsmc: [0.0; 4],
-        observer: [0.0; 8],
-        disturbance_rate_bound: 0.0,
-        w0: [0.0; N_JOINTS],
-        z0: [0.0; N_JOINTS],
-        torque_limited: false,
-        tau_max: [0.0; N_JOINTS],
-        switching: 0,
-        phi_form: 0,
-        variant: [0.0; 5],
-    };
-    let mut inputs = Inputs::default();
-    for v in all() {
-        if let Some(start) = v.start() {
-            // Start values come from the same table as the modelDescription, so they agree.
-            let _ = write_slot(&mut p, &mut inputs, v.group.slot, v.joint, start);
-        }
-    }
-    (p, inputs)
-}
-
-/// Stores `value` in the slot; inputs and parameters only.
-fn write_slot(
-    p: &mut Parameters,
-    i: &mut Inputs,
-    slot: Slot,
-    joint: usize,
-    value: f64,
-) -> Result<(), ()> {
-    match slot {
-        Slot::Q => i.q[joint] = value,
-        Slot::Qd => i.qd[joint] = value,
-        Slot::QRef => i.q_ref[joint] = value,
-        Slot::QdRef => i.qd_ref[joint] = value,
-        Slot::QddRef => i.qdd_ref[joint] = value,
-        Slot::UseInternalReference => p.use_internal_reference = value != 0.0,
-        Slot::ObserverKind => p.observer_kind = value as i32,
-        Slot::ConstantSet => p.constant_set = value as i32,
-        Slot::Exponent(k) => p.exponents[k as usize] = value as i32,
-        Slot::NtsmcGain(k) => p.ntsmc[k as usize] = value,
-        Slot::ObserverGain(k) => p.observer[k as usize] = value,
-        Slot::DisturbanceRateBound => p.disturbance_rate_bound = value,
-        Slot::W0 => p.w0[joint] = value,
-        Slot::Z0 => p.z0[joint] = value,
-        Slot::TorqueLimited => p.torque_limited = value != 0.0,
-        Slot::TauMax => p.tau_max[joint] = value,
-        Slot::Switching => p.switching = value as i32,
-        Slot::PhiForm => p.phi_form = value as i32,
-        Slot::VariantGain(k) => p.variant[k as usize] = value,
-        Slot::Tau | Slot::VO | Slot::S | Slot::SO | Slot::E1 | Slot::E2 => return Err(()),
-    }
-    Ok(())
-}
-
-/// [`write_slot`] for a variable the host sets.
-fn store(
-    p: &mut Parameters,
-    i: &mut Inputs,
-    v: &crate::variables::Variable,
-    value: f64,
-) -> Result<(), FmuError> {
-    write_slot(p, i, v.group.slot, v.joint, value)
-        .map_err(|()| FmuError::error(format!("`{}` cannot be set", v.name())))
+    pub(crate) grid: Grid,
 }
 
 impl ControllerFmu {
-    fn fresh() -> Self {
-        let (parameters, inputs) = start_values();
+    /// A new instance with the table's start values.
+    fn fresh() -> Result<Self, FmuError> {
+        let (parameters, inputs) = crate::access::start_values()?;
         let data = ControllerData::new(
             JointVector::from(parameters.w0),
             JointVector::from(parameters.z0),
         );
-        Self {
+        Ok(Self {
             parameters,
             inputs,
             controller: None,
@@ -173,11 +123,11 @@ impl ControllerFmu {
             start_time_s: 0.0,
             time_s: 0.0,
             grid: Grid::default(),
-        }
+        })
     }
 
     /// Builds and validates the controller from the parameters; the message names the parameter.
-    fn build(p: &Parameters) -> Result<FixedTimeController<ClosedFormArm>, FmuError> {
+    pub(crate) fn build(p: &Parameters) -> Result<FixedTimeController<ClosedFormArm>, FmuError> {
         let text = match p.constant_set {
             1 => PAPER_CONSTANTS,
             2 => ARMSTRONG_CONSTANTS,
@@ -217,37 +167,44 @@ impl ControllerFmu {
             .ok_or_else(|| code("switching", SwitchingKind::CODES, p.switching))?;
         let phi = PhiKind::from_code(p.phi_form)
             .ok_or_else(|| code("phi_form", PhiKind::CODES, p.phi_form))?;
-        let v = &p.variant;
-        if !(v[4].is_finite() && v[4] >= 0.0) {
+        let layer = p.observer_boundary_layer;
+        if !(layer.is_finite() && layer >= 0.0) {
             return Err(FmuError::error(format!(
-                "parameter `observer_boundary_layer` must be finite and ≥ 0 (0: off), got {}",
-                v[4]
+                "parameter `observer_boundary_layer` must be finite and ≥ 0 (0: off), got {layer}"
             )));
         }
-        let (e, g, o) = (p.exponents.map(i64::from), &p.ntsmc, &p.observer);
         let used = |on: bool, x: f64| on.then_some(x);
         Ok(ControllerConfig {
             law: LawConfig::default(),
             gains: NtsmcGains {
-                m1: e[0],
-                n1: e[1],
-                m2: e[2],
-                n2: e[3],
-                m3: e[4],
-                n3: e[5],
-                a: g[0],
-                b: g[1],
-                eta: g[2],
-                k1: g[3],
+                m1: i64::from(p.m1),
+                n1: i64::from(p.n1),
+                m2: i64::from(p.m2),
+                n2: i64::from(p.n2),
+                m3: i64::from(p.m3),
+                n3: i64::from(p.n3),
+                a: p.a,
+                b: p.b,
+                eta: p.eta,
+                k1: p.k1,
             },
             variant: VariantConfig {
                 switching,
-                boundary_layer_width: used(switching == SwitchingKind::BoundaryLayer, v[0]),
-                super_twisting_k_sqrt: used(switching == SwitchingKind::SuperTwisting, v[1]),
-                super_twisting_k_int: used(switching == SwitchingKind::SuperTwisting, v[2]),
+                boundary_layer_width: used(
+                    switching == SwitchingKind::BoundaryLayer,
+                    p.boundary_layer_width,
+                ),
+                super_twisting_k_sqrt: used(
+                    switching == SwitchingKind::SuperTwisting,
+                    p.super_twisting_k_sqrt,
+                ),
+                super_twisting_k_int: used(
+                    switching == SwitchingKind::SuperTwisting,
+                    p.super_twisting_k_int,
+                ),
                 phi,
-                phi_epsilon: used(phi == PhiKind::Smoothed, v[3]),
-                observer_boundary_layer: used(v[4] > 0.0, v[4]),
+                phi_epsilon: used(phi == PhiKind::Smoothed, p.phi_epsilon),
+                observer_boundary_layer: used(layer > 0.0, layer),
                 observer_discretization: ObserverDiscretization::implied_by(switching),
             },
             observer: ObserverConfig {
@@ -257,16 +214,16 @@ impl ControllerFmu {
                     p.disturbance_rate_bound,
                 ),
                 fixed_time: Some(FtdoGains {
-                    lambda1: o[0],
-                    lambda2: o[1],
-                    p: o[2],
-                    g: o[3],
+                    lambda1: p.lambda1,
+                    lambda2: p.lambda2,
+                    p: p.p,
+                    g: p.g,
                 }),
                 finite_time: Some(FtoGains {
-                    kf1: o[4],
-                    kf2: o[5],
-                    kf3: o[6],
-                    kf4: o[7],
+                    kf1: p.kf1,
+                    kf2: p.kf2,
+                    kf3: p.kf3,
+                    kf4: p.kf4,
                 }),
             },
             actuator: p.torque_limited.then_some(ActuatorConfig {
@@ -297,7 +254,7 @@ impl ControllerFmu {
     }
 
     /// Computes the outputs from the current inputs if they are out of date.
-    fn evaluate(&mut self) -> Result<(), FmuError> {
+    pub(crate) fn evaluate(&mut self) -> Result<(), FmuError> {
         if self.data.evaluated {
             return Ok(());
         }
@@ -314,82 +271,6 @@ impl ControllerFmu {
         controller
             .evaluate(&mut self.data, &measured, &reference)
             .map_err(|e| FmuError::error(e.to_string()))?;
-        Ok(())
-    }
-
-    fn read(&mut self, vr: u32, ty: Type) -> Result<f64, FmuError> {
-        let v = TABLE.typed(vr, ty)?;
-        if v.group.role == Role::Output {
-            self.evaluate()?;
-        }
-        let (p, i, d, j) = (&self.parameters, &self.inputs, &self.data, v.joint);
-        Ok(match v.group.slot {
-            Slot::Q => i.q[j],
-            Slot::Qd => i.qd[j],
-            Slot::QRef => i.q_ref[j],
-            Slot::QdRef => i.qd_ref[j],
-            Slot::QddRef => i.qdd_ref[j],
-            Slot::Tau => d.tau[j],
-            Slot::VO => d.v_o[j],
-            Slot::S => d.s[j],
-            Slot::SO => d.s_o[j],
-            Slot::E1 => d.e1[j],
-            Slot::E2 => d.e2[j],
-            Slot::UseInternalReference => f64::from(u8::from(p.use_internal_reference)),
-            Slot::ObserverKind => f64::from(p.observer_kind),
-            Slot::ConstantSet => f64::from(p.constant_set),
-            Slot::Exponent(k) => f64::from(p.exponents[k as usize]),
-            Slot::NtsmcGain(k) => p.ntsmc[k as usize],
-            Slot::ObserverGain(k) => p.observer[k as usize],
-            Slot::DisturbanceRateBound => p.disturbance_rate_bound,
-            Slot::W0 => p.w0[j],
-            Slot::Z0 => p.z0[j],
-            Slot::TorqueLimited => f64::from(u8::from(p.torque_limited)),
-            Slot::TauMax => p.tau_max[j],
-            Slot::Switching => f64::from(p.switching),
-            Slot::PhiForm => f64::from(p.phi_form),
-            Slot::VariantGain(k) => p.variant[k as usize],
-        })
-    }
-
-    fn write(&mut self, state: ModelState, vr: u32, ty: Type, value: f64) -> Result<(), FmuError> {
-        let v = TABLE.typed(vr, ty)?;
-        v.check_settable(state)?;
-        if !value.is_finite() {
-            // Refused when set, so a NaN never reaches the law and no output is ever NaN.
-            let name = v.name();
-            return Err(FmuError::error(format!(
-                "non-finite {name} = {value}: `{name}` must be finite"
-            )));
-        }
-        match v.group.role {
-            Role::Tunable if state == ModelState::STEP_COMPLETE => {
-                // Validate the new gain before it takes effect; the observer keeps its state.
-                let mut candidate = self.parameters.clone();
-                store(&mut candidate, &mut self.inputs, &v, value)?;
-                let controller = Self::build(&candidate).map_err(|e| {
-                    FmuError::error(format!("`{}` = {value} refused: {}", v.name(), e.message))
-                })?;
-                self.parameters = candidate;
-                self.controller = Some(controller);
-                self.data.evaluated = false;
-                return Ok(());
-            }
-            Role::Parameter | Role::Tunable => {
-                // Before stepping: takes effect when the controller is built; the observer restarts
-                // from w0, z0.
-                self.controller = None;
-                store(&mut self.parameters, &mut self.inputs, &v, value)?;
-                self.data = ControllerData::new(
-                    JointVector::from(self.parameters.w0),
-                    JointVector::from(self.parameters.z0),
-                );
-            }
-            Role::Input | Role::Output => {
-                store(&mut self.parameters, &mut self.inputs, &v, value)?;
-                self.data.evaluated = false;
-            }
-        }
         Ok(())
     }
 }
@@ -412,7 +293,7 @@ impl CoSimulationModel for ControllerFmu {
     }
 
     fn instantiate(_context: &InstantiationContext) -> Result<Self, FmuError> {
-        Ok(Self::fresh())
+        Self::fresh()
     }
 
     fn setup_experiment(
@@ -434,27 +315,42 @@ impl CoSimulationModel for ControllerFmu {
     }
 
     fn get_real(&mut self, vr: u32) -> Result<f64, FmuError> {
-        self.read(vr, Type::Real)
+        let mut value = [0.0];
+        self.read_reals(vr, &mut value)?;
+        Ok(value[0])
     }
 
     fn set_real(&mut self, state: ModelState, vr: u32, value: f64) -> Result<(), FmuError> {
-        self.write(state, vr, Type::Real, value)
+        Ok(self.write_reals(state, vr, &[value])?)
+    }
+
+    fn get_real_run(&mut self, first_vr: u32, out: &mut [f64]) -> Result<(), FmuError> {
+        Ok(self.read_reals(first_vr, out)?)
+    }
+
+    fn set_real_run(
+        &mut self,
+        state: ModelState,
+        first_vr: u32,
+        values: &[f64],
+    ) -> Result<(), FmuError> {
+        Ok(self.write_reals(state, first_vr, values)?)
     }
 
     fn get_integer(&mut self, vr: u32) -> Result<i32, FmuError> {
-        Ok(self.read(vr, Type::Integer)? as i32)
+        Ok(self.read_integer(vr)?)
     }
 
     fn set_integer(&mut self, state: ModelState, vr: u32, value: i32) -> Result<(), FmuError> {
-        self.write(state, vr, Type::Integer, f64::from(value))
+        Ok(self.write_integer(state, vr, value)?)
     }
 
     fn get_boolean(&mut self, vr: u32) -> Result<bool, FmuError> {
-        Ok(self.read(vr, Type::Boolean)? != 0.0)
+        Ok(self.read_boolean(vr)?)
     }
 
     fn set_boolean(&mut self, state: ModelState, vr: u32, value: bool) -> Result<(), FmuError> {
-        self.write(state, vr, Type::Boolean, f64::from(u8::from(value)))
+        Ok(self.write_boolean(state, vr, value)?)
     }
 
     fn do_step(&mut self, current_time_s: f64, step_s: f64) -> Result<(), FmuError> {
@@ -476,7 +372,7 @@ impl CoSimulationModel for ControllerFmu {
     }
 
     fn reset(&mut self) -> Result<(), FmuError> {
-        *self = Self::fresh();
+        *self = Self::fresh()?;
         Ok(())
     }
 
@@ -485,11 +381,11 @@ impl CoSimulationModel for ControllerFmu {
         w.bool(p.use_internal_reference);
         w.i64(i64::from(p.observer_kind));
         w.i64(i64::from(p.constant_set));
-        for e in p.exponents {
+        for e in [p.m1, p.n1, p.m2, p.n2, p.m3, p.n3] {
             w.i64(i64::from(e));
         }
-        w.f64s(&p.ntsmc);
-        w.f64s(&p.observer);
+        w.f64s(&[p.a, p.b, p.eta, p.k1]);
+        w.f64s(&[p.lambda1, p.lambda2, p.p, p.g, p.kf1, p.kf2, p.kf3, p.kf4]);
         w.f64(p.disturbance_rate_bound);
         w.f64s(&p.w0);
         w.f64s(&p.z0);
@@ -497,7 +393,13 @@ impl CoSimulationModel for ControllerFmu {
         w.f64s(&p.tau_max);
         w.i64(i64::from(p.switching));
         w.i64(i64::from(p.phi_form));
-        w.f64s(&p.variant);
+        w.f64s(&[
+            p.boundary_layer_width,
+            p.super_twisting_k_sqrt,
+            p.super_twisting_k_int,
+            p.phi_epsilon,
+            p.observer_boundary_layer,
+        ]);
         let i = &self.inputs;
         for v in [&i.q, &i.qd, &i.q_ref, &i.qd_ref, &i.qdd_ref] {
             put_vector(w, v);
@@ -537,19 +439,43 @@ impl CoSimulationModel for ControllerFmu {
         p.use_internal_reference = r.bool()?;
         p.observer_kind = int(r)?;
         p.constant_set = int(r)?;
-        for e in &mut p.exponents {
+        for e in [
+            &mut p.m1, &mut p.n1, &mut p.m2, &mut p.n2, &mut p.m3, &mut p.n3,
+        ] {
             *e = int(r)?;
         }
-        r.f64s(&mut p.ntsmc)?;
-        r.f64s(&mut p.observer)?;
-        p.disturbance_rate_bound = r.f64()?;
+        for x in [
+            &mut p.a,
+            &mut p.b,
+            &mut p.eta,
+            &mut p.k1,
+            &mut p.lambda1,
+            &mut p.lambda2,
+            &mut p.p,
+            &mut p.g,
+            &mut p.kf1,
+            &mut p.kf2,
+            &mut p.kf3,
+            &mut p.kf4,
+            &mut p.disturbance_rate_bound,
+        ] {
+            *x = r.f64()?;
+        }
         r.f64s(&mut p.w0)?;
         r.f64s(&mut p.z0)?;
         p.torque_limited = r.bool()?;
         r.f64s(&mut p.tau_max)?;
         p.switching = int(r)?;
         p.phi_form = int(r)?;
-        r.f64s(&mut p.variant)?;
+        for x in [
+            &mut p.boundary_layer_width,
+            &mut p.super_twisting_k_sqrt,
+            &mut p.super_twisting_k_int,
+            &mut p.phi_epsilon,
+            &mut p.observer_boundary_layer,
+        ] {
+            *x = r.f64()?;
+        }
         let mut i = Inputs::default();
         for v in [
             &mut i.q,

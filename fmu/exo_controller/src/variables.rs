@@ -12,9 +12,33 @@ pub type Group = fmi_export::description::Group<Slot>;
 /// One scalar variable of this FMU.
 pub type Variable = fmi_export::description::Variable<Slot>;
 
-/// Where a variable's value lives in the model.
+/// Where a variable's value lives: one field of the FMU's instance data, of the variable's type
+/// (a Real is stored as f64, an Integer as i32, a Boolean as bool), so a value is written to its
+/// field directly, without a conversion or a positional index.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Slot {
+    /// An f64 field (a joint vector, or one scalar).
+    Real(RealField),
+    /// An i32 field.
+    Integer(IntegerField),
+    /// A bool field.
+    Boolean(BooleanField),
+}
+
+impl Slot {
+    /// The FMI type of the field (the table's `ty` of the variable; a test checks they agree).
+    pub const fn ty(self) -> Type {
+        match self {
+            Self::Real(_) => Type::Real,
+            Self::Integer(_) => Type::Integer,
+            Self::Boolean(_) => Type::Boolean,
+        }
+    }
+}
+
+/// The f64 fields: inputs, outputs (the controller's data) and Real parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RealField {
     /// Measured q.
     Q,
     /// Measured q̇.
@@ -37,36 +61,87 @@ pub enum Slot {
     E1,
     /// e2.
     E2,
-    /// Switch to the internal sin(t + iπ/5) reference.
-    UseInternalReference,
-    /// 0 none, 1 FTDO, 2 FTO.
-    ObserverKind,
-    /// 1 paper constants, 2 Armstrong constants.
-    ConstantSet,
-    /// An NTSMC exponent integer: m1, n1, m2, n2, m3, n3 (index 0..6).
-    Exponent(u8),
-    /// An NTSMC real gain: a, b, eta, k1 (index 0..4).
-    NtsmcGain(u8),
-    /// An observer gain: lambda1, lambda2, p, g, kf1, kf2, kf3, kf4 (index 0..8).
-    ObserverGain(u8),
+    /// NTSMC a.
+    A,
+    /// NTSMC b.
+    B,
+    /// NTSMC η.
+    Eta,
+    /// NTSMC k1.
+    K1,
+    /// FTDO λ1.
+    Lambda1,
+    /// FTDO λ2.
+    Lambda2,
+    /// FTDO p.
+    P,
+    /// FTDO g.
+    G,
+    /// FTO kf1.
+    Kf1,
+    /// FTO kf2.
+    Kf2,
+    /// FTO kf3.
+    Kf3,
+    /// FTO kf4.
+    Kf4,
     /// L, the bound on |ḋ| used to check g > 4L.
     DisturbanceRateBound,
     /// w(0).
     W0,
     /// z(0).
     Z0,
-    /// Whether the torque limits apply.
-    TorqueLimited,
     /// |τ_i| ≤ `tau_max[i]`.
     TauMax,
+    /// Φ of the boundary layer.
+    BoundaryLayerWidth,
+    /// k_a of the super-twisting term.
+    SuperTwistingKSqrt,
+    /// k_b of the super-twisting term.
+    SuperTwistingKInt,
+    /// ε of the smoothed φ.
+    PhiEpsilon,
+    /// δ of the observer's boundary layer.
+    ObserverBoundaryLayer,
+}
+
+/// The i32 fields (Integer parameters).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum IntegerField {
+    /// 0 none, 1 FTDO, 2 FTO.
+    ObserverKind,
+    /// 1 paper constants, 2 Armstrong constants.
+    ConstantSet,
+    /// NTSMC exponent m1.
+    M1,
+    /// NTSMC exponent n1.
+    N1,
+    /// NTSMC exponent m2.
+    M2,
+    /// NTSMC exponent n2.
+    N2,
+    /// NTSMC exponent m3.
+    M3,
+    /// NTSMC exponent n3.
+    N3,
     /// The switching term: 0 k1 sgn(s) (paper), 1 boundary layer, 2 super-twisting, 3 implicit.
     Switching,
     /// The φ factor: 0 paper, 1 smoothed.
     PhiForm,
-    /// A variant parameter: boundary_layer_width, super_twisting_k_sqrt, super_twisting_k_int,
-    /// phi_epsilon, observer_boundary_layer (index 0..5).
-    VariantGain(u8),
 }
+
+/// The bool fields (Boolean parameters).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BooleanField {
+    /// Switch to the internal sin(t + iπ/5) reference.
+    UseInternalReference,
+    /// Whether the torque limits apply.
+    TorqueLimited,
+}
+
+use BooleanField as B;
+use IntegerField as I;
+use RealField as R;
 
 const fn scalar(
     name: &'static str,
@@ -128,76 +203,76 @@ use fmi_export::start_fn as constant;
 
 /// Every variable of the FMU, in value-reference order.
 pub const GROUPS: [Group; 44] = [
-    joints("q", Role::Input, "rad", Some(zero), Slot::Q, "Measured joint angle"),
-    joints("qd", Role::Input, "rad/s", Some(zero), Slot::Qd, "Measured joint velocity"),
-    joints("q_ref", Role::Input, "rad", Some(zero), Slot::QRef, "Reference angle x_d (ignored with use_internal_reference)"),
-    joints("qd_ref", Role::Input, "rad/s", Some(zero), Slot::QdRef, "Reference velocity (ignored with use_internal_reference)"),
-    joints("qdd_ref", Role::Input, "rad/s2", Some(zero), Slot::QddRef, "Reference acceleration (ignored with use_internal_reference)"),
-    joints("tau", Role::Output, "N.m", None, Slot::Tau, "Joint torque tau = M(q) u"),
-    joints("v_o", Role::Output, "rad/s2", None, Slot::VO, "Disturbance estimate v_o"),
-    joints("s", Role::Output, "rad/s", None, Slot::S, "Sliding variable s = e2^(m1/n1) + a e1^(m2/n2) + b e1^(m3/n3)"),
-    joints("s_o", Role::Output, "rad/s", None, Slot::SO, "Observer sliding variable s_o = e2 - w"),
-    joints("e1", Role::Output, "rad", None, Slot::E1, "Position error q - x_d"),
-    joints("e2", Role::Output, "rad/s", None, Slot::E2, "Velocity error qd - xd_d"),
-    scalar("use_internal_reference", Type::Boolean, None, constant!(0.0), Slot::UseInternalReference,
+    joints("q", Role::Input, "rad", Some(zero), Slot::Real(R::Q), "Measured joint angle"),
+    joints("qd", Role::Input, "rad/s", Some(zero), Slot::Real(R::Qd), "Measured joint velocity"),
+    joints("q_ref", Role::Input, "rad", Some(zero), Slot::Real(R::QRef), "Reference angle x_d (ignored with use_internal_reference)"),
+    joints("qd_ref", Role::Input, "rad/s", Some(zero), Slot::Real(R::QdRef), "Reference velocity (ignored with use_internal_reference)"),
+    joints("qdd_ref", Role::Input, "rad/s2", Some(zero), Slot::Real(R::QddRef), "Reference acceleration (ignored with use_internal_reference)"),
+    joints("tau", Role::Output, "N.m", None, Slot::Real(R::Tau), "Joint torque tau = M(q) u"),
+    joints("v_o", Role::Output, "rad/s2", None, Slot::Real(R::VO), "Disturbance estimate v_o"),
+    joints("s", Role::Output, "rad/s", None, Slot::Real(R::S), "Sliding variable s = e2^(m1/n1) + a e1^(m2/n2) + b e1^(m3/n3)"),
+    joints("s_o", Role::Output, "rad/s", None, Slot::Real(R::SO), "Observer sliding variable s_o = e2 - w"),
+    joints("e1", Role::Output, "rad", None, Slot::Real(R::E1), "Position error q - x_d"),
+    joints("e2", Role::Output, "rad/s", None, Slot::Real(R::E2), "Velocity error qd - xd_d"),
+    scalar("use_internal_reference", Type::Boolean, None, constant!(0.0), Slot::Boolean(B::UseInternalReference),
         "Use the internal reference x_d,i = sin(t + i pi/5) instead of the q_ref, qd_ref, qdd_ref inputs"),
-    scalar("observer_kind", Type::Integer, None, constant!(1.0), Slot::ObserverKind,
+    scalar("observer_kind", Type::Integer, None, constant!(1.0), Slot::Integer(I::ObserverKind),
         "Disturbance observer: 0 none, 1 fixed-time (FTDO, eq 16), 2 finite-time (FTO, section 4.2)"),
-    scalar("constant_set", Type::Integer, None, constant!(1.0), Slot::ConstantSet,
+    scalar("constant_set", Type::Integer, None, constant!(1.0), Slot::Integer(I::ConstantSet),
         "Nominal model constants: 1 paper (Tables A1/A2 + Im3), 2 Armstrong"),
-    scalar("m1", Type::Integer, None, constant!(5.0), Slot::Exponent(0), "NTSMC exponent m1 (positive odd)"),
-    scalar("n1", Type::Integer, None, constant!(3.0), Slot::Exponent(1), "NTSMC exponent n1 (positive odd)"),
-    scalar("m2", Type::Integer, None, constant!(7.0), Slot::Exponent(2), "NTSMC exponent m2 (positive odd)"),
-    scalar("n2", Type::Integer, None, constant!(5.0), Slot::Exponent(3), "NTSMC exponent n2 (positive odd)"),
-    scalar("m3", Type::Integer, None, constant!(9.0), Slot::Exponent(4), "NTSMC exponent m3 (positive odd)"),
-    scalar("n3", Type::Integer, None, constant!(5.0), Slot::Exponent(5), "NTSMC exponent n3 (positive odd)"),
+    scalar("m1", Type::Integer, None, constant!(5.0), Slot::Integer(I::M1), "NTSMC exponent m1 (positive odd)"),
+    scalar("n1", Type::Integer, None, constant!(3.0), Slot::Integer(I::N1), "NTSMC exponent n1 (positive odd)"),
+    scalar("m2", Type::Integer, None, constant!(7.0), Slot::Integer(I::M2), "NTSMC exponent m2 (positive odd)"),
+    scalar("n2", Type::Integer, None, constant!(5.0), Slot::Integer(I::N2), "NTSMC exponent n2 (positive odd)"),
+    scalar("m3", Type::Integer, None, constant!(9.0), Slot::Integer(I::M3), "NTSMC exponent m3 (positive odd)"),
+    scalar("n3", Type::Integer, None, constant!(5.0), Slot::Integer(I::N3), "NTSMC exponent n3 (positive odd)"),
     gain(
-        "a", None, constant!(20.0), Slot::NtsmcGain(0), "Sliding-surface coefficient a (> 0)"),
+        "a", None, constant!(20.0), Slot::Real(R::A), "Sliding-surface coefficient a (> 0)"),
     gain(
-        "b", None, constant!(20.0), Slot::NtsmcGain(1), "Sliding-surface coefficient b (> 0)"),
+        "b", None, constant!(20.0), Slot::Real(R::B), "Sliding-surface coefficient b (> 0)"),
     gain(
-        "eta", None, constant!(0.01), Slot::NtsmcGain(2), "Width of the singularity-avoiding phi (> 0)"),
+        "eta", None, constant!(0.01), Slot::Real(R::Eta), "Width of the singularity-avoiding phi (> 0)"),
     gain(
-        "k1", Some("rad/s2"), constant!(1.0), Slot::NtsmcGain(3), "Switching gain k1 (> 0)"),
+        "k1", Some("rad/s2"), constant!(1.0), Slot::Real(R::K1), "Switching gain k1 (> 0)"),
     gain(
-        "lambda1", None, constant!(20.0), Slot::ObserverGain(0), "FTDO gain lambda1 (> sqrt(2 g))"),
+        "lambda1", None, constant!(20.0), Slot::Real(R::Lambda1), "FTDO gain lambda1 (> sqrt(2 g))"),
     gain(
-        "lambda2", None, constant!(30.0), Slot::ObserverGain(1), "FTDO gain lambda2 (> 0)"),
+        "lambda2", None, constant!(30.0), Slot::Real(R::Lambda2), "FTDO gain lambda2 (> 0)"),
     gain(
-        "p", None, constant!(1.5), Slot::ObserverGain(2), "FTDO exponent p (> 1)"),
+        "p", None, constant!(1.5), Slot::Real(R::P), "FTDO exponent p (> 1)"),
     gain(
-        "g", None, constant!(20.0), Slot::ObserverGain(3), "FTDO integral gain g (> 4 L)"),
+        "g", None, constant!(20.0), Slot::Real(R::G), "FTDO integral gain g (> 4 L)"),
     gain(
-        "kf1", None, constant!(60.0), Slot::ObserverGain(4), "FTO gain kf1 (> 0)"),
+        "kf1", None, constant!(60.0), Slot::Real(R::Kf1), "FTO gain kf1 (> 0)"),
     gain(
-        "kf2", None, constant!(30.0), Slot::ObserverGain(5), "FTO gain kf2 (> 0)"),
+        "kf2", None, constant!(30.0), Slot::Real(R::Kf2), "FTO gain kf2 (> 0)"),
     gain(
-        "kf3", None, constant!(40.0), Slot::ObserverGain(6), "FTO gain kf3 (> 0)"),
+        "kf3", None, constant!(40.0), Slot::Real(R::Kf3), "FTO gain kf3 (> 0)"),
     gain(
-        "kf4", None, constant!(40.0), Slot::ObserverGain(7), "FTO gain kf4 (> 0)"),
-    scalar("disturbance_rate_bound", Type::Real, Some("rad/s3"), constant!(3.0), Slot::DisturbanceRateBound,
+        "kf4", None, constant!(40.0), Slot::Real(R::Kf4), "FTO gain kf4 (> 0)"),
+    scalar("disturbance_rate_bound", Type::Real, Some("rad/s3"), constant!(3.0), Slot::Real(R::DisturbanceRateBound),
         "Bound L on |d'| of the lumped disturbance; the FTDO needs g > 4 L"),
-    Group { name: "w0", per_joint: true, ty: Type::Real, role: Role::Parameter, unit: Some("rad/s"), start: Some(w0_start), slot: Slot::W0,
+    Group { name: "w0", per_joint: true, ty: Type::Real, role: Role::Parameter, unit: Some("rad/s"), start: Some(w0_start), slot: Slot::Real(R::W0),
         description: "Initial observer state w(0) (default: e2(0) of section 4.1, so s_o(0) = 0)" },
-    Group { name: "z0", per_joint: true, ty: Type::Real, role: Role::Parameter, unit: Some("rad/s2"), start: Some(zero), slot: Slot::Z0,
+    Group { name: "z0", per_joint: true, ty: Type::Real, role: Role::Parameter, unit: Some("rad/s2"), start: Some(zero), slot: Slot::Real(R::Z0),
         description: "Initial observer integral state z(0)" },
-    scalar("torque_limited", Type::Boolean, None, constant!(0.0), Slot::TorqueLimited,
+    scalar("torque_limited", Type::Boolean, None, constant!(0.0), Slot::Boolean(B::TorqueLimited),
         "Clip tau to +-tau_max; the observer is then fed the applied (clipped) torque"),
-    Group { name: "tau_max", per_joint: true, ty: Type::Real, role: Role::Parameter, unit: Some("N.m"), start: Some(puma_torque_limit), slot: Slot::TauMax,
+    Group { name: "tau_max", per_joint: true, ty: Type::Real, role: Role::Parameter, unit: Some("N.m"), start: Some(puma_torque_limit), slot: Slot::Real(R::TauMax),
         description: "Torque limit of the joint (> 0; used when torque_limited)" },
-    scalar("switching", Type::Integer, None, constant!(0.0), Slot::Switching,
+    scalar("switching", Type::Integer, None, constant!(0.0), Slot::Integer(I::Switching),
         "Switching term of the law: 0 -k1 sgn(s) (paper), 1 boundary layer -k1 sat(s/Phi), 2 super-twisting -k_a |s|^(1/2) sgn(s) + nu, nu' = -k_b sgn(s), 3 implicit Euler -k1 Sgn(s(k+1)) with the observer's implicit step"),
-    scalar("boundary_layer_width", Type::Real, None, constant!(0.1), Slot::VariantGain(0),
+    scalar("boundary_layer_width", Type::Real, None, constant!(0.1), Slot::Real(R::BoundaryLayerWidth),
         "Boundary-layer width Phi (> 0; used when switching = 1)"),
-    scalar("super_twisting_k_sqrt", Type::Real, Some("rad/s2"), constant!(1.5), Slot::VariantGain(1),
+    scalar("super_twisting_k_sqrt", Type::Real, Some("rad/s2"), constant!(1.5), Slot::Real(R::SuperTwistingKSqrt),
         "Super-twisting gain k_a (> 0; used when switching = 2)"),
-    scalar("super_twisting_k_int", Type::Real, Some("rad/s3"), constant!(1.1), Slot::VariantGain(2),
+    scalar("super_twisting_k_int", Type::Real, Some("rad/s3"), constant!(1.1), Slot::Real(R::SuperTwistingKInt),
         "Super-twisting integral gain k_b (> 0; used when switching = 2)"),
-    scalar("phi_form", Type::Integer, None, constant!(0.0), Slot::PhiForm,
+    scalar("phi_form", Type::Integer, None, constant!(0.0), Slot::Integer(I::PhiForm),
         "phi(x)/x factor: 0 as eq (20) (paper), 1 smoothed x/(x^2 + epsilon^2)"),
-    scalar("phi_epsilon", Type::Real, None, constant!(0.3), Slot::VariantGain(3),
+    scalar("phi_epsilon", Type::Real, None, constant!(0.3), Slot::Real(R::PhiEpsilon),
         "epsilon of the smoothed phi (> 0; used when phi_form = 1)"),
-    scalar("observer_boundary_layer", Type::Real, Some("rad/s"), constant!(0.0), Slot::VariantGain(4),
+    scalar("observer_boundary_layer", Type::Real, Some("rad/s"), constant!(0.0), Slot::Real(R::ObserverBoundaryLayer),
         "Boundary layer delta on the observer's s_o/|s_o| factors (0: the paper's observer; > 0: linear inside |s_o| < delta)"),
 ];
 

@@ -17,7 +17,7 @@ use fmi_ffi::fmi2::{
     fmi2ValueReference,
 };
 
-use super::{copy_string, input, ok, output, with_instance, Instance};
+use super::{copy_string, for_each_run, input, ok, output, with_instance, Instance};
 use crate::logger::{Callback, Logger};
 use crate::model::{CoSimulationModel, FmuError, InstantiationContext};
 use crate::state::{mask, ModelState};
@@ -264,14 +264,57 @@ macro_rules! setter {
     };
 }
 
-getter!(/// `fmi2GetReal`.
-    get_real, "fmi2GetReal", fmi2Real, get_real, |x: f64| x);
+/// `fmi2GetReal`: the references in runs of consecutive ones (a joint vector is one run).
+///
+/// # Safety
+/// See `with_instance` (c is NULL or a live instance of this model, one thread at a time); `vr` and `value` point to `n` elements.
+pub unsafe fn get_real<M: CoSimulationModel>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(c, "fmi2GetReal", mask::GET, |inst| {
+            // SAFETY: forwarded contract: `n` readable references, `n` writable values.
+            let (vrs, out) = (input(vr, n, "vr")?, output(value, n, "value")?);
+            for_each_run(vrs, |first, run| {
+                inst.model.get_real_run(first, &mut out[run])
+            })?;
+            ok()
+        })
+    }
+}
+
+/// `fmi2SetReal`: the references in runs of consecutive ones (a joint vector is one run).
+///
+/// # Safety
+/// See `with_instance` (c is NULL or a live instance of this model, one thread at a time); `vr` and `value` point to `n` elements.
+pub unsafe fn set_real<M: CoSimulationModel>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_instance::<M>(c, "fmi2SetReal", mask::SET, |inst| {
+            // SAFETY: forwarded contract: `n` readable references and values.
+            let (vrs, values) = (input(vr, n, "vr")?, input(value, n, "value")?);
+            let state = inst.state;
+            for_each_run(vrs, |first, run| {
+                inst.model.set_real_run(state, first, &values[run])
+            })?;
+            ok()
+        })
+    }
+}
+
 getter!(/// `fmi2GetInteger`.
     get_integer, "fmi2GetInteger", fmi2Integer, get_integer, |x: i32| x);
 getter!(/// `fmi2GetBoolean`.
     get_boolean, "fmi2GetBoolean", fmi2Boolean, get_boolean, |x: bool| if x { fmi2True } else { fmi2False });
-setter!(/// `fmi2SetReal`.
-    set_real, "fmi2SetReal", fmi2Real, set_real, |x: f64| x);
 setter!(/// `fmi2SetInteger`.
     set_integer, "fmi2SetInteger", fmi2Integer, set_integer, |x: i32| x);
 setter!(/// `fmi2SetBoolean`.

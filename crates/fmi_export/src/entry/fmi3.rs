@@ -23,7 +23,7 @@ use fmi_ffi::fmi3::{
 use super::{copy_string, input, ok, output, with_instance};
 use crate::description::{Array, Type, TIME_VR};
 use crate::logger::{Callback, Logger};
-use crate::model::{Fmi3Model, FmuError, InstantiationContext};
+use crate::model::{run_vr, Fmi3Model, FmuError, InstantiationContext};
 use crate::state::{mask3, ModelState};
 
 /// FMI 3.0's status for the shared layer's: the codes 0..4 are the same in both versions.
@@ -215,7 +215,7 @@ impl TimeValue for bool {
 }
 
 macro_rules! getter3 {
-    ($(#[$doc:meta])* $name:ident, $c_name:literal, $ty:expr, $type_name:literal, $t:ty, $method:ident) => {
+    ($(#[$doc:meta])* $name:ident, $c_name:literal, $ty:expr, $type_name:literal, $t:ty) => {
         $(#[$doc])*
         ///
         /// # Safety
@@ -245,9 +245,7 @@ macro_rules! getter3 {
                             continue;
                         }
                         let a = typed::<M>(v, $ty, $type_name)?;
-                        for (j, slot) in out[k..k + a.len].iter_mut().enumerate() {
-                            *slot = inst.model.$method(a.first_vr + j as u32)?.into();
-                        }
+                        <$t as GetElements>::get(&mut inst.model, a.first_vr, &mut out[k..k + a.len])?;
                         k += a.len;
                     }
                     ok()
@@ -257,30 +255,83 @@ macro_rules! getter3 {
     };
 }
 
-/// A value as the host passes it, read into the model's type. Booleans arrive as bytes: a C
+/// How a Get of this type reaches the model: a Float64 array as one run of the FMI 2.0 scalars
+/// (`get_real_run`: one table lookup), the others element by element.
+trait GetElements: Sized {
+    fn get<M: Fmi3Model>(model: &mut M, first_vr: u32, out: &mut [Self]) -> Result<(), FmuError>;
+}
+impl GetElements for f64 {
+    fn get<M: Fmi3Model>(model: &mut M, first_vr: u32, out: &mut [f64]) -> Result<(), FmuError> {
+        model.get_real_run(first_vr, out)
+    }
+}
+impl GetElements for i32 {
+    fn get<M: Fmi3Model>(model: &mut M, first_vr: u32, out: &mut [i32]) -> Result<(), FmuError> {
+        for (k, slot) in out.iter_mut().enumerate() {
+            *slot = model.get_integer(run_vr(first_vr, k)?)?;
+        }
+        Ok(())
+    }
+}
+impl GetElements for bool {
+    fn get<M: Fmi3Model>(model: &mut M, first_vr: u32, out: &mut [bool]) -> Result<(), FmuError> {
+        for (k, slot) in out.iter_mut().enumerate() {
+            *slot = model.get_boolean(run_vr(first_vr, k)?)?;
+        }
+        Ok(())
+    }
+}
+
+/// How a Set of this type reaches the model, as [`GetElements`]. Booleans arrive as bytes: a C
 /// `bool` array from a careless host may hold bytes other than 0 and 1, which a Rust `bool` must
 /// never hold, so any non-zero byte is true.
-trait FromHost<T> {
-    fn value(self) -> T;
+trait SetElements: Sized {
+    fn set<M: Fmi3Model>(
+        model: &mut M,
+        state: ModelState,
+        first_vr: u32,
+        values: &[Self],
+    ) -> Result<(), FmuError>;
 }
-impl FromHost<f64> for f64 {
-    fn value(self) -> f64 {
-        self
+impl SetElements for f64 {
+    fn set<M: Fmi3Model>(
+        model: &mut M,
+        state: ModelState,
+        first_vr: u32,
+        values: &[f64],
+    ) -> Result<(), FmuError> {
+        model.set_real_run(state, first_vr, values)
     }
 }
-impl FromHost<i32> for i32 {
-    fn value(self) -> i32 {
-        self
+impl SetElements for i32 {
+    fn set<M: Fmi3Model>(
+        model: &mut M,
+        state: ModelState,
+        first_vr: u32,
+        values: &[i32],
+    ) -> Result<(), FmuError> {
+        for (k, x) in values.iter().enumerate() {
+            model.set_integer(state, run_vr(first_vr, k)?, *x)?;
+        }
+        Ok(())
     }
 }
-impl FromHost<bool> for u8 {
-    fn value(self) -> bool {
-        self != 0
+impl SetElements for u8 {
+    fn set<M: Fmi3Model>(
+        model: &mut M,
+        state: ModelState,
+        first_vr: u32,
+        values: &[u8],
+    ) -> Result<(), FmuError> {
+        for (k, x) in values.iter().enumerate() {
+            model.set_boolean(state, run_vr(first_vr, k)?, *x != 0)?;
+        }
+        Ok(())
     }
 }
 
 macro_rules! setter3 {
-    ($(#[$doc:meta])* $name:ident, $c_name:literal, $ty:expr, $type_name:literal, $t:ty, $method:ident) => {
+    ($(#[$doc:meta])* $name:ident, $c_name:literal, $ty:expr, $type_name:literal, $t:ty) => {
         $(#[$doc])*
         ///
         /// # Safety
@@ -310,9 +361,7 @@ macro_rules! setter3 {
                     let mut k = 0;
                     for &v in vrs {
                         let a = typed::<M>(v, $ty, $type_name)?;
-                        for (j, x) in values[k..k + a.len].iter().enumerate() {
-                            inst.model.$method(state, a.first_vr + j as u32, FromHost::value(*x))?;
-                        }
+                        <$t as SetElements>::set(&mut inst.model, state, a.first_vr, &values[k..k + a.len])?;
                         k += a.len;
                     }
                     ok()
@@ -323,17 +372,17 @@ macro_rules! setter3 {
 }
 
 getter3!(/// `fmi3GetFloat64` (also `time`, value reference 0).
-    get_float64, "fmi3GetFloat64", Type::Real, "Float64", fmi3Float64, get_real);
+    get_float64, "fmi3GetFloat64", Type::Real, "Float64", fmi3Float64);
 getter3!(/// `fmi3GetInt32`.
-    get_int32, "fmi3GetInt32", Type::Integer, "Int32", fmi3Int32, get_integer);
+    get_int32, "fmi3GetInt32", Type::Integer, "Int32", fmi3Int32);
 getter3!(/// `fmi3GetBoolean`.
-    get_boolean, "fmi3GetBoolean", Type::Boolean, "Boolean", fmi3Boolean, get_boolean);
+    get_boolean, "fmi3GetBoolean", Type::Boolean, "Boolean", fmi3Boolean);
 setter3!(/// `fmi3SetFloat64`.
-    set_float64, "fmi3SetFloat64", Type::Real, "Float64", fmi3Float64, set_real);
+    set_float64, "fmi3SetFloat64", Type::Real, "Float64", fmi3Float64);
 setter3!(/// `fmi3SetInt32`.
-    set_int32, "fmi3SetInt32", Type::Integer, "Int32", fmi3Int32, set_integer);
-setter3!(/// `fmi3SetBoolean` (the values read as bytes, see `FromHost`).
-    set_boolean, "fmi3SetBoolean", Type::Boolean, "Boolean", u8, set_boolean);
+    set_int32, "fmi3SetInt32", Type::Integer, "Int32", fmi3Int32);
+setter3!(/// `fmi3SetBoolean` (the values read as bytes, see `SetElements`).
+    set_boolean, "fmi3SetBoolean", Type::Boolean, "Boolean", u8);
 
 /// Get or Set of a type the model has no variables of (Float32, the 8/16/64-bit and unsigned
 /// integers, String, Binary, Clock): OK for no references, else `fmi3Error` naming the first one.

@@ -202,6 +202,28 @@ pub(crate) unsafe fn output<'a, T>(
     Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
 }
 
+/// Splits `vrs` into runs of consecutive value references (`vrs[i] = first + i - start`) and
+/// calls `f(first, start..end)` on each, in order, up to the first error: a joint vector is one
+/// run, so the model looks its table up once per run instead of once per element.
+pub(crate) fn for_each_run(
+    vrs: &[u32],
+    mut f: impl FnMut(u32, std::ops::Range<usize>) -> Result<(), FmuError>,
+) -> Result<(), FmuError> {
+    let mut start = 0;
+    while let Some(&first) = vrs.get(start) {
+        let (mut end, mut last) = (start + 1, first);
+        while let Some(&v) = vrs.get(end) {
+            if last.checked_add(1) != Some(v) {
+                break;
+            }
+            (end, last) = (end + 1, v);
+        }
+        f(first, start..end)?;
+        start = end;
+    }
+    Ok(())
+}
+
 pub(crate) fn serialize_saved<M: CoSimulationModel>(saved: &SavedState<M>) -> Vec<u8> {
     let mut w = StateWriter::new(M::MODEL_IDENTIFIER, &M::guid());
     w.u16(saved.state.bits());
