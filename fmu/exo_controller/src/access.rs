@@ -149,19 +149,36 @@ fn unknown(v: Variable) -> AccessError {
 }
 
 /// The storage of a writable f64 field: an input or a parameter; outputs are `ReadOnly`.
-///
-/// Not inlined: inlined into a loop, LLVM hoists the address of every arm out of it and spills
-/// them, 72 instructions per call before the first value is set; called, the match is one jump.
-#[inline(never)]
+#[inline]
 fn reals_mut<'a>(
     p: &'a mut Parameters,
     i: &'a mut Inputs,
     field: RealField,
     v: Variable,
 ) -> Result<&'a mut [f64], AccessError> {
+    match field_mut(p, i, field) {
+        Some(s) => Ok(s),
+        None => Err(read_only(v)),
+    }
+}
+
+#[cold]
+fn read_only(variable: Variable) -> AccessError {
+    AccessError::ReadOnly { variable }
+}
+
+/// [`reals_mut`]'s match, `None` for an output. Not inlined: inlined into a loop, LLVM hoists
+/// the address of every arm out of it and spills them (72 instructions per call before the
+/// first value was set); called, the match is one jump, and the slice comes back in registers.
+#[inline(never)]
+fn field_mut<'a>(
+    p: &'a mut Parameters,
+    i: &'a mut Inputs,
+    field: RealField,
+) -> Option<&'a mut [f64]> {
     use std::slice::from_mut as one;
     use RealField as R;
-    Ok(match field {
+    Some(match field {
         R::Q => i.q.as_mut_slice(),
         R::Qd => i.qd.as_mut_slice(),
         R::QRef => i.q_ref.as_mut_slice(),
@@ -188,14 +205,12 @@ fn reals_mut<'a>(
         R::SuperTwistingKInt => one(&mut p.super_twisting_k_int),
         R::PhiEpsilon => one(&mut p.phi_epsilon),
         R::ObserverBoundaryLayer => one(&mut p.observer_boundary_layer),
-        R::Tau | R::VO | R::S | R::SO | R::E1 | R::E2 => {
-            return Err(AccessError::ReadOnly { variable: v })
-        }
+        R::Tau | R::VO | R::S | R::SO | R::E1 | R::E2 => return None,
     })
 }
 
 /// The storage of an output (the controller's data); `None` for inputs and parameters (not
-/// inlined, as [`reals_mut`]).
+/// inlined, as [`field_mut`]).
 #[inline(never)]
 fn output(d: &ControllerData, field: RealField) -> Option<&[f64]> {
     use RealField as R;

@@ -386,6 +386,48 @@ fn bad_calls_are_errors_not_crashes() {
     }
 }
 
+/// A Get or Set of several references (a run of consecutive ones, across groups, or in any order)
+/// is the same as one reference at a time: a Set stores every value before the first refused one
+/// and none after it.
+#[test]
+fn several_references_at_once_act_as_one_at_a_time() {
+    let (q, qd) = (joints("q"), joints("qd"));
+    let c = ready();
+    let q_values = [0.1, -0.2, 0.3, -0.4, 0.5];
+    let shuffled = [q[2], q[0], q[4], q[1], q[3]];
+    assert_eq!(
+        set(c, &shuffled, &[0.3, 0.1, 0.5, -0.2, -0.4]),
+        fmi2Status::OK
+    );
+    assert_eq!(get(c, &q), Ok(q_values.to_vec()));
+    // One run across q_ref, qd_ref, qdd_ref and into the outputs: each element as read alone.
+    let first = vr("qdd_ref[1]");
+    let run: Vec<u32> = (first..first + 10).collect();
+    let together = get(c, &run).unwrap();
+    let alone: Vec<f64> = run.iter().map(|v| get(c, &[*v]).unwrap()[0]).collect();
+    assert_eq!(together, alone);
+    assert_eq!(run[5], vr("tau[1]"));
+    assert!(together[5..].iter().any(|t| *t != 0.0), "{together:?}");
+    // q[1..5], qd[1..5] as one run with a NaN at qd[3]: q and qd[1..2] are set, qd[3..5] not.
+    let c = ready();
+    let mut values = q_values.to_vec();
+    values.extend([0.01, 0.02, f64::NAN, 0.04, 0.05]);
+    let all: Vec<u32> = q.iter().chain(&qd).copied().collect();
+    assert_eq!(qd[0], q[4] + 1, "q and qd are consecutive");
+    assert_eq!(set(c, &all, &values), fmi2Status::Error);
+    assert_eq!(get(c, &q), Ok(q_values.to_vec()));
+    assert_eq!(get(c, &qd), Ok(vec![0.01, 0.02, 0.0, 0.0, 0.0]));
+    // A run from an input into an output: the input is set, then the output refused.
+    let c = ready();
+    let last_input = vr("qdd_ref[5]");
+    assert_eq!(vr("tau[1]"), last_input + 1);
+    assert_eq!(
+        set(c, &[last_input, last_input + 1], &[0.7, 1.0]),
+        fmi2Status::Error
+    );
+    assert_eq!(get(c, &[last_input]), Ok(vec![0.7]));
+}
+
 /// With `torque_limited` the torque stays within `tau_max`; without, the same step exceeds it.
 #[test]
 fn torque_limits_clip_the_output() {

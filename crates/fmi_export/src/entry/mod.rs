@@ -606,3 +606,52 @@ pub(crate) fn step<M: CoSimulationModel>(model: &mut M, t: f64, h: f64) -> Resul
     }
     model.do_step(t, h)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn runs(vrs: &[u32]) -> Vec<(u32, std::ops::Range<usize>)> {
+        let mut out = Vec::new();
+        for_each_run(vrs, |first, run| {
+            out.push((first, run));
+            Ok(())
+        })
+        .unwrap();
+        out
+    }
+
+    #[test]
+    fn value_references_split_into_runs_of_consecutive_ones() {
+        assert_eq!(runs(&[]), []);
+        assert_eq!(runs(&[4]), [(4, 0..1)]);
+        assert_eq!(runs(&[0, 1, 2, 3, 4, 5, 6, 7, 8, 9]), [(0, 0..10)]);
+        // Descending and repeated references start new runs; u32::MAX does not wrap to 0.
+        assert_eq!(
+            runs(&[3, 2, 2, 7, 8, u32::MAX - 1, u32::MAX, 0]),
+            [
+                (3, 0..1),
+                (2, 1..2),
+                (2, 2..3),
+                (7, 3..5),
+                (u32::MAX - 1, 5..7),
+                (0, 7..8)
+            ]
+        );
+    }
+
+    #[test]
+    fn the_first_error_stops_the_split() {
+        let mut seen = Vec::new();
+        let e = for_each_run(&[0, 1, 5, 6, 9], |first, _| {
+            seen.push(first);
+            if first == 5 {
+                Err(FmuError::error("refused"))
+            } else {
+                Ok(())
+            }
+        });
+        assert_eq!(e.unwrap_err().message, "refused");
+        assert_eq!(seen, [0, 5]);
+    }
+}
