@@ -179,11 +179,11 @@ fn field_mut<'a>(
     use std::slice::from_mut as one;
     use RealField as R;
     Some(match field {
-        R::Q => i.q.as_mut_slice(),
-        R::Qd => i.qd.as_mut_slice(),
-        R::QRef => i.q_ref.as_mut_slice(),
-        R::QdRef => i.qd_ref.as_mut_slice(),
-        R::QddRef => i.qdd_ref.as_mut_slice(),
+        R::Q => i.measured.q.as_mut_slice(),
+        R::Qd => i.measured.qd.as_mut_slice(),
+        R::QRef => i.reference.q.as_mut_slice(),
+        R::QdRef => i.reference.qd.as_mut_slice(),
+        R::QddRef => i.reference.qdd.as_mut_slice(),
         R::A => one(&mut p.a),
         R::B => one(&mut p.b),
         R::Eta => one(&mut p.eta),

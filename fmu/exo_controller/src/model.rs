@@ -78,14 +78,13 @@ fn parameter_error(e: exo_control::ControlError) -> FmuError {
     }
 }
 
-/// Input values.
+/// Input values, in the controller's types, so that an evaluation reads them in place.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub(crate) struct Inputs {
-    pub(crate) q: JointVector,
-    pub(crate) qd: JointVector,
-    pub(crate) q_ref: JointVector,
-    pub(crate) qd_ref: JointVector,
-    pub(crate) qdd_ref: JointVector,
+    /// q, q̇.
+    pub(crate) measured: ArmState,
+    /// x_d, ẋ_d, ẍ_d (ignored with `use_internal_reference`).
+    pub(crate) reference: ReferenceSample,
 }
 
 /// The controller FMU's instance data.
@@ -241,35 +240,29 @@ impl ControllerFmu {
             .ok_or_else(|| FmuError::error("controller not built"))
     }
 
-    fn reference(&self) -> ReferenceSample {
-        if self.parameters.use_internal_reference {
-            self.internal_reference.sample(self.time_s)
-        } else {
-            ReferenceSample {
-                q: self.inputs.q_ref,
-                qd: self.inputs.qd_ref,
-                qdd: self.inputs.qdd_ref,
-            }
-        }
-    }
-
-    /// Computes the outputs from the current inputs if they are out of date.
+    /// Computes the outputs from the current inputs if they are out of date (the check inline:
+    /// `fmi2DoStep` after the host's Get of τ finds them up to date).
+    #[inline]
     pub(crate) fn evaluate(&mut self) -> Result<(), FmuError> {
         if self.data.evaluated {
             return Ok(());
         }
-        let measured = ArmState {
-            q: self.inputs.q,
-            qd: self.inputs.qd,
-        };
-        let reference = self.reference();
+        self.evaluate_now()
+    }
+
+    fn evaluate_now(&mut self) -> Result<(), FmuError> {
+        let internal = self
+            .parameters
+            .use_internal_reference
+            .then(|| self.internal_reference.sample(self.time_s));
         self.controller()?;
         let controller = self
             .controller
             .as_ref()
             .ok_or_else(|| FmuError::error("controller not built"))?;
+        let reference = internal.as_ref().unwrap_or(&self.inputs.reference);
         controller
-            .evaluate(&mut self.data, &measured, &reference)
+            .evaluate(&mut self.data, &self.inputs.measured, reference)
             .map_err(|e| FmuError::error(e.to_string()))?;
         Ok(())
     }
@@ -401,7 +394,8 @@ impl CoSimulationModel for ControllerFmu {
             p.observer_boundary_layer,
         ]);
         let i = &self.inputs;
-        for v in [&i.q, &i.qd, &i.q_ref, &i.qd_ref, &i.qdd_ref] {
+        let (m, r) = (&i.measured, &i.reference);
+        for v in [&m.q, &m.qd, &r.q, &r.qd, &r.qdd] {
             put_vector(w, v);
         }
         let d = &self.data;
@@ -478,11 +472,11 @@ impl CoSimulationModel for ControllerFmu {
         }
         let mut i = Inputs::default();
         for v in [
-            &mut i.q,
-            &mut i.qd,
-            &mut i.q_ref,
-            &mut i.qd_ref,
-            &mut i.qdd_ref,
+            &mut i.measured.q,
+            &mut i.measured.qd,
+            &mut i.reference.q,
+            &mut i.reference.qd,
+            &mut i.reference.qdd,
         ] {
             *v = get_vector(r)?;
         }
