@@ -5,7 +5,7 @@
 # when an input has changed since its folder was stamped: the data is older than its code.
 #
 #   bash docs/regenerate.sh                      # all of them (about 10 core-minutes)
-#   bash docs/regenerate.sh reproduce sweep      # some: reproduce sweep practical-sweep robustness practical
+#   bash docs/regenerate.sh reproduce sweep      # some: reproduce sweep practical-sweep robustness practical own-arm
 #
 # Inputs: what computes the numbers (the numeric crates' sources, the models/ files, the CLI code
 # of the command). Not included: Cargo.lock (dependency versions: a Rapier or nalgebra update
@@ -53,8 +53,19 @@ run_reproduce() {
     stamp docs/reproduce --command "cargo run --release -p exo_cli -- reproduce (JSON copied by bash docs/regenerate.sh reproduce)" "${args[@]}"
 }
 
+run_own_arm() {
+    # docs/own-arm.md's figures: the example arms' inertia, gravity and gain bounds.
+    local out=docs/own-arm/gain-figures.json
+    local cmd="cargo run --release -p exo_rigid --example arm_gain_figures -- $out"
+    cargo run --release --locked -q -p exo_rigid --example arm_gain_figures -- "$out"
+    mapfile -t args < <(inputs crates/exo_rigid/src crates/exo_control/src \
+        crates/exo_rigid/examples/arm_gain_figures.rs models/arms \
+        models/scenarios/4.1-fixed-time-tracking.toml)
+    stamp docs/own-arm --command "$cmd" "${args[@]}" --doc docs/own-arm.md
+}
+
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(reproduce sweep practical-sweep robustness practical)
+[ ${#targets[@]} -gt 0 ] || targets=(reproduce sweep practical-sweep robustness practical own-arm)
 for t in "${targets[@]}"; do
     echo "== $t"
     case "$t" in
@@ -63,7 +74,8 @@ for t in "${targets[@]}"; do
         practical-sweep) run_sweep practical-sweep docs/practical-sweep ;;
         robustness) run_compare robustness docs/robustness ;;
         practical) run_compare practical docs/practical ;;
-        *) echo "unknown target $t (reproduce sweep practical-sweep robustness practical)" >&2; exit 2 ;;
+        own-arm) run_own_arm ;;
+        *) echo "unknown target $t (reproduce sweep practical-sweep robustness practical own-arm)" >&2; exit 2 ;;
     esac
 done
 python3 tests/docs/check_docs.py
