@@ -101,9 +101,10 @@ pub struct StepConfig {
 pub struct ControllerSpec {
     /// Name in tables and plots.
     pub label: String,
-    /// The law (`ntsmc`, `finite_time_ntsm`, `pd_gravity`, `computed_torque`).
+    /// The law (`ntsmc`, `finite_time_ntsm`, `pd_gravity`, `computed_torque`, `pd_gravity_ftdo`,
+    /// `computed_torque_ftdo`).
     pub law: LawKind,
-    /// The observer of an NTSMC law (`fixed_time`, `finite_time`, `none`).
+    /// The observer of an NTSMC or observer-fed baseline law (`fixed_time`, `finite_time`, `none`).
     #[serde(default = "default_observer")]
     pub observer: exo_control::ObserverKind,
     /// Baseline gains.
@@ -135,6 +136,8 @@ impl ControllerSpec {
             LawKind::FiniteTimeNtsm => "finite_time_ntsm",
             LawKind::PdGravity => "pd_gravity",
             LawKind::ComputedTorque => "computed_torque",
+            LawKind::PdGravityFtdo => "pd_gravity_ftdo",
+            LawKind::ComputedTorqueFtdo => "computed_torque_ftdo",
         };
         let observer = match self.observer {
             exo_control::ObserverKind::FixedTime => "fixed_time",
@@ -162,7 +165,7 @@ impl ControllerSpec {
 
     /// Whether the law has an observer whose settling is judged.
     pub fn has_observer(&self) -> bool {
-        matches!(self.law, LawKind::Ntsmc | LawKind::FiniteTimeNtsm)
+        !matches!(self.law, LawKind::PdGravity | LawKind::ComputedTorque)
             && self.observer != exo_control::ObserverKind::None
     }
 }

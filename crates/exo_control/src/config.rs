@@ -9,12 +9,13 @@
 use exo_model::{ArmDynamics, JointVector, N_JOINTS};
 use serde::Deserialize;
 
+use crate::baseline_ftdo::BaselineFtdoController;
 use crate::bounds::FixedTimeBounds;
 use crate::controller::FixedTimeController;
 use crate::gains::NtsmcGains;
 use crate::law::{BaselineController, BaselineGains, BaselineKind, ControlLaw};
 use crate::observer::{ObserverConfig, ObserverKind};
-use crate::variant::VariantConfig;
+use crate::variant::{ObserverDiscretization, VariantConfig};
 use crate::ControlError;
 
 /// Which control law runs (`[law] kind`).
@@ -30,6 +31,10 @@ pub enum LawKind {
     PdGravity,
     /// Computed torque with PD feedback on the nominal model (`kp` 1/s², `kd` 1/s).
     ComputedTorque,
+    /// PD + gravity with the `[observer]`'s estimate fed forward (−M̂ v_o).
+    PdGravityFtdo,
+    /// Computed torque with the `[observer]`'s estimate fed forward (ẍ_d − … − v_o).
+    ComputedTorqueFtdo,
 }
 
 /// The `[law]` table: the paper's controller unless it names a baseline.
@@ -87,8 +92,16 @@ impl ControllerConfig {
         match self.law.kind {
             LawKind::Ntsmc => Ok(ControlLaw::Ntsmc(self.ntsmc(nominal, false)?)),
             LawKind::FiniteTimeNtsm => Ok(ControlLaw::Ntsmc(self.ntsmc(nominal, true)?)),
-            LawKind::PdGravity => self.baseline(nominal, BaselineKind::PdGravity),
-            LawKind::ComputedTorque => self.baseline(nominal, BaselineKind::ComputedTorque),
+            LawKind::PdGravity => Ok(ControlLaw::Baseline(
+                self.baseline(nominal, BaselineKind::PdGravity)?,
+            )),
+            LawKind::ComputedTorque => Ok(ControlLaw::Baseline(
+                self.baseline(nominal, BaselineKind::ComputedTorque)?,
+            )),
+            LawKind::PdGravityFtdo => self.baseline_ftdo(nominal, BaselineKind::PdGravity),
+            LawKind::ComputedTorqueFtdo => {
+                self.baseline_ftdo(nominal, BaselineKind::ComputedTorque)
+            }
         }
     }
 
@@ -113,29 +126,60 @@ impl ControllerConfig {
         }
     }
 
+    /// The baseline of `kind` with the `[law]` gains and the torque limits.
     fn baseline<A: ArmDynamics>(
         &self,
         nominal: A,
         kind: BaselineKind,
+    ) -> Result<BaselineController<A>, ControlError> {
+        let c = BaselineController::new(nominal, self.baseline_gains(kind)?)
+            .map_err(|e| e.in_table("law"))?;
+        match self.torque_limits() {
+            Some(l) => c.with_torque_limits(l).map_err(|e| e.in_table("actuator")),
+            None => Ok(c),
+        }
+    }
+
+    /// The baseline fed by the `[observer]`, which is advanced as the paper's (explicit Euler, no
+    /// layer): a `[variant]` that changes the observer is refused rather than silently ignored.
+    fn baseline_ftdo<A: ArmDynamics>(
+        &self,
+        nominal: A,
+        kind: BaselineKind,
     ) -> Result<ControlLaw<A>, ControlError> {
+        let v = &self.variant;
+        if v.observer_boundary_layer.is_some()
+            || v.observer_discretization != ObserverDiscretization::Explicit
+        {
+            return Err(ControlError::InvalidGain {
+                table: "variant".to_owned(),
+                field: "observer_discretization",
+                rule: "a baseline fed by the observer runs the paper's explicit observer without a layer",
+                got: format!(
+                    "{:?}, observer_boundary_layer = {:?}",
+                    v.observer_discretization, v.observer_boundary_layer
+                ),
+            });
+        }
+        let observer = self.observer.build().map_err(|e| e.in_table("observer"))?;
+        Ok(ControlLaw::BaselineFtdo(BaselineFtdoController::new(
+            self.baseline(nominal, kind)?,
+            observer,
+        )))
+    }
+
+    fn baseline_gains(&self, kind: BaselineKind) -> Result<BaselineGains, ControlError> {
         let missing = |field| ControlError::InvalidGain {
             table: "law".to_owned(),
             field,
             rule: "required when law.kind names a baseline",
             got: "missing".to_owned(),
         };
-        let gains = BaselineGains {
+        Ok(BaselineGains {
             kind,
             kp: self.law.kp.ok_or_else(|| missing("kp"))?,
             kd: self.law.kd.ok_or_else(|| missing("kd"))?,
-        };
-        let mut c = BaselineController::new(nominal, gains).map_err(|e| e.in_table("law"))?;
-        if let Some(l) = self.torque_limits() {
-            c = c
-                .with_torque_limits(l)
-                .map_err(|e| e.in_table("actuator"))?;
-        }
-        Ok(ControlLaw::Baseline(c))
+        })
     }
 
     /// The torque limits, if any (N·m).

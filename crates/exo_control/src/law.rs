@@ -6,12 +6,15 @@
 //!   computed torque (PD)        τ = M̂(q) (ẍ_d − Kp e1 − Kd e2) + Ĉ(q, q̇) q̇ + Ĝ(q)
 //! ```
 //!
+//! and the same two with the observer's estimate fed forward (`baseline_ftdo.rs`).
+//!
 //! Every law evaluates into the same [`ControllerData`] (e1, e2, τ and the nominal model's
 //! acceleration), so the simulation loop, the metrics and the campaign tools take any of them.
 
 use exo_model::{ArmDynamics, ArmState, JointVector};
 use serde::Deserialize;
 
+use crate::baseline_ftdo::BaselineFtdoController;
 use crate::controller::FixedTimeController;
 use crate::data::{check_finite, clip_to_limits, nominal_terms, validate_limits, ControllerData};
 use crate::reference::ReferenceSample;
@@ -125,6 +128,16 @@ impl<A: ArmDynamics> BaselineController<A> {
     pub fn nominal(&self) -> &A {
         &self.nominal
     }
+
+    /// The torque limits, if any (N·m).
+    pub fn torque_limits(&self) -> Option<&JointVector> {
+        self.torque_limits.as_ref()
+    }
+
+    /// The feedback Kp e1 + Kd e2.
+    pub(crate) fn pd(&self, e1: &JointVector, e2: &JointVector) -> JointVector {
+        self.kp.component_mul(e1) + self.kd.component_mul(e2)
+    }
 }
 
 impl<A: ArmDynamics> JointController for BaselineController<A> {
@@ -137,7 +150,7 @@ impl<A: ArmDynamics> JointController for BaselineController<A> {
         let (terms, chol) = nominal_terms(&self.nominal, measured, reference)?;
         let e1 = measured.q - reference.q;
         let e2 = measured.qd - reference.qd;
-        let pd = self.kp.component_mul(&e1) + self.kd.component_mul(&e2);
+        let pd = self.pd(&e1, &e2);
         let tau_commanded = match self.gains.kind {
             BaselineKind::PdGravity => terms.gravity - pd,
             BaselineKind::ComputedTorque => {
@@ -182,6 +195,8 @@ pub enum ControlLaw<A> {
     Ntsmc(FixedTimeController<A>),
     /// PD + gravity compensation or computed torque.
     Baseline(BaselineController<A>),
+    /// PD + gravity or computed torque with the observer's estimate fed forward.
+    BaselineFtdo(BaselineFtdoController<A>),
 }
 
 impl<A: ArmDynamics> ControlLaw<A> {
@@ -190,13 +205,15 @@ impl<A: ArmDynamics> ControlLaw<A> {
         match self {
             Self::Ntsmc(c) => c.nominal(),
             Self::Baseline(c) => c.nominal(),
+            Self::BaselineFtdo(c) => c.nominal(),
         }
     }
 
-    /// The observer feeding the law (`None` for the baselines).
+    /// The observer feeding the law (`None` for the baselines without one).
     pub fn observer(&self) -> &DisturbanceObserver {
         match self {
             Self::Ntsmc(c) => c.observer(),
+            Self::BaselineFtdo(c) => c.observer(),
             Self::Baseline(_) => &DisturbanceObserver::None,
         }
     }
@@ -205,7 +222,7 @@ impl<A: ArmDynamics> ControlLaw<A> {
     pub fn as_ntsmc(&self) -> Option<&FixedTimeController<A>> {
         match self {
             Self::Ntsmc(c) => Some(c),
-            Self::Baseline(_) => None,
+            Self::Baseline(_) | Self::BaselineFtdo(_) => None,
         }
     }
 }
@@ -221,6 +238,7 @@ impl<A: ArmDynamics> JointController for ControlLaw<A> {
         match self {
             Self::Ntsmc(c) => c.evaluate(data, measured, reference),
             Self::Baseline(c) => c.evaluate(data, measured, reference),
+            Self::BaselineFtdo(c) => c.evaluate(data, measured, reference),
         }
     }
 
@@ -229,6 +247,7 @@ impl<A: ArmDynamics> JointController for ControlLaw<A> {
         match self {
             Self::Ntsmc(c) => c.advance(data, dt_s),
             Self::Baseline(c) => c.advance(data, dt_s),
+            Self::BaselineFtdo(c) => c.advance(data, dt_s),
         }
     }
 }

@@ -20,7 +20,8 @@
 //! - [`FixedTimeController`] (immutable model: nominal dynamics, gains) and [`ControllerData`]
 //!   (observer state and outputs), stepped by [`JointController::step`] without allocation;
 //! - [`JointController`], the interface every compared law implements, and [`ControlLaw`]: the
-//!   NTSMC (also in its finite-time form) or a [`BaselineController`] (PD + gravity, computed torque);
+//!   NTSMC (also in its finite-time form) or a [`BaselineController`] (PD + gravity, computed torque),
+//!   also fed by the observer ([`BaselineFtdoController`]);
 //! - [`LawVariant`] ([`VariantConfig`]): practical forms of the law (boundary layer, super-twisting,
 //!   smoothed φ, and the implicit discretization of [`implicit`]) for a sampled, torque-limited
 //!   actuator;
@@ -29,6 +30,7 @@
 //! - [`FixedTimeBounds`]: T_o, T_r, T_s and T (eqs 18, 43, 44, 47, 48);
 //! - [`SinusoidReference`]: the paper's x_d,i = sin(t + iπ/5).
 
+mod baseline_ftdo;
 mod bounds;
 mod config;
 mod controller;
@@ -41,6 +43,7 @@ mod power;
 mod reference;
 mod variant;
 
+pub use baseline_ftdo::BaselineFtdoController;
 pub use bounds::FixedTimeBounds;
 pub use config::{ActuatorConfig, ControllerConfig, LawConfig, LawKind};
 pub use controller::FixedTimeController;
