@@ -21,6 +21,9 @@ use crate::load::{load_merged_table, load_scenario, LoadedScenario};
 use crate::models::{load_arm, ModelFile};
 use crate::plots::{self, Panel, Series};
 
+mod trade;
+mod tune;
+
 /// Which plant a condition runs on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -73,7 +76,15 @@ pub struct Comparison {
     /// The joint whose torque the figure shows (1-based).
     #[serde(default = "default_figure_joint")]
     pub figure_joint: usize,
-    /// The controllers (columns).
+    /// A drive's torque limits (N·m): every cell reports max |τ_i| / budget_i against them, and
+    /// the `torque_budget` rule tunes to them.
+    pub torque_budget_nm: Option<[f64; N_JOINTS]>,
+    /// The search of the tuned controllers.
+    pub tuning: Option<tune::TuningGrid>,
+    /// Controllers whose gains a search finds (the first columns).
+    #[serde(default)]
+    pub tuned: Vec<tune::TunedController>,
+    /// The controllers (columns, after the tuned ones).
     pub controllers: Vec<ControllerSpec>,
     /// The conditions (rows).
     pub conditions: Vec<Condition>,
@@ -118,6 +129,10 @@ pub struct Cell {
     pub observer_settle_s: Option<f64>,
     /// max over the run of max_i |τ_i| / limit_i, if the scenario has torque limits.
     pub max_torque_over_limit: Option<f64>,
+    /// max over the run of max_i |τ_i| / budget_i against the comparison's `torque_budget_nm`.
+    pub peak_over_budget: Option<f64>,
+    /// max over joints of the RMS of τ_i over the run (N·m).
+    pub rms_tau_nm: Option<f64>,
     /// Wall time (s).
     pub wall_time_s: f64,
     /// Why the run failed.
@@ -163,6 +178,24 @@ fn load(path: &ModelFile) -> Result<Prepared> {
         bail!(
             "comparison file {}: needs at least one [[controllers]] and one [[conditions]]",
             path
+        );
+    }
+    if let Some(b) = comparison.torque_budget_nm {
+        if let Some(j) = b.iter().position(|x| !(x.is_finite() && *x > 0.0)) {
+            bail!(
+                "comparison file {path}: key `torque_budget_nm`: each entry must be finite and > 0 (joint {}: {})",
+                j + 1,
+                b[j]
+            );
+        }
+    }
+    let mut labels: Vec<&str> = comparison.tuned.iter().map(|t| t.label.as_str()).collect();
+    labels.extend(comparison.controllers.iter().map(|c| c.label.as_str()));
+    labels.sort_unstable();
+    if let Some(w) = labels.windows(2).find(|w| w[0] == w[1]) {
+        bail!(
+            "comparison file {path}: two controllers are labelled `{}`",
+            w[0]
         );
     }
     for (i, c) in comparison.conditions.iter().enumerate() {
@@ -223,17 +256,25 @@ fn cell_cost(prep: &Prepared, condition: &Condition, spec: &ControllerSpec) -> O
 /// the figure, one more per worker thread).
 fn check_budget(prep: &Prepared, path: &ModelFile, budget: &Budget) -> Result<()> {
     let c = &prep.comparison;
-    let runs = c.conditions.len() as f64 * c.controllers.len() as f64;
+    // The tuned columns cost what any law does on the same scenario: gains change no step count.
+    let columns: Vec<ControllerSpec> = tune::placeholders(&c.tuned)
+        .into_iter()
+        .chain(c.controllers.iter().cloned())
+        .collect();
+    let (tuning_runs, tuning_steps) = tune::cost(prep)?;
+    let runs = c.conditions.len() as f64 * columns.len() as f64 + tuning_runs;
     budget.check(
         Limit::Runs,
         runs,
-        &format!("comparison file {path}: [[conditions]] × [[controllers]]"),
-        &format!("{} × {}", c.conditions.len(), c.controllers.len()),
+        &format!(
+            "comparison file {path}: [[conditions]] × ([[tuned]] + [[controllers]]) + tuning runs"
+        ),
+        &format!("{} × {} + {tuning_runs}", c.conditions.len(), columns.len()),
     )?;
-    let (mut steps, mut kept, mut largest) = (0.0, 0.0, 0.0_f64);
+    let (mut steps, mut kept, mut largest) = (tuning_steps, 0.0, 0.0_f64);
     let mut costliest = (0.0, "", "");
     for (i, condition) in c.conditions.iter().enumerate() {
-        for spec in &c.controllers {
+        for spec in &columns {
             let Some((s, m)) = cell_cost(prep, condition, spec) else {
                 continue;
             };
@@ -331,6 +372,8 @@ fn cell(
         peak_by_term_nm: None,
         observer_settle_s: None,
         max_torque_over_limit: None,
+        peak_over_budget: None,
+        rms_tau_nm: None,
         wall_time_s,
         error: None,
     };
@@ -384,6 +427,11 @@ fn cell(
                         None
                     },
                     max_torque_over_limit: over_limit,
+                    peak_over_budget: prep
+                        .comparison
+                        .torque_budget_nm
+                        .map(|b| metrics::peak_over_limit(rec.samples.iter().map(|s| &s.tau), &b)),
+                    rms_tau_nm: Some(metrics::max_joint_rms(&rec.samples, |s| s.tau)),
                     ..base
                 },
                 Some(rec),
@@ -403,24 +451,14 @@ fn fmt_opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
     v.map_or_else(|| "—".to_owned(), f)
 }
 
-fn markdown(prep: &Prepared, cells: &[Cell], file: &ModelFile) -> String {
-    let c = &prep.comparison;
-    let mut md = format!(
-        "# {}\n\n{}\n\nWritten by `exofmu compare {}`. Each cell is one run of the base scenario \
-         (`{}`) with one thing changed; the controllers' nominal model is the paper's in every run. RMS: max over joints of the RMS of e1 over the second half of the run. \
-         Settle: the slowest joint's settling time into each band |e1| < {:?} rad (— never). Peak τ: \
-         max |τ_i|. Chattering: total variation of τ per second over the second half, summed over \
-         joints.\n\n",
-        c.title,
-        c.description.trim(),
-        file,
-        c.base_scenario,
-        prep.base.scenario.metrics.tracking_tolerances_rad,
-    );
+/// One table of the README: its title and how a cell prints.
+type Table = (&'static str, Box<dyn Fn(&Cell) -> String>);
+
+/// The README's tables, one per figure of merit.
+fn tables() -> Vec<Table> {
     let sci = |v: f64| format!("{v:.3e}");
     let three = |v: [f64; 3]| format!("{:.2e} / {:.2e} / {:.2e}", v[0], v[1], v[2]);
-    type Column<'a> = (&'a str, Box<dyn Fn(&Cell) -> String + 'a>);
-    let tables: Vec<Column> = vec![
+    vec![
         (
             "Tracking RMS of e1, second half (rad)",
             Box::new(|x: &Cell| fmt_opt(x.rms_e1_rad, |v| format!("{v:.2e}"))),
@@ -442,6 +480,14 @@ fn markdown(prep: &Prepared, cells: &[Cell], file: &ModelFile) -> String {
         (
             "When the peak happens (s)",
             Box::new(|x: &Cell| fmt_opt(x.peak_tau_time_s, |v| format!("{v:.4}"))),
+        ),
+        (
+            "RMS of τ_i over the run, worst joint (N·m)",
+            Box::new(move |x: &Cell| fmt_opt(x.rms_tau_nm, sci)),
+        ),
+        (
+            "Torque budget: max_k max_i |τ_i| / budget_i (budget: the comparison's torque_budget_nm)",
+            Box::new(|x: &Cell| fmt_opt(x.peak_over_budget, |v| format!("{v:.3}"))),
         ),
         (
             "Chattering index (N·m/s)",
@@ -470,8 +516,27 @@ fn markdown(prep: &Prepared, cells: &[Cell], file: &ModelFile) -> String {
             "max_k max_i |τ_i| / limit_i (torque-limited conditions)",
             Box::new(|x: &Cell| fmt_opt(x.max_torque_over_limit, |v| format!("{v:.6}"))),
         ),
-    ];
-    for (title, get) in &tables {
+    ]
+}
+
+fn markdown(prep: &Prepared, cells: &[Cell], file: &ModelFile, tunings: &[tune::Tuning]) -> String {
+    let c = &prep.comparison;
+    let mut md = format!(
+        "# {}\n\n{}\n\nWritten by `exofmu compare {}`. Each cell is one run of the base scenario \
+         (`{}`) with one thing changed; the controllers' nominal model is the paper's in every run. RMS: max over joints of the RMS of e1 over the second half of the run. \
+         Settle: the slowest joint's settling time into each band |e1| < {:?} rad (— never). Peak τ: \
+         max |τ_i|. Chattering: total variation of τ per second over the second half, summed over \
+         joints.\n\n",
+        c.title,
+        c.description.trim(),
+        file,
+        c.base_scenario,
+        prep.base.scenario.metrics.tracking_tolerances_rad,
+    );
+    if let (Some(grid), false) = (&c.tuning, tunings.is_empty()) {
+        md.push_str(&tune::markdown(grid, tunings));
+    }
+    for (title, get) in &tables() {
         md.push_str(&format!("## {title}\n\n| condition |"));
         for s in &c.controllers {
             md.push_str(&format!(" {} |", s.label));
@@ -510,7 +575,7 @@ fn markdown(prep: &Prepared, cells: &[Cell], file: &ModelFile) -> String {
         md.push('\n');
     }
     md.push_str(&format!(
-        "![tracking error and torque, {}](tracking.png)\n\n![RMS and chattering by condition](by_condition.png)\n",
+        "![tracking error and torque, {}](tracking.png)\n\n![RMS and chattering by condition](by_condition.png)\n\n![RMS against peak torque and chattering, one point per law and condition](trade.png)\n",
         c.conditions[0].label
     ));
     md
@@ -519,13 +584,17 @@ fn markdown(prep: &Prepared, cells: &[Cell], file: &ModelFile) -> String {
 /// Runs every (condition, controller) pair in parallel and writes `README.md`, `cells.json` and
 /// the plots into `out`.
 pub fn run(file: &ModelFile, out: &Path, force: bool, budget: &Budget) -> Result<()> {
-    let prep = load(file)?;
+    let mut prep = load(file)?;
     check_budget(&prep, file, budget)?;
     let target = out.join("README.md");
     if target.exists() && !force {
         bail!("{} exists: pass --force to overwrite it", target.display());
     }
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let tunings = tune::tune(&prep)?;
+    let mut columns = tune::specs(&tunings, &prep.comparison.tuned);
+    columns.append(&mut prep.comparison.controllers);
+    prep.comparison.controllers = columns;
     let c = &prep.comparison;
     let pairs: Vec<(usize, usize)> = (0..c.conditions.len())
         .flat_map(|i| (0..c.controllers.len()).map(move |j| (i, j)))
@@ -550,10 +619,32 @@ pub fn run(file: &ModelFile, out: &Path, force: bool, budget: &Budget) -> Result
         rayon::current_num_threads()
     );
     let (cells, recordings): (Vec<Cell>, Vec<Option<Recording>>) = results.into_iter().unzip();
+    figures(c, &cells, &recordings, out)?;
+    write_atomically(
+        &out.join("tuning.json"),
+        serde_json::to_string_pretty(&tunings)?.as_bytes(),
+    )?;
+    write_atomically(
+        &out.join("cells.json"),
+        serde_json::to_string_pretty(&cells)?.as_bytes(),
+    )?;
+    let md = markdown(&prep, &cells, file, &tunings);
+    write_atomically(&target, md.as_bytes())?;
+    print!("{md}");
+    Ok(())
+}
+
+/// `tracking.png` (condition 0's runs), `by_condition.png` and `trade.png`.
+fn figures(
+    c: &Comparison,
+    cells: &[Cell],
+    recordings: &[Option<Recording>],
+    out: &Path,
+) -> Result<()> {
     let series = |f: &dyn Fn(&Sample) -> f64| -> Vec<Series> {
         c.controllers
             .iter()
-            .zip(&recordings)
+            .zip(recordings)
             .filter_map(|(s, rec)| {
                 rec.as_ref().map(|rec| Series {
                     label: s.label.clone(),
@@ -627,14 +718,7 @@ pub fn run(file: &ModelFile, out: &Path, force: bool, budget: &Budget) -> Result
             },
         ],
     )?;
-    write_atomically(
-        &out.join("cells.json"),
-        serde_json::to_string_pretty(&cells)?.as_bytes(),
-    )?;
-    let md = markdown(&prep, &cells, file);
-    write_atomically(&target, md.as_bytes())?;
-    print!("{md}");
-    Ok(())
+    trade::draw(&out.join("trade.png"), c, cells)
 }
 
 /// The default output folder of `exofmu compare`.

@@ -78,6 +78,16 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 
 /// Draws `panels` stacked vertically into a PNG at `path`.
 pub fn draw(path: &Path, panels: &[Panel]) -> Result<()> {
+    draw_with(path, panels, false)
+}
+
+/// [`draw`] with each series as unconnected markers (a filled circle for the first six colours,
+/// a triangle for the next six): one point per run.
+pub fn scatter(path: &Path, panels: &[Panel]) -> Result<()> {
+    draw_with(path, panels, true)
+}
+
+fn draw_with(path: &Path, panels: &[Panel], markers: bool) -> Result<()> {
     let height = 420 * panels.len() as u32;
     let root = BitMapBackend::new(path, (1100, height)).into_drawing_area();
     let fail = |e: &dyn std::fmt::Display| anyhow!("plot {}: {e}", path.display());
@@ -108,6 +118,29 @@ pub fn draw(path: &Path, panels: &[Panel]) -> Result<()> {
             .map_err(|e| fail(&e))?;
         for (i, (s, points)) in series.iter().enumerate() {
             let color = COLORS[i % COLORS.len()];
+            if markers {
+                let triangle = (i / COLORS.len()) % 2 == 1;
+                let marker =
+                    move |p: (f64, f64)| -> DynElement<'static, BitMapBackend, (f64, f64)> {
+                        if triangle {
+                            TriangleMarker::new(p, 7, color.filled()).into_dyn()
+                        } else {
+                            Circle::new(p, 5, color.filled()).into_dyn()
+                        }
+                    };
+                chart
+                    .draw_series(points.iter().map(|p| marker(*p)))
+                    .map_err(|e| fail(&e))?
+                    .label(&s.label)
+                    .legend(move |(x, y)| {
+                        if triangle {
+                            TriangleMarker::new((x + 10, y), 7, color.filled()).into_dyn()
+                        } else {
+                            Circle::new((x + 10, y), 5, color.filled()).into_dyn()
+                        }
+                    });
+                continue;
+            }
             let style = ShapeStyle::from(&color).stroke_width(2);
             let drawn = if s.dashed {
                 chart.draw_series(DashedLineSeries::new(points.iter().copied(), 8, 5, style))

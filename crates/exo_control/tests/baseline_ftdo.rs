@@ -216,3 +216,46 @@ fn advancing_before_evaluating_and_bad_periods_are_errors() {
     assert!(fed.step(&mut data, &state, &reference, f64::NAN).is_err());
     assert!(fed.step(&mut data, &state, &reference, 1e-3).is_ok());
 }
+
+/// `[law] kind = "computed_torque_ftdo"` builds the fed law with the `[observer]` table; a
+/// `[variant]` that changes the observer's discretization is refused by name, not ignored.
+#[test]
+fn the_fed_laws_come_from_the_law_and_observer_tables() {
+    let text = |variant: &str| {
+        format!(
+            r#"
+            [law]
+            kind = "computed_torque_ftdo"
+            kp = [100.0, 100.0, 100.0, 100.0, 100.0]
+            kd = [20.0, 20.0, 20.0, 20.0, 20.0]
+            [controller]
+            m1 = 5
+            n1 = 3
+            m2 = 7
+            n2 = 5
+            m3 = 9
+            n3 = 5
+            a = 20.0
+            b = 20.0
+            eta = 0.01
+            k1 = 1.0
+            [observer]
+            kind = "fixed_time"
+            [observer.fixed_time]
+            lambda1 = 20.0
+            lambda2 = 30.0
+            p = 1.5
+            g = 20.0
+            {variant}
+            "#
+        )
+    };
+    let config: exo_control::ControllerConfig = toml::from_str(&text("")).unwrap();
+    let law = config.build(paper_arm()).unwrap();
+    assert_eq!(law.observer(), &DisturbanceObserver::FixedTime(ftdo_41()));
+    assert!(matches!(law, exo_control::ControlLaw::BaselineFtdo(_)));
+    let layered: exo_control::ControllerConfig =
+        toml::from_str(&text("[variant]\nobserver_boundary_layer = 0.01")).unwrap();
+    let err = layered.build(paper_arm()).unwrap_err().to_string();
+    assert!(err.contains("variant.observer_discretization"), "{err}");
+}
