@@ -31,7 +31,7 @@ run_sweep() {  # name, out folder
 run_compare() {  # name, out folder
     local cmd="cargo run --release -p exo_cli -- compare models/campaigns/$1.toml --out $2 --force"
     "${EXOFMU[@]}" compare "models/campaigns/$1.toml" --out "$2" --force
-    mapfile -t args < <(inputs "${CORE[@]}" "${ARMS[@]}" crates/exo_cli/src/compare.rs \
+    mapfile -t args < <(inputs "${CORE[@]}" "${ARMS[@]}" crates/exo_cli/src/compare.rs crates/exo_cli/src/compare \
         crates/exo_cli/src/load.rs "models/campaigns/$1.toml")
     stamp "$2" --command "$cmd" "${args[@]}" --doc "$2/README.md"
 }

@@ -64,6 +64,10 @@ pub struct Comparison {
     /// What the comparison shows (Markdown, printed under the title).
     #[serde(default)]
     pub description: String,
+    /// What the tables mean (Markdown, printed after the figures); its numbers carry the docs
+    /// check's `<!-- from: ... -->` markers, so a regenerated table that disagrees fails the check.
+    #[serde(default)]
+    pub closing_note: String,
     /// Base scenario, relative to this file.
     pub base_scenario: String,
     /// Arm file of the rigid and Rapier plants, relative to this file.
@@ -578,6 +582,9 @@ fn markdown(prep: &Prepared, cells: &[Cell], file: &ModelFile, tunings: &[tune::
         "![tracking error and torque, {}](tracking.png)\n\n![RMS and chattering by condition](by_condition.png)\n\n![RMS against peak torque and chattering, one point per law and condition](trade.png)\n",
         c.conditions[0].label
     ));
+    if !c.closing_note.trim().is_empty() {
+        md.push_str(&format!("\n{}\n", c.closing_note.trim()));
+    }
     md
 }
 
