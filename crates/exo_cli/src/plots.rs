@@ -99,7 +99,11 @@ fn draw_with(path: &Path, panels: &[Panel], markers: bool) -> Result<()> {
             .iter()
             .map(|s| (s, decimate(&s.points)))
             .collect();
-        let (x0, x1) = range(series.iter().flat_map(|(_, p)| p.iter().map(|q| q.0)));
+        let (x0, mut x1) = range(series.iter().flat_map(|(_, p)| p.iter().map(|q| q.0)));
+        if markers {
+            // Room on the right for the legend, which would otherwise hide points.
+            x1 += 0.6 * (x1 - x0);
+        }
         let (y0, y1) = range(series.iter().flat_map(|(_, p)| p.iter().map(|q| q.1)));
         let mut chart = ChartBuilder::on(area)
             .caption(&panel.title, ("sans-serif", 22))
