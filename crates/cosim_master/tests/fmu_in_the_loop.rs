@@ -153,3 +153,28 @@ fn implicit_switching_with_the_explicit_observer_is_refused_for_the_fmu() {
         "{text}"
     );
 }
+
+/// The baselines (also those fed by the observer) have no FMU form: refused by the law's name,
+/// not run as the NTSMC.
+#[test]
+fn a_baseline_law_is_refused_for_the_fmu_by_name() {
+    let fmu = controller_fmu();
+    for kind in [
+        "pd_gravity",
+        "computed_torque",
+        "pd_gravity_ftdo",
+        "computed_torque_ftdo",
+    ] {
+        let (sc, k) = scenario(&format!(
+            "duration_s = 0.1\n[law]\nkind = \"{kind}\"\nkp = [1.0, 1.0, 1.0, 1.0, 1.0]\nkd = [1.0, 1.0, 1.0, 1.0, 1.0]\n"
+        ));
+        let Err(err) = FmuController::for_scenario(&fmu, &sc, &k.name) else {
+            panic!("law.kind = {kind} was accepted for the FMU");
+        };
+        let text = err.to_string();
+        assert!(
+            text.contains("law.kind") && text.contains("implements the NTSMC"),
+            "{kind}: {text}"
+        );
+    }
+}
