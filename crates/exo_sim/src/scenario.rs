@@ -472,7 +472,7 @@ impl Scenario {
         if law.is_ntsmc() && (law.kp.is_some() || law.kd.is_some()) {
             return Err(invalid(
                 "law.kp",
-                "only a baseline law (pd_gravity, computed_torque) takes kp and kd",
+                "only a baseline law (pd_gravity, computed_torque, pd_gravity_ftdo, computed_torque_ftdo) takes kp and kd",
             ));
         }
         if let Some(rapier) = &self.rapier {
