@@ -597,6 +597,7 @@ impl ModelDescription {
     }
 }
 
+pub(crate) mod attr;
 pub(crate) mod raw;
 pub(crate) mod validate;
 

@@ -2,115 +2,10 @@
 //! or variable and the attribute.
 
 use std::collections::HashMap;
-use std::str::FromStr;
 
+use super::attr::*;
 use super::*;
 use crate::error::{Fmi2Error, Result};
-
-pub(crate) fn parse_attr<T: FromStr>(
-    element: &dyn Fn() -> String,
-    attribute: &'static str,
-    value: Option<&str>,
-    expected: &'static str,
-) -> Result<Option<T>> {
-    match value {
-        None => Ok(None),
-        Some(v) => v
-            .trim()
-            .parse::<T>()
-            .map(Some)
-            .map_err(|_| Fmi2Error::InvalidAttribute {
-                element: element(),
-                attribute,
-                value: v.to_owned(),
-                expected,
-            }),
-    }
-}
-
-pub(crate) fn parse_f64(
-    element: &dyn Fn() -> String,
-    attribute: &'static str,
-    value: Option<&str>,
-) -> Result<Option<f64>> {
-    parse_attr(element, attribute, value, "an xs:double")
-}
-
-pub(crate) fn parse_i32(
-    element: &dyn Fn() -> String,
-    attribute: &'static str,
-    value: Option<&str>,
-) -> Result<Option<i32>> {
-    parse_attr(element, attribute, value, "an xs:int")
-}
-
-pub(crate) fn parse_u32(
-    element: &dyn Fn() -> String,
-    attribute: &'static str,
-    value: Option<&str>,
-) -> Result<Option<u32>> {
-    parse_attr(element, attribute, value, "an xs:unsignedInt")
-}
-
-/// `xs:boolean`: `true`, `false`, `1`, `0`.
-pub(crate) fn parse_bool(
-    element: &dyn Fn() -> String,
-    attribute: &'static str,
-    value: Option<&str>,
-) -> Result<Option<bool>> {
-    match value.map(str::trim) {
-        None => Ok(None),
-        Some("true" | "1") => Ok(Some(true)),
-        Some("false" | "0") => Ok(Some(false)),
-        Some(v) => Err(Fmi2Error::InvalidAttribute {
-            element: element(),
-            attribute,
-            value: v.to_owned(),
-            expected: "an xs:boolean (true, false, 1, 0)",
-        }),
-    }
-}
-
-pub(crate) fn required<'a>(
-    element: &dyn Fn() -> String,
-    attribute: &'static str,
-    value: Option<&'a str>,
-) -> Result<&'a str> {
-    value.ok_or_else(|| Fmi2Error::MissingAttribute {
-        element: element(),
-        attribute,
-    })
-}
-
-pub(crate) fn enum_attr<T: Copy>(
-    element: &dyn Fn() -> String,
-    attribute: &'static str,
-    value: Option<&str>,
-    table: &[(&str, T)],
-    expected: &'static str,
-) -> Result<Option<T>> {
-    match value {
-        None => Ok(None),
-        Some(v) => table
-            .iter()
-            .find(|(name, _)| *name == v)
-            .map(|&(_, t)| Some(t))
-            .ok_or_else(|| Fmi2Error::InvalidAttribute {
-                element: element(),
-                attribute,
-                value: v.to_owned(),
-                expected,
-            }),
-    }
-}
-
-pub(crate) fn is_c_identifier(s: &str) -> bool {
-    let mut chars = s.chars();
-    chars
-        .next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
-}
 
 pub(super) fn validate(raw: raw::ModelDescription) -> Result<ModelDescription> {
     let root = || "fmiModelDescription".to_owned();
@@ -140,13 +35,7 @@ pub(super) fn validate(raw: raw::ModelDescription) -> Result<ModelDescription> {
 
     let co_simulation =
         validate_co_simulation(raw.co_simulation.ok_or(Fmi2Error::NotCoSimulation)?)?;
-    let units = raw
-        .unit_definitions
-        .map(|u| u.units)
-        .unwrap_or_default()
-        .into_iter()
-        .map(validate_unit)
-        .collect::<Result<Vec<_>>>()?;
+    let units = validate_units(raw.unit_definitions)?;
     let type_definitions = raw
         .type_definitions
         .map(|t| t.types)
@@ -157,13 +46,7 @@ pub(super) fn validate(raw: raw::ModelDescription) -> Result<ModelDescription> {
     let log_categories = validate_log_categories(raw.log_categories)?;
     let default_experiment = validate_default_experiment(raw.default_experiment)?;
 
-    let raw_variables = raw
-        .model_variables
-        .ok_or_else(|| Fmi2Error::MissingElement {
-            element: "ModelVariables",
-            parent: root(),
-        })?
-        .variables;
+    let raw_variables = required_element("ModelVariables", raw.model_variables)?.variables;
     let mut model_variables = Vec::with_capacity(raw_variables.len());
     let mut by_name = HashMap::with_capacity(raw_variables.len());
     for (i, v) in raw_variables.into_iter().enumerate() {
@@ -175,12 +58,7 @@ pub(super) fn validate(raw: raw::ModelDescription) -> Result<ModelDescription> {
         }
         model_variables.push(variable);
     }
-    let structure = raw
-        .model_structure
-        .ok_or_else(|| Fmi2Error::MissingElement {
-            element: "ModelStructure",
-            parent: root(),
-        })?;
+    let structure = required_element("ModelStructure", raw.model_structure)?;
     let count = model_variables.len();
     let model_structure = ModelStructure {
         outputs: validate_unknowns("Outputs", structure.outputs, count)?,
@@ -227,15 +105,9 @@ pub(super) fn validate(raw: raw::ModelDescription) -> Result<ModelDescription> {
 
 fn validate_co_simulation(cs: raw::CoSimulation) -> Result<CoSimulation> {
     let element = || "CoSimulation".to_owned();
-    let model_identifier =
-        required(&element, "modelIdentifier", cs.model_identifier.as_deref())?.to_owned();
-    if !is_c_identifier(&model_identifier) {
-        return Err(Fmi2Error::InvalidModelIdentifier {
-            identifier: model_identifier,
-        });
-    }
+    let model_identifier = model_identifier(&element, cs.model_identifier.as_deref())?;
     let flag = |attribute: &'static str, value: Option<String>| -> Result<bool> {
-        Ok(parse_bool(&element, attribute, value.as_deref())?.unwrap_or(false))
+        flag(&element, attribute, value.as_deref())
     };
     Ok(CoSimulation {
         model_identifier,
@@ -267,6 +139,36 @@ fn validate_co_simulation(cs: raw::CoSimulation) -> Result<CoSimulation> {
             cs.provides_directional_derivative,
         )?,
     })
+}
+
+/// Exactly one type element (`Real`, `Integer`, ...) in a `<SimpleType>` or `<ScalarVariable>`
+/// `name`; `present` says which are.
+fn one_type_element(name: &str, present: [bool; 5]) -> Result<()> {
+    let count = present.iter().filter(|p| **p).count();
+    if count != 1 {
+        return Err(Fmi2Error::VariableType {
+            variable: name.to_owned(),
+            count,
+        });
+    }
+    Ok(())
+}
+
+/// A child element of `<fmiModelDescription>` that must be there (both versions).
+pub(crate) fn required_element<T>(element: &'static str, value: Option<T>) -> Result<T> {
+    value.ok_or_else(|| Fmi2Error::MissingElement {
+        element,
+        parent: "fmiModelDescription".to_owned(),
+    })
+}
+
+/// `<UnitDefinitions>` (the same in both versions).
+pub(crate) fn validate_units(raw: Option<raw::UnitDefinitions>) -> Result<Vec<Unit>> {
+    raw.map(|u| u.units)
+        .unwrap_or_default()
+        .into_iter()
+        .map(validate_unit)
+        .collect()
 }
 
 pub(crate) fn validate_unit(u: raw::Unit) -> Result<Unit> {
@@ -328,22 +230,16 @@ fn validate_simple_type(t: raw::SimpleType, units: &[Unit]) -> Result<SimpleType
     let anonymous = || "TypeDefinitions/SimpleType".to_owned();
     let name = required(&anonymous, "name", t.name.as_deref())?.to_owned();
     let element = || format!("SimpleType {name:?}");
-    let present = [
-        t.real.is_some(),
-        t.integer.is_some(),
-        t.boolean.is_some(),
-        t.string.is_some(),
-        t.enumeration.is_some(),
-    ]
-    .iter()
-    .filter(|p| **p)
-    .count();
-    if present != 1 {
-        return Err(Fmi2Error::VariableType {
-            variable: name,
-            count: present,
-        });
-    }
+    one_type_element(
+        &name,
+        [
+            t.real.is_some(),
+            t.integer.is_some(),
+            t.boolean.is_some(),
+            t.string.is_some(),
+            t.enumeration.is_some(),
+        ],
+    )?;
     let kind = if let Some(r) = t.real {
         check_unit(&name, r.unit.as_ref(), units)?;
         SimpleTypeKind::Real {
@@ -401,109 +297,23 @@ fn validate_variable(
     let anonymous = || format!("ScalarVariable #{position}");
     let name = required(&anonymous, "name", v.name.as_deref())?.to_owned();
     let element = || format!("ScalarVariable {name:?}");
-    let value_reference = parse_u32(&element, "valueReference", v.value_reference.as_deref())?
-        .ok_or_else(|| Fmi2Error::MissingAttribute {
-            element: element(),
-            attribute: "valueReference",
-        })?;
-    let causality = enum_attr(
-        &element,
-        "causality",
-        v.causality.as_deref(),
-        &[
-            ("parameter", Causality::Parameter),
-            ("calculatedParameter", Causality::CalculatedParameter),
-            ("input", Causality::Input),
-            ("output", Causality::Output),
-            ("local", Causality::Local),
-            ("independent", Causality::Independent),
-        ],
-        "parameter, calculatedParameter, input, output, local or independent",
-    )?
-    .unwrap_or_default();
-    let variability = enum_attr(
-        &element,
-        "variability",
-        v.variability.as_deref(),
-        &[
-            ("constant", Variability::Constant),
-            ("fixed", Variability::Fixed),
-            ("tunable", Variability::Tunable),
-            ("discrete", Variability::Discrete),
-            ("continuous", Variability::Continuous),
-        ],
-        "constant, fixed, tunable, discrete or continuous",
-    )?
-    .unwrap_or_default();
-    let initial = enum_attr(
-        &element,
-        "initial",
-        v.initial.as_deref(),
-        &[
-            ("exact", Initial::Exact),
-            ("approx", Initial::Approx),
-            ("calculated", Initial::Calculated),
-        ],
-        "exact, approx or calculated",
-    )?;
+    let value_reference = required_u32(&element, "valueReference", v.value_reference.as_deref())?;
+    let causality = causality(&element, v.causality.as_deref(), false)?.unwrap_or_default();
+    let variability = variability(&element, v.variability.as_deref())?.unwrap_or_default();
+    let initial = initial(&element, v.initial.as_deref())?;
 
-    let present = [
-        v.real.is_some(),
-        v.integer.is_some(),
-        v.boolean.is_some(),
-        v.string.is_some(),
-        v.enumeration.is_some(),
-    ]
-    .iter()
-    .filter(|p| **p)
-    .count();
-    if present != 1 {
-        return Err(Fmi2Error::VariableType {
-            variable: name,
-            count: present,
-        });
-    }
+    one_type_element(
+        &name,
+        [
+            v.real.is_some(),
+            v.integer.is_some(),
+            v.boolean.is_some(),
+            v.string.is_some(),
+            v.enumeration.is_some(),
+        ],
+    )?;
     let kind = if let Some(r) = v.real {
-        let declared = match &r.declared_type {
-            None => None,
-            Some(t) => match types.iter().find(|s| &s.name == t).map(|s| &s.kind) {
-                Some(SimpleTypeKind::Real {
-                    quantity,
-                    unit,
-                    display_unit,
-                }) => Some((quantity, unit, display_unit)),
-                _ => {
-                    return Err(Fmi2Error::UnknownDeclaredType {
-                        variable: name,
-                        declared_type: t.clone(),
-                        expected: "a Real type",
-                    })
-                }
-            },
-        };
-        let unit = r
-            .unit
-            .clone()
-            .or_else(|| declared.and_then(|d| d.1.clone()));
-        check_unit(&name, unit.as_ref(), units)?;
-        VariableKind::Real(RealAttributes {
-            quantity: r
-                .quantity
-                .clone()
-                .or_else(|| declared.and_then(|d| d.0.clone())),
-            display_unit: r
-                .display_unit
-                .clone()
-                .or_else(|| declared.and_then(|d| d.2.clone())),
-            unit,
-            start: parse_f64(&element, "start", r.start.as_deref())?,
-            min: parse_f64(&element, "min", r.min.as_deref())?,
-            max: parse_f64(&element, "max", r.max.as_deref())?,
-            nominal: parse_f64(&element, "nominal", r.nominal.as_deref())?,
-            derivative: parse_u32(&element, "derivative", r.derivative.as_deref())?,
-            reinit: parse_bool(&element, "reinit", r.reinit.as_deref())?.unwrap_or(false),
-            declared_type: r.declared_type,
-        })
+        VariableKind::Real(real_attributes(&name, &element, r, units, types)?)
     } else if let Some(i) = v.integer {
         VariableKind::Integer(IntegerAttributes {
             start: parse_i32(&element, "start", i.start.as_deref())?,
@@ -561,6 +371,57 @@ fn validate_variable(
     })
 }
 
+/// A `<Real>` variable's attributes; quantity, unit and display unit default to its declared
+/// type's.
+fn real_attributes(
+    name: &str,
+    element: &dyn Fn() -> String,
+    r: raw::TypeAttributes,
+    units: &[Unit],
+    types: &[SimpleType],
+) -> Result<RealAttributes> {
+    let declared = match &r.declared_type {
+        None => None,
+        Some(t) => match types.iter().find(|s| &s.name == t).map(|s| &s.kind) {
+            Some(SimpleTypeKind::Real {
+                quantity,
+                unit,
+                display_unit,
+            }) => Some((quantity, unit, display_unit)),
+            _ => {
+                return Err(Fmi2Error::UnknownDeclaredType {
+                    variable: name.to_owned(),
+                    declared_type: t.clone(),
+                    expected: "a Real type",
+                })
+            }
+        },
+    };
+    let unit = r
+        .unit
+        .clone()
+        .or_else(|| declared.and_then(|d| d.1.clone()));
+    check_unit(name, unit.as_ref(), units)?;
+    Ok(RealAttributes {
+        quantity: r
+            .quantity
+            .clone()
+            .or_else(|| declared.and_then(|d| d.0.clone())),
+        display_unit: r
+            .display_unit
+            .clone()
+            .or_else(|| declared.and_then(|d| d.2.clone())),
+        unit,
+        start: parse_f64(element, "start", r.start.as_deref())?,
+        min: parse_f64(element, "min", r.min.as_deref())?,
+        max: parse_f64(element, "max", r.max.as_deref())?,
+        nominal: parse_f64(element, "nominal", r.nominal.as_deref())?,
+        derivative: parse_u32(element, "derivative", r.derivative.as_deref())?,
+        reinit: parse_bool(element, "reinit", r.reinit.as_deref())?.unwrap_or(false),
+        declared_type: r.declared_type,
+    })
+}
+
 pub(crate) fn validate_unknowns(
     list: &'static str,
     raw: Option<raw::Unknowns>,
@@ -578,73 +439,21 @@ pub(crate) fn validate_unknowns(
         .into_iter()
         .map(|u| {
             let element = || format!("ModelStructure/{list}/Unknown");
-            let index = in_range(
-                parse_u32(&element, "index", u.index.as_deref())?.ok_or_else(|| {
-                    Fmi2Error::MissingAttribute {
-                        element: element(),
-                        attribute: "index",
-                    }
-                })?,
-            )?;
+            let index = in_range(required_u32(&element, "index", u.index.as_deref())?)?;
             let element = || format!("ModelStructure/{list}/Unknown index={index}");
-            let dependencies = u
-                .dependencies
-                .as_deref()
-                .map(|text| {
-                    text.split_whitespace()
-                        .map(|d| {
-                            parse_u32(&element, "dependencies", Some(d))?.map_or(Ok(0), in_range)
-                        })
-                        .collect::<Result<Vec<_>>>()
-                })
-                .transpose()?;
-            let dependencies_kind = u
-                .dependencies_kind
-                .as_deref()
-                .map(|text| dependency_kinds(&element, text))
-                .transpose()?;
-            let (nd, nk) = (
-                dependencies.as_ref().map_or(0, Vec::len),
-                dependencies_kind.as_ref().map_or(0, Vec::len),
-            );
-            if dependencies_kind.is_some() && nd != nk {
-                return Err(Fmi2Error::DependencyKindsLength {
-                    list,
-                    index,
-                    dependencies: nd,
-                    kinds: nk,
-                });
-            }
+            let (dependencies, dependencies_kind) = dependencies(
+                &element,
+                list,
+                index,
+                u.dependencies.as_deref(),
+                u.dependencies_kind.as_deref(),
+                in_range,
+            )?;
             Ok(Unknown {
                 index,
                 dependencies,
                 dependencies_kind,
             })
-        })
-        .collect()
-}
-
-/// A `dependenciesKind` list (both versions use the same five kinds).
-pub(crate) fn dependency_kinds(
-    element: &dyn Fn() -> String,
-    text: &str,
-) -> Result<Vec<DependencyKind>> {
-    text.split_whitespace()
-        .map(|k| {
-            enum_attr(
-                element,
-                "dependenciesKind",
-                Some(k),
-                &[
-                    ("dependent", DependencyKind::Dependent),
-                    ("constant", DependencyKind::Constant),
-                    ("fixed", DependencyKind::Fixed),
-                    ("tunable", DependencyKind::Tunable),
-                    ("discrete", DependencyKind::Discrete),
-                ],
-                "dependent, constant, fixed, tunable or discrete",
-            )
-            .map(|k| k.unwrap_or(DependencyKind::Dependent))
         })
         .collect()
 }
