@@ -6,9 +6,9 @@
 #![allow(unsafe_code)]
 
 use std::ffi::{c_void, CStr, CString};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::ptr::{null, null_mut, NonNull};
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 use fmi_ffi::fmi2 as ffi;
@@ -20,6 +20,7 @@ use fmi_ffi::{names_of, Interface};
 
 use crate::error::{Fmi2Error, Result};
 use crate::logger::LogSink;
+use crate::symbols::copy_fmu_string;
 
 fn boolean(b: bool) -> fmi2Boolean {
     if b {
@@ -29,158 +30,66 @@ fn boolean(b: bool) -> fmi2Boolean {
     }
 }
 
-/// Copies a string the FMU returned; `None` for NULL.
-///
-/// # Safety
-/// `ptr` is NULL or NUL-terminated and valid until the copy is made.
-unsafe fn copy_fmu_string(ptr: fmi2String) -> Option<String> {
-    if ptr.is_null() {
-        None
-    } else {
-        // SAFETY: non-NULL and NUL-terminated per the caller's contract; copied at once.
-        Some(
-            unsafe { CStr::from_ptr(ptr) }
-                .to_string_lossy()
-                .into_owned(),
-        )
+crate::function_table! {
+    /// The 34 common and Co-Simulation functions, resolved when the library is loaded.
+    pub(crate) struct Functions {
+        get_types_platform: ffi::fmi2GetTypesPlatformTYPE = "fmi2GetTypesPlatform",
+        get_version: ffi::fmi2GetVersionTYPE = "fmi2GetVersion",
+        set_debug_logging: ffi::fmi2SetDebugLoggingTYPE = "fmi2SetDebugLogging",
+        instantiate: ffi::fmi2InstantiateTYPE = "fmi2Instantiate",
+        free_instance: ffi::fmi2FreeInstanceTYPE = "fmi2FreeInstance",
+        setup_experiment: ffi::fmi2SetupExperimentTYPE = "fmi2SetupExperiment",
+        enter_initialization_mode: ffi::fmi2EnterInitializationModeTYPE = "fmi2EnterInitializationMode",
+        exit_initialization_mode: ffi::fmi2ExitInitializationModeTYPE = "fmi2ExitInitializationMode",
+        terminate: ffi::fmi2TerminateTYPE = "fmi2Terminate",
+        reset: ffi::fmi2ResetTYPE = "fmi2Reset",
+        get_real: ffi::fmi2GetRealTYPE = "fmi2GetReal",
+        get_integer: ffi::fmi2GetIntegerTYPE = "fmi2GetInteger",
+        get_boolean: ffi::fmi2GetBooleanTYPE = "fmi2GetBoolean",
+        get_string: ffi::fmi2GetStringTYPE = "fmi2GetString",
+        set_real: ffi::fmi2SetRealTYPE = "fmi2SetReal",
+        set_integer: ffi::fmi2SetIntegerTYPE = "fmi2SetInteger",
+        set_boolean: ffi::fmi2SetBooleanTYPE = "fmi2SetBoolean",
+        set_string: ffi::fmi2SetStringTYPE = "fmi2SetString",
+        get_fmu_state: ffi::fmi2GetFMUstateTYPE = "fmi2GetFMUstate",
+        set_fmu_state: ffi::fmi2SetFMUstateTYPE = "fmi2SetFMUstate",
+        free_fmu_state: ffi::fmi2FreeFMUstateTYPE = "fmi2FreeFMUstate",
+        serialized_fmu_state_size: ffi::fmi2SerializedFMUstateSizeTYPE = "fmi2SerializedFMUstateSize",
+        serialize_fmu_state: ffi::fmi2SerializeFMUstateTYPE = "fmi2SerializeFMUstate",
+        deserialize_fmu_state: ffi::fmi2DeSerializeFMUstateTYPE = "fmi2DeSerializeFMUstate",
+        get_directional_derivative: ffi::fmi2GetDirectionalDerivativeTYPE = "fmi2GetDirectionalDerivative",
+        set_real_input_derivatives: ffi::fmi2SetRealInputDerivativesTYPE = "fmi2SetRealInputDerivatives",
+        get_real_output_derivatives: ffi::fmi2GetRealOutputDerivativesTYPE = "fmi2GetRealOutputDerivatives",
+        do_step: ffi::fmi2DoStepTYPE = "fmi2DoStep",
+        cancel_step: ffi::fmi2CancelStepTYPE = "fmi2CancelStep",
+        get_status: ffi::fmi2GetStatusTYPE = "fmi2GetStatus",
+        get_real_status: ffi::fmi2GetRealStatusTYPE = "fmi2GetRealStatus",
+        get_integer_status: ffi::fmi2GetIntegerStatusTYPE = "fmi2GetIntegerStatus",
+        get_boolean_status: ffi::fmi2GetBooleanStatusTYPE = "fmi2GetBooleanStatus",
+        get_string_status: ffi::fmi2GetStringStatusTYPE = "fmi2GetStringStatus",
     }
 }
 
-macro_rules! functions {
-    ($($field:ident: $ty:ident = $name:literal,)*) => {
-        /// The 34 common and Co-Simulation functions, resolved when the library is loaded.
-        struct Functions {
-            $($field: ffi::$ty,)*
-        }
+/// The names of the 34 FMI 2.0 functions a Co-Simulation binary must export, all bound when an
+/// FMU is loaded (the 10 Model Exchange ones are not needed).
+pub const COSIMULATION_FUNCTIONS: [&str; 34] = Functions::NAMES;
 
-        /// The names of the 34 FMI 2.0 functions a Co-Simulation binary must export, all bound
-        /// when an FMU is loaded (the 10 Model Exchange ones are not needed).
-        pub const COSIMULATION_FUNCTIONS: [&str; 34] = [$($name,)*];
-
-        impl Functions {
-            /// Resolves every function; the error lists all that are missing.
-            fn resolve(library: &libloading::Library) -> std::result::Result<Self, Vec<&'static str>> {
-                let mut missing = Vec::new();
-                $(
-                    // SAFETY: the symbol is looked up with the C type that fmi2FunctionTypes.h
-                    // gives it; the copied pointer lives in `Library` next to the
-                    // `libloading::Library` that keeps the code mapped.
-                    let $field = match unsafe { library.get::<ffi::$ty>($name.as_bytes()) } {
-                        Ok(symbol) => Some(*symbol),
-                        Err(_) => {
-                            missing.push($name);
-                            None
-                        }
-                    };
-                )*
-                $(let Some($field) = $field else { return Err(missing) };)*
-                Ok(Self { $($field,)* })
-            }
-        }
-    };
-}
-
-functions! {
-    get_types_platform: fmi2GetTypesPlatformTYPE = "fmi2GetTypesPlatform",
-    get_version: fmi2GetVersionTYPE = "fmi2GetVersion",
-    set_debug_logging: fmi2SetDebugLoggingTYPE = "fmi2SetDebugLogging",
-    instantiate: fmi2InstantiateTYPE = "fmi2Instantiate",
-    free_instance: fmi2FreeInstanceTYPE = "fmi2FreeInstance",
-    setup_experiment: fmi2SetupExperimentTYPE = "fmi2SetupExperiment",
-    enter_initialization_mode: fmi2EnterInitializationModeTYPE = "fmi2EnterInitializationMode",
-    exit_initialization_mode: fmi2ExitInitializationModeTYPE = "fmi2ExitInitializationMode",
-    terminate: fmi2TerminateTYPE = "fmi2Terminate",
-    reset: fmi2ResetTYPE = "fmi2Reset",
-    get_real: fmi2GetRealTYPE = "fmi2GetReal",
-    get_integer: fmi2GetIntegerTYPE = "fmi2GetInteger",
-    get_boolean: fmi2GetBooleanTYPE = "fmi2GetBoolean",
-    get_string: fmi2GetStringTYPE = "fmi2GetString",
-    set_real: fmi2SetRealTYPE = "fmi2SetReal",
-    set_integer: fmi2SetIntegerTYPE = "fmi2SetInteger",
-    set_boolean: fmi2SetBooleanTYPE = "fmi2SetBoolean",
-    set_string: fmi2SetStringTYPE = "fmi2SetString",
-    get_fmu_state: fmi2GetFMUstateTYPE = "fmi2GetFMUstate",
-    set_fmu_state: fmi2SetFMUstateTYPE = "fmi2SetFMUstate",
-    free_fmu_state: fmi2FreeFMUstateTYPE = "fmi2FreeFMUstate",
-    serialized_fmu_state_size: fmi2SerializedFMUstateSizeTYPE = "fmi2SerializedFMUstateSize",
-    serialize_fmu_state: fmi2SerializeFMUstateTYPE = "fmi2SerializeFMUstate",
-    deserialize_fmu_state: fmi2DeSerializeFMUstateTYPE = "fmi2DeSerializeFMUstate",
-    get_directional_derivative: fmi2GetDirectionalDerivativeTYPE = "fmi2GetDirectionalDerivative",
-    set_real_input_derivatives: fmi2SetRealInputDerivativesTYPE = "fmi2SetRealInputDerivatives",
-    get_real_output_derivatives: fmi2GetRealOutputDerivativesTYPE = "fmi2GetRealOutputDerivatives",
-    do_step: fmi2DoStepTYPE = "fmi2DoStep",
-    cancel_step: fmi2CancelStepTYPE = "fmi2CancelStep",
-    get_status: fmi2GetStatusTYPE = "fmi2GetStatus",
-    get_real_status: fmi2GetRealStatusTYPE = "fmi2GetRealStatus",
-    get_integer_status: fmi2GetIntegerStatusTYPE = "fmi2GetIntegerStatus",
-    get_boolean_status: fmi2GetBooleanStatusTYPE = "fmi2GetBooleanStatus",
-    get_string_status: fmi2GetStringStatusTYPE = "fmi2GetStringStatus",
-}
-
-/// A loaded FMU binary and the folder it was unpacked to.
-///
-/// Field order is drop order: the function pointers, then the library is unloaded, then the
-/// folder is deleted.
-pub(crate) struct Library {
-    functions: Functions,
-    /// Set once any call returned `fmi2Fatal`: no function is called again.
-    fatal: AtomicBool,
-    /// Set while an instance exists (for `canBeInstantiatedOnlyOncePerProcess`).
-    pub(crate) instantiated: AtomicBool,
-    path: PathBuf,
-    _library: libloading::Library,
-    _folder: Option<tempfile::TempDir>,
-}
-
-impl std::fmt::Debug for Library {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Library")
-            .field("path", &self.path)
-            .field("fatal", &self.is_fatal())
-            .finish_non_exhaustive()
-    }
-}
+/// A loaded binary with the 34 functions.
+pub(crate) type Library = crate::symbols::Library<Functions>;
 
 impl Library {
-    /// Loads `path` (`dlopen` with `RTLD_LAZY | RTLD_LOCAL`, libloading's default) and binds
-    /// the 34 functions; `folder` is deleted after the library is unloaded.
+    /// Loads `path` and binds the 34 functions; `folder` is deleted after the library is
+    /// unloaded.
     pub(crate) fn load(path: &Path, folder: Option<tempfile::TempDir>) -> Result<Self> {
-        // SAFETY: loading runs the binary's initialisers: the FMU is trusted to that extent, as
-        // by every importer. RTLD_LOCAL keeps its symbols out of the global namespace.
-        let library =
-            unsafe { libloading::Library::new(path) }.map_err(|source| Fmi2Error::LoadLibrary {
-                path: path.to_owned(),
-                source,
-            })?;
-        // The missing ones are named from fmi_ffi's one table of FMI 2.0 names; the typed
-        // binding below then resolves the same 34 (a unit test keeps the two lists equal).
-        let missing: Vec<&'static str> = names_of(&ffi::FUNCTION_NAMES, Interface::Common)
-            .chain(names_of(&ffi::FUNCTION_NAMES, Interface::CoSimulation))
-            // SAFETY: only the presence of the symbol is tested; the pointer is not used.
-            .filter(|name| unsafe { library.get::<*const c_void>(name.as_bytes()) }.is_err())
-            .collect();
-        let functions = match Functions::resolve(&library) {
-            Ok(f) if missing.is_empty() => f,
-            _ => {
-                return Err(Fmi2Error::MissingSymbols {
-                    library: path.to_owned(),
-                    missing,
-                })
-            }
-        };
-        Ok(Self {
-            functions,
-            fatal: AtomicBool::new(false),
-            instantiated: AtomicBool::new(false),
-            path: path.to_owned(),
-            _library: library,
-            _folder: folder,
-        })
-    }
-
-    /// The shared library's path.
-    pub(crate) fn path(&self) -> &Path {
-        &self.path
+        // The required names come from fmi_ffi's one table of FMI 2.0 names; the typed binding
+        // then resolves the same 34 (a unit test keeps the two lists equal).
+        Self::open(
+            path,
+            folder,
+            names_of(&ffi::FUNCTION_NAMES, Interface::Common)
+                .chain(names_of(&ffi::FUNCTION_NAMES, Interface::CoSimulation)),
+            Functions::resolve,
+        )
     }
 
     /// `fmi2GetVersion`, copied.
@@ -193,14 +102,6 @@ impl Library {
     pub(crate) fn types_platform(&self) -> Option<String> {
         // SAFETY: as for `version`.
         unsafe { copy_fmu_string((self.functions.get_types_platform)()) }
-    }
-
-    pub(crate) fn is_fatal(&self) -> bool {
-        self.fatal.load(Ordering::Acquire)
-    }
-
-    pub(crate) fn set_fatal(&self) {
-        self.fatal.store(true, Ordering::Release);
     }
 }
 

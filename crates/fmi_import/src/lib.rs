@@ -97,6 +97,7 @@ pub mod fmi3;
 mod fmu;
 mod instance;
 mod logger;
+mod symbols;
 
 pub use archive::{
     unpack_archive, Limits, MAX_ENTRIES, MAX_MODEL_DESCRIPTION_BYTES, MAX_UNPACKED_BYTES,

@@ -12,83 +12,56 @@ use fmi_import::{DataType, Fmu, ScalarVariable};
 
 use crate::StressError;
 
-macro_rules! functions {
-    ($($field:ident: $ty:ident = $name:literal,)*) => {
-        /// The 44 `fmi2*` functions of one binary.
-        #[derive(Clone, Copy)]
-        #[allow(missing_docs)]
-        pub struct Functions {
-            $(pub $field: $ty,)*
-        }
-
-        /// The symbols bound, in binding order (checked against fmi_ffi's table in a test).
-        #[cfg(test)]
-        const BOUND_NAMES: &[&str] = &[$($name,)*];
-
-        impl Functions {
-            fn resolve(library: &libloading::Library, path: &Path) -> Result<Self, StressError> {
-                Ok(Self {
-                    $(
-                        // SAFETY: the symbol is looked up with the C type of
-                        // fmi2FunctionTypes.h; the copied pointer is used only while
-                        // `FmuUnderTest` keeps the library loaded.
-                        $field: *unsafe { library.get::<$ty>($name.as_bytes()) }
-                            .map_err(|_| StressError::MissingSymbol {
-                                path: path.to_owned(),
-                                symbol: $name,
-                            })?,
-                    )*
-                })
-            }
-        }
-    };
-}
-
-functions! {
-    get_types_platform: fmi2GetTypesPlatformTYPE = "fmi2GetTypesPlatform",
-    get_version: fmi2GetVersionTYPE = "fmi2GetVersion",
-    set_debug_logging: fmi2SetDebugLoggingTYPE = "fmi2SetDebugLogging",
-    instantiate: fmi2InstantiateTYPE = "fmi2Instantiate",
-    free_instance: fmi2FreeInstanceTYPE = "fmi2FreeInstance",
-    setup_experiment: fmi2SetupExperimentTYPE = "fmi2SetupExperiment",
-    enter_initialization_mode: fmi2EnterInitializationModeTYPE = "fmi2EnterInitializationMode",
-    exit_initialization_mode: fmi2ExitInitializationModeTYPE = "fmi2ExitInitializationMode",
-    terminate: fmi2TerminateTYPE = "fmi2Terminate",
-    reset: fmi2ResetTYPE = "fmi2Reset",
-    get_real: fmi2GetRealTYPE = "fmi2GetReal",
-    get_integer: fmi2GetIntegerTYPE = "fmi2GetInteger",
-    get_boolean: fmi2GetBooleanTYPE = "fmi2GetBoolean",
-    get_string: fmi2GetStringTYPE = "fmi2GetString",
-    set_real: fmi2SetRealTYPE = "fmi2SetReal",
-    set_integer: fmi2SetIntegerTYPE = "fmi2SetInteger",
-    set_boolean: fmi2SetBooleanTYPE = "fmi2SetBoolean",
-    set_string: fmi2SetStringTYPE = "fmi2SetString",
-    get_fmu_state: fmi2GetFMUstateTYPE = "fmi2GetFMUstate",
-    set_fmu_state: fmi2SetFMUstateTYPE = "fmi2SetFMUstate",
-    free_fmu_state: fmi2FreeFMUstateTYPE = "fmi2FreeFMUstate",
-    serialized_fmu_state_size: fmi2SerializedFMUstateSizeTYPE = "fmi2SerializedFMUstateSize",
-    serialize_fmu_state: fmi2SerializeFMUstateTYPE = "fmi2SerializeFMUstate",
-    deserialize_fmu_state: fmi2DeSerializeFMUstateTYPE = "fmi2DeSerializeFMUstate",
-    get_directional_derivative: fmi2GetDirectionalDerivativeTYPE = "fmi2GetDirectionalDerivative",
-    enter_event_mode: fmi2EnterEventModeTYPE = "fmi2EnterEventMode",
-    new_discrete_states: fmi2NewDiscreteStatesTYPE = "fmi2NewDiscreteStates",
-    enter_continuous_time_mode: fmi2EnterContinuousTimeModeTYPE = "fmi2EnterContinuousTimeMode",
-    completed_integrator_step: fmi2CompletedIntegratorStepTYPE = "fmi2CompletedIntegratorStep",
-    set_time: fmi2SetTimeTYPE = "fmi2SetTime",
-    set_continuous_states: fmi2SetContinuousStatesTYPE = "fmi2SetContinuousStates",
-    get_derivatives: fmi2GetDerivativesTYPE = "fmi2GetDerivatives",
-    get_event_indicators: fmi2GetEventIndicatorsTYPE = "fmi2GetEventIndicators",
-    get_continuous_states: fmi2GetContinuousStatesTYPE = "fmi2GetContinuousStates",
-    get_nominals_of_continuous_states: fmi2GetNominalsOfContinuousStatesTYPE = "fmi2GetNominalsOfContinuousStates",
-    set_real_input_derivatives: fmi2SetRealInputDerivativesTYPE = "fmi2SetRealInputDerivatives",
-    get_real_output_derivatives: fmi2GetRealOutputDerivativesTYPE = "fmi2GetRealOutputDerivatives",
-    do_step: fmi2DoStepTYPE = "fmi2DoStep",
-    cancel_step: fmi2CancelStepTYPE = "fmi2CancelStep",
-    get_status: fmi2GetStatusTYPE = "fmi2GetStatus",
-    get_real_status: fmi2GetRealStatusTYPE = "fmi2GetRealStatus",
-    get_integer_status: fmi2GetIntegerStatusTYPE = "fmi2GetIntegerStatus",
-    get_boolean_status: fmi2GetBooleanStatusTYPE = "fmi2GetBooleanStatus",
-    get_string_status: fmi2GetStringStatusTYPE = "fmi2GetStringStatus",
+fmi_import::function_table! {
+    /// The 44 `fmi2*` functions of one binary.
+    #[derive(Clone, Copy)]
+    #[allow(missing_docs)]
+    pub struct Functions {
+        get_types_platform: fmi2GetTypesPlatformTYPE = "fmi2GetTypesPlatform",
+        get_version: fmi2GetVersionTYPE = "fmi2GetVersion",
+        set_debug_logging: fmi2SetDebugLoggingTYPE = "fmi2SetDebugLogging",
+        instantiate: fmi2InstantiateTYPE = "fmi2Instantiate",
+        free_instance: fmi2FreeInstanceTYPE = "fmi2FreeInstance",
+        setup_experiment: fmi2SetupExperimentTYPE = "fmi2SetupExperiment",
+        enter_initialization_mode: fmi2EnterInitializationModeTYPE = "fmi2EnterInitializationMode",
+        exit_initialization_mode: fmi2ExitInitializationModeTYPE = "fmi2ExitInitializationMode",
+        terminate: fmi2TerminateTYPE = "fmi2Terminate",
+        reset: fmi2ResetTYPE = "fmi2Reset",
+        get_real: fmi2GetRealTYPE = "fmi2GetReal",
+        get_integer: fmi2GetIntegerTYPE = "fmi2GetInteger",
+        get_boolean: fmi2GetBooleanTYPE = "fmi2GetBoolean",
+        get_string: fmi2GetStringTYPE = "fmi2GetString",
+        set_real: fmi2SetRealTYPE = "fmi2SetReal",
+        set_integer: fmi2SetIntegerTYPE = "fmi2SetInteger",
+        set_boolean: fmi2SetBooleanTYPE = "fmi2SetBoolean",
+        set_string: fmi2SetStringTYPE = "fmi2SetString",
+        get_fmu_state: fmi2GetFMUstateTYPE = "fmi2GetFMUstate",
+        set_fmu_state: fmi2SetFMUstateTYPE = "fmi2SetFMUstate",
+        free_fmu_state: fmi2FreeFMUstateTYPE = "fmi2FreeFMUstate",
+        serialized_fmu_state_size: fmi2SerializedFMUstateSizeTYPE = "fmi2SerializedFMUstateSize",
+        serialize_fmu_state: fmi2SerializeFMUstateTYPE = "fmi2SerializeFMUstate",
+        deserialize_fmu_state: fmi2DeSerializeFMUstateTYPE = "fmi2DeSerializeFMUstate",
+        get_directional_derivative: fmi2GetDirectionalDerivativeTYPE = "fmi2GetDirectionalDerivative",
+        enter_event_mode: fmi2EnterEventModeTYPE = "fmi2EnterEventMode",
+        new_discrete_states: fmi2NewDiscreteStatesTYPE = "fmi2NewDiscreteStates",
+        enter_continuous_time_mode: fmi2EnterContinuousTimeModeTYPE = "fmi2EnterContinuousTimeMode",
+        completed_integrator_step: fmi2CompletedIntegratorStepTYPE = "fmi2CompletedIntegratorStep",
+        set_time: fmi2SetTimeTYPE = "fmi2SetTime",
+        set_continuous_states: fmi2SetContinuousStatesTYPE = "fmi2SetContinuousStates",
+        get_derivatives: fmi2GetDerivativesTYPE = "fmi2GetDerivatives",
+        get_event_indicators: fmi2GetEventIndicatorsTYPE = "fmi2GetEventIndicators",
+        get_continuous_states: fmi2GetContinuousStatesTYPE = "fmi2GetContinuousStates",
+        get_nominals_of_continuous_states: fmi2GetNominalsOfContinuousStatesTYPE = "fmi2GetNominalsOfContinuousStates",
+        set_real_input_derivatives: fmi2SetRealInputDerivativesTYPE = "fmi2SetRealInputDerivatives",
+        get_real_output_derivatives: fmi2GetRealOutputDerivativesTYPE = "fmi2GetRealOutputDerivatives",
+        do_step: fmi2DoStepTYPE = "fmi2DoStep",
+        cancel_step: fmi2CancelStepTYPE = "fmi2CancelStep",
+        get_status: fmi2GetStatusTYPE = "fmi2GetStatus",
+        get_real_status: fmi2GetRealStatusTYPE = "fmi2GetRealStatus",
+        get_integer_status: fmi2GetIntegerStatusTYPE = "fmi2GetIntegerStatus",
+        get_boolean_status: fmi2GetBooleanStatusTYPE = "fmi2GetBooleanStatus",
+        get_string_status: fmi2GetStringStatusTYPE = "fmi2GetStringStatus",
+    }
 }
 
 extern "C" {
@@ -207,7 +180,10 @@ impl FmuUnderTest {
                 path: binary.clone(),
                 source,
             })?;
-        let f = Functions::resolve(&library, &binary)?;
+        let f = Functions::resolve(&library).map_err(|missing| StressError::MissingSymbol {
+            path: binary.clone(),
+            symbol: missing.first().copied().unwrap_or_default(),
+        })?;
         let md = fmu.description();
         let nul = |what| move |_| StressError::Nul { what };
         Ok(Self {
@@ -280,7 +256,7 @@ mod names_tests {
     /// Every symbol the stress tests bind is an FMI 2.0 name of fmi_ffi's one table.
     #[test]
     fn bound_names_are_in_the_fmi2_table() {
-        for name in super::BOUND_NAMES {
+        for name in &super::Functions::NAMES {
             assert!(
                 fmi_ffi::fmi2::FUNCTION_NAMES
                     .iter()

@@ -6,9 +6,9 @@
 #![allow(unsafe_code)]
 
 use std::ffi::{c_char, c_void, CStr, CString};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::ptr::{null, null_mut, NonNull};
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 use fmi_ffi::fmi3 as ffi;
@@ -17,152 +17,76 @@ use fmi_ffi::{names_of, Interface};
 
 use crate::error::{Fmi2Error, Result};
 use crate::logger::LogSink;
+use crate::symbols::copy_fmu_string;
 
-macro_rules! functions {
-    ($($field:ident: $ty:ident = $name:literal,)*) => {
-        /// The functions this importer calls, resolved when the library is loaded.
-        struct Functions {
-            $($field: ffi::$ty,)*
-        }
-
-        impl Functions {
-            fn resolve(library: &libloading::Library) -> Option<Self> {
-                $(
-                    // SAFETY: the symbol is looked up with the C type of fmi3FunctionTypes.h;
-                    // the pointer lives in `Library3` next to the library that keeps it mapped.
-                    let $field = *unsafe { library.get::<ffi::$ty>($name.as_bytes()) }.ok()?;
-                )*
-                Some(Self { $($field,)* })
-            }
-        }
-    };
-}
-
-functions! {
-    get_version: fmi3GetVersionTYPE = "fmi3GetVersion",
-    set_debug_logging: fmi3SetDebugLoggingTYPE = "fmi3SetDebugLogging",
-    instantiate: fmi3InstantiateCoSimulationTYPE = "fmi3InstantiateCoSimulation",
-    free_instance: fmi3FreeInstanceTYPE = "fmi3FreeInstance",
-    enter_initialization_mode: fmi3EnterInitializationModeTYPE = "fmi3EnterInitializationMode",
-    exit_initialization_mode: fmi3ExitInitializationModeTYPE = "fmi3ExitInitializationMode",
-    terminate: fmi3TerminateTYPE = "fmi3Terminate",
-    reset: fmi3ResetTYPE = "fmi3Reset",
-    get_float32: fmi3GetFloat32TYPE = "fmi3GetFloat32",
-    get_float64: fmi3GetFloat64TYPE = "fmi3GetFloat64",
-    get_int8: fmi3GetInt8TYPE = "fmi3GetInt8",
-    get_uint8: fmi3GetUInt8TYPE = "fmi3GetUInt8",
-    get_int16: fmi3GetInt16TYPE = "fmi3GetInt16",
-    get_uint16: fmi3GetUInt16TYPE = "fmi3GetUInt16",
-    get_int32: fmi3GetInt32TYPE = "fmi3GetInt32",
-    get_uint32: fmi3GetUInt32TYPE = "fmi3GetUInt32",
-    get_int64: fmi3GetInt64TYPE = "fmi3GetInt64",
-    get_uint64: fmi3GetUInt64TYPE = "fmi3GetUInt64",
-    get_boolean: fmi3GetBooleanTYPE = "fmi3GetBoolean",
-    get_string: fmi3GetStringTYPE = "fmi3GetString",
-    get_binary: fmi3GetBinaryTYPE = "fmi3GetBinary",
-    set_float32: fmi3SetFloat32TYPE = "fmi3SetFloat32",
-    set_float64: fmi3SetFloat64TYPE = "fmi3SetFloat64",
-    set_int8: fmi3SetInt8TYPE = "fmi3SetInt8",
-    set_uint8: fmi3SetUInt8TYPE = "fmi3SetUInt8",
-    set_int16: fmi3SetInt16TYPE = "fmi3SetInt16",
-    set_uint16: fmi3SetUInt16TYPE = "fmi3SetUInt16",
-    set_int32: fmi3SetInt32TYPE = "fmi3SetInt32",
-    set_uint32: fmi3SetUInt32TYPE = "fmi3SetUInt32",
-    set_int64: fmi3SetInt64TYPE = "fmi3SetInt64",
-    set_uint64: fmi3SetUInt64TYPE = "fmi3SetUInt64",
-    set_boolean: fmi3SetBooleanTYPE = "fmi3SetBoolean",
-    set_string: fmi3SetStringTYPE = "fmi3SetString",
-    set_binary: fmi3SetBinaryTYPE = "fmi3SetBinary",
-    get_fmu_state: fmi3GetFMUStateTYPE = "fmi3GetFMUState",
-    set_fmu_state: fmi3SetFMUStateTYPE = "fmi3SetFMUState",
-    free_fmu_state: fmi3FreeFMUStateTYPE = "fmi3FreeFMUState",
-    serialized_fmu_state_size: fmi3SerializedFMUStateSizeTYPE = "fmi3SerializedFMUStateSize",
-    serialize_fmu_state: fmi3SerializeFMUStateTYPE = "fmi3SerializeFMUState",
-    deserialize_fmu_state: fmi3DeserializeFMUStateTYPE = "fmi3DeserializeFMUState",
-    do_step: fmi3DoStepTYPE = "fmi3DoStep",
-}
-
-/// A loaded FMI 3.0 binary and the folder it was unpacked to (field order is drop order).
-pub(crate) struct Library3 {
-    functions: Functions,
-    fatal: AtomicBool,
-    pub(crate) instantiated: AtomicBool,
-    path: PathBuf,
-    _library: libloading::Library,
-    _folder: Option<tempfile::TempDir>,
-}
-
-impl std::fmt::Debug for Library3 {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Library3")
-            .field("path", &self.path)
-            .field("fatal", &self.is_fatal())
-            .finish_non_exhaustive()
+crate::function_table! {
+    /// The functions this importer calls, resolved when the library is loaded.
+    pub(crate) struct Functions {
+        get_version: ffi::fmi3GetVersionTYPE = "fmi3GetVersion",
+        set_debug_logging: ffi::fmi3SetDebugLoggingTYPE = "fmi3SetDebugLogging",
+        instantiate: ffi::fmi3InstantiateCoSimulationTYPE = "fmi3InstantiateCoSimulation",
+        free_instance: ffi::fmi3FreeInstanceTYPE = "fmi3FreeInstance",
+        enter_initialization_mode: ffi::fmi3EnterInitializationModeTYPE = "fmi3EnterInitializationMode",
+        exit_initialization_mode: ffi::fmi3ExitInitializationModeTYPE = "fmi3ExitInitializationMode",
+        terminate: ffi::fmi3TerminateTYPE = "fmi3Terminate",
+        reset: ffi::fmi3ResetTYPE = "fmi3Reset",
+        get_float32: ffi::fmi3GetFloat32TYPE = "fmi3GetFloat32",
+        get_float64: ffi::fmi3GetFloat64TYPE = "fmi3GetFloat64",
+        get_int8: ffi::fmi3GetInt8TYPE = "fmi3GetInt8",
+        get_uint8: ffi::fmi3GetUInt8TYPE = "fmi3GetUInt8",
+        get_int16: ffi::fmi3GetInt16TYPE = "fmi3GetInt16",
+        get_uint16: ffi::fmi3GetUInt16TYPE = "fmi3GetUInt16",
+        get_int32: ffi::fmi3GetInt32TYPE = "fmi3GetInt32",
+        get_uint32: ffi::fmi3GetUInt32TYPE = "fmi3GetUInt32",
+        get_int64: ffi::fmi3GetInt64TYPE = "fmi3GetInt64",
+        get_uint64: ffi::fmi3GetUInt64TYPE = "fmi3GetUInt64",
+        get_boolean: ffi::fmi3GetBooleanTYPE = "fmi3GetBoolean",
+        get_string: ffi::fmi3GetStringTYPE = "fmi3GetString",
+        get_binary: ffi::fmi3GetBinaryTYPE = "fmi3GetBinary",
+        set_float32: ffi::fmi3SetFloat32TYPE = "fmi3SetFloat32",
+        set_float64: ffi::fmi3SetFloat64TYPE = "fmi3SetFloat64",
+        set_int8: ffi::fmi3SetInt8TYPE = "fmi3SetInt8",
+        set_uint8: ffi::fmi3SetUInt8TYPE = "fmi3SetUInt8",
+        set_int16: ffi::fmi3SetInt16TYPE = "fmi3SetInt16",
+        set_uint16: ffi::fmi3SetUInt16TYPE = "fmi3SetUInt16",
+        set_int32: ffi::fmi3SetInt32TYPE = "fmi3SetInt32",
+        set_uint32: ffi::fmi3SetUInt32TYPE = "fmi3SetUInt32",
+        set_int64: ffi::fmi3SetInt64TYPE = "fmi3SetInt64",
+        set_uint64: ffi::fmi3SetUInt64TYPE = "fmi3SetUInt64",
+        set_boolean: ffi::fmi3SetBooleanTYPE = "fmi3SetBoolean",
+        set_string: ffi::fmi3SetStringTYPE = "fmi3SetString",
+        set_binary: ffi::fmi3SetBinaryTYPE = "fmi3SetBinary",
+        get_fmu_state: ffi::fmi3GetFMUStateTYPE = "fmi3GetFMUState",
+        set_fmu_state: ffi::fmi3SetFMUStateTYPE = "fmi3SetFMUState",
+        free_fmu_state: ffi::fmi3FreeFMUStateTYPE = "fmi3FreeFMUState",
+        serialized_fmu_state_size: ffi::fmi3SerializedFMUStateSizeTYPE = "fmi3SerializedFMUStateSize",
+        serialize_fmu_state: ffi::fmi3SerializeFMUStateTYPE = "fmi3SerializeFMUState",
+        deserialize_fmu_state: ffi::fmi3DeserializeFMUStateTYPE = "fmi3DeserializeFMUState",
+        do_step: ffi::fmi3DoStepTYPE = "fmi3DoStep",
     }
 }
+
+/// A loaded binary with the FMI 3.0 functions this importer calls.
+pub(crate) type Library3 = crate::symbols::Library<Functions>;
 
 impl Library3 {
     /// Loads `path` and checks that it exports every common and Co-Simulation function of
     /// `fmi_ffi::fmi3::FUNCTION_NAMES` (the error lists all missing ones), then binds those
     /// this importer calls.
     pub(crate) fn load(path: &Path, folder: Option<tempfile::TempDir>) -> Result<Self> {
-        // SAFETY: loading runs the binary's initialisers: the FMU is trusted to that extent, as
-        // by every importer.
-        let library =
-            unsafe { libloading::Library::new(path) }.map_err(|source| Fmi2Error::LoadLibrary {
-                path: path.to_owned(),
-                source,
-            })?;
-        let missing: Vec<&'static str> = names_of(&ffi::FUNCTION_NAMES, Interface::Common)
-            .chain(names_of(&ffi::FUNCTION_NAMES, Interface::CoSimulation))
-            // SAFETY: only the presence of the symbol is tested; the pointer is not used.
-            .filter(|name| unsafe { library.get::<*const c_void>(name.as_bytes()) }.is_err())
-            .collect();
-        let functions = match Functions::resolve(&library) {
-            Some(f) if missing.is_empty() => f,
-            _ => {
-                return Err(Fmi2Error::MissingSymbols {
-                    library: path.to_owned(),
-                    missing,
-                })
-            }
-        };
-        Ok(Self {
-            functions,
-            fatal: AtomicBool::new(false),
-            instantiated: AtomicBool::new(false),
-            path: path.to_owned(),
-            _library: library,
-            _folder: folder,
-        })
-    }
-
-    pub(crate) fn path(&self) -> &Path {
-        &self.path
+        Self::open(
+            path,
+            folder,
+            names_of(&ffi::FUNCTION_NAMES, Interface::Common)
+                .chain(names_of(&ffi::FUNCTION_NAMES, Interface::CoSimulation)),
+            Functions::resolve,
+        )
     }
 
     /// `fmi3GetVersion`, copied.
     pub(crate) fn version(&self) -> Option<String> {
         // SAFETY: no arguments; the FMU returns a static NUL-terminated string (NULL checked).
-        let ptr = unsafe { (self.functions.get_version)() };
-        if ptr.is_null() {
-            None
-        } else {
-            // SAFETY: non-NULL, NUL-terminated, copied at once.
-            Some(
-                unsafe { CStr::from_ptr(ptr) }
-                    .to_string_lossy()
-                    .into_owned(),
-            )
-        }
-    }
-
-    pub(crate) fn is_fatal(&self) -> bool {
-        self.fatal.load(Ordering::Acquire)
-    }
-
-    pub(crate) fn set_fatal(&self) {
-        self.fatal.store(true, Ordering::Release);
+        unsafe { copy_fmu_string((self.functions.get_version)()) }
     }
 }
 

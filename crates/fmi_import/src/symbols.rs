@@ -1,0 +1,156 @@
+//! Binding an FMU binary's C functions, for both FMI versions and for `fmi_stress`'s raw
+//! driver: [`function_table!`](crate::function_table) declares a struct of typed function
+//! pointers with the symbol name of each, and [`Library::open`] loads a binary, checks that
+//! every required symbol is there (naming all that are missing) and binds the table.
+
+#![allow(unsafe_code)]
+
+use std::ffi::{c_char, c_void, CStr};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use crate::error::{Fmi2Error, Result};
+
+/// Declares a struct of C function pointers, `field: Type = "symbol",` one per line, with
+/// `NAMES` (the symbols in binding order) and `resolve(&libloading::Library)`, which looks up
+/// every symbol and returns the names of all that are missing. The caller depends on
+/// `libloading`, and allows `unsafe_code` where it expands the table (the lookups are `unsafe`).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! function_table {
+    (
+        $(#[$meta:meta])*
+        $vis:vis struct $table:ident {
+            $($field:ident: $ty:ty = $name:literal,)*
+        }
+    ) => {
+        $(#[$meta])*
+        $vis struct $table {
+            $($vis $field: $ty,)*
+        }
+
+        impl $table {
+            /// The symbols, in binding order.
+            #[allow(dead_code)]
+            $vis const NAMES: [&'static str; [$($name),*].len()] = [$($name,)*];
+
+            /// Resolves every function; the error lists all that are missing.
+            fn resolve(
+                library: &libloading::Library,
+            ) -> ::std::result::Result<Self, Vec<&'static str>> {
+                let mut missing = Vec::new();
+                $(
+                    // SAFETY: the symbol is looked up with the C type that the FMI headers
+                    // (fmi2FunctionTypes.h, fmi3FunctionTypes.h) give it; the copied pointer is
+                    // kept next to the `libloading::Library` that keeps the code mapped.
+                    let $field = match unsafe { library.get::<$ty>($name.as_bytes()) } {
+                        Ok(symbol) => Some(*symbol),
+                        Err(_) => {
+                            missing.push($name);
+                            None
+                        }
+                    };
+                )*
+                $(let Some($field) = $field else { return Err(missing) };)*
+                Ok(Self { $($field,)* })
+            }
+        }
+    };
+}
+
+/// A loaded FMU binary, its bound function table `F` (FMI 2.0 or 3.0) and the folder it was
+/// unpacked to.
+///
+/// Field order is drop order: the function pointers, then the library is unloaded, then the
+/// folder is deleted.
+pub(crate) struct Library<F> {
+    pub(crate) functions: F,
+    /// Set once any call returned `fmi2Fatal`/`fmi3Fatal`: no function is called again.
+    fatal: AtomicBool,
+    /// Set while an instance exists (for `canBeInstantiatedOnlyOncePerProcess`).
+    pub(crate) instantiated: AtomicBool,
+    path: PathBuf,
+    _library: libloading::Library,
+    _folder: Option<tempfile::TempDir>,
+}
+
+impl<F> std::fmt::Debug for Library<F> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Library")
+            .field("path", &self.path)
+            .field("fatal", &self.is_fatal())
+            .finish_non_exhaustive()
+    }
+}
+
+impl<F> Library<F> {
+    /// Loads the binary `path` (`dlopen` with `RTLD_LAZY | RTLD_LOCAL`, libloading's default),
+    /// checks that it exports every symbol of `required` and binds the table with `resolve`;
+    /// the error lists every missing symbol of `required`. `folder` is deleted after the
+    /// library is unloaded.
+    pub(crate) fn open(
+        path: &Path,
+        folder: Option<tempfile::TempDir>,
+        required: impl Iterator<Item = &'static str>,
+        resolve: impl FnOnce(&libloading::Library) -> std::result::Result<F, Vec<&'static str>>,
+    ) -> Result<Self> {
+        // SAFETY: loading runs the binary's initialisers: the FMU is trusted to that extent, as
+        // by every importer. RTLD_LOCAL keeps its symbols out of the global namespace.
+        let library =
+            unsafe { libloading::Library::new(path) }.map_err(|source| Fmi2Error::LoadLibrary {
+                path: path.to_owned(),
+                source,
+            })?;
+        let missing: Vec<&'static str> = required
+            // SAFETY: only the presence of the symbol is tested; the pointer is not used.
+            .filter(|name| unsafe { library.get::<*const c_void>(name.as_bytes()) }.is_err())
+            .collect();
+        let functions = match resolve(&library) {
+            Ok(functions) if missing.is_empty() => functions,
+            _ => {
+                return Err(Fmi2Error::MissingSymbols {
+                    library: path.to_owned(),
+                    missing,
+                })
+            }
+        };
+        Ok(Self {
+            functions,
+            fatal: AtomicBool::new(false),
+            instantiated: AtomicBool::new(false),
+            path: path.to_owned(),
+            _library: library,
+            _folder: folder,
+        })
+    }
+
+    /// The shared library's path.
+    pub(crate) fn path(&self) -> &Path {
+        &self.path
+    }
+
+    pub(crate) fn is_fatal(&self) -> bool {
+        self.fatal.load(Ordering::Acquire)
+    }
+
+    pub(crate) fn set_fatal(&self) {
+        self.fatal.store(true, Ordering::Release);
+    }
+}
+
+/// Copies a string the FMU returned; `None` for NULL.
+///
+/// # Safety
+/// `ptr` is NULL or NUL-terminated and valid until the copy is made.
+pub(crate) unsafe fn copy_fmu_string(ptr: *const c_char) -> Option<String> {
+    if ptr.is_null() {
+        None
+    } else {
+        // SAFETY: non-NULL and NUL-terminated per the caller's contract; copied at once.
+        Some(
+            unsafe { CStr::from_ptr(ptr) }
+                .to_string_lossy()
+                .into_owned(),
+        )
+    }
+}
