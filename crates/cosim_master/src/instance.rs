@@ -7,6 +7,7 @@
 //! the FMU type's range is refused, never wrapped), Enumeration as Int64. Binary and Clock
 //! variables have no port kind the master can exchange or record.
 
+use std::ops::Range;
 use std::path::Path;
 
 use fmi_import::fmi3::{Fmu3, Instance3, Variable3, VariableType};
@@ -287,37 +288,40 @@ fn wrong2(function: &'static str, life: &Life2, allowed: &'static str) -> Fmi2Er
     }
 }
 
-macro_rules! in_set_state {
-    ($self:ident, $f:literal, $i:ident => $body:expr) => {
+/// Runs `$body` with `$i` bound to the typed instance if the life is one of `$state`, else
+/// returns the wrong-state error of function `$f` (`$allowed` names the states).
+macro_rules! in_state {
+    ($self:ident, $f:literal, [$($state:ident),*], $allowed:literal, $i:ident => $body:expr) => {
         match &mut $self.life {
-            Life2::Instantiated($i) => $body,
-            Life2::Initializing($i) => $body,
-            Life2::Stepping($i) => $body,
-            other => {
-                return Err(wrong2(
-                    $f,
-                    other,
-                    "Instantiated, InitializationMode, StepComplete",
-                ))
-            }
+            $(Life2::$state($i) => $body,)*
+            other => return Err(wrong2($f, other, $allowed)),
         }
     };
 }
 
+/// `in_state!` for the setters (FMI 2.0: before and during initialization, and stepping).
+macro_rules! in_set_state {
+    ($self:ident, $f:literal, $i:ident => $body:expr) => {
+        in_state!(
+            $self,
+            $f,
+            [Instantiated, Initializing, Stepping],
+            "Instantiated, InitializationMode, StepComplete",
+            $i => $body
+        )
+    };
+}
+
+/// `in_state!` for the getters (FMI 2.0: from initialization until terminated).
 macro_rules! in_get_state {
     ($self:ident, $f:literal, $i:ident => $body:expr) => {
-        match &mut $self.life {
-            Life2::Initializing($i) => $body,
-            Life2::Stepping($i) => $body,
-            Life2::Terminated($i) => $body,
-            other => {
-                return Err(wrong2(
-                    $f,
-                    other,
-                    "InitializationMode, StepComplete, Terminated",
-                ))
-            }
-        }
+        in_state!(
+            $self,
+            $f,
+            [Initializing, Stepping, Terminated],
+            "InitializationMode, StepComplete, Terminated",
+            $i => $body
+        )
     };
 }
 
@@ -489,17 +493,35 @@ struct Fmi3Instance {
     scratch: Scratch,
 }
 
-impl Fmi3Instance {
-    fn type_of(&self, function: &'static str, vr: u32) -> Result<(&'static str, usize), Fmi2Error> {
-        self.types
+/// Each value reference of `vrs` with its type name and the range of its elements in a buffer
+/// of `len` values (one for a scalar, the extent for an array), in order; a reference not in the
+/// model description, or a buffer too short, is an error naming `function`.
+fn spans<'a>(
+    types: &'a [(u32, &'static str, usize)],
+    function: &'static str,
+    vrs: &'a [u32],
+    len: usize,
+) -> impl Iterator<Item = Result<(u32, &'static str, Range<usize>), Fmi2Error>> + 'a {
+    let mut at = 0;
+    vrs.iter().map(move |&vr| {
+        let (t, n) = types
             .iter()
             .find(|(v, _, _)| *v == vr)
             .map(|(_, t, n)| (*t, *n))
             .ok_or(Fmi2Error::ContractViolation {
                 function,
                 problem: "value reference not in the model description",
-            })
-    }
+            })?;
+        if at + n > len {
+            return Err(Fmi2Error::LengthMismatch {
+                function,
+                references: vrs.len(),
+                values: len,
+            });
+        }
+        at += n;
+        Ok((vr, t, at - n..at))
+    })
 }
 
 fn range_error(function: &'static str) -> Fmi2Error {
@@ -509,17 +531,20 @@ fn range_error(function: &'static str) -> Fmi2Error {
     }
 }
 
+/// The FMI 3.0 integer types an `i64` is exchanged as: type name => Rust type, get and set
+/// methods of `Instance3`, and the functions a range error names.
 macro_rules! int_types {
     ($m:ident) => {
         $m! {
-            "Int8" => i8, get_int8, set_int8;
-            "UInt8" => u8, get_uint8, set_uint8;
-            "Int16" => i16, get_int16, set_int16;
-            "UInt16" => u16, get_uint16, set_uint16;
-            "Int32" => i32, get_int32, set_int32;
-            "UInt32" => u32, get_uint32, set_uint32;
-            "Int64" => i64, get_int64, set_int64;
-            "Enumeration" => i64, get_int64, set_int64;
+            "Int8" => i8, get_int8, set_int8, "fmi3GetInt8", "fmi3SetInt8";
+            "UInt8" => u8, get_uint8, set_uint8, "fmi3GetUInt8", "fmi3SetUInt8";
+            "Int16" => i16, get_int16, set_int16, "fmi3GetInt16", "fmi3SetInt16";
+            "UInt16" => u16, get_uint16, set_uint16, "fmi3GetUInt16", "fmi3SetUInt16";
+            "Int32" => i32, get_int32, set_int32, "fmi3GetInt32", "fmi3SetInt32";
+            "UInt32" => u32, get_uint32, set_uint32, "fmi3GetUInt32", "fmi3SetUInt32";
+            "Int64" => i64, get_int64, set_int64, "fmi3GetInt64", "fmi3SetInt64";
+            "UInt64" => u64, get_uint64, set_uint64, "fmi3GetUInt64", "fmi3SetUInt64";
+            "Enumeration" => i64, get_int64, set_int64, "fmi3GetInt64", "fmi3SetInt64";
         }
     };
 }
@@ -549,17 +574,11 @@ impl FmuInstance for Fmi3Instance {
     }
 
     fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), Fmi2Error> {
-        let mut at = 0;
-        for &vr in vrs {
-            let (t, n) = self.type_of("fmi3GetFloat64", vr)?;
-            let len = out.len();
-            let slot = out.get_mut(at..at + n).ok_or(Fmi2Error::LengthMismatch {
-                function: "fmi3GetFloat64",
-                references: vrs.len(),
-                values: len,
-            })?;
+        for span in spans(&self.types, "fmi3GetFloat64", vrs, out.len()) {
+            let (vr, t, range) = span?;
+            let slot = &mut out[range];
             if t == "Float32" {
-                self.scratch.f32s.resize(n, 0.0);
+                self.scratch.f32s.resize(slot.len(), 0.0);
                 self.instance.get_float32(&[vr], &mut self.scratch.f32s)?;
                 for (o, v) in slot.iter_mut().zip(&self.scratch.f32s) {
                     *o = f64::from(*v);
@@ -567,20 +586,14 @@ impl FmuInstance for Fmi3Instance {
             } else {
                 self.instance.get_float64(&[vr], slot)?;
             }
-            at += n;
         }
         Ok(())
     }
 
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Fmi2Error> {
-        let mut at = 0;
-        for &vr in vrs {
-            let (t, n) = self.type_of("fmi3SetFloat64", vr)?;
-            let slot = values.get(at..at + n).ok_or(Fmi2Error::LengthMismatch {
-                function: "fmi3SetFloat64",
-                references: vrs.len(),
-                values: values.len(),
-            })?;
+        for span in spans(&self.types, "fmi3SetFloat64", vrs, values.len()) {
+            let (vr, t, range) = span?;
+            let slot = &values[range];
             if t == "Float32" {
                 self.scratch.f32s.clear();
                 // Rounds to the nearest f32: FMI 3.0 gives the variable that precision.
@@ -589,89 +602,56 @@ impl FmuInstance for Fmi3Instance {
             } else {
                 self.instance.set_float64(&[vr], slot)?;
             }
-            at += n;
         }
         Ok(())
     }
 
     fn get_integer(&mut self, vrs: &[u32], out: &mut [i64]) -> Result<(), Fmi2Error> {
-        let mut at = 0;
-        for &vr in vrs {
-            let (t, n) = self.type_of("fmi3GetInt64", vr)?;
-            let len = out.len();
-            let slot = out.get_mut(at..at + n).ok_or(Fmi2Error::LengthMismatch {
-                function: "fmi3GetInt64",
-                references: vrs.len(),
-                values: len,
-            })?;
+        for span in spans(&self.types, "fmi3GetInt64", vrs, out.len()) {
+            let (vr, t, range) = span?;
+            let slot = &mut out[range];
             macro_rules! get {
-                ($($name:literal => $ty:ty, $get:ident, $set:ident;)*) => {
+                ($($name:literal => $ty:ty, $get:ident, $set:ident, $get_fn:literal, $set_fn:literal;)*) => {
                     match t {
                         $($name => {
                             let mut stack = [<$ty>::default(); STACK_ELEMENTS];
                             let mut heap = Vec::new();
-                            let buf = buffer(&mut stack, &mut heap, n);
+                            let buf = buffer(&mut stack, &mut heap, slot.len());
                             self.instance.$get(&[vr], buf)?;
                             for (o, v) in slot.iter_mut().zip(buf.iter()) {
-                                *o = i64::from(*v);
+                                *o = i64::try_from(*v).map_err(|_| range_error($get_fn))?;
                             }
                         })*
-                        "UInt64" => {
-                            let mut stack = [0_u64; STACK_ELEMENTS];
-                            let mut heap = Vec::new();
-                            let buf = buffer(&mut stack, &mut heap, n);
-                            self.instance.get_uint64(&[vr], buf)?;
-                            for (o, v) in slot.iter_mut().zip(buf.iter()) {
-                                *o = i64::try_from(*v).map_err(|_| range_error("fmi3GetUInt64"))?;
-                            }
-                        }
                         _ => return Err(range_error("fmi3GetInt64")),
                     }
                 };
             }
             int_types!(get);
-            at += n;
         }
         Ok(())
     }
 
     fn set_integer(&mut self, vrs: &[u32], values: &[i64]) -> Result<(), Fmi2Error> {
-        let mut at = 0;
-        for &vr in vrs {
-            let (t, n) = self.type_of("fmi3SetInt64", vr)?;
-            let slot = values.get(at..at + n).ok_or(Fmi2Error::LengthMismatch {
-                function: "fmi3SetInt64",
-                references: vrs.len(),
-                values: values.len(),
-            })?;
+        for span in spans(&self.types, "fmi3SetInt64", vrs, values.len()) {
+            let (vr, t, range) = span?;
+            let slot = &values[range];
             macro_rules! set {
-                ($($name:literal => $ty:ty, $get:ident, $set:ident;)*) => {
+                ($($name:literal => $ty:ty, $get:ident, $set:ident, $get_fn:literal, $set_fn:literal;)*) => {
                     match t {
                         $($name => {
                             let mut stack = [<$ty>::default(); STACK_ELEMENTS];
                             let mut heap = Vec::new();
-                            let buf = buffer(&mut stack, &mut heap, n);
+                            let buf = buffer(&mut stack, &mut heap, slot.len());
                             for (b, v) in buf.iter_mut().zip(slot) {
-                                *b = <$ty>::try_from(*v)
-                                    .map_err(|_| range_error(concat!("fmi3", stringify!($set))))?;
+                                *b = <$ty>::try_from(*v).map_err(|_| range_error($set_fn))?;
                             }
                             self.instance.$set(&[vr], buf)?;
                         })*
-                        "UInt64" => {
-                            let mut stack = [0_u64; STACK_ELEMENTS];
-                            let mut heap = Vec::new();
-                            let buf = buffer(&mut stack, &mut heap, n);
-                            for (b, v) in buf.iter_mut().zip(slot) {
-                                *b = u64::try_from(*v).map_err(|_| range_error("fmi3SetUInt64"))?;
-                            }
-                            self.instance.set_uint64(&[vr], buf)?;
-                        }
                         _ => return Err(range_error("fmi3SetInt64")),
                     }
                 };
             }
             int_types!(set);
-            at += n;
         }
         Ok(())
     }
