@@ -393,13 +393,8 @@ fn attributes<S>(g: &Group<S>) -> (&'static str, &'static str, &'static str) {
     (causality, variability, initial)
 }
 
-/// Escapes text for an XML attribute or HTML.
-pub fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
+/// Escapes text for an XML attribute or HTML: the workspace's one escaper.
+pub use fmi_ffi::xml::escape;
 
 impl<S> ModelDescription<S> {
     fn write(&self, guid: &str) -> String {

@@ -7,9 +7,14 @@
 //! Each module also carries `FUNCTION_NAMES`, the one table of that version's C function names
 //! with the interface each belongs to; the exporter, the importer and the stress tests read it
 //! instead of spelling the names again.
+//!
+//! [`xml::escape`] is the one XML escaper of the files written about FMUs (the exporter's model
+//! description, the master's SSD and OSP files): a few lines of text logic, here because this is
+//! the only crate below both writers.
 
 pub mod fmi2;
 pub mod fmi3;
+pub mod xml;
 
 /// The interface of the standard a C function belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

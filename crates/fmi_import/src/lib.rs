@@ -113,6 +113,8 @@ pub use description::{
 };
 pub use error::{Fmi2Error, Result};
 pub use fmi_ffi::fmi2 as ffi;
+/// The workspace's one XML escaper (for the master's SSD and OSP writers).
+pub use fmi_ffi::xml;
 pub use fmu::{load, load_with_limits, AnyFmu, Fmu, InstanceOptions};
 pub use instance::{
     CanGet, CanSet, FmuState, Initializing, Instance, Instantiated, State, Status, Stepping,

@@ -232,22 +232,6 @@ fn io(action: &'static str, path: &Path) -> impl FnOnce(std::io::Error) -> Cosim
     }
 }
 
-/// XML text with `& < > " '` escaped (for attributes and text alike).
-fn esc(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            c => out.push(c),
-        }
-    }
-    out
-}
-
 impl SystemSpec {
     /// The component with this instance name.
     pub fn component(&self, name: &str) -> Option<&Component> {
@@ -333,7 +317,7 @@ mod tests {
 
     #[test]
     fn every_value_type_and_awkward_names_round_trip() {
-        let mut spec = closed_loop("a&b.fmu", "p<l>ant \"x\".fmu", 0.1, 2.5);
+        let mut spec = closed_loop("a&b.fmu", "p<l>ant \"x\" 'y'.fmu", 0.1, 2.5);
         spec.name = "it's <a> \"loop\" & more".into();
         spec.start_s = 0.5;
         spec.components[1].start_values = vec![

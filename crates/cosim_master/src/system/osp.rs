@@ -3,6 +3,7 @@
 use std::fmt::Write as _;
 
 use super::*;
+use fmi_import::xml::escape;
 
 impl SystemSpec {
     /// `OspSystemStructure.xml` (version 0.1, `<Connections><VariableConnection>`, FMU paths
@@ -24,8 +25,8 @@ impl SystemSpec {
         for c in &self.components {
             let head = format!(
                 r#"    <Simulator name="{}" source="{}" stepSize="{h}""#,
-                esc(&c.name),
-                esc(&c.source)
+                escape(&c.name),
+                escape(&c.source)
             );
             if c.start_values.is_empty() {
                 let _ = writeln!(x, "{head}/>");
@@ -37,8 +38,8 @@ impl SystemSpec {
                 let _ = writeln!(
                     x,
                     r#"        <InitialValue variable="{}"><{ty} value="{}"/></InitialValue>"#,
-                    esc(&s.variable),
-                    esc(&s.value.text()),
+                    escape(&s.variable),
+                    escape(&s.value.text()),
                     ty = s.value.value_type().name()
                 );
             }
@@ -51,10 +52,10 @@ impl SystemSpec {
             let _ = writeln!(
                 x,
                 r#"    <VariableConnection><Variable simulator="{}" name="{}"/><Variable simulator="{}" name="{}"/></VariableConnection>"#,
-                esc(&c.from.component),
-                esc(&c.from.variable),
-                esc(&c.to.component),
-                esc(&c.to.variable)
+                escape(&c.from.component),
+                escape(&c.from.variable),
+                escape(&c.to.component),
+                escape(&c.to.variable)
             );
         }
         let _ = writeln!(x, "  </Connections>");

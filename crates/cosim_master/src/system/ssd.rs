@@ -4,6 +4,7 @@
 use std::fmt::Write as _;
 
 use super::*;
+use fmi_import::xml::escape;
 
 impl SystemSpec {
     /// `SystemStructure.ssd` (SSP 1.0, fmi.md appendix B): components with their connectors
@@ -16,7 +17,7 @@ impl SystemSpec {
         let _ = writeln!(
             x,
             r#"<ssd:SystemStructureDescription name="{}" version="1.0""#,
-            esc(&self.name)
+            escape(&self.name)
         );
         let _ = writeln!(
             x,
@@ -35,14 +36,14 @@ impl SystemSpec {
             r#"    xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations""#
         );
         let _ = writeln!(x, r#"    xmlns:oms="{OMS_NAMESPACE}">"#);
-        let _ = writeln!(x, r#"  <ssd:System name="{}">"#, esc(&self.name));
+        let _ = writeln!(x, r#"  <ssd:System name="{}">"#, escape(&self.name));
         let _ = writeln!(x, "    <ssd:Elements>");
         for c in &self.components {
             let _ = writeln!(
                 x,
                 r#"      <ssd:Component name="{}" type="{FMU_COMPONENT_TYPE}" source="{}">"#,
-                esc(&c.name),
-                esc(&c.source)
+                escape(&c.name),
+                escape(&c.source)
             );
             // Connectors: every connected variable once, outputs and inputs in connection order.
             let mut connectors: Vec<(&str, &str, ValueType)> = Vec::new();
@@ -61,7 +62,7 @@ impl SystemSpec {
                     let _ = writeln!(
                         x,
                         r#"          <ssd:Connector name="{}" kind="{kind}"><ssc:{}/></ssd:Connector>"#,
-                        esc(name),
+                        escape(name),
                         ty.name()
                     );
                 }
@@ -80,8 +81,8 @@ impl SystemSpec {
                     let _ = writeln!(
                         x,
                         r#"            <ssv:Parameter name="{}"><ssv:{ty} value="{}"/></ssv:Parameter>"#,
-                        esc(&s.variable),
-                        esc(&s.value.text()),
+                        escape(&s.variable),
+                        escape(&s.value.text()),
                         ty = s.value.value_type().name()
                     );
                 }
@@ -100,10 +101,10 @@ impl SystemSpec {
                 let _ = writeln!(
                     x,
                     r#"      <ssd:Connection startElement="{}" startConnector="{}" endElement="{}" endConnector="{}"/>"#,
-                    esc(&c.from.component),
-                    esc(&c.from.variable),
-                    esc(&c.to.component),
-                    esc(&c.to.variable)
+                    escape(&c.from.component),
+                    escape(&c.from.variable),
+                    escape(&c.to.component),
+                    escape(&c.to.variable)
                 );
             }
             let _ = writeln!(x, "    </ssd:Connections>");
