@@ -225,9 +225,8 @@ fn chosen_outputs(fmu: &LoadedFmu, requested: &[String]) -> Result<Vec<Port>> {
         .collect()
 }
 
-/// Runs the FMU and writes the CSV.
-pub fn simulate(args: &SimulateArgs) -> Result<()> {
-    let (t0, t1, h) = (args.start_time_s, args.stop_time_s, args.step_s);
+/// The number of communication steps of `[t0, t1]` with step `h`, which must be whole.
+fn grid_steps(t0: f64, t1: f64, h: f64) -> Result<f64> {
     if !(h.is_finite() && h > 0.0) {
         bail!("--step must be finite and > 0, got {h}");
     }
@@ -239,16 +238,12 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
     if (steps_f - steps).abs() > 1e-6 * steps.max(1.0) {
         bail!("--step {h} must divide the interval [{t0}, {t1}] into whole steps");
     }
-    let fmu = LoadedFmu::from_file(&args.fmu)
-        .with_context(|| format!("loading {}", args.fmu.display()))?;
-    let outputs = chosen_outputs(&fmu, &args.outputs)?;
-    if let Some(v) = outputs.iter().find(|v| v.elements == 0) {
-        bail!(
-            "`{}`: the array's extent is not known from the structural parameters' start values",
-            v.name
-        );
-    }
-    let columns: usize = outputs.iter().map(|v| v.elements).sum();
+    Ok(steps)
+}
+
+/// Refuses a run over the budget: its steps, and its CSV of `columns` values per row.
+fn check_budget(args: &SimulateArgs, steps: f64, columns: usize) -> Result<()> {
+    let (t0, t1, h) = (args.start_time_s, args.stop_time_s, args.step_s);
     let (keys, values) = (
         "--start-time, --stop-time, --step",
         format!(
@@ -267,11 +262,16 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
         &format!("{keys}, --outputs"),
         &format!("{values}, {columns} values per row"),
     )?;
-    let inputs = match &args.input {
-        Some(path) => Some(read_inputs(&fmu, path)?),
-        None => None,
-    };
+    Ok(())
+}
 
+/// An instance of `fmu` with the `--start` values set, initialized (the inputs at t0 applied
+/// inside initialization mode), ready to step.
+fn initialized_instance(
+    fmu: &LoadedFmu,
+    args: &SimulateArgs,
+    inputs: Option<&Inputs>,
+) -> Result<Box<dyn FmuInstance>> {
     // Debug logging on, so that an FMU's own explanation reaches the error (pythonfmu, for one,
     // logs nothing otherwise); the importer keeps only its last messages.
     let options = fmi_import::InstanceOptions {
@@ -286,11 +286,76 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
         set_value(instance.as_mut(), v, value)
             .with_context(|| format!("--start {name}={value}"))?;
     }
-    instance.enter_initialization(t0, Some(t1))?;
-    if let Some(inputs) = &inputs {
-        apply_inputs(instance.as_mut(), inputs, t0)?;
+    instance.enter_initialization(args.start_time_s, Some(args.stop_time_s))?;
+    if let Some(inputs) = inputs {
+        apply_inputs(instance.as_mut(), inputs, args.start_time_s)?;
     }
     instance.exit_initialization()?;
+    Ok(instance)
+}
+
+/// Where the FMU ended the run itself, and what it said (FMI's request to terminate).
+type EndedByFmu = Option<(f64, Option<String>)>;
+
+/// Steps `instance` over the grid and writes the header and a row at every point; stops after
+/// the point a terminating step reached (as fmpy), and says where.
+fn write_rows(
+    instance: &mut dyn FmuInstance,
+    outputs: &[Port],
+    inputs: Option<&Inputs>,
+    (t0, h, steps): (f64, f64, f64),
+    writer: &mut csv::Writer<Box<dyn std::io::Write>>,
+) -> Result<EndedByFmu> {
+    let columns: usize = outputs.iter().map(|v| v.elements).sum();
+    writer.write_record(header_names(outputs))?;
+    let mut row = Vec::with_capacity(columns + 1);
+    let mut buffers = Buffers::default();
+    record(instance, outputs, t0, &mut row, &mut buffers)?;
+    writer.write_record(&row)?;
+    let mut ended_by_fmu = None;
+    for k in 0..steps as u64 {
+        let t = t0 + k as f64 * h;
+        if let Some(inputs) = inputs {
+            apply_inputs(instance, inputs, t)?;
+        }
+        let outcome = instance
+            .do_step(t, h)
+            .with_context(|| format!("DoStep at t = {t}"))?;
+        // The grid point, as fmpy computes it (no running sum); the point a terminating
+        // step reached is the last row (as fmpy).
+        let next = t0 + (k + 1) as f64 * h;
+        let reached = outcome.last_successful_time_s.unwrap_or(next);
+        record(instance, outputs, reached, &mut row, &mut buffers)?;
+        writer.write_record(&row)?;
+        if outcome.terminate_requested {
+            ended_by_fmu = Some((reached, outcome.message));
+            break;
+        }
+    }
+    writer.flush()?;
+    Ok(ended_by_fmu)
+}
+
+/// Runs the FMU and writes the CSV.
+pub fn simulate(args: &SimulateArgs) -> Result<()> {
+    let (t0, t1, h) = (args.start_time_s, args.stop_time_s, args.step_s);
+    let steps = grid_steps(t0, t1, h)?;
+    let fmu = LoadedFmu::from_file(&args.fmu)
+        .with_context(|| format!("loading {}", args.fmu.display()))?;
+    let outputs = chosen_outputs(&fmu, &args.outputs)?;
+    if let Some(v) = outputs.iter().find(|v| v.elements == 0) {
+        bail!(
+            "`{}`: the array's extent is not known from the structural parameters' start values",
+            v.name
+        );
+    }
+    let columns: usize = outputs.iter().map(|v| v.elements).sum();
+    check_budget(args, steps, columns)?;
+    let inputs = match &args.input {
+        Some(path) => Some(read_inputs(&fmu, path)?),
+        None => None,
+    };
+    let mut instance = initialized_instance(&fmu, args, inputs.as_ref())?;
 
     // A file output is written under `<output>.partial` and renamed when the run is complete, so
     // a failed or interrupted run never leaves a CSV that looks finished.
@@ -306,38 +371,14 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
         None => Box::new(std::io::stdout()),
     };
     let mut writer = csv::Writer::from_writer(sink);
-    // Where the FMU ended the run itself, and what it said (FMI's request to terminate).
-    let mut ended_by_fmu: Option<(f64, Option<String>)> = None;
-    let mut run = || -> Result<()> {
-        writer.write_record(header_names(&outputs))?;
-        let mut row = Vec::with_capacity(columns + 1);
-        let mut buffers = Buffers::default();
-        record(instance.as_mut(), &outputs, t0, &mut row, &mut buffers)?;
-        writer.write_record(&row)?;
-        for k in 0..steps as u64 {
-            let t = t0 + k as f64 * h;
-            if let Some(inputs) = &inputs {
-                apply_inputs(instance.as_mut(), inputs, t)?;
-            }
-            let outcome = instance
-                .do_step(t, h)
-                .with_context(|| format!("DoStep at t = {t}"))?;
-            // The grid point, as fmpy computes it (no running sum); the point a terminating
-            // step reached is the last row (as fmpy).
-            let next = t0 + (k + 1) as f64 * h;
-            let reached = outcome.last_successful_time_s.unwrap_or(next);
-            record(instance.as_mut(), &outputs, reached, &mut row, &mut buffers)?;
-            writer.write_record(&row)?;
-            if outcome.terminate_requested {
-                ended_by_fmu = Some((reached, outcome.message));
-                break;
-            }
-        }
-        writer.flush()?;
-        Ok(())
-    };
-    let result = run();
-    if let (Ok(()), Some((t_s, message))) = (&result, &ended_by_fmu) {
+    let result = write_rows(
+        instance.as_mut(),
+        &outputs,
+        inputs.as_ref(),
+        (t0, h, steps),
+        &mut writer,
+    );
+    if let Ok(Some((t_s, message))) = &result {
         // Not an error (FMI 2.0's Discard + fmi2Terminated, FMI 3.0's terminateSimulation: the
         // FMU asks to end, and fmpy ends there too), but never silent: the rows stop early.
         let said = message
@@ -347,7 +388,7 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
             "note: the FMU asked to end the simulation at t = {t_s} s (stop time {t1} s); the output ends there{said}"
         );
     }
-    match (result, &args.output, &partial) {
+    match (result.map(|_| ()), &args.output, &partial) {
         (Ok(()), Some(output), Some(partial)) => std::fs::rename(partial, output)
             .with_context(|| format!("renaming {} to {}", partial.display(), output.display())),
         (Err(e), Some(_), Some(partial)) => Err(e.context(format!(
