@@ -138,216 +138,33 @@ impl SystemSpec {
     /// Prefixes are matched as written by [`SystemSpec::to_ssd_xml`] and libcosim's examples
     /// (`ssd:`, `ssc:`, `ssv:`, `osp:`), or without a prefix.
     pub fn from_ssd(text: &str, file: &str) -> Result<Self, CosimError> {
-        let malformed =
-            |element: &str, attribute: Option<&str>, reason: String| CosimError::MalformedSystem {
-                file: file.to_owned(),
-                element: element.to_owned(),
-                attribute: attribute.map(str::to_owned),
-                reason,
-            };
+        let r = SsdReader { file };
         let raw: raw::Ssd = quick_xml::de::from_str(text)
-            .map_err(|e| malformed("ssd:SystemStructureDescription", None, e.to_string()))?;
-        let required = |v: Option<String>, element: &str, attribute: &str| {
-            v.ok_or_else(|| malformed(element, Some(attribute), "missing".into()))
-        };
-        let number =
-            |v: Option<String>, element: &str, attribute: &str| -> Result<f64, CosimError> {
-                let text = required(v, element, attribute)?;
-                text.trim()
-                    .parse::<f64>()
-                    .map_err(|e| malformed(element, Some(attribute), format!("`{text}`: {e}")))
-            };
+            .map_err(|e| r.malformed("ssd:SystemStructureDescription", None, e.to_string()))?;
         let system = raw
             .system
-            .ok_or_else(|| malformed("ssd:System", None, "missing".into()))?;
+            .ok_or_else(|| r.malformed("ssd:System", None, "missing".into()))?;
         let name = raw.name.or(system.name).ok_or_else(|| {
-            malformed(
+            r.malformed(
                 "ssd:SystemStructureDescription",
                 Some("name"),
                 "missing".into(),
             )
         })?;
-
         let mut components = Vec::new();
         let mut connector_types: Vec<(String, String, ValueType)> = Vec::new();
         for c in system.elements.map(|e| e.components).unwrap_or_default() {
-            let cname = required(c.name, "ssd:Component", "name")?;
-            let source = required(c.source, "ssd:Component", "source")?;
-            // SSP 1.0's default type is an FMU; any other (a nested SSP, a model) is not run here.
-            if let Some(ty) = c.component_type.filter(|t| t != FMU_COMPONENT_TYPE) {
-                return Err(malformed(
-                    "ssd:Component",
-                    Some("type"),
-                    format!("`{ty}` of component `{cname}`: only `{FMU_COMPONENT_TYPE}` (an FMU) can be run"),
-                ));
-            }
-            for k in c.connectors.map(|k| k.connectors).unwrap_or_default() {
-                let kname = required(k.name, "ssd:Connector", "name")?;
-                let ty =
-                    match (k.real, k.integer, k.boolean) {
-                        (Some(_), None, None) => ValueType::Real,
-                        (None, Some(_), None) => ValueType::Integer,
-                        (None, None, Some(_)) => ValueType::Boolean,
-                        _ => return Err(malformed(
-                            &format!("ssd:Connector name=\"{kname}\""),
-                            None,
-                            "needs exactly one type element: ssc:Real, ssc:Integer or ssc:Boolean"
-                                .into(),
-                        )),
-                    };
-                connector_types.push((cname.clone(), kname, ty));
-            }
-            let mut start_values = Vec::new();
-            for b in c.bindings.map(|b| b.bindings).unwrap_or_default() {
-                if let Some(src) = b.source {
-                    return Err(malformed(
-                        "ssd:ParameterBinding",
-                        Some("source"),
-                        format!("external parameter file `{src}` of component `{cname}` is not supported (use inline ssd:ParameterValues)"),
-                    ));
-                }
-                let Some(set) = b.values.and_then(|v| v.set) else {
-                    continue;
-                };
-                for p in set.parameters.map(|p| p.parameters).unwrap_or_default() {
-                    let pname = required(p.name, "ssv:Parameter", "name")?;
-                    let pel = format!("ssv:Parameter name=\"{pname}\"");
-                    let value = match (p.real, p.integer, p.boolean) {
-                        (Some(v), None, None) => {
-                            Value::Real(number(v.value, &format!("{pel}/ssv:Real"), "value")?)
-                        }
-                        (None, Some(v), None) => {
-                            let t = required(v.value, &pel, "value")?;
-                            Value::Integer(t.trim().parse().map_err(|e| {
-                                malformed(
-                                    &format!("{pel}/ssv:Integer"),
-                                    Some("value"),
-                                    format!("`{t}`: {e}"),
-                                )
-                            })?)
-                        }
-                        (None, None, Some(v)) => {
-                            let t = required(v.value, &pel, "value")?;
-                            Value::Boolean(match t.trim() {
-                                "true" | "1" => true,
-                                "false" | "0" => false,
-                                other => {
-                                    return Err(malformed(
-                                        &format!("{pel}/ssv:Boolean"),
-                                        Some("value"),
-                                        format!("`{other}` is not true/false"),
-                                    ))
-                                }
-                            })
-                        }
-                        _ => return Err(malformed(
-                            &pel,
-                            None,
-                            "needs exactly one value element: ssv:Real, ssv:Integer or ssv:Boolean"
-                                .into(),
-                        )),
-                    };
-                    start_values.push(StartValue {
-                        variable: pname,
-                        value,
-                    });
-                }
-            }
-            components.push(Component {
-                name: cname,
-                source,
-                start_values,
-            });
+            components.push(r.component(c, &mut connector_types)?);
         }
-
         let mut connections = Vec::new();
         for c in system
             .connections
             .map(|c| c.connections)
             .unwrap_or_default()
         {
-            let end = |e: Option<String>,
-                       k: Option<String>,
-                       which: &str|
-             -> Result<Endpoint, CosimError> {
-                Ok(Endpoint {
-                    component: required(e, "ssd:Connection", &format!("{which}Element"))?,
-                    variable: required(k, "ssd:Connection", &format!("{which}Connector"))?,
-                })
-            };
-            let from = end(c.start_element, c.start_connector, "start")?;
-            let to = end(c.end_element, c.end_connector, "end")?;
-            for e in [&from, &to] {
-                if !components.iter().any(|k: &Component| k.name == e.component) {
-                    return Err(CosimError::UnknownComponent {
-                        context: format!("{file}: ssd:Connection {from} -> {to}"),
-                        component: e.component.clone(),
-                    });
-                }
-            }
-            let type_of = |e: &Endpoint| {
-                connector_types
-                    .iter()
-                    .find(|(c, k, _)| *c == e.component && *k == e.variable)
-                    .map(|(_, _, t)| *t)
-            };
-            let (Some(a), Some(b)) = (type_of(&from), type_of(&to)) else {
-                let missing = if type_of(&from).is_none() { &from } else { &to };
-                return Err(malformed(
-                    "ssd:Connection",
-                    None,
-                    format!("{from} -> {to}: `{missing}` is not a declared ssd:Connector of its component"),
-                ));
-            };
-            if a != b {
-                return Err(malformed(
-                    "ssd:Connection",
-                    None,
-                    format!(
-                        "{from} -> {to}: connector types differ ({} vs {})",
-                        a.name(),
-                        b.name()
-                    ),
-                ));
-            }
-            connections.push(Connection {
-                from,
-                to,
-                value_type: a,
-            });
+            connections.push(r.connection(c, &components, &connector_types)?);
         }
-
-        let experiment = raw.default_experiment.ok_or_else(|| {
-            malformed(
-                "ssd:DefaultExperiment",
-                None,
-                "missing (it carries the stop time and step size)".into(),
-            )
-        })?;
-        let start_s = match experiment.start_time {
-            Some(t) => number(Some(t), "ssd:DefaultExperiment", "startTime")?,
-            None => 0.0,
-        };
-        let stop_s = number(experiment.stop_time, "ssd:DefaultExperiment", "stopTime")?;
-        let step = experiment
-            .annotations
-            .into_iter()
-            .flat_map(|a| a.annotations)
-            .filter(|a| a.kind.as_deref() == Some("com.opensimulationplatform"))
-            .filter_map(|a| a.algorithm.and_then(|al| al.fixed_step))
-            .next()
-            .ok_or_else(|| {
-                malformed(
-                    "ssd:DefaultExperiment",
-                    None,
-                    "no step size: expected ssd:Annotations/ssc:Annotation[type=com.opensimulationplatform]/osp:Algorithm/osp:FixedStepAlgorithm".into(),
-                )
-            })?;
-        let step_s = number(
-            step.base_step_size,
-            "osp:FixedStepAlgorithm",
-            "baseStepSize",
-        )?;
+        let (start_s, stop_s, step_s) = r.experiment(raw.default_experiment)?;
         let spec = SystemSpec {
             name,
             components,
@@ -368,5 +185,237 @@ impl SystemSpec {
             source,
         })?;
         Self::from_ssd(&text, &path.display().to_string())
+    }
+}
+
+/// Reads the elements of one `.ssd`; every error names the file, the element and the attribute.
+struct SsdReader<'a> {
+    file: &'a str,
+}
+
+impl SsdReader<'_> {
+    fn malformed(&self, element: &str, attribute: Option<&str>, reason: String) -> CosimError {
+        CosimError::MalformedSystem {
+            file: self.file.to_owned(),
+            element: element.to_owned(),
+            attribute: attribute.map(str::to_owned),
+            reason,
+        }
+    }
+
+    fn required(
+        &self,
+        v: Option<String>,
+        element: &str,
+        attribute: &str,
+    ) -> Result<String, CosimError> {
+        v.ok_or_else(|| self.malformed(element, Some(attribute), "missing".into()))
+    }
+
+    fn number(&self, v: Option<String>, element: &str, attribute: &str) -> Result<f64, CosimError> {
+        let text = self.required(v, element, attribute)?;
+        text.trim()
+            .parse::<f64>()
+            .map_err(|e| self.malformed(element, Some(attribute), format!("`{text}`: {e}")))
+    }
+
+    /// One `ssd:Component` (an FMU): its connectors' types go to `connector_types`.
+    fn component(
+        &self,
+        c: raw::Component,
+        connector_types: &mut Vec<(String, String, ValueType)>,
+    ) -> Result<Component, CosimError> {
+        let cname = self.required(c.name, "ssd:Component", "name")?;
+        let source = self.required(c.source, "ssd:Component", "source")?;
+        // SSP 1.0's default type is an FMU; any other (a nested SSP, a model) is not run here.
+        if let Some(ty) = c.component_type.filter(|t| t != FMU_COMPONENT_TYPE) {
+            return Err(self.malformed(
+                "ssd:Component",
+                Some("type"),
+                format!("`{ty}` of component `{cname}`: only `{FMU_COMPONENT_TYPE}` (an FMU) can be run"),
+            ));
+        }
+        for k in c.connectors.map(|k| k.connectors).unwrap_or_default() {
+            let kname = self.required(k.name, "ssd:Connector", "name")?;
+            let ty = match (k.real, k.integer, k.boolean) {
+                (Some(_), None, None) => ValueType::Real,
+                (None, Some(_), None) => ValueType::Integer,
+                (None, None, Some(_)) => ValueType::Boolean,
+                _ => {
+                    return Err(self.malformed(
+                        &format!("ssd:Connector name=\"{kname}\""),
+                        None,
+                        "needs exactly one type element: ssc:Real, ssc:Integer or ssc:Boolean"
+                            .into(),
+                    ))
+                }
+            };
+            connector_types.push((cname.clone(), kname, ty));
+        }
+        let mut start_values = Vec::new();
+        for b in c.bindings.map(|b| b.bindings).unwrap_or_default() {
+            if let Some(src) = b.source {
+                return Err(self.malformed(
+                    "ssd:ParameterBinding",
+                    Some("source"),
+                    format!("external parameter file `{src}` of component `{cname}` is not supported (use inline ssd:ParameterValues)"),
+                ));
+            }
+            let Some(set) = b.values.and_then(|v| v.set) else {
+                continue;
+            };
+            for p in set.parameters.map(|p| p.parameters).unwrap_or_default() {
+                start_values.push(self.parameter(p)?);
+            }
+        }
+        Ok(Component {
+            name: cname,
+            source,
+            start_values,
+        })
+    }
+
+    /// One inline `ssv:Parameter`: a start value.
+    fn parameter(&self, p: raw::Parameter) -> Result<StartValue, CosimError> {
+        let pname = self.required(p.name, "ssv:Parameter", "name")?;
+        let pel = format!("ssv:Parameter name=\"{pname}\"");
+        let value = match (p.real, p.integer, p.boolean) {
+            (Some(v), None, None) => {
+                Value::Real(self.number(v.value, &format!("{pel}/ssv:Real"), "value")?)
+            }
+            (None, Some(v), None) => {
+                let t = self.required(v.value, &pel, "value")?;
+                Value::Integer(t.trim().parse().map_err(|e| {
+                    self.malformed(
+                        &format!("{pel}/ssv:Integer"),
+                        Some("value"),
+                        format!("`{t}`: {e}"),
+                    )
+                })?)
+            }
+            (None, None, Some(v)) => {
+                let t = self.required(v.value, &pel, "value")?;
+                Value::Boolean(match t.trim() {
+                    "true" | "1" => true,
+                    "false" | "0" => false,
+                    other => {
+                        return Err(self.malformed(
+                            &format!("{pel}/ssv:Boolean"),
+                            Some("value"),
+                            format!("`{other}` is not true/false"),
+                        ))
+                    }
+                })
+            }
+            _ => {
+                return Err(self.malformed(
+                    &pel,
+                    None,
+                    "needs exactly one value element: ssv:Real, ssv:Integer or ssv:Boolean".into(),
+                ))
+            }
+        };
+        Ok(StartValue {
+            variable: pname,
+            value,
+        })
+    }
+
+    /// One `ssd:Connection` between declared connectors of the same type.
+    fn connection(
+        &self,
+        c: raw::Connection,
+        components: &[Component],
+        connector_types: &[(String, String, ValueType)],
+    ) -> Result<Connection, CosimError> {
+        let end =
+            |e: Option<String>, k: Option<String>, which: &str| -> Result<Endpoint, CosimError> {
+                Ok(Endpoint {
+                    component: self.required(e, "ssd:Connection", &format!("{which}Element"))?,
+                    variable: self.required(k, "ssd:Connection", &format!("{which}Connector"))?,
+                })
+            };
+        let from = end(c.start_element, c.start_connector, "start")?;
+        let to = end(c.end_element, c.end_connector, "end")?;
+        for e in [&from, &to] {
+            if !components.iter().any(|k| k.name == e.component) {
+                return Err(CosimError::UnknownComponent {
+                    context: format!("{}: ssd:Connection {from} -> {to}", self.file),
+                    component: e.component.clone(),
+                });
+            }
+        }
+        let type_of = |e: &Endpoint| {
+            connector_types
+                .iter()
+                .find(|(c, k, _)| *c == e.component && *k == e.variable)
+                .map(|(_, _, t)| *t)
+        };
+        let (Some(a), Some(b)) = (type_of(&from), type_of(&to)) else {
+            let missing = if type_of(&from).is_none() { &from } else { &to };
+            return Err(self.malformed(
+                "ssd:Connection",
+                None,
+                format!(
+                    "{from} -> {to}: `{missing}` is not a declared ssd:Connector of its component"
+                ),
+            ));
+        };
+        if a != b {
+            return Err(self.malformed(
+                "ssd:Connection",
+                None,
+                format!(
+                    "{from} -> {to}: connector types differ ({} vs {})",
+                    a.name(),
+                    b.name()
+                ),
+            ));
+        }
+        Ok(Connection {
+            from,
+            to,
+            value_type: a,
+        })
+    }
+
+    /// `ssd:DefaultExperiment`: (start, stop, step) in s, the step from the OSP fixed-step
+    /// annotation.
+    fn experiment(
+        &self,
+        experiment: Option<raw::DefaultExperiment>,
+    ) -> Result<(f64, f64, f64), CosimError> {
+        let experiment = experiment.ok_or_else(|| {
+            self.malformed(
+                "ssd:DefaultExperiment",
+                None,
+                "missing (it carries the stop time and step size)".into(),
+            )
+        })?;
+        let start_s = match experiment.start_time {
+            Some(t) => self.number(Some(t), "ssd:DefaultExperiment", "startTime")?,
+            None => 0.0,
+        };
+        let stop_s = self.number(experiment.stop_time, "ssd:DefaultExperiment", "stopTime")?;
+        let step = experiment
+            .annotations
+            .into_iter()
+            .flat_map(|a| a.annotations)
+            .filter(|a| a.kind.as_deref() == Some("com.opensimulationplatform"))
+            .filter_map(|a| a.algorithm.and_then(|al| al.fixed_step))
+            .next()
+            .ok_or_else(|| {
+                self.malformed(
+                    "ssd:DefaultExperiment",
+                    None,
+                    "no step size: expected ssd:Annotations/ssc:Annotation[type=com.opensimulationplatform]/osp:Algorithm/osp:FixedStepAlgorithm".into(),
+                )
+            })?;
+        let step_s = self.number(
+            step.base_step_size,
+            "osp:FixedStepAlgorithm",
+            "baseStepSize",
+        )?;
+        Ok((start_s, stop_s, step_s))
     }
 }
