@@ -27,7 +27,7 @@ use std::ptr::null;
 
 use fmi_ffi::fmi3 as ffi;
 use fmi_ffi::fmi3::{fmi3Instance, fmi3Status};
-use fmi_import::fmi3::{Fmu3, VariableType};
+use fmi_import::fmi3::{Fmu3, ModelDescription3, VariableType};
 use fmi_import::Causality;
 use rand::{Rng, SeedableRng};
 
@@ -82,40 +82,19 @@ pub struct Report3 {
     pub violations: Vec<String>,
 }
 
-struct Functions {
-    instantiate: ffi::fmi3InstantiateCoSimulationTYPE,
-    free: ffi::fmi3FreeInstanceTYPE,
-    enter_init: ffi::fmi3EnterInitializationModeTYPE,
-    exit_init: ffi::fmi3ExitInitializationModeTYPE,
-    do_step: ffi::fmi3DoStepTYPE,
-    terminate: ffi::fmi3TerminateTYPE,
-    reset: ffi::fmi3ResetTYPE,
-    get: ffi::fmi3GetFloat64TYPE,
-    set: ffi::fmi3SetFloat64TYPE,
-}
-
-fn bind(library: &libloading::Library, path: &Path) -> Result<Functions, StressError> {
-    macro_rules! sym {
-        ($name:literal) => {
-            // SAFETY: looked up with the C type of fmi3FunctionTypes.h; used only while
-            // `library` stays loaded (the whole run).
-            *unsafe { library.get($name.as_bytes()) }.map_err(|_| StressError::MissingSymbol {
-                path: path.to_owned(),
-                symbol: $name,
-            })?
-        };
+fmi_import::function_table! {
+    /// The FMI 3.0 functions the fuzzer calls.
+    struct Functions {
+        instantiate: ffi::fmi3InstantiateCoSimulationTYPE = "fmi3InstantiateCoSimulation",
+        free: ffi::fmi3FreeInstanceTYPE = "fmi3FreeInstance",
+        enter_init: ffi::fmi3EnterInitializationModeTYPE = "fmi3EnterInitializationMode",
+        exit_init: ffi::fmi3ExitInitializationModeTYPE = "fmi3ExitInitializationMode",
+        do_step: ffi::fmi3DoStepTYPE = "fmi3DoStep",
+        terminate: ffi::fmi3TerminateTYPE = "fmi3Terminate",
+        reset: ffi::fmi3ResetTYPE = "fmi3Reset",
+        get: ffi::fmi3GetFloat64TYPE = "fmi3GetFloat64",
+        set: ffi::fmi3SetFloat64TYPE = "fmi3SetFloat64",
     }
-    Ok(Functions {
-        instantiate: sym!("fmi3InstantiateCoSimulation"),
-        free: sym!("fmi3FreeInstance"),
-        enter_init: sym!("fmi3EnterInitializationMode"),
-        exit_init: sym!("fmi3ExitInitializationMode"),
-        do_step: sym!("fmi3DoStep"),
-        terminate: sym!("fmi3Terminate"),
-        reset: sym!("fmi3Reset"),
-        get: sym!("fmi3GetFloat64"),
-        set: sym!("fmi3SetFloat64"),
-    })
 }
 
 /// A logger that drops every message (the fuzzer judges statuses, not texts).
@@ -160,6 +139,180 @@ fn next(rules: Rules, state: State, call: Call) -> Option<State> {
     }
 }
 
+/// The Float64 outputs (value reference, elements) and inputs (value reference, start values)
+/// of `md`: what the fuzzer gets and sets.
+type Float64Ports = (Vec<(u32, usize)>, Vec<(u32, Vec<f64>)>);
+
+fn float64_ports(md: &ModelDescription3) -> Float64Ports {
+    let outputs = md
+        .model_variables
+        .iter()
+        .filter(|v| v.variable_type == VariableType::Float64 && v.causality == Causality::Output)
+        .filter_map(|v| {
+            Some((
+                v.value_reference,
+                usize::try_from(md.start_element_count(v)?).ok()?,
+            ))
+        })
+        .collect();
+    let inputs = md
+        .model_variables
+        .iter()
+        .filter(|v| v.variable_type == VariableType::Float64 && v.causality == Causality::Input)
+        .map(|v| {
+            (
+                v.value_reference,
+                v.start.iter().filter_map(|t| t.parse().ok()).collect(),
+            )
+        })
+        .collect();
+    (outputs, inputs)
+}
+
+/// One fuzz run's bound functions, the strings `fmi3InstantiateCoSimulation` gets, the live
+/// instance (NULL when there is none) and the time the driver keeps for it.
+struct Session {
+    f: Functions,
+    name: CString,
+    token: CString,
+    resources: CString,
+    instance: fmi3Instance,
+    t: f64,
+    step_s: f64,
+    outputs: Vec<(u32, usize)>,
+    inputs: Vec<(u32, Vec<f64>)>,
+    values: Vec<f64>,
+}
+
+impl Session {
+    /// Makes call `k`, `call`, in the modelled `state`; a non-finite value read is a violation.
+    fn make(
+        &mut self,
+        k: u64,
+        call: Call,
+        state: State,
+        rng: &mut rand_pcg::Pcg64,
+        report: &mut Report3,
+    ) -> fmi3Status {
+        let f = &self.f;
+        let instance = self.instance;
+        // SAFETY: `instance` is live whenever state != None (it came from Instantiate and is
+        // freed only by Free, after which state is None); pointers passed are to live locals.
+        unsafe {
+            match call {
+                Call::Instantiate => {
+                    self.instance = (f.instantiate)(
+                        self.name.as_ptr(),
+                        self.token.as_ptr(),
+                        self.resources.as_ptr(),
+                        false,
+                        false,
+                        false,
+                        false,
+                        null(),
+                        0,
+                        std::ptr::null_mut(),
+                        Some(quiet),
+                        None,
+                    );
+                    if self.instance.is_null() {
+                        fmi3Status::Error
+                    } else {
+                        fmi3Status::OK
+                    }
+                }
+                Call::Free => {
+                    (f.free)(instance);
+                    self.instance = std::ptr::null_mut();
+                    fmi3Status::OK
+                }
+                Call::EnterInit => {
+                    let s = (f.enter_init)(instance, false, 0.0, 0.0, false, 0.0);
+                    // A refused call leaves the FMU's time where it was.
+                    if s == fmi3Status::OK || s == fmi3Status::Warning {
+                        self.t = 0.0;
+                    }
+                    s
+                }
+                Call::ExitInit => (f.exit_init)(instance),
+                Call::DoStep => {
+                    let (mut a, mut b, mut c, mut last) = (false, false, false, 0.0);
+                    let s = (f.do_step)(
+                        instance,
+                        self.t,
+                        self.step_s,
+                        true,
+                        &mut a,
+                        &mut b,
+                        &mut c,
+                        &mut last,
+                    );
+                    if s == fmi3Status::OK || s == fmi3Status::Warning {
+                        self.t += self.step_s;
+                    }
+                    s
+                }
+                Call::Terminate => (f.terminate)(instance),
+                Call::Reset => (f.reset)(instance),
+                Call::Get => match self
+                    .outputs
+                    .get(rng.random_range(0..self.outputs.len().max(1)))
+                {
+                    Some(&(vr, n)) => {
+                        let s = (f.get)(instance, &vr, 1, self.values.as_mut_ptr(), n);
+                        if s == fmi3Status::OK && self.values[..n].iter().any(|v| !v.is_finite()) {
+                            report.violations.push(format!(
+                                "call {k}: fmi3GetFloat64(vr {vr}) in {state:?} returned a non-finite value"
+                            ));
+                        }
+                        s
+                    }
+                    None => fmi3Status::OK,
+                },
+                Call::Set => match self
+                    .inputs
+                    .get(rng.random_range(0..self.inputs.len().max(1)))
+                {
+                    Some((vr, start)) => (f.set)(instance, vr, 1, start.as_ptr(), start.len()),
+                    None => fmi3Status::OK,
+                },
+            }
+        }
+    }
+}
+
+/// Checks call `k`'s `status` against the rules' `expected` state and moves the model's `state`.
+fn judge(
+    rules: Rules,
+    (k, call, expected, status): (u64, Call, Option<State>, fmi3Status),
+    state: &mut State,
+    report: &mut Report3,
+) {
+    let ok = status == fmi3Status::OK || status == fmi3Status::Warning;
+    match expected {
+        Some(s) if ok => *state = s,
+        Some(_) => report.violations.push(format!(
+            "call {k}: {call:?} in {state:?} is allowed but returned status {}",
+            status.0
+        )),
+        None => {
+            report.forbidden += 1;
+            // fmi3Error leaves only Reset, FreeInstance and the FMU-state functions: the
+            // Reference FMUs (CALL(Error) in fmi3Functions.c) move to Terminated; exofmu's
+            // layer refuses the call and keeps its state.
+            if rules == Rules::Reference {
+                *state = State::Terminated;
+            }
+            if status != fmi3Status::Error {
+                report.violations.push(format!(
+                    "call {k}: {call:?} in {state:?} is forbidden but returned status {} (expected fmi3Error)",
+                    status.0
+                ));
+            }
+        }
+    }
+}
+
 /// Runs `calls` seeded calls against the FMI 3.0 `.fmu` at `path`, stepping by `step_s`.
 pub fn run(
     path: &Path,
@@ -173,30 +326,7 @@ pub fn run(
         source,
     })?;
     let md = fmu.description();
-    let float64 = |c: Causality| {
-        md.model_variables
-            .iter()
-            .filter(move |v| v.variable_type == VariableType::Float64 && v.causality == c)
-            .filter_map(|v| {
-                Some((
-                    v.value_reference,
-                    usize::try_from(md.start_element_count(v)?).ok()?,
-                ))
-            })
-            .collect::<Vec<_>>()
-    };
-    let outputs = float64(Causality::Output);
-    let inputs: Vec<(u32, Vec<f64>)> = md
-        .model_variables
-        .iter()
-        .filter(|v| v.variable_type == VariableType::Float64 && v.causality == Causality::Input)
-        .map(|v| {
-            (
-                v.value_reference,
-                v.start.iter().filter_map(|t| t.parse().ok()).collect(),
-            )
-        })
-        .collect();
+    let (outputs, inputs) = float64_ports(md);
     let binary: PathBuf = fmu.binary_path().to_owned();
     // SAFETY: the same binary the importer loaded; its initialisers already ran.
     let library =
@@ -204,19 +334,27 @@ pub fn run(
             path: binary.clone(),
             source,
         })?;
-    let f = bind(&library, &binary)?;
+    let f = Functions::resolve(&library).map_err(|missing| StressError::MissingSymbol {
+        path: binary.clone(),
+        symbol: missing.first().copied().unwrap_or_default(),
+    })?;
     let nul = |what| move |_| StressError::Nul { what };
-    let name = CString::new("fuzz3").map_err(nul("instance name"))?;
-    let token =
-        CString::new(md.instantiation_token.as_str()).map_err(nul("instantiation token"))?;
-    let resources = CString::new(fmu.resource_path()).map_err(nul("resource path"))?;
+    let mut session = Session {
+        f,
+        name: CString::new("fuzz3").map_err(nul("instance name"))?,
+        token: CString::new(md.instantiation_token.as_str()).map_err(nul("instantiation token"))?,
+        resources: CString::new(fmu.resource_path()).map_err(nul("resource path"))?,
+        instance: std::ptr::null_mut(),
+        t: 0.0,
+        step_s,
+        values: vec![0.0; outputs.iter().map(|o| o.1).max().unwrap_or(0)],
+        outputs,
+        inputs,
+    };
 
     let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
     let mut report = Report3::default();
     let mut state = State::None;
-    let mut instance: fmi3Instance = std::ptr::null_mut();
-    let mut t = 0.0_f64;
-    let mut values = vec![0.0; outputs.iter().map(|o| o.1).max().unwrap_or(0)];
     for k in 0..calls {
         let call = CALLS[rng.random_range(0..CALLS.len())];
         let expected = next(rules, state, call);
@@ -226,103 +364,14 @@ pub fn run(
             continue;
         }
         report.calls += 1;
-        // SAFETY: `instance` is live whenever state != None (it came from Instantiate and is
-        // freed only by Free, after which state is None); pointers passed are to live locals.
-        let status = unsafe {
-            match call {
-                Call::Instantiate => {
-                    instance = (f.instantiate)(
-                        name.as_ptr(),
-                        token.as_ptr(),
-                        resources.as_ptr(),
-                        false,
-                        false,
-                        false,
-                        false,
-                        null(),
-                        0,
-                        std::ptr::null_mut(),
-                        Some(quiet),
-                        None,
-                    );
-                    if instance.is_null() {
-                        fmi3Status::Error
-                    } else {
-                        fmi3Status::OK
-                    }
-                }
-                Call::Free => {
-                    (f.free)(instance);
-                    instance = std::ptr::null_mut();
-                    fmi3Status::OK
-                }
-                Call::EnterInit => {
-                    let s = (f.enter_init)(instance, false, 0.0, 0.0, false, 0.0);
-                    // A refused call leaves the FMU's time where it was.
-                    if s == fmi3Status::OK || s == fmi3Status::Warning {
-                        t = 0.0;
-                    }
-                    s
-                }
-                Call::ExitInit => (f.exit_init)(instance),
-                Call::DoStep => {
-                    let (mut a, mut b, mut c, mut last) = (false, false, false, 0.0);
-                    let s =
-                        (f.do_step)(instance, t, step_s, true, &mut a, &mut b, &mut c, &mut last);
-                    if s == fmi3Status::OK || s == fmi3Status::Warning {
-                        t += step_s;
-                    }
-                    s
-                }
-                Call::Terminate => (f.terminate)(instance),
-                Call::Reset => (f.reset)(instance),
-                Call::Get => match outputs.get(rng.random_range(0..outputs.len().max(1))) {
-                    Some(&(vr, n)) => {
-                        let s = (f.get)(instance, &vr, 1, values.as_mut_ptr(), n);
-                        if s == fmi3Status::OK && values[..n].iter().any(|v| !v.is_finite()) {
-                            report.violations.push(format!(
-                                "call {k}: fmi3GetFloat64(vr {vr}) in {state:?} returned a non-finite value"
-                            ));
-                        }
-                        s
-                    }
-                    None => fmi3Status::OK,
-                },
-                Call::Set => match inputs.get(rng.random_range(0..inputs.len().max(1))) {
-                    Some((vr, start)) => (f.set)(instance, vr, 1, start.as_ptr(), start.len()),
-                    None => fmi3Status::OK,
-                },
-            }
-        };
-        let ok = status == fmi3Status::OK || status == fmi3Status::Warning;
-        match expected {
-            Some(s) if ok => state = s,
-            Some(_) => report.violations.push(format!(
-                "call {k}: {call:?} in {state:?} is allowed but returned status {}",
-                status.0
-            )),
-            None => {
-                report.forbidden += 1;
-                // fmi3Error leaves only Reset, FreeInstance and the FMU-state functions: the
-                // Reference FMUs (CALL(Error) in fmi3Functions.c) move to Terminated; exofmu's
-                // layer refuses the call and keeps its state.
-                if rules == Rules::Reference {
-                    state = State::Terminated;
-                }
-                if status != fmi3Status::Error {
-                    report.violations.push(format!(
-                        "call {k}: {call:?} in {state:?} is forbidden but returned status {} (expected fmi3Error)",
-                        status.0
-                    ));
-                }
-            }
-        }
+        let status = session.make(k, call, state, &mut rng, &mut report);
+        judge(rules, (k, call, expected, status), &mut state, &mut report);
     }
     report.violation_count = report.violations.len() as u64;
     report.violations.truncate(20);
-    if !instance.is_null() {
+    if !session.instance.is_null() {
         // SAFETY: live instance, freed once.
-        unsafe { (f.free)(instance) };
+        unsafe { (session.f.free)(session.instance) };
     }
     Ok(report)
 }
