@@ -328,16 +328,7 @@ pub fn run(
     let md = fmu.description();
     let (outputs, inputs) = float64_ports(md);
     let binary: PathBuf = fmu.binary_path().to_owned();
-    // SAFETY: the same binary the importer loaded; its initialisers already ran.
-    let library =
-        unsafe { libloading::Library::new(&binary) }.map_err(|source| StressError::Load {
-            path: binary.clone(),
-            source,
-        })?;
-    let f = Functions::resolve(&library).map_err(|missing| StressError::MissingSymbol {
-        path: binary.clone(),
-        symbol: missing.first().copied().unwrap_or_default(),
-    })?;
+    let (_library, f) = crate::raw::open_again(&binary, Functions::resolve)?;
     let nul = |what| move |_| StressError::Nul { what };
     let mut session = Session {
         f,

@@ -64,6 +64,27 @@ fmi_import::function_table! {
     }
 }
 
+/// Opens `binary` a second time (the importer loaded it already: its initializers have run and
+/// it passed the importer's checks) and binds a function table with `resolve`; a missing symbol
+/// is named (the first, in binding order).
+pub(crate) fn open_again<F>(
+    binary: &Path,
+    resolve: impl FnOnce(&libloading::Library) -> Result<F, Vec<&'static str>>,
+) -> Result<(libloading::Library, F), StressError> {
+    // SAFETY: the importer loaded this very library already (its initializers have run) and
+    // checked it.
+    let library =
+        unsafe { libloading::Library::new(binary) }.map_err(|source| StressError::Load {
+            path: binary.to_owned(),
+            source,
+        })?;
+    let f = resolve(&library).map_err(|missing| StressError::MissingSymbol {
+        path: binary.to_owned(),
+        symbol: missing.first().copied().unwrap_or_default(),
+    })?;
+    Ok((library, f))
+}
+
 extern "C" {
     /// Defined in `logger.c`: formats the message and counts it in the [`LogCounters`] that
     /// `componentEnvironment` points to.
@@ -173,17 +194,7 @@ impl FmuUnderTest {
             source,
         })?;
         let binary = fmu.binary_path().to_owned();
-        // SAFETY: the importer loaded this very library already (its initializers have run) and
-        // checked its version and platform strings.
-        let library =
-            unsafe { libloading::Library::new(&binary) }.map_err(|source| StressError::Load {
-                path: binary.clone(),
-                source,
-            })?;
-        let f = Functions::resolve(&library).map_err(|missing| StressError::MissingSymbol {
-            path: binary.clone(),
-            symbol: missing.first().copied().unwrap_or_default(),
-        })?;
+        let (library, f) = open_again(&binary, Functions::resolve)?;
         let md = fmu.description();
         let nul = |what| move |_| StressError::Nul { what };
         Ok(Self {
