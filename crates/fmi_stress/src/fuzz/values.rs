@@ -12,18 +12,20 @@ use rand::Rng;
 use super::rules::Expect;
 use super::{succeeded, Fuzzer, Outcome};
 
+/// An `fmi2Get*` function with elements of type `T`.
+type GetFn<T> =
+    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut T) -> fmi2Status;
+/// An `fmi2Set*` function with elements of type `T`.
+type SetFn<T> =
+    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const T) -> fmi2Status;
+
 impl Fuzzer<'_> {
     /// One `fmi2Get*` call with `n` elements; the buffer's content after the call.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn get_values<T: Copy>(
         &mut self,
         name: &'static str,
-        ffi: unsafe extern "C" fn(
-            fmi2Component,
-            *const fmi2ValueReference,
-            usize,
-            *mut T,
-        ) -> fmi2Status,
+        ffi: GetFn<T>,
         c: fmi2Component,
         vr_ptr: *const fmi2ValueReference,
         n: usize,
@@ -122,12 +124,7 @@ impl Fuzzer<'_> {
     pub(super) fn set_values<T: std::fmt::Debug>(
         &mut self,
         name: &'static str,
-        ffi: unsafe extern "C" fn(
-            fmi2Component,
-            *const fmi2ValueReference,
-            usize,
-            *const T,
-        ) -> fmi2Status,
+        ffi: SetFn<T>,
         c: fmi2Component,
         vr_ptr: *const fmi2ValueReference,
         values: &[T],
