@@ -1,23 +1,13 @@
 //! [`Fmu`]: an unpacked, parsed and loaded FMU, the factory of instances.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use crate::archive::{file_uri, platform_binary, unpack, Limits, Unpacked};
 use crate::binding::{InstantiateArgs, Library, RawInstance};
 use crate::description::ModelDescription;
 use crate::error::{Fmi2Error, Result};
-use crate::instance::{Instance, Instantiated};
-
-/// Options of `fmi2Instantiate`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct InstanceOptions {
-    /// `visible`: the FMU may show a window (default false).
-    pub visible: bool,
-    /// `loggingOn`: debug logging from the start (default false; errors are logged anyway).
-    pub logging_on: bool,
-}
+use crate::instance::{Instance, InstanceOptions, Instantiated};
 
 /// An FMU ready to instantiate: unpacked into a private temporary folder, its
 /// `modelDescription.xml` parsed and checked, its binary loaded with all 34 functions bound.
@@ -139,7 +129,7 @@ impl Fmu {
         }
         let cs = &self.description.co_simulation;
         let once = cs.can_be_instantiated_only_once_per_process;
-        claim_once(&self.library.instantiated, once, &cs.model_identifier)?;
+        self.library.claim_once(once, &cs.model_identifier)?;
         let raw = RawInstance::instantiate(
             &self.library,
             &InstantiateArgs {
@@ -153,27 +143,10 @@ impl Fmu {
         match raw {
             Ok(raw) => Ok(Instance::new(raw, Arc::clone(&self.description))),
             Err(e) => {
-                release_once(&self.library.instantiated, once);
+                self.library.release_once(once);
                 Err(e)
             }
         }
-    }
-}
-
-/// For `canBeInstantiatedOnlyOncePerProcess`: takes the library's flag, refused if taken.
-pub(crate) fn claim_once(flag: &AtomicBool, once: bool, model_identifier: &str) -> Result<()> {
-    if once && flag.swap(true, Ordering::AcqRel) {
-        return Err(Fmi2Error::InstantiatedOnlyOnce {
-            model_identifier: model_identifier.to_owned(),
-        });
-    }
-    Ok(())
-}
-
-/// Gives the flag back after a failed instantiation.
-pub(crate) fn release_once(flag: &AtomicBool, once: bool) {
-    if once {
-        flag.store(false, Ordering::Release);
     }
 }
 

@@ -25,6 +25,15 @@ use crate::description::{DataType, ModelDescription};
 use crate::error::{Fmi2Error, Result};
 use crate::logger::LogMessage;
 
+/// Options of `fmi2Instantiate` and `fmi3InstantiateCoSimulation`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct InstanceOptions {
+    /// `visible`: the FMU may show a window (default false).
+    pub visible: bool,
+    /// `loggingOn`: debug logging from the start (default false; errors are logged anyway).
+    pub logging_on: bool,
+}
+
 /// A successful FMI status.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Status {

@@ -115,9 +115,9 @@ pub use error::{Fmi2Error, Result};
 pub use fmi_ffi::fmi2 as ffi;
 /// The workspace's one XML escaper (for the master's SSD and OSP writers).
 pub use fmi_ffi::xml;
-pub use fmu::{load, load_with_limits, AnyFmu, Fmu, InstanceOptions};
+pub use fmu::{load, load_with_limits, AnyFmu, Fmu};
 pub use instance::{
-    CanGet, CanSet, FmuState, Initializing, Instance, Instantiated, State, Status, Stepping,
-    Terminated,
+    CanGet, CanSet, FmuState, Initializing, Instance, InstanceOptions, Instantiated, State, Status,
+    Stepping, Terminated,
 };
 pub use logger::{LogMessage, MAX_LOG_MESSAGES};

@@ -136,6 +136,24 @@ impl<F> Library<F> {
     pub(crate) fn set_fatal(&self) {
         self.fatal.store(true, Ordering::Release);
     }
+
+    /// For `canBeInstantiatedOnlyOncePerProcess` (`once`): takes the `instantiated` flag,
+    /// refused if taken.
+    pub(crate) fn claim_once(&self, once: bool, model_identifier: &str) -> Result<()> {
+        if once && self.instantiated.swap(true, Ordering::AcqRel) {
+            return Err(Fmi2Error::InstantiatedOnlyOnce {
+                model_identifier: model_identifier.to_owned(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Gives the flag back after a failed instantiation.
+    pub(crate) fn release_once(&self, once: bool) {
+        if once {
+            self.instantiated.store(false, Ordering::Release);
+        }
+    }
 }
 
 /// Copies a string the FMU returned; `None` for NULL.

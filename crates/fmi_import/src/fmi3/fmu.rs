@@ -7,7 +7,7 @@ use super::binding::{InstantiateArgs3, Library3, RawInstance3};
 use super::{Instance3, ModelDescription3};
 use crate::archive::{unpack, Limits, Unpacked};
 use crate::error::{Fmi2Error, Result};
-use crate::fmu::{claim_once, release_once, InstanceOptions};
+use crate::instance::InstanceOptions;
 
 /// An FMI 3.0 FMU ready to instantiate (the library and the unpacked folder outlive every
 /// instance through an `Arc`).
@@ -126,7 +126,7 @@ impl Fmu3 {
         }
         let cs = &self.description.co_simulation;
         let once = cs.can_be_instantiated_only_once_per_process;
-        claim_once(&self.library.instantiated, once, &cs.model_identifier)?;
+        self.library.claim_once(once, &cs.model_identifier)?;
         let raw = RawInstance3::instantiate(
             &self.library,
             &InstantiateArgs3 {
@@ -140,7 +140,7 @@ impl Fmu3 {
         match raw {
             Ok(raw) => Ok(Instance3::new(raw, Arc::clone(&self.description))),
             Err(e) => {
-                release_once(&self.library.instantiated, once);
+                self.library.release_once(once);
                 Err(e)
             }
         }
