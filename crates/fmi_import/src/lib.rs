@@ -97,6 +97,7 @@ pub mod fmi3;
 mod fmu;
 mod instance;
 mod logger;
+mod symbols;
 
 pub use archive::{
     unpack_archive, Limits, MAX_ENTRIES, MAX_MODEL_DESCRIPTION_BYTES, MAX_UNPACKED_BYTES,
@@ -112,9 +113,11 @@ pub use description::{
 };
 pub use error::{Fmi2Error, Result};
 pub use fmi_ffi::fmi2 as ffi;
-pub use fmu::{load, load_with_limits, AnyFmu, Fmu, InstanceOptions};
+/// The workspace's one XML escaper (for the master's SSD and OSP writers).
+pub use fmi_ffi::xml;
+pub use fmu::{load, load_with_limits, AnyFmu, Fmu};
 pub use instance::{
-    CanGet, CanSet, FmuState, Initializing, Instance, Instantiated, State, Status, Stepping,
-    Terminated,
+    CanGet, CanSet, FmuState, Initializing, Instance, InstanceOptions, Instantiated, State, Status,
+    Stepping, Terminated,
 };
 pub use logger::{LogMessage, MAX_LOG_MESSAGES};
