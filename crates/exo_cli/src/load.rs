@@ -79,9 +79,17 @@ pub fn load_merged_table(file: &ModelFile) -> Result<toml::Table> {
 pub fn load_scenario(file: &ModelFile) -> Result<LoadedScenario> {
     let table = load_table(file, 0)?;
     let scenario = Scenario::from_table(table).with_context(|| format!("scenario file {file}"))?;
-    let plant_constants = load_constants(&scenario.model.plant_constants, "plant_constants", file)?;
-    let nominal_constants =
-        load_constants(&scenario.model.nominal_constants, "nominal_constants", file)?;
+    let context = || format!("scenario file {file}");
+    let plant_file = scenario
+        .model
+        .plant_constants_file()
+        .with_context(context)?;
+    let nominal_file = scenario
+        .model
+        .nominal_constants_file()
+        .with_context(context)?;
+    let plant_constants = load_constants(plant_file, "plant_constants", file)?;
+    let nominal_constants = load_constants(nominal_file, "nominal_constants", file)?;
     // Build once to check the gains and observer tables, so that a bad file fails before any run.
     scenario
         .build(&plant_constants, &nominal_constants)

@@ -6,7 +6,7 @@
 //! Errors name the field relative to this configuration (`controller.m1`, `variant.phi_epsilon`);
 //! a caller with other names (the FMU's variables) maps [`ControlError::field`] to its own.
 
-use exo_model::{ArmDynamics, JointVector, N_JOINTS};
+use exo_model::{ArmDynamics, JointVectorN};
 use serde::Deserialize;
 
 use crate::bounds::FixedTimeBounds;
@@ -33,19 +33,31 @@ pub enum LawKind {
 }
 
 /// The `[law]` table: the paper's controller unless it names a baseline.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct LawConfig {
+pub struct LawConfig<const N: usize = 5> {
     /// Which law.
     #[serde(default)]
     pub kind: LawKind,
-    /// Proportional gains of a baseline.
-    pub kp: Option<[f64; N_JOINTS]>,
-    /// Derivative gains of a baseline.
-    pub kd: Option<[f64; N_JOINTS]>,
+    /// Proportional gains of a baseline, one per joint.
+    #[serde(default, deserialize_with = "exo_model::per_joint::deserialize_option")]
+    pub kp: Option<[f64; N]>,
+    /// Derivative gains of a baseline, one per joint.
+    #[serde(default, deserialize_with = "exo_model::per_joint::deserialize_option")]
+    pub kd: Option<[f64; N]>,
 }
 
-impl LawConfig {
+impl<const N: usize> Default for LawConfig<N> {
+    fn default() -> Self {
+        Self {
+            kind: LawKind::default(),
+            kp: None,
+            kd: None,
+        }
+    }
+}
+
+impl<const N: usize> LawConfig<N> {
     /// Whether the law is the NTSMC (in either form), which takes no kp or kd.
     pub fn is_ntsmc(&self) -> bool {
         matches!(self.kind, LawKind::Ntsmc | LawKind::FiniteTimeNtsm)
@@ -55,18 +67,19 @@ impl LawConfig {
 /// Actuator limits (`[actuator]`).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct ActuatorConfig {
-    /// |τ_i| ≤ limit_i (N·m); the observer is fed the clipped torque.
-    pub torque_limits_nm: [f64; N_JOINTS],
+pub struct ActuatorConfig<const N: usize = 5> {
+    /// |τ_i| ≤ limit_i (N·m), one per joint; the observer is fed the clipped torque.
+    #[serde(deserialize_with = "exo_model::per_joint::deserialize")]
+    pub torque_limits_nm: [f64; N],
 }
 
 /// A controller's configuration (see the module documentation). No `deny_unknown_fields`: a
 /// scenario flattens it into its own top level and refuses the keys neither of them knows.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
-pub struct ControllerConfig {
+pub struct ControllerConfig<const N: usize = 5> {
     /// Which law (`[law]`; default: the NTSMC).
     #[serde(default)]
-    pub law: LawConfig,
+    pub law: LawConfig<N>,
     /// NTSMC gains (`[controller]`).
     #[serde(rename = "controller")]
     pub gains: NtsmcGains,
@@ -77,13 +90,13 @@ pub struct ControllerConfig {
     pub observer: ObserverConfig,
     /// Optional torque limits (`[actuator]`).
     #[serde(default)]
-    pub actuator: Option<ActuatorConfig>,
+    pub actuator: Option<ActuatorConfig<N>>,
 }
 
-impl ControllerConfig {
+impl<const N: usize> ControllerConfig<N> {
     /// The validated controller on the nominal model `nominal`: the law it names, with the
     /// variant and the torque limits; errors name the field as `<table>.<key>`.
-    pub fn build<A: ArmDynamics>(&self, nominal: A) -> Result<ControlLaw<A>, ControlError> {
+    pub fn build<A: ArmDynamics<N>>(&self, nominal: A) -> Result<ControlLaw<A, N>, ControlError> {
         match self.law.kind {
             LawKind::Ntsmc => Ok(ControlLaw::Ntsmc(self.ntsmc(nominal, false)?)),
             LawKind::FiniteTimeNtsm => Ok(ControlLaw::Ntsmc(self.ntsmc(nominal, true)?)),
@@ -94,11 +107,11 @@ impl ControllerConfig {
 
     /// The NTSMC of this configuration (whatever `law.kind` says), in its finite-time form if
     /// `finite_time`.
-    pub fn ntsmc<A: ArmDynamics>(
+    pub fn ntsmc<A: ArmDynamics<N>>(
         &self,
         nominal: A,
         finite_time: bool,
-    ) -> Result<FixedTimeController<A>, ControlError> {
+    ) -> Result<FixedTimeController<A, N>, ControlError> {
         let observer = self.observer.build().map_err(|e| e.in_table("observer"))?;
         let variant = self.variant.build().map_err(|e| e.in_table("variant"))?;
         let mut c = FixedTimeController::new(nominal, self.gains, observer)
@@ -113,11 +126,11 @@ impl ControllerConfig {
         }
     }
 
-    fn baseline<A: ArmDynamics>(
+    fn baseline<A: ArmDynamics<N>>(
         &self,
         nominal: A,
         kind: BaselineKind,
-    ) -> Result<ControlLaw<A>, ControlError> {
+    ) -> Result<ControlLaw<A, N>, ControlError> {
         let missing = |field| ControlError::InvalidGain {
             table: "law".to_owned(),
             field,
@@ -139,8 +152,9 @@ impl ControllerConfig {
     }
 
     /// The torque limits, if any (N·m).
-    pub fn torque_limits(&self) -> Option<JointVector> {
-        self.actuator.map(|a| JointVector::from(a.torque_limits_nm))
+    pub fn torque_limits(&self) -> Option<JointVectorN<N>> {
+        self.actuator
+            .map(|a| JointVectorN::from(a.torque_limits_nm))
     }
 
     /// The paper's fixed-time bounds, if the law is the NTSMC, the observer is the FTDO and
@@ -155,7 +169,7 @@ impl ControllerConfig {
             self.observer.disturbance_rate_bound,
         ) {
             (ObserverKind::FixedTime, Some(gains), Some(l)) => {
-                FixedTimeBounds::compute(&self.gains, &gains, l, N_JOINTS).map(Some)
+                FixedTimeBounds::compute(&self.gains, &gains, l, N).map(Some)
             }
             _ => Ok(None),
         }

@@ -4,7 +4,7 @@
 //! precomputed exponents); [`ControllerData`] holds the observer state and the last outputs, and
 //! [`crate::JointController::step`] updates it in place without allocating.
 
-use exo_model::{ArmDynamics, ArmState, JointVector, N_JOINTS};
+use exo_model::{ArmDynamics, ArmState, JointVectorN};
 
 use crate::data::{check_finite, clip_to_limits, nominal_terms, validate_limits, ControllerData};
 use crate::gains::NtsmcGains;
@@ -144,39 +144,52 @@ impl Exponents for TableOneExponents {
 
 /// The fixed-time controller: nominal model, NTSMC gains and the observer that feeds it.
 #[derive(Debug, Clone, PartialEq)]
-pub struct FixedTimeController<A> {
+pub struct FixedTimeController<A, const N: usize = 5> {
     nominal: A,
     gains: NtsmcGains,
     observer: DisturbanceObserver,
     exponents: GainExponents,
     /// Whether the exponents are Table 1's, run through [`TableOneExponents`]' constant path.
     table_one: bool,
-    torque_limits: Option<JointVector>,
+    torque_limits: Option<JointVectorN<N>>,
     finite_time_surface: bool,
     variant: LawVariant,
 }
 
 /// The per-joint part of eq (21): s and the parts of the feedback acceleration (rad/s²).
-#[derive(Debug, Clone, Copy, Default)]
-struct JointLaws {
-    s: JointVector,
+#[derive(Debug, Clone, Copy)]
+struct JointLaws<const N: usize> {
+    s: JointVectorN<N>,
     /// The reaching term, with its sign in u.
-    reach: JointVector,
+    reach: JointVectorN<N>,
     /// The switching term, with its sign in u.
-    switching: JointVector,
+    switching: JointVectorN<N>,
     /// −(cancel term) − (reaching term): the feedback without the switching term.
-    smooth: JointVector,
+    smooth: JointVectorN<N>,
     /// u without M⁻¹(C x2 + G) + ẍ_d − v_o.
-    feedback: JointVector,
+    feedback: JointVectorN<N>,
+}
+
+impl<const N: usize> JointLaws<N> {
+    fn zero() -> Self {
+        let zero = JointVectorN::<N>::zeros();
+        Self {
+            s: zero,
+            reach: zero,
+            switching: zero,
+            smooth: zero,
+            feedback: zero,
+        }
+    }
 }
 
 /// One value per joint.
 #[inline(always)]
-fn per_joint(f: impl Fn(usize) -> f64) -> [f64; N_JOINTS] {
+fn per_joint<const N: usize>(f: impl Fn(usize) -> f64) -> [f64; N] {
     std::array::from_fn(f)
 }
 
-impl<A: ArmDynamics> FixedTimeController<A> {
+impl<const N: usize, A: ArmDynamics<N>> FixedTimeController<A, N> {
     /// A controller for the nominal model `nominal`; the gains are validated.
     pub fn new(
         nominal: A,
@@ -224,13 +237,13 @@ impl<A: ArmDynamics> FixedTimeController<A> {
 
     /// Limits |τ_i| ≤ `limits_nm[i]` (N·m, each finite and > 0). The applied torque is clipped and
     /// the observer is fed the applied torque.
-    pub fn with_torque_limits(mut self, limits_nm: JointVector) -> Result<Self, ControlError> {
+    pub fn with_torque_limits(mut self, limits_nm: JointVectorN<N>) -> Result<Self, ControlError> {
         self.torque_limits = Some(validate_limits(limits_nm)?);
         Ok(self)
     }
 
     /// The torque limits, if any (N·m).
-    pub fn torque_limits(&self) -> Option<&JointVector> {
+    pub fn torque_limits(&self) -> Option<&JointVectorN<N>> {
         self.torque_limits.as_ref()
     }
 
@@ -250,7 +263,7 @@ impl<A: ArmDynamics> FixedTimeController<A> {
     }
 
     /// s = e2^(m1/n1) + a e1^(m2/n2) + b e1^(m3/n3), element-wise (eq 19).
-    pub fn sliding_variable(&self, e1: &JointVector, e2: &JointVector) -> JointVector {
+    pub fn sliding_variable(&self, e1: &JointVectorN<N>, e2: &JointVectorN<N>) -> JointVectorN<N> {
         self.sliding_law(e1, e2).0
     }
 
@@ -259,14 +272,23 @@ impl<A: ArmDynamics> FixedTimeController<A> {
     /// −(n1/m1)(a (m2/n2) e1^(m2/n2−1) + b (m3/n3) e1^(m3/n3−1)) e2^(2−m1/n1)
     /// −(n1/m1) φ(e2^(m1/n1−1)) e2^(1−m1/n1) (a s^(m2/n2) + b s^(m3/n3))^(n1/m1) − k1 sgn s
     /// (with the variant's φ and switching term; a super-twisting state ν = 0).
-    pub fn sliding_law(&self, e1: &JointVector, e2: &JointVector) -> (JointVector, JointVector) {
-        let laws = self.joint_laws(e1, e2, &JointVector::zeros());
+    pub fn sliding_law(
+        &self,
+        e1: &JointVectorN<N>,
+        e2: &JointVectorN<N>,
+    ) -> (JointVectorN<N>, JointVectorN<N>) {
+        let laws = self.joint_laws(e1, e2, &JointVectorN::zeros());
         (laws.s, laws.feedback)
     }
 
     /// The per-joint part of eq (21) for all joints, on the constant path for Table 1's exponents.
     #[inline]
-    fn joint_laws(&self, e1: &JointVector, e2: &JointVector, twisting: &JointVector) -> JointLaws {
+    fn joint_laws(
+        &self,
+        e1: &JointVectorN<N>,
+        e2: &JointVectorN<N>,
+        twisting: &JointVectorN<N>,
+    ) -> JointLaws<N> {
         if self.table_one {
             self.joint_laws_with(TableOneExponents, e1, e2, twisting)
         } else {
@@ -282,38 +304,38 @@ impl<A: ArmDynamics> FixedTimeController<A> {
     fn joint_laws_with<E: Exponents>(
         &self,
         x: E,
-        e1: &JointVector,
-        e2: &JointVector,
-        twisting: &JointVector,
-    ) -> JointLaws {
+        e1: &JointVectorN<N>,
+        e2: &JointVectorN<N>,
+        twisting: &JointVectorN<N>,
+    ) -> JointLaws<N> {
         let g = &self.gains;
         let pow = OddRoot::power;
-        let root_e2 = per_joint(|i| odd_root(x.n1(), e2[i]));
-        let root2_e1 = per_joint(|i| odd_root(x.n2(), e1[i]));
+        let root_e2 = per_joint::<N>(|i| odd_root(x.n1(), e2[i]));
+        let root2_e1 = per_joint::<N>(|i| odd_root(x.n2(), e1[i]));
         let root3_e1 = if x.n3() == x.n2() {
             root2_e1
         } else {
-            per_joint(|i| odd_root(x.n3(), e1[i]))
+            per_joint::<N>(|i| odd_root(x.n3(), e1[i]))
         };
-        let s = per_joint(|i| {
+        let s = per_joint::<N>(|i| {
             pow(e2[i], root_e2[i], x.m1())
                 + g.a * pow(e1[i], root2_e1[i], x.m2())
                 + g.b * pow(e1[i], root3_e1[i], x.m3())
         });
 
-        let root2_s = per_joint(|i| odd_root(x.n2(), s[i]));
+        let root2_s = per_joint::<N>(|i| odd_root(x.n2(), s[i]));
         let root3_s = if x.n3() == x.n2() {
             root2_s
         } else {
-            per_joint(|i| odd_root(x.n3(), s[i]))
+            per_joint::<N>(|i| odd_root(x.n3(), s[i]))
         };
-        let bracket = per_joint(|i| {
+        let bracket = per_joint::<N>(|i| {
             g.a * pow(s[i], root2_s[i], x.m2()) + g.b * pow(s[i], root3_s[i], x.m3())
         });
-        let root_bracket = per_joint(|i| odd_root(x.m1(), bracket[i]));
+        let root_bracket = per_joint::<N>(|i| odd_root(x.m1(), bracket[i]));
 
-        let mut laws = JointLaws::default();
-        for i in 0..N_JOINTS {
+        let mut laws = JointLaws::zero();
+        for i in 0..N {
             let surface_rate = g.a * x.m2_over_n2() * pow(e1[i], root2_e1[i], x.m2() - x.n2())
                 + g.b * x.m3_over_n3() * pow(e1[i], root3_e1[i], x.m3() - x.n3());
             let cancel =
@@ -339,10 +361,10 @@ impl<A: ArmDynamics> FixedTimeController<A> {
     /// outputs (an FMU host may set its inputs several times before stepping).
     pub fn evaluate(
         &self,
-        data: &mut ControllerData,
-        measured: &ArmState,
-        reference: &ReferenceSample,
-    ) -> Result<JointVector, ControlError> {
+        data: &mut ControllerData<N>,
+        measured: &ArmState<N>,
+        reference: &ReferenceSample<N>,
+    ) -> Result<JointVectorN<N>, ControlError> {
         // The sliding law before the model: their latency chains (the odd roots; the Cholesky
         // pivots) are independent, and the processor overlaps the second with the first only as
         // far as its reorder window reaches (4 % off the 4.1 loop). On a non-finite input the law
@@ -357,7 +379,7 @@ impl<A: ArmDynamics> FixedTimeController<A> {
             // Built here rather than stored: a handful of divisions, and it keeps the controller
             // (and `ControlLaw`) small.
             let predictor = SurfacePredictor::new(&self.gains)?;
-            for i in 0..N_JOINTS {
+            for i in 0..N {
                 let w = predictor.switching(e1[i], e2[i], laws.smooth[i], h, self.gains.k1);
                 laws.switching[i] = w;
                 laws.feedback[i] = laws.smooth[i] + w;
@@ -405,7 +427,7 @@ impl<A: ArmDynamics> FixedTimeController<A> {
 
     /// Advances the observer by `dt_s` with the outputs of the last [`Self::evaluate`]
     /// (explicit Euler at the control rate, eq 13 and eq 16).
-    pub fn advance(&self, data: &mut ControllerData, dt_s: f64) -> Result<(), ControlError> {
+    pub fn advance(&self, data: &mut ControllerData<N>, dt_s: f64) -> Result<(), ControlError> {
         if !(dt_s.is_finite() && dt_s > 0.0) {
             return Err(ControlError::InvalidStep { dt_s });
         }
@@ -429,7 +451,7 @@ impl<A: ArmDynamics> FixedTimeController<A> {
         }
         data.period_s = dt_s;
         if let SwitchingTerm::SuperTwisting { .. } = self.variant.switching {
-            for i in 0..N_JOINTS {
+            for i in 0..N {
                 data.twisting[i] += self.variant.switching.state_rate(data.s[i]) * dt_s;
             }
         }
@@ -450,6 +472,7 @@ mod tests {
     use super::*;
     use crate::gains::FtdoGains;
     use crate::variant::PhiForm;
+    use exo_model::JointVector;
 
     fn controller(variant: LawVariant) -> FixedTimeController<PaperArm> {
         let path = concat!(

@@ -1,49 +1,50 @@
-//! What every law shares: the data it evaluates into ([`ControllerData`]), the nominal model's
+//! What every law shares: the data it evaluates into ([`ControllerData<N>`]), the nominal model's
 //! terms at the measured state, the finiteness checks and the torque limits.
 
-use exo_model::{ArmDynamics, ArmState, JointMatrix, JointVector};
+use exo_model::{ArmDynamics, ArmState, JointMatrixN, JointVectorN};
+use nalgebra::Const;
 
 use crate::observer::ObserverState;
 use crate::reference::ReferenceSample;
 use crate::ControlError;
 
 /// Observer state and the last step's outputs.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ControllerData {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControllerData<const N: usize = 5> {
     /// Observer state (w, z).
-    pub observer: ObserverState,
+    pub observer: ObserverState<N>,
     /// Position error e1 = x1 − x_d (rad).
-    pub e1: JointVector,
+    pub e1: JointVectorN<N>,
     /// Velocity error e2 = x2 − ẋ_d (rad/s).
-    pub e2: JointVector,
+    pub e2: JointVectorN<N>,
     /// Sliding variable s, eq (19).
-    pub s: JointVector,
+    pub s: JointVectorN<N>,
     /// Auxiliary sliding variable s_o = e2 − w, eq (14).
-    pub s_o: JointVector,
+    pub s_o: JointVectorN<N>,
     /// Disturbance estimate v_o (rad/s²).
-    pub v_o: JointVector,
+    pub v_o: JointVectorN<N>,
     /// Control acceleration u, eq (21) (rad/s²); with torque limits, the acceleration M⁻¹ τ of the
     /// applied torque.
-    pub u: JointVector,
+    pub u: JointVectorN<N>,
     /// Joint torque applied: τ = M(q) u, clipped to the torque limits if any (N·m).
-    pub tau: JointVector,
+    pub tau: JointVectorN<N>,
     /// Joint torque the law asks for, before the limits (N·m).
-    pub tau_commanded: JointVector,
+    pub tau_commanded: JointVectorN<N>,
     /// u − M⁻¹(C x2 + G) − ẍ_d: the rate of e2 the nominal model predicts without disturbance
     /// (rad/s²). Passive observers advance with it.
-    pub e2_rate_model: JointVector,
+    pub e2_rate_model: JointVectorN<N>,
     /// Super-twisting state ν (rad/s²); stays 0 for the other switching forms.
-    pub twisting: JointVector,
+    pub twisting: JointVectorN<N>,
     /// The nominal inertia matrix M̂(q) at the measured state (kg·m²).
-    pub nominal_mass: JointMatrix,
+    pub nominal_mass: JointMatrixN<N>,
     /// Acceleration of the reaching term, −(n1/m1) φ(·)/· (a s^(m2/n2) + b s^(m3/n3))^(n1/m1),
     /// with the sign it enters u (rad/s²); 0 for laws without it.
-    pub u_reach: JointVector,
+    pub u_reach: JointVectorN<N>,
     /// Acceleration of the switching term (−k1 sgn s or its variant) (rad/s²); 0 for laws
     /// without it.
-    pub u_switching: JointVector,
+    pub u_switching: JointVectorN<N>,
     /// z_k of the implicit observer's last evaluation, which `advance` stores (rad/s²).
-    pub observer_z_next: JointVector,
+    pub observer_z_next: JointVectorN<N>,
     /// The period of the last `advance` (s), which the implicit forms take as the next one; 0
     /// before the first.
     pub period_s: f64,
@@ -53,9 +54,36 @@ pub struct ControllerData {
     pub evaluated: bool,
 }
 
-impl ControllerData {
+// By hand: nalgebra's `Default` needs `[[f64; N]; 1]: Default`, which a generic `N` lacks.
+impl<const N: usize> Default for ControllerData<N> {
+    fn default() -> Self {
+        let zero = JointVectorN::<N>::zeros();
+        Self {
+            observer: ObserverState::default(),
+            e1: zero,
+            e2: zero,
+            s: zero,
+            s_o: zero,
+            v_o: zero,
+            u: zero,
+            tau: zero,
+            tau_commanded: zero,
+            e2_rate_model: zero,
+            twisting: zero,
+            nominal_mass: JointMatrixN::<N>::zeros(),
+            u_reach: zero,
+            u_switching: zero,
+            observer_z_next: zero,
+            period_s: 0.0,
+            steps: 0,
+            evaluated: false,
+        }
+    }
+}
+
+impl<const N: usize> ControllerData<N> {
     /// Fresh data with observer initial conditions w(0) and z(0).
-    pub fn new(w0: JointVector, z0: JointVector) -> Self {
+    pub fn new(w0: JointVectorN<N>, z0: JointVectorN<N>) -> Self {
         Self {
             observer: ObserverState { w: w0, z: z0 },
             ..Self::default()
@@ -66,7 +94,7 @@ impl ControllerData {
     /// (−M̂ v_o), in that order (N·m): a diagnostic of where peaks and chattering come from. Computed
     /// on demand, so that a loop that does not record them does not pay three products by M̂.
     #[inline]
-    pub fn torque_terms(&self) -> [JointVector; 3] {
+    pub fn torque_terms(&self) -> [JointVectorN<N>; 3] {
         let m = &self.nominal_mass;
         [m * self.u_reach, m * self.u_switching, -(m * self.v_o)]
     }
@@ -76,14 +104,14 @@ impl ControllerData {
 /// state and factors its mass matrix (shared by every law). Always inlined: returned by value, its
 /// 60-number result was copied twice per step (callgrind).
 #[inline(always)]
-pub(crate) fn nominal_terms<A: ArmDynamics>(
+pub(crate) fn nominal_terms<const N: usize, A: ArmDynamics<N>>(
     nominal: &A,
-    measured: &ArmState,
-    reference: &ReferenceSample,
+    measured: &ArmState<N>,
+    reference: &ReferenceSample<N>,
 ) -> Result<
     (
-        exo_model::DynamicsTerms,
-        nalgebra::Cholesky<f64, nalgebra::U5>,
+        exo_model::DynamicsTerms<N>,
+        nalgebra::Cholesky<f64, Const<N>>,
     ),
     ControlError,
 > {
@@ -105,15 +133,19 @@ pub(crate) fn nominal_terms<A: ArmDynamics>(
         check_finite("qdd_d", &reference.qdd)?;
     }
     let terms = nominal.terms(&measured.q, &measured.qd);
-    let chol = terms.mass.cholesky().ok_or(ControlError::Model(
-        exo_model::ModelError::MassMatrixNotPositiveDefinite {
-            q: measured.q.into(),
-        },
-    ))?;
+    // `ok_or_else`: the error owns a list of q, built only when Cholesky fails.
+    let chol = terms.mass.cholesky().ok_or_else(|| {
+        ControlError::Model(exo_model::ModelError::MassMatrixNotPositiveDefinite {
+            q: measured.q.iter().copied().collect(),
+        })
+    })?;
     Ok((terms, chol))
 }
 
-pub(crate) fn check_finite(quantity: &'static str, v: &JointVector) -> Result<(), ControlError> {
+pub(crate) fn check_finite<const N: usize>(
+    quantity: &'static str,
+    v: &JointVectorN<N>,
+) -> Result<(), ControlError> {
     match v.iter().position(|x| !x.is_finite()) {
         None => Ok(()),
         Some(joint) => Err(ControlError::NonFiniteInput {
@@ -125,7 +157,9 @@ pub(crate) fn check_finite(quantity: &'static str, v: &JointVector) -> Result<()
 }
 
 /// Checks torque limits: each finite and > 0.
-pub(crate) fn validate_limits(limits_nm: JointVector) -> Result<JointVector, ControlError> {
+pub(crate) fn validate_limits<const N: usize>(
+    limits_nm: JointVectorN<N>,
+) -> Result<JointVectorN<N>, ControlError> {
     match limits_nm.iter().position(|l| !(l.is_finite() && *l > 0.0)) {
         None => Ok(limits_nm),
         Some(j) => Err(ControlError::InvalidGain {
@@ -139,10 +173,10 @@ pub(crate) fn validate_limits(limits_nm: JointVector) -> Result<JointVector, Con
 
 /// τ clipped to ±limits, or `None` when no limit is exceeded (the common case costs no copy).
 #[inline]
-pub(crate) fn clip_to_limits(
-    tau: &JointVector,
-    limits: Option<&JointVector>,
-) -> Option<JointVector> {
+pub(crate) fn clip_to_limits<const N: usize>(
+    tau: &JointVectorN<N>,
+    limits: Option<&JointVectorN<N>>,
+) -> Option<JointVectorN<N>> {
     let limit = limits?;
     tau.iter()
         .zip(limit.iter())

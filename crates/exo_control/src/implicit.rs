@@ -66,7 +66,7 @@
 //! The state keeps its meaning between samples (w after the update, z), so `advance` is the
 //! explicit one for w and takes z_k from the evaluation.
 
-use exo_model::JointVector;
+use exo_model::JointVectorN;
 
 use crate::gains::NtsmcGains;
 use crate::observer::DisturbanceObserver;
@@ -248,14 +248,14 @@ pub fn surface_root(
 }
 
 /// The observer's implicit step at one sample: σ (= s_o), v_o and z_k.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ImplicitObserverStep {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImplicitObserverStep<const N: usize = 5> {
     /// σ = e2 − w⁻ − h v_o.
-    pub s_o: JointVector,
+    pub s_o: JointVectorN<N>,
     /// v_o = λ1 σ/‖σ‖^½ + λ2 σ ‖σ‖^(p−1) + z_k (or the FTO's form).
-    pub v_o: JointVector,
+    pub v_o: JointVectorN<N>,
     /// z_k, which `advance` stores.
-    pub z_next: JointVector,
+    pub z_next: JointVectorN<N>,
 }
 
 /// The radial coefficients of an observer: v = c_half σ/‖σ‖^½ + c_pow σ ‖σ‖^(p−1) + c_lin σ + z,
@@ -294,17 +294,18 @@ impl DisturbanceObserver {
 
     /// The implicit step (module documentation) from the a-priori state `w` (w⁻_k), `z`
     /// (z_{k−1}), the measured `e2` and the period `h` (≥ 0; 0 is the explicit output with z held).
-    pub fn implicit_output(
+    pub fn implicit_output<const N: usize>(
         &self,
-        w: &JointVector,
-        z: &JointVector,
-        e2: &JointVector,
+        w: &JointVectorN<N>,
+        z: &JointVectorN<N>,
+        e2: &JointVectorN<N>,
         h: f64,
-    ) -> ImplicitObserverStep {
+    ) -> ImplicitObserverStep<N> {
         let Some(k) = self.radial() else {
             return ImplicitObserverStep {
                 s_o: e2 - w,
-                ..ImplicitObserverStep::default()
+                v_o: JointVectorN::zeros(),
+                z_next: JointVectorN::zeros(),
             };
         };
         let r = e2 - w - z * h;
@@ -316,9 +317,9 @@ impl DisturbanceObserver {
             let xi = if h > 0.0 && k.c_sgn > 0.0 {
                 r / (h * h * k.c_sgn)
             } else {
-                JointVector::zeros()
+                JointVectorN::zeros()
             };
-            (JointVector::zeros(), xi)
+            (JointVectorN::zeros(), xi)
         } else {
             // G(t) = scale t² + h c_half t + h c_pow t^(2p) − excess, increasing on t ≥ 0.
             let g = |t: f64| {
@@ -357,7 +358,7 @@ impl DisturbanceObserver {
         let pow = if rho > 0.0 && k.c_pow > 0.0 {
             s_o * libm::pow(rho, k.p - 1.0)
         } else {
-            JointVector::zeros()
+            JointVectorN::zeros()
         };
         let v_o = half * k.c_half + pow * k.c_pow + s_o * k.c_lin + z_next;
         ImplicitObserverStep { s_o, v_o, z_next }

@@ -6,10 +6,10 @@
 //!   computed torque (PD)        τ = M̂(q) (ẍ_d − Kp e1 − Kd e2) + Ĉ(q, q̇) q̇ + Ĝ(q)
 //! ```
 //!
-//! Every law evaluates into the same [`ControllerData`] (e1, e2, τ and the nominal model's
+//! Every law evaluates into the same [`ControllerData<N>`] (e1, e2, τ and the nominal model's
 //! acceleration), so the simulation loop, the metrics and the campaign tools take any of them.
 
-use exo_model::{ArmDynamics, ArmState, JointVector};
+use exo_model::{ArmDynamics, ArmState, JointVectorN};
 use serde::Deserialize;
 
 use crate::controller::FixedTimeController;
@@ -18,27 +18,27 @@ use crate::reference::ReferenceSample;
 use crate::{ControlError, DisturbanceObserver};
 
 /// A sampled joint-torque controller: `evaluate` at each sample, then `advance` by the period.
-pub trait JointController {
+pub trait JointController<const N: usize = 5> {
     /// Computes τ (and the diagnostics in `data`) at the current sample without advancing any
     /// internal state; calling it again with other inputs replaces the outputs.
     fn evaluate(
         &self,
-        data: &mut ControllerData,
-        measured: &ArmState,
-        reference: &ReferenceSample,
-    ) -> Result<JointVector, ControlError>;
+        data: &mut ControllerData<N>,
+        measured: &ArmState<N>,
+        reference: &ReferenceSample<N>,
+    ) -> Result<JointVectorN<N>, ControlError>;
 
     /// Advances the internal state (the observer, if any) by `dt_s` with the last evaluation.
-    fn advance(&self, data: &mut ControllerData, dt_s: f64) -> Result<(), ControlError>;
+    fn advance(&self, data: &mut ControllerData<N>, dt_s: f64) -> Result<(), ControlError>;
 
     /// One control period: `evaluate`, then `advance` by `dt_s`.
     fn step(
         &self,
-        data: &mut ControllerData,
-        measured: &ArmState,
-        reference: &ReferenceSample,
+        data: &mut ControllerData<N>,
+        measured: &ArmState<N>,
+        reference: &ReferenceSample<N>,
         dt_s: f64,
-    ) -> Result<JointVector, ControlError> {
+    ) -> Result<JointVectorN<N>, ControlError> {
         if !(dt_s.is_finite() && dt_s > 0.0) {
             return Err(ControlError::InvalidStep { dt_s });
         }
@@ -61,16 +61,18 @@ pub enum BaselineKind {
 /// Gains of a classical baseline (per joint, each finite and > 0).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct BaselineGains {
+pub struct BaselineGains<const N: usize = 5> {
     /// Which law.
     pub kind: BaselineKind,
     /// Proportional gains.
-    pub kp: [f64; exo_model::N_JOINTS],
+    #[serde(deserialize_with = "exo_model::per_joint::deserialize")]
+    pub kp: [f64; N],
     /// Derivative gains.
-    pub kd: [f64; exo_model::N_JOINTS],
+    #[serde(deserialize_with = "exo_model::per_joint::deserialize")]
+    pub kd: [f64; N],
 }
 
-impl BaselineGains {
+impl<const N: usize> BaselineGains<N> {
     /// Every gain finite and > 0.
     pub fn validate(&self) -> Result<(), ControlError> {
         for (field, gains) in [("kp", &self.kp), ("kd", &self.kd)] {
@@ -89,35 +91,35 @@ impl BaselineGains {
 
 /// A classical controller on the nominal model: PD + gravity compensation or computed torque.
 #[derive(Debug, Clone, PartialEq)]
-pub struct BaselineController<A> {
+pub struct BaselineController<A, const N: usize = 5> {
     nominal: A,
-    gains: BaselineGains,
-    kp: JointVector,
-    kd: JointVector,
-    torque_limits: Option<JointVector>,
+    gains: BaselineGains<N>,
+    kp: JointVectorN<N>,
+    kd: JointVectorN<N>,
+    torque_limits: Option<JointVectorN<N>>,
 }
 
-impl<A: ArmDynamics> BaselineController<A> {
+impl<const N: usize, A: ArmDynamics<N>> BaselineController<A, N> {
     /// A baseline on `nominal`; the gains are validated.
-    pub fn new(nominal: A, gains: BaselineGains) -> Result<Self, ControlError> {
+    pub fn new(nominal: A, gains: BaselineGains<N>) -> Result<Self, ControlError> {
         gains.validate()?;
         Ok(Self {
             nominal,
             gains,
-            kp: JointVector::from(gains.kp),
-            kd: JointVector::from(gains.kd),
+            kp: JointVectorN::from(gains.kp),
+            kd: JointVectorN::from(gains.kd),
             torque_limits: None,
         })
     }
 
     /// Clips |τ_i| to `limits_nm[i]` (each finite and > 0).
-    pub fn with_torque_limits(mut self, limits_nm: JointVector) -> Result<Self, ControlError> {
+    pub fn with_torque_limits(mut self, limits_nm: JointVectorN<N>) -> Result<Self, ControlError> {
         self.torque_limits = Some(validate_limits(limits_nm)?);
         Ok(self)
     }
 
     /// The gains.
-    pub fn gains(&self) -> &BaselineGains {
+    pub fn gains(&self) -> &BaselineGains<N> {
         &self.gains
     }
 
@@ -127,13 +129,13 @@ impl<A: ArmDynamics> BaselineController<A> {
     }
 }
 
-impl<A: ArmDynamics> JointController for BaselineController<A> {
+impl<const N: usize, A: ArmDynamics<N>> JointController<N> for BaselineController<A, N> {
     fn evaluate(
         &self,
-        data: &mut ControllerData,
-        measured: &ArmState,
-        reference: &ReferenceSample,
-    ) -> Result<JointVector, ControlError> {
+        data: &mut ControllerData<N>,
+        measured: &ArmState<N>,
+        reference: &ReferenceSample<N>,
+    ) -> Result<JointVectorN<N>, ControlError> {
         let (terms, chol) = nominal_terms(&self.nominal, measured, reference)?;
         let e1 = measured.q - reference.q;
         let e2 = measured.qd - reference.qd;
@@ -162,7 +164,7 @@ impl<A: ArmDynamics> JointController for BaselineController<A> {
         Ok(tau)
     }
 
-    fn advance(&self, data: &mut ControllerData, dt_s: f64) -> Result<(), ControlError> {
+    fn advance(&self, data: &mut ControllerData<N>, dt_s: f64) -> Result<(), ControlError> {
         if !(dt_s.is_finite() && dt_s > 0.0) {
             return Err(ControlError::InvalidStep { dt_s });
         }
@@ -177,14 +179,17 @@ impl<A: ArmDynamics> JointController for BaselineController<A> {
 
 /// Any of the compared controllers, chosen at run time.
 #[derive(Debug, Clone, PartialEq)]
-pub enum ControlLaw<A> {
+// Clippy sizes the variants with N unknown (the baseline's arrays counted as empty); for the
+// paper's N = 5 the two are close, and boxing would put the controller behind a pointer.
+#[allow(clippy::large_enum_variant)]
+pub enum ControlLaw<A, const N: usize = 5> {
     /// The paper's NTSMC with its observer (or its finite-time form).
-    Ntsmc(FixedTimeController<A>),
+    Ntsmc(FixedTimeController<A, N>),
     /// PD + gravity compensation or computed torque.
-    Baseline(BaselineController<A>),
+    Baseline(BaselineController<A, N>),
 }
 
-impl<A: ArmDynamics> ControlLaw<A> {
+impl<const N: usize, A: ArmDynamics<N>> ControlLaw<A, N> {
     /// The nominal model the law uses.
     pub fn nominal(&self) -> &A {
         match self {
@@ -202,7 +207,7 @@ impl<A: ArmDynamics> ControlLaw<A> {
     }
 
     /// The NTSMC, if this is one.
-    pub fn as_ntsmc(&self) -> Option<&FixedTimeController<A>> {
+    pub fn as_ntsmc(&self) -> Option<&FixedTimeController<A, N>> {
         match self {
             Self::Ntsmc(c) => Some(c),
             Self::Baseline(_) => None,
@@ -210,14 +215,14 @@ impl<A: ArmDynamics> ControlLaw<A> {
     }
 }
 
-impl<A: ArmDynamics> JointController for ControlLaw<A> {
+impl<const N: usize, A: ArmDynamics<N>> JointController<N> for ControlLaw<A, N> {
     #[inline]
     fn evaluate(
         &self,
-        data: &mut ControllerData,
-        measured: &ArmState,
-        reference: &ReferenceSample,
-    ) -> Result<JointVector, ControlError> {
+        data: &mut ControllerData<N>,
+        measured: &ArmState<N>,
+        reference: &ReferenceSample<N>,
+    ) -> Result<JointVectorN<N>, ControlError> {
         match self {
             Self::Ntsmc(c) => c.evaluate(data, measured, reference),
             Self::Baseline(c) => c.evaluate(data, measured, reference),
@@ -225,7 +230,7 @@ impl<A: ArmDynamics> JointController for ControlLaw<A> {
     }
 
     #[inline]
-    fn advance(&self, data: &mut ControllerData, dt_s: f64) -> Result<(), ControlError> {
+    fn advance(&self, data: &mut ControllerData<N>, dt_s: f64) -> Result<(), ControlError> {
         match self {
             Self::Ntsmc(c) => c.advance(data, dt_s),
             Self::Baseline(c) => c.advance(data, dt_s),
@@ -233,19 +238,19 @@ impl<A: ArmDynamics> JointController for ControlLaw<A> {
     }
 }
 
-impl<A: ArmDynamics> JointController for FixedTimeController<A> {
+impl<const N: usize, A: ArmDynamics<N>> JointController<N> for FixedTimeController<A, N> {
     #[inline]
     fn evaluate(
         &self,
-        data: &mut ControllerData,
-        measured: &ArmState,
-        reference: &ReferenceSample,
-    ) -> Result<JointVector, ControlError> {
+        data: &mut ControllerData<N>,
+        measured: &ArmState<N>,
+        reference: &ReferenceSample<N>,
+    ) -> Result<JointVectorN<N>, ControlError> {
         FixedTimeController::evaluate(self, data, measured, reference)
     }
 
     #[inline]
-    fn advance(&self, data: &mut ControllerData, dt_s: f64) -> Result<(), ControlError> {
+    fn advance(&self, data: &mut ControllerData<N>, dt_s: f64) -> Result<(), ControlError> {
         FixedTimeController::advance(self, data, dt_s)
     }
 }

@@ -9,7 +9,7 @@
 //! so v converges to the lumped disturbance d. The vector norms are Euclidean over the 5 joints
 //! (Basin's multivariable super-twisting algorithm), and s/‖s‖^α is 0 at s = 0.
 
-use exo_model::JointVector;
+use exo_model::JointVectorN;
 use serde::Deserialize;
 
 use crate::gains::{FtdoGains, FtoGains};
@@ -30,11 +30,15 @@ pub enum DisturbanceObserver {
 
 /// s/‖s‖^α, defined as 0 at s = 0.
 #[inline]
-fn scaled_by_norm_power(s: &JointVector, norm: f64, alpha: f64) -> JointVector {
+fn scaled_by_norm_power<const N: usize>(
+    s: &JointVectorN<N>,
+    norm: f64,
+    alpha: f64,
+) -> JointVectorN<N> {
     if norm > 0.0 {
         s / power(norm, alpha)
     } else {
-        JointVector::zeros()
+        JointVectorN::zeros()
     }
 }
 
@@ -54,30 +58,43 @@ fn power(x: f64, alpha: f64) -> f64 {
 }
 
 /// The observer's state: w of eq (13) (rad/s) and the integral state z (rad/s²).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ObserverState {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObserverState<const N: usize = 5> {
     /// w (rad/s).
-    pub w: JointVector,
+    pub w: JointVectorN<N>,
     /// z1 of eq (16), or z_f of the FTO (rad/s²).
-    pub z: JointVector,
+    pub z: JointVectorN<N>,
+}
+
+impl<const N: usize> Default for ObserverState<N> {
+    fn default() -> Self {
+        Self {
+            w: JointVectorN::<N>::zeros(),
+            z: JointVectorN::<N>::zeros(),
+        }
+    }
 }
 
 impl DisturbanceObserver {
     /// s_o = e2 − w and the estimate v_o at the current sample.
     #[inline]
-    pub fn output(&self, state: &ObserverState, e2: &JointVector) -> (JointVector, JointVector) {
+    pub fn output<const N: usize>(
+        &self,
+        state: &ObserverState<N>,
+        e2: &JointVectorN<N>,
+    ) -> (JointVectorN<N>, JointVectorN<N>) {
         self.output_layered(state, e2, 0.0)
     }
 
     /// [`Self::output`] with a boundary layer of width `layer` (rad/s) on the discontinuous
     /// factors: s/‖s‖^α becomes s/max(‖s‖, layer)^α, linear inside the layer (0: the paper's).
     #[inline]
-    pub fn output_layered(
+    pub fn output_layered<const N: usize>(
         &self,
-        state: &ObserverState,
-        e2: &JointVector,
+        state: &ObserverState<N>,
+        e2: &JointVectorN<N>,
         layer: f64,
-    ) -> (JointVector, JointVector) {
+    ) -> (JointVectorN<N>, JointVectorN<N>) {
         let s_o = e2 - state.w;
         let v_o = self.estimate_layered(&s_o, &state.z, layer);
         (s_o, v_o)
@@ -87,12 +104,12 @@ impl DisturbanceObserver {
     /// `e2_rate_model` = u − M⁻¹(C x2 + G) − ẍ_d is the velocity-error rate the nominal model
     /// predicts without disturbance.
     #[inline]
-    pub fn advance(
+    pub fn advance<const N: usize>(
         &self,
-        state: &mut ObserverState,
-        s_o: &JointVector,
-        v_o: &JointVector,
-        e2_rate_model: &JointVector,
+        state: &mut ObserverState<N>,
+        s_o: &JointVectorN<N>,
+        v_o: &JointVectorN<N>,
+        e2_rate_model: &JointVectorN<N>,
         dt_s: f64,
     ) {
         self.advance_layered(state, s_o, v_o, e2_rate_model, dt_s, 0.0);
@@ -100,12 +117,12 @@ impl DisturbanceObserver {
 
     /// [`Self::advance`] with the boundary layer of [`Self::output_layered`].
     #[inline]
-    pub fn advance_layered(
+    pub fn advance_layered<const N: usize>(
         &self,
-        state: &mut ObserverState,
-        s_o: &JointVector,
-        v_o: &JointVector,
-        e2_rate_model: &JointVector,
+        state: &mut ObserverState<N>,
+        s_o: &JointVectorN<N>,
+        v_o: &JointVectorN<N>,
+        e2_rate_model: &JointVectorN<N>,
         dt_s: f64,
         layer: f64,
     ) {
@@ -115,13 +132,22 @@ impl DisturbanceObserver {
 
     /// The disturbance estimate v from the auxiliary sliding variable s_o and the integral state z.
     #[inline]
-    pub fn estimate(&self, s_o: &JointVector, z: &JointVector) -> JointVector {
+    pub fn estimate<const N: usize>(
+        &self,
+        s_o: &JointVectorN<N>,
+        z: &JointVectorN<N>,
+    ) -> JointVectorN<N> {
         self.estimate_layered(s_o, z, 0.0)
     }
 
     /// [`Self::estimate`] with the boundary layer of [`Self::output_layered`].
     #[inline]
-    pub fn estimate_layered(&self, s_o: &JointVector, z: &JointVector, layer: f64) -> JointVector {
+    pub fn estimate_layered<const N: usize>(
+        &self,
+        s_o: &JointVectorN<N>,
+        z: &JointVectorN<N>,
+        layer: f64,
+    ) -> JointVectorN<N> {
         let norm = s_o.norm();
         let layered = norm.max(layer);
         match self {
@@ -133,24 +159,28 @@ impl DisturbanceObserver {
             Self::FiniteTime(k) => {
                 scaled_by_norm_power(s_o, layered, 0.5) * k.kf1 + s_o * k.kf2 + z
             }
-            Self::None => JointVector::zeros(),
+            Self::None => JointVectorN::zeros(),
         }
     }
 
     /// The rate ż of the integral state.
     #[inline]
-    pub fn integral_rate(&self, s_o: &JointVector) -> JointVector {
+    pub fn integral_rate<const N: usize>(&self, s_o: &JointVectorN<N>) -> JointVectorN<N> {
         self.integral_rate_layered(s_o, 0.0)
     }
 
     /// [`Self::integral_rate`] with the boundary layer of [`Self::output_layered`].
     #[inline]
-    pub fn integral_rate_layered(&self, s_o: &JointVector, layer: f64) -> JointVector {
+    pub fn integral_rate_layered<const N: usize>(
+        &self,
+        s_o: &JointVectorN<N>,
+        layer: f64,
+    ) -> JointVectorN<N> {
         let norm = s_o.norm().max(layer);
         match self {
             Self::FixedTime(k) => scaled_by_norm_power(s_o, norm, 1.0) * k.g,
             Self::FiniteTime(k) => scaled_by_norm_power(s_o, norm, 1.0) * k.kf3 + s_o * k.kf4,
-            Self::None => JointVector::zeros(),
+            Self::None => JointVectorN::zeros(),
         }
     }
 }

@@ -1,21 +1,34 @@
 //! Desired joint trajectories.
 
-use exo_model::{JointVector, N_JOINTS};
+use exo_model::JointVectorN;
+#[cfg(test)]
+use exo_model::N_JOINTS;
 use serde::Deserialize;
 
 /// The desired position, velocity and acceleration at one instant.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ReferenceSample {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferenceSample<const N: usize = 5> {
     /// x_d (rad).
-    pub q: JointVector,
+    pub q: JointVectorN<N>,
     /// ẋ_d (rad/s).
-    pub qd: JointVector,
+    pub qd: JointVectorN<N>,
     /// ẍ_d (rad/s²).
-    pub qdd: JointVector,
+    pub qdd: JointVectorN<N>,
 }
 
-/// The parameters of x_d,i(t) = offset + A sin(ω t + i φ), i = 1..5, as a scenario file writes
-/// them; [`SinusoidReference`] evaluates them.
+impl<const N: usize> Default for ReferenceSample<N> {
+    fn default() -> Self {
+        Self {
+            q: JointVectorN::<N>::zeros(),
+            qd: JointVectorN::<N>::zeros(),
+            qdd: JointVectorN::<N>::zeros(),
+        }
+    }
+}
+
+/// The parameters of x_d,i(t) = offset + A sin(ω t + i φ), i = 1..N (N joints: the formula is the
+/// same for any arm), as a
+/// scenario file writes them; [`SinusoidReference`] evaluates them.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SinusoidParameters {
@@ -82,7 +95,7 @@ impl SinusoidReference {
 
     /// The reference and its first two derivatives at time `t` (s).
     #[inline]
-    pub fn sample(&self, t: f64) -> ReferenceSample {
+    pub fn sample<const N: usize>(&self, t: f64) -> ReferenceSample<N> {
         let p = &self.parameters;
         let (a, w) = (p.amplitude_rad, p.angular_frequency_rad_per_s);
         // One sincos call (libm's, as in exo_model's Trig: cheaper than glibc's, the same on every
@@ -90,7 +103,7 @@ impl SinusoidReference {
         let (mut s, mut c) = libm::sincos(w * t);
         let (sp, cp) = self.phase_step_sin_cos;
         let mut out = ReferenceSample::default();
-        for i in 0..N_JOINTS {
+        for i in 0..N {
             (s, c) = (s * cp + c * sp, c * cp - s * sp);
             out.q[i] = p.offset_rad + a * s;
             out.qd[i] = a * w * c;
@@ -108,6 +121,7 @@ mod tests {
     use rand_pcg::Pcg64;
 
     use super::*;
+    use exo_model::JointVector;
 
     /// The sampling as it was before φ's rotation was cached (sin φ, cos φ at every call).
     fn uncached_sample(p: &SinusoidParameters, t: f64) -> ReferenceSample {
@@ -165,7 +179,7 @@ mod tests {
         };
         let reference = SinusoidReference::new(p);
         for t in [0.0, 0.3, 1.7, 12.5] {
-            let r = reference.sample(t);
+            let r: ReferenceSample = reference.sample(t);
             for i in 0..N_JOINTS {
                 let (s, c) = (2.0 * t + 0.4 * (i + 1) as f64).sin_cos();
                 assert!((r.q[i] - (0.1 + 0.7 * s)).abs() < 1e-14);
@@ -186,7 +200,7 @@ mod tests {
             offset_rad: 0.0,
         });
         assert_eq!(r, expected);
-        assert_eq!(r.sample(0.9), expected.sample(0.9));
+        assert_eq!(r.sample::<N_JOINTS>(0.9), expected.sample::<N_JOINTS>(0.9));
         assert!(toml::from_str::<SinusoidReference>(&format!("{text}phase = 1.0\n")).is_err());
     }
 }

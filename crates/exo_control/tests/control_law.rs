@@ -341,7 +341,7 @@ fn torque_is_mass_matrix_times_control_acceleration() {
 fn reference_matches_its_closed_form() {
     let r = exo_control::SinusoidReference::paper();
     for t in [0.0, 0.3, 7.9, 123.4] {
-        let x = r.sample(t);
+        let x: ReferenceSample = r.sample(t);
         for i in 0..5 {
             let phase = t + (i + 1) as f64 * std::f64::consts::PI / 5.0;
             assert!((x.q[i] - phase.sin()).abs() < 1e-12);

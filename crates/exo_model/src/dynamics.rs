@@ -2,19 +2,21 @@
 
 use crate::trig::Trig;
 #[cfg(test)]
+use crate::JointMatrix;
+#[cfg(test)]
 use crate::N_JOINTS;
-use crate::{JointMatrix, JointVector, ModelError};
+use crate::{JointMatrixN, JointVector, JointVectorN, ModelError};
 
 /// The three terms of the equation of motion at one state, evaluated together so that the
 /// trigonometric work is shared.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DynamicsTerms {
+pub struct DynamicsTerms<const N: usize = 5> {
     /// Inertia matrix M(q) (kg·m²).
-    pub mass: JointMatrix,
+    pub mass: JointMatrixN<N>,
     /// Velocity torque h = C(q, q̇) q̇ (N·m).
-    pub velocity_torque: JointVector,
+    pub velocity_torque: JointVectorN<N>,
     /// Gravity torque G(q) (N·m): the torque that holds the arm still.
-    pub gravity: JointVector,
+    pub gravity: JointVectorN<N>,
 }
 
 /// What a model precomputes at one configuration q₀ to evaluate its dynamics at nearby
@@ -22,17 +24,25 @@ pub struct DynamicsTerms {
 /// [`ArmDynamics::anchor`], used by [`ArmDynamics::joint_acceleration_near`]. For the corrected
 /// closed-form arm it holds the sines and cosines at q₀; for other models, only q₀.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ConfigurationAnchor {
-    q: JointVector,
+pub struct ConfigurationAnchor<const N: usize = 5> {
+    q: JointVectorN<N>,
+    /// Only the 5-joint closed form has these (`with_trig` exists for N = 5 alone).
     trig: Option<Trig>,
 }
 
-impl ConfigurationAnchor {
+impl<const N: usize> ConfigurationAnchor<N> {
     /// An anchor at `q` with nothing precomputed (what [`ArmDynamics::anchor`] gives by default).
-    pub fn bare(q: &JointVector) -> Self {
+    pub fn bare(q: &JointVectorN<N>) -> Self {
         Self { q: *q, trig: None }
     }
 
+    /// The configuration q₀ it was made at (rad).
+    pub fn configuration(&self) -> &JointVectorN<N> {
+        &self.q
+    }
+}
+
+impl ConfigurationAnchor<5> {
     /// An anchor at `q` with the closed form's sines and cosines.
     #[inline]
     pub(crate) fn with_trig(q: &JointVector) -> Self {
@@ -40,11 +50,6 @@ impl ConfigurationAnchor {
             q: *q,
             trig: Some(Trig::new(q)),
         }
-    }
-
-    /// The configuration q₀ it was made at (rad).
-    pub fn configuration(&self) -> &JointVector {
-        &self.q
     }
 
     /// The closed form's sines and cosines at `q`: rotated from the anchor's where it has them.
@@ -60,23 +65,23 @@ impl ConfigurationAnchor {
 /// Joint-space rigid-body dynamics `M(q) q̈ + C(q, q̇) q̇ + G(q) = τ_net`.
 ///
 /// Implementations are pure and allocation-free.
-pub trait ArmDynamics {
+pub trait ArmDynamics<const N: usize = 5> {
     /// Inertia matrix M(q), symmetric positive definite (kg·m²).
-    fn mass_matrix(&self, q: &JointVector) -> JointMatrix;
+    fn mass_matrix(&self, q: &JointVectorN<N>) -> JointMatrixN<N>;
 
     /// Coriolis/centrifugal matrix C(q, q̇) (kg·m²/s).
-    fn coriolis_matrix(&self, q: &JointVector, qd: &JointVector) -> JointMatrix;
+    fn coriolis_matrix(&self, q: &JointVectorN<N>, qd: &JointVectorN<N>) -> JointMatrixN<N>;
 
     /// Gravity torque G(q) (N·m).
-    fn gravity(&self, q: &JointVector) -> JointVector;
+    fn gravity(&self, q: &JointVectorN<N>) -> JointVectorN<N>;
 
     /// Velocity torque h = C(q, q̇) q̇ (N·m).
-    fn velocity_torque(&self, q: &JointVector, qd: &JointVector) -> JointVector {
+    fn velocity_torque(&self, q: &JointVectorN<N>, qd: &JointVectorN<N>) -> JointVectorN<N> {
         self.coriolis_matrix(q, qd) * qd
     }
 
     /// M, C q̇ and G at once.
-    fn terms(&self, q: &JointVector, qd: &JointVector) -> DynamicsTerms {
+    fn terms(&self, q: &JointVectorN<N>, qd: &JointVectorN<N>) -> DynamicsTerms<N> {
         DynamicsTerms {
             mass: self.mass_matrix(q),
             velocity_torque: self.velocity_torque(q, qd),
@@ -89,16 +94,16 @@ pub trait ArmDynamics {
     /// that skips them.
     fn joint_acceleration(
         &self,
-        q: &JointVector,
-        qd: &JointVector,
-        tau_net: &JointVector,
-    ) -> Result<JointVector, ModelError> {
+        q: &JointVectorN<N>,
+        qd: &JointVectorN<N>,
+        tau_net: &JointVectorN<N>,
+    ) -> Result<JointVectorN<N>, ModelError> {
         dense_forward_dynamics(self, q, qd, tau_net)
     }
 
     /// The [`ConfigurationAnchor`] at `q` for [`ArmDynamics::joint_acceleration_near`]. The
     /// default precomputes nothing.
-    fn anchor(&self, q: &JointVector) -> ConfigurationAnchor {
+    fn anchor(&self, q: &JointVectorN<N>) -> ConfigurationAnchor<N> {
         ConfigurationAnchor::bare(q)
     }
 
@@ -108,11 +113,11 @@ pub trait ArmDynamics {
     /// ignores the anchor.
     fn joint_acceleration_near(
         &self,
-        anchor: &ConfigurationAnchor,
-        q: &JointVector,
-        qd: &JointVector,
-        tau_net: &JointVector,
-    ) -> Result<JointVector, ModelError> {
+        anchor: &ConfigurationAnchor<N>,
+        q: &JointVectorN<N>,
+        qd: &JointVectorN<N>,
+        tau_net: &JointVectorN<N>,
+    ) -> Result<JointVectorN<N>, ModelError> {
         let _ = anchor;
         self.joint_acceleration(q, qd, tau_net)
     }
@@ -125,24 +130,24 @@ pub trait ArmDynamics {
 /// `tau_net` is the sum of every torque acting on the joints: for the paper's plant (eq. 1) it is
 /// τ − τ_d − τ_h.
 #[inline]
-pub fn forward_dynamics<A: ArmDynamics + ?Sized>(
+pub fn forward_dynamics<const N: usize, A: ArmDynamics<N> + ?Sized>(
     arm: &A,
-    q: &JointVector,
-    qd: &JointVector,
-    tau_net: &JointVector,
-) -> Result<JointVector, ModelError> {
+    q: &JointVectorN<N>,
+    qd: &JointVectorN<N>,
+    tau_net: &JointVectorN<N>,
+) -> Result<JointVectorN<N>, ModelError> {
     arm.joint_acceleration(q, qd, tau_net)
 }
 
 /// [`forward_dynamics`] from the terms and a dense Cholesky factorisation: the default of
 /// [`ArmDynamics::joint_acceleration`].
 #[inline]
-pub fn dense_forward_dynamics<A: ArmDynamics + ?Sized>(
+pub fn dense_forward_dynamics<const N: usize, A: ArmDynamics<N> + ?Sized>(
     arm: &A,
-    q: &JointVector,
-    qd: &JointVector,
-    tau_net: &JointVector,
-) -> Result<JointVector, ModelError> {
+    q: &JointVectorN<N>,
+    qd: &JointVectorN<N>,
+    tau_net: &JointVectorN<N>,
+) -> Result<JointVectorN<N>, ModelError> {
     let terms = arm.terms(q, qd);
     solve_mass(
         &terms.mass,
@@ -153,14 +158,16 @@ pub fn dense_forward_dynamics<A: ArmDynamics + ?Sized>(
 
 /// Solves M x = rhs by Cholesky; an error names the configuration if M is not positive definite.
 #[inline]
-pub(crate) fn solve_mass(
-    mass: &JointMatrix,
-    q: &JointVector,
-    rhs: &JointVector,
-) -> Result<JointVector, ModelError> {
+pub(crate) fn solve_mass<const N: usize>(
+    mass: &JointMatrixN<N>,
+    q: &JointVectorN<N>,
+    rhs: &JointVectorN<N>,
+) -> Result<JointVectorN<N>, ModelError> {
     match mass.cholesky() {
         Some(chol) => Ok(chol.solve(rhs)),
-        None => Err(ModelError::MassMatrixNotPositiveDefinite { q: (*q).into() }),
+        None => Err(ModelError::MassMatrixNotPositiveDefinite {
+            q: q.iter().copied().collect(),
+        }),
     }
 }
 
@@ -235,7 +242,11 @@ impl MassCholesky {
 }
 
 /// Kinetic energy ½ q̇ᵀ M(q) q̇ (J).
-pub fn kinetic_energy<A: ArmDynamics + ?Sized>(arm: &A, q: &JointVector, qd: &JointVector) -> f64 {
+pub fn kinetic_energy<const N: usize, A: ArmDynamics<N> + ?Sized>(
+    arm: &A,
+    q: &JointVectorN<N>,
+    qd: &JointVectorN<N>,
+) -> f64 {
     0.5 * qd.dot(&(arm.mass_matrix(q) * qd))
 }
 

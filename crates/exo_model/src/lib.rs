@@ -23,6 +23,7 @@
 mod constants;
 mod dynamics;
 mod paper;
+pub mod per_joint;
 mod printed;
 mod trig;
 mod variant;
@@ -44,19 +45,41 @@ pub const N_JOINTS: usize = 5;
 /// (`exo_rapier/tests/actuators.rs` checks both against this table).
 pub const PUMA_TORQUE_LIMITS_NM: [f64; N_JOINTS] = [97.6, 186.4, 89.4, 24.2, 20.1];
 
-/// A per-joint column vector (q, q̇, τ, ...).
-pub type JointVector = nalgebra::SVector<f64, N_JOINTS>;
+/// The most joints an arm may have (the run-time dispatch over N in the CLI covers 1..=7).
+pub const MAX_JOINTS: usize = 7;
 
-/// A joint-space matrix (M, C, ...).
-pub type JointMatrix = nalgebra::SMatrix<f64, N_JOINTS, N_JOINTS>;
+/// A per-joint column vector (q, q̇, τ, ...) of an arm with `N` joints.
+pub type JointVectorN<const N: usize> = nalgebra::SVector<f64, N>;
 
-/// Joint positions and velocities: the measured state of the arm.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ArmState {
+/// A joint-space matrix (M, C, ...) of an arm with `N` joints.
+pub type JointMatrixN<const N: usize> = nalgebra::SMatrix<f64, N, N>;
+
+/// A per-joint column vector of the paper's 5 joints. Not `JointVectorN<N = 5>` with a default: in
+/// an expression (`JointVector::new(..)`) an alias's default is not applied, N is inferred, and the
+/// 5-argument `new` becomes ambiguous at every such call.
+pub type JointVector = JointVectorN<N_JOINTS>;
+
+/// A joint-space matrix of the paper's 5 joints.
+pub type JointMatrix = JointMatrixN<N_JOINTS>;
+
+/// Joint positions and velocities: the measured state of an arm with `N` joints.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArmState<const N: usize = N_JOINTS> {
     /// Joint angles q (rad).
-    pub q: JointVector,
+    pub q: JointVectorN<N>,
     /// Joint velocities q̇ (rad/s).
-    pub qd: JointVector,
+    pub qd: JointVectorN<N>,
+}
+
+// By hand: the derive would ask `JointVectorN<N>: Default`, which nalgebra gives only for sizes it
+// lists, not for a generic `N`.
+impl<const N: usize> Default for ArmState<N> {
+    fn default() -> Self {
+        Self {
+            q: JointVectorN::<N>::zeros(),
+            qd: JointVectorN::<N>::zeros(),
+        }
+    }
 }
 
 /// Everything that can go wrong in this crate.
@@ -80,7 +103,8 @@ pub enum ModelError {
     /// non-finite configuration).
     #[error("mass matrix is not positive definite at q = {q:?}")]
     MassMatrixNotPositiveDefinite {
-        /// The configuration at which Cholesky failed (rad).
-        q: [f64; N_JOINTS],
+        /// The configuration at which Cholesky failed (rad), one entry per joint (built only on
+        /// this error path, so the hot path allocates nothing).
+        q: Vec<f64>,
     },
 }

@@ -151,7 +151,9 @@ impl PaperArm {
             if p > 0.0 && p.is_finite() {
                 Ok(p)
             } else {
-                Err(ModelError::MassMatrixNotPositiveDefinite { q: (*q).into() })
+                Err(ModelError::MassMatrixNotPositiveDefinite {
+                    q: q.iter().copied().collect(),
+                })
             }
         };
         // 0-based: l10 = L21, l42 = L53, ...; inv_k = 1 / L_kk.

@@ -15,8 +15,8 @@
 //! - [`RigidBodyModel`]: joint-space dynamics of the description, `N` joints, computed with spatial
 //!   vectors in the world frame: the composite-rigid-body algorithm for M(q), recursive Newton-Euler
 //!   for τ = M q̈ + C q̇ + G, and a Coriolis matrix C(q, q̇) with Ṁ − 2C skew. Everything lives on the
-//!   stack: no allocation per call. `RigidBodyModel<5>` implements [`exo_model::ArmDynamics`], so the
-//!   analytic plant, the controller and every tool that takes the paper model take it too.
+//!   stack: no allocation per call. `RigidBodyModel<N>` implements [`exo_model::ArmDynamics<N>`], so
+//!   the analytic plant, the controller and every tool that takes a model of N joints take it too.
 //!
 //! Conventions: SI units; spatial vectors are (angular; linear) as in Featherstone, expressed in the
 //! world frame with the linear part taken at the world origin; world gravity comes from the arm file.

@@ -1,6 +1,6 @@
 //! Joint-space dynamics of a rigid-body tree: CRBA, RNEA and the Coriolis matrix.
 
-use exo_model::{ArmDynamics, DynamicsTerms, JointMatrix, JointVector, N_JOINTS};
+use exo_model::{ArmDynamics, DynamicsTerms, JointMatrixN, JointVectorN};
 use nalgebra::{
     Isometry3, Matrix3, SMatrix, SVector, Translation3, UnitQuaternion, Vector3, Vector6,
 };
@@ -311,27 +311,27 @@ impl<const N: usize> RigidBodyModel<N> {
     }
 }
 
-impl ArmDynamics for RigidBodyModel<N_JOINTS> {
-    fn mass_matrix(&self, q: &JointVector) -> JointMatrix {
+impl<const N: usize> ArmDynamics<N> for RigidBodyModel<N> {
+    fn mass_matrix(&self, q: &JointVectorN<N>) -> JointMatrixN<N> {
         RigidBodyModel::mass_matrix(self, q)
     }
 
-    fn coriolis_matrix(&self, q: &JointVector, qd: &JointVector) -> JointMatrix {
+    fn coriolis_matrix(&self, q: &JointVectorN<N>, qd: &JointVectorN<N>) -> JointMatrixN<N> {
         RigidBodyModel::coriolis_matrix(self, q, qd)
     }
 
-    fn gravity(&self, q: &JointVector) -> JointVector {
+    fn gravity(&self, q: &JointVectorN<N>) -> JointVectorN<N> {
         RigidBodyModel::gravity(self, q)
     }
 
-    fn velocity_torque(&self, q: &JointVector, qd: &JointVector) -> JointVector {
+    fn velocity_torque(&self, q: &JointVectorN<N>, qd: &JointVectorN<N>) -> JointVectorN<N> {
         RigidBodyModel::velocity_torque(self, q, qd)
     }
 
     /// One kinematics pass for all three terms.
-    fn terms(&self, q: &JointVector, qd: &JointVector) -> DynamicsTerms {
+    fn terms(&self, q: &JointVectorN<N>, qd: &JointVectorN<N>) -> DynamicsTerms<N> {
         let k = self.kinematics(q);
-        let zero = JointVector::zeros();
+        let zero = JointVectorN::<N>::zeros();
         DynamicsTerms {
             mass: self.crba(&k),
             velocity_torque: self.newton_euler(&k, qd, &zero, false),

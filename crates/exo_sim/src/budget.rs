@@ -126,7 +126,7 @@ pub struct RunCost {
 
 impl RunCost {
     /// The keys that set it and their values, for [`Budget::check`].
-    fn keys(sc: &Scenario) -> (&'static str, String) {
+    fn keys<const N: usize>(sc: &Scenario<N>) -> (&'static str, String) {
         (
             "duration_s, simulation.control_period_s, simulation.plant_substeps",
             format!(
@@ -139,14 +139,14 @@ impl RunCost {
     }
 
     /// Checks the run's steps and memory against `budget`.
-    pub fn check(&self, sc: &Scenario, budget: &Budget) -> Result<(), SimError> {
+    pub fn check<const N: usize>(&self, sc: &Scenario<N>, budget: &Budget) -> Result<(), SimError> {
         let (keys, values) = Self::keys(sc);
         budget.check(Limit::Steps, self.steps, keys, &values)?;
         budget.check(Limit::Memory, self.memory_bytes, keys, &values)
     }
 }
 
-impl Scenario {
+impl<const N: usize> Scenario<N> {
     /// What one run of this scenario costs at its own period and sub-steps.
     pub fn cost(&self) -> RunCost {
         self.cost_at(
@@ -158,8 +158,8 @@ impl Scenario {
     /// What one run costs at control period `period_s` with `substeps` plant steps per period.
     pub fn cost_at(&self, period_s: f64, substeps: f64) -> RunCost {
         let periods = (self.duration_s / period_s).round();
-        let per_sample = std::mem::size_of::<Sample>() as f64
-            + (self.passive_observers.len() * 5 * std::mem::size_of::<f64>()) as f64;
+        let per_sample = std::mem::size_of::<Sample<N>>() as f64
+            + (self.passive_observers.len() * N * std::mem::size_of::<f64>()) as f64;
         RunCost {
             periods,
             steps: periods * substeps,
@@ -170,7 +170,9 @@ impl Scenario {
     /// Bytes of the time-series CSV with one row every `stride` samples.
     pub fn csv_bytes(&self, stride: f64) -> f64 {
         let rows = (self.cost().periods / stride.max(1.0)).floor() + 2.0;
-        let values = CSV_VALUES_PER_ROW + 5.0 * self.passive_observers.len() as f64;
+        // t_s and 11 quantities per joint (56 values for the paper's 5, `CSV_VALUES_PER_ROW`).
+        let joints = N as f64;
+        let values = 1.0 + 11.0 * joints + joints * self.passive_observers.len() as f64;
         rows * values * CSV_BYTES_PER_VALUE
     }
 }

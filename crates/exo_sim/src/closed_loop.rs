@@ -11,7 +11,7 @@ use exo_control::{
     ControllerData, DisturbanceObserver, JointController, ObserverState, ReferenceSample,
     SinusoidReference,
 };
-use exo_model::{forward_dynamics, ArmDynamics, ArmState, JointVector};
+use exo_model::{forward_dynamics, ArmDynamics, ArmState, JointVectorN};
 
 use crate::plant::Plant;
 use crate::recording::{PassiveTrace, Recording, Sample, TorqueTerms};
@@ -21,32 +21,32 @@ use crate::SimError;
 /// An observer that estimates d from the loop's signals (e2, u, the nominal model) without acting
 /// on the loop: several observers can be compared on one and the same trajectory.
 #[derive(Debug, Clone, PartialEq)]
-pub struct PassiveObserver {
+pub struct PassiveObserver<const N: usize = 5> {
     /// Name used in plots and tables.
     pub label: String,
     /// The observer law.
     pub observer: DisturbanceObserver,
     /// Its state (w, z).
-    pub state: ObserverState,
+    pub state: ObserverState<N>,
     /// s_o at the current sample.
-    pub s_o: JointVector,
+    pub s_o: JointVectorN<N>,
     /// v_o at the current sample.
-    pub v_o: JointVector,
+    pub v_o: JointVectorN<N>,
 }
 
-impl PassiveObserver {
+impl<const N: usize> PassiveObserver<N> {
     /// A passive observer starting at `state`.
     pub fn new(
         label: impl Into<String>,
         observer: DisturbanceObserver,
-        state: ObserverState,
+        state: ObserverState<N>,
     ) -> Self {
         Self {
             label: label.into(),
             observer,
             state,
-            s_o: JointVector::zeros(),
-            v_o: JointVector::zeros(),
+            s_o: JointVectorN::zeros(),
+            v_o: JointVectorN::zeros(),
         }
     }
 }
@@ -76,8 +76,8 @@ impl LoopSettings {
     }
 }
 
-pub(crate) fn check_state(
-    state: &ArmState,
+pub(crate) fn check_state<const N: usize>(
+    state: &ArmState<N>,
     time_s: f64,
     settings: &LoopSettings,
 ) -> Result<(), SimError> {
@@ -99,58 +99,58 @@ pub(crate) fn check_state(
 }
 
 /// What a controller reports at a sample.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ControllerOutput {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControllerOutput<const N: usize = 5> {
     /// Torque to hold until the next sample (N·m).
-    pub tau: JointVector,
+    pub tau: JointVectorN<N>,
     /// Disturbance estimate (rad/s²).
-    pub v_o: JointVector,
+    pub v_o: JointVectorN<N>,
     /// Sliding variable.
-    pub s: JointVector,
+    pub s: JointVectorN<N>,
     /// Observer sliding variable (rad/s).
-    pub s_o: JointVector,
+    pub s_o: JointVectorN<N>,
     /// Position error (rad), from the measured state.
-    pub e1: JointVector,
+    pub e1: JointVectorN<N>,
     /// Velocity error (rad/s), from the measured state.
-    pub e2: JointVector,
+    pub e2: JointVectorN<N>,
     /// The rate of e2 the controller's nominal model predicts without disturbance (rad/s²), if
     /// the controller reports it (the native ones): passive observers advance with it.
-    pub e2_rate_model: Option<JointVector>,
+    pub e2_rate_model: Option<JointVectorN<N>>,
     /// The parts of τ (zero for a controller that does not report them).
-    pub tau_terms: TorqueTerms,
+    pub tau_terms: TorqueTerms<N>,
 }
 
 /// A controller the loop samples every control period.
-pub trait SampledController {
+pub trait SampledController<const N: usize = 5> {
     /// Gives the measured state and the reference at `t_s` and returns the outputs (direct
     /// feedthrough).
     fn output(
         &mut self,
         t_s: f64,
-        measured: &ArmState,
-        desired: &ReferenceSample,
-    ) -> Result<ControllerOutput, SimError>;
+        measured: &ArmState<N>,
+        desired: &ReferenceSample<N>,
+    ) -> Result<ControllerOutput<N>, SimError>;
 
     /// Advances the controller's internal state from `t_s` by `dt_s`.
     fn advance(&mut self, t_s: f64, dt_s: f64) -> Result<(), SimError>;
 }
 
 /// A native controller (the NTSMC or a baseline) with its data, as a [`SampledController`].
-pub struct NativeController<'a, C> {
+pub struct NativeController<'a, C, const N: usize = 5> {
     /// The controller.
     pub controller: &'a C,
     /// Its data.
-    pub data: &'a mut ControllerData,
+    pub data: &'a mut ControllerData<N>,
 }
 
-impl<C: JointController> SampledController for NativeController<'_, C> {
+impl<const N: usize, C: JointController<N>> SampledController<N> for NativeController<'_, C, N> {
     #[inline]
     fn output(
         &mut self,
         t_s: f64,
-        measured: &ArmState,
-        desired: &ReferenceSample,
-    ) -> Result<ControllerOutput, SimError> {
+        measured: &ArmState<N>,
+        desired: &ReferenceSample<N>,
+    ) -> Result<ControllerOutput<N>, SimError> {
         let tau = self
             .controller
             .evaluate(self.data, measured, desired)
@@ -190,37 +190,42 @@ impl<C: JointController> SampledController for NativeController<'_, C> {
 /// The nominal model's acceleration q̈ under τ at the true state, for the true disturbance
 /// d = q̈_plant − q̈_nominal of each sample.
 #[derive(Clone, Copy)]
-pub enum NominalAcceleration<'a> {
+pub enum NominalAcceleration<'a, const N: usize = 5> {
     /// The controller's own prediction ė2_model + ẍ_d (under τ = M̂ u it is u − M̂⁻¹(Ĉ q̇ + Ĝ)).
     FromController,
     /// Forward dynamics of a nominal model (for a controller that does not report ė2, an FMU).
-    Model(&'a dyn Fn(&ArmState, &JointVector) -> Result<JointVector, exo_model::ModelError>),
+    Model(
+        &'a dyn Fn(
+            &ArmState<N>,
+            &JointVectorN<N>,
+        ) -> Result<JointVectorN<N>, exo_model::ModelError>,
+    ),
 }
 
 /// The loop's options beyond its settings.
-pub struct LoopOptions<'a> {
+pub struct LoopOptions<'a, const N: usize = 5> {
     /// Observers run alongside without acting (they need the controller's ė2).
-    pub passive: &'a mut [PassiveObserver],
+    pub passive: &'a mut [PassiveObserver<N>],
     /// How d is computed (when `LoopSettings::record_disturbance`).
-    pub nominal: NominalAcceleration<'a>,
+    pub nominal: NominalAcceleration<'a, N>,
 }
 
 /// Runs the loop from the plant's current state, calling `sink` at every control instant
 /// t_k = k·T for k = 0..=N, and stopping early when it returns `Break`. Returns the time of the
 /// last sample taken (s). The controller advances after each sample but the last (there is no
 /// next period), before the plant steps; the two do not depend on each other within a period.
-pub fn run_loop<C, P, F>(
+pub fn run_loop<const N: usize, C, P, F>(
     controller: &mut C,
     plant: &mut P,
     reference: &SinusoidReference,
-    options: LoopOptions<'_>,
+    options: LoopOptions<'_, N>,
     settings: &LoopSettings,
     mut sink: F,
 ) -> Result<f64, SimError>
 where
-    C: SampledController,
-    P: Plant,
-    F: FnMut(&Sample, &[PassiveObserver]) -> ControlFlow<()>,
+    C: SampledController<N>,
+    P: Plant<N>,
+    F: FnMut(&Sample<N>, &[PassiveObserver<N>]) -> ControlFlow<()>,
 {
     let LoopOptions { passive, nominal } = options;
     let dt = settings.control_period_s;
@@ -248,10 +253,10 @@ where
             };
             plant.acceleration(&out.tau)? - nominal_qdd
         } else {
-            JointVector::repeat(f64::NAN)
+            JointVectorN::repeat(f64::NAN)
         };
         let e2_rate_model = match (passive.is_empty(), out.e2_rate_model) {
-            (true, rate) => rate.unwrap_or_default(),
+            (true, rate) => rate.unwrap_or_else(JointVectorN::zeros),
             (false, Some(rate)) => rate,
             (false, None) => return Err(no_rate("passive observers")),
         };
@@ -302,19 +307,19 @@ fn no_rate(what: &str) -> SimError {
 
 /// [`run_loop`] for a native controller with the scenario's passive observers, d from the
 /// controller's prediction, and a sink that sees every sample. Allocation-free.
-pub fn run_closed_loop_with<C, P, F>(
+pub fn run_closed_loop_with<const N: usize, C, P, F>(
     controller: &C,
-    data: &mut ControllerData,
+    data: &mut ControllerData<N>,
     plant: &mut P,
     reference: &SinusoidReference,
-    passive: &mut [PassiveObserver],
+    passive: &mut [PassiveObserver<N>],
     settings: &LoopSettings,
     mut sink: F,
 ) -> Result<(), SimError>
 where
-    C: JointController,
-    P: Plant,
-    F: FnMut(&Sample, &[PassiveObserver]),
+    C: JointController<N>,
+    P: Plant<N>,
+    F: FnMut(&Sample<N>, &[PassiveObserver<N>]),
 {
     run_closed_loop_until(
         controller,
@@ -333,19 +338,19 @@ where
 
 /// [`run_closed_loop_with`], stopping early when `sink` returns `Break` (a campaign stops a run
 /// once it has settled). Returns the time of the last sample taken (s).
-pub fn run_closed_loop_until<C, P, F>(
+pub fn run_closed_loop_until<const N: usize, C, P, F>(
     controller: &C,
-    data: &mut ControllerData,
+    data: &mut ControllerData<N>,
     plant: &mut P,
     reference: &SinusoidReference,
-    passive: &mut [PassiveObserver],
+    passive: &mut [PassiveObserver<N>],
     settings: &LoopSettings,
     sink: F,
 ) -> Result<f64, SimError>
 where
-    C: JointController,
-    P: Plant,
-    F: FnMut(&Sample, &[PassiveObserver]) -> ControlFlow<()>,
+    C: JointController<N>,
+    P: Plant<N>,
+    F: FnMut(&Sample<N>, &[PassiveObserver<N>]) -> ControlFlow<()>,
 {
     let options = LoopOptions {
         passive,
@@ -358,7 +363,10 @@ where
 }
 
 /// A recording with room for `settings`' samples and one trace per passive observer.
-fn recording_for(passive: &[PassiveObserver], settings: &LoopSettings) -> Recording {
+fn recording_for<const N: usize>(
+    passive: &[PassiveObserver<N>],
+    settings: &LoopSettings,
+) -> Recording<N> {
     let n = settings.steps() + 1;
     Recording {
         samples: Vec::with_capacity(n),
@@ -373,14 +381,14 @@ fn recording_for(passive: &[PassiveObserver], settings: &LoopSettings) -> Record
 }
 
 /// Runs the loop and keeps every sample and every passive estimate.
-pub fn run_closed_loop<C: JointController, P: Plant>(
+pub fn run_closed_loop<const N: usize, C: JointController<N>, P: Plant<N>>(
     controller: &C,
-    data: &mut ControllerData,
+    data: &mut ControllerData<N>,
     plant: &mut P,
     reference: &SinusoidReference,
-    passive: &mut [PassiveObserver],
+    passive: &mut [PassiveObserver<N>],
     settings: &LoopSettings,
-) -> Result<Recording, SimError> {
+) -> Result<Recording<N>, SimError> {
     let mut recording = recording_for(passive, settings);
     run_closed_loop_with(
         controller,
@@ -403,25 +411,26 @@ pub fn run_closed_loop<C: JointController, P: Plant>(
 /// sample. The true disturbance d is the plant's acceleration minus `nominal`'s under the same
 /// torque; the controller measures the true state (no sensor model: an FMU comparison runs the
 /// loop as the FMU's host would) and there are no passive observers.
-pub fn run_sampled_loop<C, A, P>(
+pub fn run_sampled_loop<const N: usize, C, A, P>(
     controller: &mut C,
     nominal: &A,
     plant: &mut P,
     reference: &SinusoidReference,
     settings: &LoopSettings,
-) -> Result<Recording, SimError>
+) -> Result<Recording<N>, SimError>
 where
-    C: SampledController,
-    A: ArmDynamics,
-    P: Plant,
+    C: SampledController<N>,
+    A: ArmDynamics<N>,
+    P: Plant<N>,
 {
     let settings = LoopSettings {
         sensor: SensorConfig::default(),
         record_disturbance: true,
         ..*settings
     };
-    let model =
-        |state: &ArmState, tau: &JointVector| forward_dynamics(nominal, &state.q, &state.qd, tau);
+    let model = |state: &ArmState<N>, tau: &JointVectorN<N>| {
+        forward_dynamics(nominal, &state.q, &state.qd, tau)
+    };
     let options = LoopOptions {
         passive: &mut [],
         nominal: NominalAcceleration::Model(&model),

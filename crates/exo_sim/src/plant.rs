@@ -1,7 +1,7 @@
 //! Plants: what the controller drives. The analytic plant integrates a closed-form model with RK4.
 
 use exo_control::ReferenceSample;
-use exo_model::{ArmDynamics, ArmState, ConfigurationAnchor, JointVector};
+use exo_model::{ArmDynamics, ArmState, ConfigurationAnchor, JointVectorN};
 
 use crate::load::PlantLoad;
 use crate::SimError;
@@ -9,20 +9,20 @@ use crate::SimError;
 /// A simulated arm that takes joint torques held constant over a step (zero-order hold).
 ///
 /// Implemented by [`AnalyticPlant`], the Rapier arm (`exo_rapier`) and plant FMUs (`cosim_master`).
-pub trait Plant {
+pub trait Plant<const N: usize = 5> {
     /// Current simulation time (s).
     fn time_s(&self) -> f64;
 
     /// Current joint state.
-    fn state(&self) -> ArmState;
+    fn state(&self) -> ArmState<N>;
 
     /// Advances by `dt_s` with the commanded torque `tau` held constant.
-    fn step(&mut self, tau: &JointVector, dt_s: f64) -> Result<(), SimError>;
+    fn step(&mut self, tau: &JointVectorN<N>, dt_s: f64) -> Result<(), SimError>;
 
     /// Joint acceleration at the current state under `tau`, including every plant-side load
     /// (used to record the true lumped disturbance). `&mut` because asking an external plant (an
     /// FMU) means setting its inputs.
-    fn acceleration(&mut self, tau: &JointVector) -> Result<JointVector, SimError>;
+    fn acceleration(&mut self, tau: &JointVectorN<N>) -> Result<JointVectorN<N>, SimError>;
 }
 
 /// A closed-form arm integrated with classical RK4, `substeps` per step, loaded by τ_d and τ_h.
@@ -36,40 +36,40 @@ pub trait Plant {
 /// human's intent x_d(t), two `sin`/`sin_cos` calls) is evaluated once per distinct stage time:
 /// t + h/2 serves two stages, and the end of a step is the next step's start.
 #[derive(Debug, Clone)]
-pub struct AnalyticPlant<A> {
+pub struct AnalyticPlant<A, const N: usize = 5> {
     arm: A,
-    load: PlantLoad,
+    load: PlantLoad<N>,
     substeps: u32,
-    state: ArmState,
+    state: ArmState<N>,
     time_s: f64,
     /// (τ, q̈) from the last [`Plant::acceleration`] at the current state and time, if any.
-    first_stage: Option<(JointVector, JointVector)>,
+    first_stage: Option<(JointVectorN<N>, JointVectorN<N>)>,
     /// The anchor at the current state from the last [`Plant::acceleration`], if any.
-    state_anchor: Option<ConfigurationAnchor>,
+    state_anchor: Option<ConfigurationAnchor<N>>,
     /// The load at the time the last step ended (the current time, unless `set_state` moved it).
-    end_load: Option<TimedLoad>,
+    end_load: Option<TimedLoad<N>>,
 }
 
 /// The time-dependent half of the plant load at one instant (the rest depends on the state).
 #[derive(Debug, Clone, Copy)]
-struct TimedLoad {
+struct TimedLoad<const N: usize> {
     time_s: f64,
     /// τ_d(t) (N·m).
-    disturbance_nm: JointVector,
+    disturbance_nm: JointVectorN<N>,
     /// The human's intended x_d(t) (rad) and ẋ_d(t) (rad/s).
-    intent: ReferenceSample,
+    intent: ReferenceSample<N>,
 }
 
 /// Bit-for-bit equality (unlike `==`, it tells −0 from +0), the condition for reusing a result.
-fn same_bits(a: &JointVector, b: &JointVector) -> bool {
+fn same_bits<const N: usize>(a: &JointVectorN<N>, b: &JointVectorN<N>) -> bool {
     a.iter()
         .zip(b.iter())
         .all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
-impl<A: ArmDynamics> AnalyticPlant<A> {
+impl<const N: usize, A: ArmDynamics<N>> AnalyticPlant<A, N> {
     /// A plant at `initial` and t = 0. `substeps` ≥ 1 RK4 steps are taken per [`Plant::step`].
-    pub fn new(arm: A, load: PlantLoad, substeps: u32, initial: ArmState) -> Self {
+    pub fn new(arm: A, load: PlantLoad<N>, substeps: u32, initial: ArmState<N>) -> Self {
         Self {
             arm,
             load,
@@ -83,7 +83,7 @@ impl<A: ArmDynamics> AnalyticPlant<A> {
     }
 
     /// Moves the plant to `state` at time `time_s` (a restored FMU state, a start time other than 0).
-    pub fn set_state(&mut self, state: ArmState, time_s: f64) {
+    pub fn set_state(&mut self, state: ArmState<N>, time_s: f64) {
         self.state = state;
         self.time_s = time_s;
         self.first_stage = None;
@@ -97,7 +97,7 @@ impl<A: ArmDynamics> AnalyticPlant<A> {
     }
 
     #[inline]
-    fn timed_load(&self, t: f64) -> TimedLoad {
+    fn timed_load(&self, t: f64) -> TimedLoad<N> {
         TimedLoad {
             time_s: t,
             disturbance_nm: self.load.disturbance.torque(t),
@@ -107,7 +107,7 @@ impl<A: ArmDynamics> AnalyticPlant<A> {
 
     /// The load at the current time, from the end of the last step when it is that time.
     #[inline]
-    fn current_load(&self) -> TimedLoad {
+    fn current_load(&self) -> TimedLoad<N> {
         match self.end_load {
             Some(load) if load.time_s.to_bits() == self.time_s.to_bits() => load,
             _ => self.timed_load(self.time_s),
@@ -119,12 +119,12 @@ impl<A: ArmDynamics> AnalyticPlant<A> {
     #[inline]
     fn qdd(
         &self,
-        load: &TimedLoad,
-        anchor: &ConfigurationAnchor,
-        q: &JointVector,
-        qd: &JointVector,
-        tau: &JointVector,
-    ) -> Result<JointVector, SimError> {
+        load: &TimedLoad<N>,
+        anchor: &ConfigurationAnchor<N>,
+        q: &JointVectorN<N>,
+        qd: &JointVectorN<N>,
+        tau: &JointVectorN<N>,
+    ) -> Result<JointVectorN<N>, SimError> {
         let interaction = self
             .load
             .interaction
@@ -139,16 +139,16 @@ impl<A: ArmDynamics> AnalyticPlant<A> {
     }
 }
 
-impl<A: ArmDynamics> Plant for AnalyticPlant<A> {
+impl<const N: usize, A: ArmDynamics<N>> Plant<N> for AnalyticPlant<A, N> {
     fn time_s(&self) -> f64 {
         self.time_s
     }
 
-    fn state(&self) -> ArmState {
+    fn state(&self) -> ArmState<N> {
         self.state
     }
 
-    fn step(&mut self, tau: &JointVector, dt_s: f64) -> Result<(), SimError> {
+    fn step(&mut self, tau: &JointVectorN<N>, dt_s: f64) -> Result<(), SimError> {
         let h = dt_s / f64::from(self.substeps);
         let (mut q, mut v) = (self.state.q, self.state.qd);
         let t0 = self.time_s;
@@ -190,7 +190,7 @@ impl<A: ArmDynamics> Plant for AnalyticPlant<A> {
         Ok(())
     }
 
-    fn acceleration(&mut self, tau: &JointVector) -> Result<JointVector, SimError> {
+    fn acceleration(&mut self, tau: &JointVectorN<N>) -> Result<JointVectorN<N>, SimError> {
         let (q, qd) = (self.state.q, self.state.qd);
         let anchor = self.arm.anchor(&q);
         let qdd = self.qdd(&self.current_load(), &anchor, &q, &qd, tau)?;
@@ -208,6 +208,7 @@ mod tests {
 
     use super::*;
     use crate::Scenario;
+    use exo_model::JointVector;
 
     /// Scenario 4.1's plant (paper arm, τ_d and τ_h) with `substeps`, from a moving start.
     fn plant(substeps: u32) -> AnalyticPlant<ClosedFormArm> {

@@ -7,7 +7,7 @@ use exo_control::{
     ControlLaw, ControllerConfig, ControllerData, FixedTimeBounds, FtdoGains, FtoGains,
     ObserverConfig, ObserverKind, ObserverState, SinusoidReference,
 };
-use exo_model::{ArmState, ClosedFormArm, JointVector, ModelVariant, PaperConstants, N_JOINTS};
+use exo_model::{ArmDynamics, ArmState, ClosedFormArm, JointVectorN, ModelVariant, PaperConstants};
 use serde::Deserialize;
 
 use crate::closed_loop::{run_closed_loop, LoopSettings, PassiveObserver};
@@ -18,34 +18,122 @@ use crate::sensor::SensorConfig;
 use crate::SimError;
 use std::ops::ControlFlow;
 
-/// Which models the plant and the controller use.
+/// Which models the plant and the controller use (`[model]`). Each of the two is either the
+/// paper's closed form (`*_constants`, `*_variant`: 5 joints) or a URDF arm (`*_arm_file`: an arm
+/// file, which names its URDF and adds armature, reversed joints and gravity; any number of
+/// joints from 1 to 7). Exactly one of `plant_constants` and `plant_arm_file`, and one of
+/// `nominal_constants` and `nominal_arm_file`, must be given; paths are relative to the scenario
+/// file. The variants only apply to the closed form.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelConfig {
-    /// Constant file of the simulated arm, relative to the scenario file.
-    pub plant_constants: String,
+    /// Constant file of the simulated arm (the closed form).
+    #[serde(default)]
+    pub plant_constants: Option<String>,
     /// Variant of the simulated arm.
     #[serde(default)]
     pub plant_variant: ModelVariant,
-    /// Constant file of the controller's nominal model.
-    pub nominal_constants: String,
+    /// Arm file of the simulated arm (a URDF arm, integrated by RK4 or by Rapier).
+    #[serde(default)]
+    pub plant_arm_file: Option<String>,
+    /// Constant file of the controller's nominal model (the closed form).
+    #[serde(default)]
+    pub nominal_constants: Option<String>,
     /// Variant of the nominal model.
     #[serde(default)]
     pub nominal_variant: ModelVariant,
+    /// Arm file of the controller's nominal model (a URDF arm: `exo_rigid::RigidBodyModel`).
+    #[serde(default)]
+    pub nominal_arm_file: Option<String>,
+}
+
+/// One of the two models of `[model]`: the closed form's constant file or a URDF arm's arm file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModelSource<'a> {
+    /// `*_constants`: the paper's closed form (5 joints).
+    ClosedForm(&'a str),
+    /// `*_arm_file`: a URDF arm.
+    ArmFile(&'a str),
+}
+
+impl ModelConfig {
+    fn source<'a>(
+        role: &str,
+        constants: &'a Option<String>,
+        arm_file: &'a Option<String>,
+    ) -> Result<ModelSource<'a>, SimError> {
+        match (constants, arm_file) {
+            (Some(c), None) => Ok(ModelSource::ClosedForm(c)),
+            (None, Some(a)) => Ok(ModelSource::ArmFile(a)),
+            (Some(_), Some(_)) => Err(invalid(
+                &format!("model.{role}_constants"),
+                &format!(
+                    "and model.{role}_arm_file both given: the {role} model is either the closed \
+                     form or a URDF arm"
+                ),
+            )),
+            (None, None) => Err(invalid(
+                &format!("model.{role}_constants"),
+                &format!(
+                    "missing: give it (the paper's closed form) or model.{role}_arm_file (a URDF arm)"
+                ),
+            )),
+        }
+    }
+
+    /// The simulated arm's source.
+    pub fn plant(&self) -> Result<ModelSource<'_>, SimError> {
+        Self::source("plant", &self.plant_constants, &self.plant_arm_file)
+    }
+
+    /// The nominal model's source.
+    pub fn nominal(&self) -> Result<ModelSource<'_>, SimError> {
+        Self::source("nominal", &self.nominal_constants, &self.nominal_arm_file)
+    }
+
+    /// The constant file of the closed-form plant, or an error naming the key.
+    pub fn plant_constants_file(&self) -> Result<&str, SimError> {
+        match self.plant()? {
+            ModelSource::ClosedForm(c) => Ok(c),
+            ModelSource::ArmFile(_) => Err(closed_form_only("plant")),
+        }
+    }
+
+    /// The constant file of the closed-form nominal model, or an error naming the key.
+    pub fn nominal_constants_file(&self) -> Result<&str, SimError> {
+        match self.nominal()? {
+            ModelSource::ClosedForm(c) => Ok(c),
+            ModelSource::ArmFile(_) => Err(closed_form_only("nominal")),
+        }
+    }
+}
+
+fn closed_form_only(role: &str) -> SimError {
+    invalid(
+        &format!("model.{role}_arm_file"),
+        &format!(
+            "this path takes the paper's closed form only (model.{role}_constants); a URDF arm \
+             runs with `exofmu run`"
+        ),
+    )
 }
 
 /// Initial conditions of the arm and the observer.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct InitialState {
+pub struct InitialState<const N: usize = 5> {
     /// x1(0) (rad).
-    pub q_rad: [f64; N_JOINTS],
+    #[serde(deserialize_with = "exo_model::per_joint::deserialize")]
+    pub q_rad: [f64; N],
     /// x2(0) (rad/s).
-    pub qd_rad_per_s: [f64; N_JOINTS],
+    #[serde(deserialize_with = "exo_model::per_joint::deserialize")]
+    pub qd_rad_per_s: [f64; N],
     /// Observer state w(0) (rad/s).
-    pub observer_w: [f64; N_JOINTS],
+    #[serde(deserialize_with = "exo_model::per_joint::deserialize")]
+    pub observer_w: [f64; N],
     /// Observer integral state z(0) (rad/s²).
-    pub observer_z: [f64; N_JOINTS],
+    #[serde(deserialize_with = "exo_model::per_joint::deserialize")]
+    pub observer_z: [f64; N],
 }
 
 fn default_max_abs_q() -> f64 {
@@ -113,11 +201,13 @@ pub enum ServoSetpointKind {
 /// The joint servo of `actuator = "servo"` (`[rapier.servo]`), per joint.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct RapierServoConfig {
+pub struct RapierServoConfig<const N: usize = 5> {
     /// Position gain k_p ≥ 0 (N·m/rad).
-    pub stiffness_nm_per_rad: [f64; N_JOINTS],
+    #[serde(deserialize_with = "exo_model::per_joint::deserialize")]
+    pub stiffness_nm_per_rad: [f64; N],
     /// Velocity gain k_d ≥ 0 (N·m·s/rad); k_p + k_d > 0 on every joint.
-    pub damping_nm_s_per_rad: [f64; N_JOINTS],
+    #[serde(deserialize_with = "exo_model::per_joint::deserialize")]
+    pub damping_nm_s_per_rad: [f64; N],
     /// What the servo tracks.
     pub setpoint: ServoSetpointKind,
 }
@@ -129,7 +219,7 @@ fn default_solver_iterations() -> usize {
 /// The Rapier plant's settings (`[rapier]`, optional; all keys have defaults).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct RapierConfig {
+pub struct RapierConfig<const N: usize = 5> {
     /// How the commanded torque reaches the joints; `torque` by default.
     #[serde(default)]
     pub actuator: RapierActuatorKind,
@@ -138,16 +228,16 @@ pub struct RapierConfig {
     pub solver_iterations: usize,
     /// The servo, required when `actuator = "servo"` (ignored otherwise).
     #[serde(default)]
-    pub servo: Option<RapierServoConfig>,
+    pub servo: Option<RapierServoConfig<N>>,
     /// Per-joint [lower, upper] (rad), enforced by Rapier's joint-limit rows in every mode; none by
     /// default, like the analytic plants. In `motor` and `servo` Rapier also clamps the motor's
     /// target velocity to [(lower − q)/h, (upper − q)/h], so near a limit the motor delivers less
     /// than asked.
-    #[serde(default)]
-    pub joint_limits_rad: Option<[[f64; 2]; N_JOINTS]>,
+    #[serde(default, deserialize_with = "exo_model::per_joint::deserialize_option")]
+    pub joint_limits_rad: Option<[[f64; 2]; N]>,
 }
 
-impl Default for RapierConfig {
+impl<const N: usize> Default for RapierConfig<N> {
     fn default() -> Self {
         Self {
             actuator: RapierActuatorKind::default(),
@@ -158,7 +248,7 @@ impl Default for RapierConfig {
     }
 }
 
-impl RapierConfig {
+impl<const N: usize> RapierConfig<N> {
     /// Checks every key (as `rapier.<key>`).
     pub fn validate(&self) -> Result<(), SimError> {
         if self.solver_iterations == 0 {
@@ -200,7 +290,7 @@ impl RapierConfig {
                     }
                 }
                 let stiff = &servo.stiffness_nm_per_rad;
-                match (0..N_JOINTS).find(|&i| stiff[i] + servo.damping_nm_s_per_rad[i] <= 0.0) {
+                match (0..N).find(|&i| stiff[i] + servo.damping_nm_s_per_rad[i] <= 0.0) {
                     Some(i) => Err(invalid(
                         &format!("rapier.servo[{i}]"),
                         "stiffness and damping are both 0: the servo would do nothing",
@@ -215,15 +305,17 @@ impl RapierConfig {
 /// An observer run alongside the loop without acting on it (`[[passive_observers]]`).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct PassiveObserverConfig {
+pub struct PassiveObserverConfig<const N: usize = 5> {
     /// Name used in plots and tables.
     pub label: String,
     /// Which observer.
     pub kind: ObserverKind,
     /// w(0) (rad/s).
-    pub initial_w: [f64; N_JOINTS],
+    #[serde(deserialize_with = "exo_model::per_joint::deserialize")]
+    pub initial_w: [f64; N],
     /// z(0) (rad/s²).
-    pub initial_z: [f64; N_JOINTS],
+    #[serde(deserialize_with = "exo_model::per_joint::deserialize")]
+    pub initial_z: [f64; N],
     /// Gains when `kind = "fixed_time"`.
     pub fixed_time: Option<FtdoGains>,
     /// Gains when `kind = "finite_time"`.
@@ -233,7 +325,7 @@ pub struct PassiveObserverConfig {
 /// One closed-loop run.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Scenario {
+pub struct Scenario<const N: usize = 5> {
     /// Short identifier, e.g. `4.1` (the paper's section).
     pub id: String,
     /// One-line title.
@@ -249,23 +341,23 @@ pub struct Scenario {
     /// Plant and nominal models.
     pub model: ModelConfig,
     /// Initial conditions.
-    pub initial_state: InitialState,
+    pub initial_state: InitialState<N>,
     /// Desired trajectory (also the human's intent in τ_h).
     pub reference: SinusoidReference,
     /// τ_d.
-    pub disturbance: SinusoidDisturbance,
+    pub disturbance: SinusoidDisturbance<N>,
     /// τ_h gains.
     pub interaction: InteractionTorque,
     /// The controller: the `[law]`, `[controller]`, `[variant]`, `[observer]` and `[actuator]`
     /// tables, at the top level of the file.
     #[serde(flatten)]
-    pub control: ControllerConfig,
+    pub control: ControllerConfig<N>,
     /// How the Rapier plant is driven (ignored by the analytic plants).
     #[serde(default)]
-    pub rapier: Option<RapierConfig>,
+    pub rapier: Option<RapierConfig<N>>,
     /// Observers that only watch the loop.
     #[serde(default)]
-    pub passive_observers: Vec<PassiveObserverConfig>,
+    pub passive_observers: Vec<PassiveObserverConfig<N>>,
     /// Measurement noise and delay (default: none).
     #[serde(default)]
     pub sensor: SensorConfig,
@@ -276,26 +368,29 @@ pub struct Scenario {
 }
 
 /// A scenario turned into objects, ready to run. `P` is the plant: the scenario's own closed-form
-/// arm unless [`Scenario::build_with_plant`] was given another (a rigid-body or Rapier arm).
+/// arm unless [`Scenario::build_with_plant`] was given another (a rigid-body or Rapier arm); `A`
+/// is the nominal model, the closed form unless [`Scenario::build_with_models`] was given another
+/// (a URDF arm of `N` joints).
 #[derive(Debug, Clone)]
-pub struct ClosedLoopSetup<P = AnalyticPlant<ClosedFormArm>> {
+pub struct ClosedLoopSetup<P = AnalyticPlant<ClosedFormArm>, A = ClosedFormArm, const N: usize = 5>
+{
     /// The control law with its nominal model.
-    pub controller: ControlLaw<ClosedFormArm>,
+    pub controller: ControlLaw<A, N>,
     /// Observer initial state.
-    pub data: ControllerData,
+    pub data: ControllerData<N>,
     /// The plant at its initial state.
     pub plant: P,
     /// Desired trajectory.
     pub reference: SinusoidReference,
     /// Observers that only watch the loop.
-    pub passive: Vec<PassiveObserver>,
+    pub passive: Vec<PassiveObserver<N>>,
     /// Loop timing.
     pub settings: LoopSettings,
     /// The paper's fixed-time bounds, when the observer is the FTDO and L is given.
     pub bounds: Option<FixedTimeBounds>,
 }
 
-impl<P: Plant> ClosedLoopSetup<P> {
+impl<const N: usize, A: ArmDynamics<N>, P: Plant<N>> ClosedLoopSetup<P, A, N> {
     /// Runs the loop to the end without recording, and without the true disturbance d that only a
     /// recording needs (benchmarks); returns the number of samples taken.
     pub fn run_unrecorded(&mut self) -> Result<usize, SimError> {
@@ -314,7 +409,7 @@ impl<P: Plant> ClosedLoopSetup<P> {
     /// taken (s).
     pub fn run_until(
         &mut self,
-        sink: impl FnMut(&Sample, &[PassiveObserver]) -> ControlFlow<()>,
+        sink: impl FnMut(&Sample<N>, &[PassiveObserver<N>]) -> ControlFlow<()>,
     ) -> Result<f64, SimError> {
         crate::closed_loop::run_closed_loop_until(
             &self.controller,
@@ -328,7 +423,7 @@ impl<P: Plant> ClosedLoopSetup<P> {
     }
 
     /// Runs the loop to the end and returns every sample.
-    pub fn run(&mut self) -> Result<Recording, SimError> {
+    pub fn run(&mut self) -> Result<Recording<N>, SimError> {
         run_closed_loop(
             &self.controller,
             &mut self.data,
@@ -378,16 +473,56 @@ pub fn merge_toml(base: &mut toml::Table, overlay: toml::Table) {
 }
 
 impl Scenario {
-    /// Parses a scenario from TOML text and checks every rule that does not need the constants.
+    /// Parses a scenario of the paper's 5 joints from TOML text and checks every rule that does
+    /// not need the constants.
     pub fn from_toml_str(text: &str) -> Result<Self, SimError> {
+        Self::parse_toml_str(text)
+    }
+
+    /// Parses an already merged TOML table of a 5-joint scenario.
+    pub fn from_table(table: toml::Table) -> Result<Self, SimError> {
+        Self::parse_table(table)
+    }
+
+    /// Builds the controller, the scenario's closed-form plant and the loop settings.
+    pub fn build(
+        &self,
+        plant_constants: &PaperConstants,
+        nominal_constants: &PaperConstants,
+    ) -> Result<ClosedLoopSetup, SimError> {
+        let plant = AnalyticPlant::new(
+            ClosedFormArm::new(self.model.plant_variant, plant_constants),
+            self.plant_load(),
+            self.simulation.plant_substeps,
+            self.initial_arm_state(),
+        );
+        self.build_with_plant(nominal_constants, plant)
+    }
+
+    /// Builds the controller and loop settings around a plant of the caller's (which should start at
+    /// [`Scenario::initial_arm_state`] and carry [`Scenario::plant_load`]).
+    pub fn build_with_plant<P: Plant>(
+        &self,
+        nominal_constants: &PaperConstants,
+        plant: P,
+    ) -> Result<ClosedLoopSetup<P>, SimError> {
+        let nominal = ClosedFormArm::new(self.model.nominal_variant, nominal_constants);
+        self.build_with_models(nominal, plant)
+    }
+}
+
+impl<const N: usize> Scenario<N> {
+    /// Parses a scenario of an arm with `N` joints from TOML text (every per-joint list must have
+    /// `N` entries) and checks every rule that does not need the models.
+    pub fn parse_toml_str(text: &str) -> Result<Self, SimError> {
         let table: toml::Table = toml::from_str(text).map_err(|e| SimError::Parse {
             message: e.to_string(),
         })?;
-        Self::from_table(table)
+        Self::parse_table(table)
     }
 
-    /// Parses an already merged TOML table.
-    pub fn from_table(table: toml::Table) -> Result<Self, SimError> {
+    /// Parses an already merged TOML table of a scenario of an arm with `N` joints.
+    pub fn parse_table(table: toml::Table) -> Result<Self, SimError> {
         let scenario: Self = table
             .try_into()
             .map_err(|e: toml::de::Error| SimError::Parse {
@@ -478,6 +613,8 @@ impl Scenario {
         if let Some(rapier) = &self.rapier {
             rapier.validate()?;
         }
+        self.model.plant()?;
+        self.model.nominal()?;
         for (i, p) in self.passive_observers.iter().enumerate() {
             check_finite_array(&format!("passive_observers[{i}].initial_w"), &p.initial_w)?;
             check_finite_array(&format!("passive_observers[{i}].initial_z"), &p.initial_z)?;
@@ -494,7 +631,7 @@ impl Scenario {
     }
 
     /// τ_d and τ_h as the scenario sets them (the human's intent is the reference).
-    pub fn plant_load(&self) -> PlantLoad {
+    pub fn plant_load(&self) -> PlantLoad<N> {
         PlantLoad {
             disturbance: self.disturbance,
             interaction: self.interaction,
@@ -503,43 +640,28 @@ impl Scenario {
     }
 
     /// The arm's initial state.
-    pub fn initial_arm_state(&self) -> ArmState {
+    pub fn initial_arm_state(&self) -> ArmState<N> {
         ArmState {
-            q: JointVector::from(self.initial_state.q_rad),
-            qd: JointVector::from(self.initial_state.qd_rad_per_s),
+            q: JointVectorN::from(self.initial_state.q_rad),
+            qd: JointVectorN::from(self.initial_state.qd_rad_per_s),
         }
     }
 
-    /// Builds the controller, the scenario's closed-form plant and the loop settings.
-    pub fn build(
-        &self,
-        plant_constants: &PaperConstants,
-        nominal_constants: &PaperConstants,
-    ) -> Result<ClosedLoopSetup, SimError> {
-        let plant = AnalyticPlant::new(
-            ClosedFormArm::new(self.model.plant_variant, plant_constants),
-            self.plant_load(),
-            self.simulation.plant_substeps,
-            self.initial_arm_state(),
-        );
-        self.build_with_plant(nominal_constants, plant)
-    }
-
-    /// Builds the controller and loop settings around a plant of the caller's (which should start at
+    /// Builds the controller on the nominal model `nominal` (of `N` joints: the closed form, a
+    /// URDF arm) and the loop settings around a plant of the caller's (which should start at
     /// [`Scenario::initial_arm_state`] and carry [`Scenario::plant_load`]).
-    pub fn build_with_plant<P: Plant>(
+    pub fn build_with_models<A: ArmDynamics<N>, P: Plant<N>>(
         &self,
-        nominal_constants: &PaperConstants,
+        nominal: A,
         plant: P,
-    ) -> Result<ClosedLoopSetup<P>, SimError> {
+    ) -> Result<ClosedLoopSetup<P, A, N>, SimError> {
         let config = |reason| SimError::Config { reason };
-        let nominal = ClosedFormArm::new(self.model.nominal_variant, nominal_constants);
         let controller = self.control.build(nominal).map_err(config)?;
         let bounds = self.bounds()?;
         let init = &self.initial_state;
         let data = ControllerData::new(
-            JointVector::from(init.observer_w),
-            JointVector::from(init.observer_z),
+            JointVectorN::from(init.observer_w),
+            JointVectorN::from(init.observer_z),
         );
         let passive = self
             .passive_observers
@@ -555,8 +677,8 @@ impl Scenario {
                 .build()
                 .map_err(|e| config(e.in_table(&format!("passive_observers[{i}]"))))?;
                 let state = ObserverState {
-                    w: JointVector::from(p.initial_w),
-                    z: JointVector::from(p.initial_z),
+                    w: JointVectorN::from(p.initial_w),
+                    z: JointVectorN::from(p.initial_z),
                 };
                 Ok(PassiveObserver::new(p.label.clone(), observer, state))
             })

@@ -1,7 +1,7 @@
 //! What the controller measures: the plant state, optionally delayed by whole samples and with
 //! additive Gaussian noise (`[sensor]` in a scenario).
 
-use exo_model::{ArmState, JointVector};
+use exo_model::{ArmState, JointVectorN};
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 use rand_pcg::Pcg64Mcg;
@@ -65,14 +65,14 @@ impl SensorConfig {
 
 /// The sensor's running state: a ring of past states and the noise generator.
 #[derive(Debug, Clone)]
-pub(crate) struct Sensor {
+pub(crate) struct Sensor<const N: usize> {
     config: SensorConfig,
-    history: [ArmState; MAX_DELAY_SAMPLES + 1],
+    history: [ArmState<N>; MAX_DELAY_SAMPLES + 1],
     samples_seen: usize,
     rng: Pcg64Mcg,
 }
 
-impl Sensor {
+impl<const N: usize> Sensor<N> {
     pub(crate) fn new(config: SensorConfig) -> Self {
         Self {
             config,
@@ -85,7 +85,7 @@ impl Sensor {
     /// Records the true state of this sample and returns what the controller measures. Before
     /// `delay_samples` samples exist, the oldest one is repeated (the sensor starts settled).
     #[inline]
-    pub(crate) fn measure(&mut self, truth: &ArmState) -> ArmState {
+    pub(crate) fn measure(&mut self, truth: &ArmState<N>) -> ArmState<N> {
         if self.config.is_ideal() {
             return *truth;
         }
@@ -94,11 +94,11 @@ impl Sensor {
         let delay = (self.config.delay_samples as usize).min(self.samples_seen);
         let delayed = self.history[(self.samples_seen - delay) % ring];
         self.samples_seen += 1;
-        let mut noise = |sigma: f64| -> JointVector {
+        let mut noise = |sigma: f64| -> JointVectorN<N> {
             if sigma == 0.0 {
-                JointVector::zeros()
+                JointVectorN::zeros()
             } else {
-                JointVector::from_fn(|_, _| {
+                JointVectorN::from_fn(|_, _| {
                     sigma
                         * <StandardNormal as Distribution<f64>>::sample(
                             &StandardNormal,
