@@ -4,7 +4,7 @@
 //! precomputed exponents); [`ControllerData`] holds the observer state and the last outputs, and
 //! [`crate::JointController::step`] updates it in place without allocating.
 
-use exo_model::{ArmDynamics, ArmState, JointVectorN};
+use exo_model::{ArmDynamics, ArmStateN, JointVectorN};
 
 use crate::data::{check_finite, clip_to_limits, nominal_terms, validate_limits, ControllerData};
 use crate::gains::NtsmcGains;
@@ -362,7 +362,7 @@ impl<const N: usize, A: ArmDynamics<N>> FixedTimeController<A, N> {
     pub fn evaluate(
         &self,
         data: &mut ControllerData<N>,
-        measured: &ArmState<N>,
+        measured: &ArmStateN<N>,
         reference: &ReferenceSample<N>,
     ) -> Result<JointVectorN<N>, ControlError> {
         // The sliding law before the model: their latency chains (the odd roots; the Cholesky

@@ -1,7 +1,7 @@
 //! What every law shares: the data it evaluates into ([`ControllerData<N>`]), the nominal model's
 //! terms at the measured state, the finiteness checks and the torque limits.
 
-use exo_model::{ArmDynamics, ArmState, JointMatrixN, JointVectorN};
+use exo_model::{ArmDynamics, ArmStateN, JointMatrixN, JointVectorN};
 use nalgebra::Const;
 
 use crate::observer::ObserverState;
@@ -106,7 +106,7 @@ impl<const N: usize> ControllerData<N> {
 #[inline(always)]
 pub(crate) fn nominal_terms<const N: usize, A: ArmDynamics<N>>(
     nominal: &A,
-    measured: &ArmState<N>,
+    measured: &ArmStateN<N>,
     reference: &ReferenceSample<N>,
 ) -> Result<
     (

@@ -9,7 +9,7 @@
 //! Every law evaluates into the same [`ControllerData<N>`] (e1, e2, τ and the nominal model's
 //! acceleration), so the simulation loop, the metrics and the campaign tools take any of them.
 
-use exo_model::{ArmDynamics, ArmState, JointVectorN};
+use exo_model::{ArmDynamics, ArmStateN, JointVectorN};
 use serde::Deserialize;
 
 use crate::controller::FixedTimeController;
@@ -24,7 +24,7 @@ pub trait JointController<const N: usize = 5> {
     fn evaluate(
         &self,
         data: &mut ControllerData<N>,
-        measured: &ArmState<N>,
+        measured: &ArmStateN<N>,
         reference: &ReferenceSample<N>,
     ) -> Result<JointVectorN<N>, ControlError>;
 
@@ -35,7 +35,7 @@ pub trait JointController<const N: usize = 5> {
     fn step(
         &self,
         data: &mut ControllerData<N>,
-        measured: &ArmState<N>,
+        measured: &ArmStateN<N>,
         reference: &ReferenceSample<N>,
         dt_s: f64,
     ) -> Result<JointVectorN<N>, ControlError> {
@@ -133,7 +133,7 @@ impl<const N: usize, A: ArmDynamics<N>> JointController<N> for BaselineControlle
     fn evaluate(
         &self,
         data: &mut ControllerData<N>,
-        measured: &ArmState<N>,
+        measured: &ArmStateN<N>,
         reference: &ReferenceSample<N>,
     ) -> Result<JointVectorN<N>, ControlError> {
         let (terms, chol) = nominal_terms(&self.nominal, measured, reference)?;
@@ -220,7 +220,7 @@ impl<const N: usize, A: ArmDynamics<N>> JointController<N> for ControlLaw<A, N> 
     fn evaluate(
         &self,
         data: &mut ControllerData<N>,
-        measured: &ArmState<N>,
+        measured: &ArmStateN<N>,
         reference: &ReferenceSample<N>,
     ) -> Result<JointVectorN<N>, ControlError> {
         match self {
@@ -243,7 +243,7 @@ impl<const N: usize, A: ArmDynamics<N>> JointController<N> for FixedTimeControll
     fn evaluate(
         &self,
         data: &mut ControllerData<N>,
-        measured: &ArmState<N>,
+        measured: &ArmStateN<N>,
         reference: &ReferenceSample<N>,
     ) -> Result<JointVectorN<N>, ControlError> {
         FixedTimeController::evaluate(self, data, measured, reference)

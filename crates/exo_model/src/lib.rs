@@ -62,9 +62,13 @@ pub type JointVector = JointVectorN<N_JOINTS>;
 /// A joint-space matrix of the paper's 5 joints.
 pub type JointMatrix = JointMatrixN<N_JOINTS>;
 
+/// Joint positions and velocities of the paper's 5 joints (a plain alias, like [`JointVector`]:
+/// `ArmState::default()` must not leave N to inference).
+pub type ArmState = ArmStateN<N_JOINTS>;
+
 /// Joint positions and velocities: the measured state of an arm with `N` joints.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ArmState<const N: usize = N_JOINTS> {
+pub struct ArmStateN<const N: usize> {
     /// Joint angles q (rad).
     pub q: JointVectorN<N>,
     /// Joint velocities q̇ (rad/s).
@@ -73,7 +77,7 @@ pub struct ArmState<const N: usize = N_JOINTS> {
 
 // By hand: the derive would ask `JointVectorN<N>: Default`, which nalgebra gives only for sizes it
 // lists, not for a generic `N`.
-impl<const N: usize> Default for ArmState<N> {
+impl<const N: usize> Default for ArmStateN<N> {
     fn default() -> Self {
         Self {
             q: JointVectorN::<N>::zeros(),

@@ -2,7 +2,7 @@
 //! `[rapier]` table ([`exo_sim::RapierConfig`]).
 
 use exo_control::SinusoidReference;
-use exo_model::{JointVector, N_JOINTS};
+use exo_model::JointVectorN;
 use exo_sim::{RapierActuatorKind, Scenario, ServoSetpointKind};
 use serde::Deserialize;
 
@@ -38,7 +38,7 @@ pub const UNREACHABLE_MOTOR_VELOCITY: f64 = 1e9;
 /// How the commanded joint torque τ is applied. The plant load τ_d + τ_h always enters as body
 /// torques (method (a)): it is not the motor's, so a motor limit does not cap it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Actuator {
+pub enum Actuator<const N: usize = 5> {
     /// Method (a) of `rapier.md`: equal and opposite body torques, the exact generalized force τ.
     /// No limit is applied here (the controller clips to `[actuator] torque_limits_nm`).
     Torque,
@@ -47,22 +47,22 @@ pub enum Actuator {
     /// min(|τ|, limit), so Rapier's constraint solver applies exactly that.
     Motor {
         /// Per-joint torque limit (N·m), the motor's max_force; `None` = unlimited.
-        torque_limits_nm: Option<JointVector>,
+        torque_limits_nm: Option<JointVectorN<N>>,
     },
     /// Each joint's motor is a force-based position/velocity servo; τ is not applied as such.
-    Servo(ServoSettings),
+    Servo(ServoSettings<N>),
 }
 
 /// The joint servo of [`Actuator::Servo`]: Rapier's implicit spring-damper
 /// f = k_p (q_sp − q) + k_d (q̇_sp − q̇), capped at max_force.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ServoSettings {
+pub struct ServoSettings<const N: usize = 5> {
     /// k_p per joint (N·m/rad), ≥ 0.
-    pub stiffness_nm_per_rad: JointVector,
+    pub stiffness_nm_per_rad: JointVectorN<N>,
     /// k_d per joint (N·m·s/rad), ≥ 0, k_p + k_d > 0.
-    pub damping_nm_s_per_rad: JointVector,
+    pub damping_nm_s_per_rad: JointVectorN<N>,
     /// Per-joint max_force (N·m); `None` = unlimited.
-    pub torque_limits_nm: Option<JointVector>,
+    pub torque_limits_nm: Option<JointVectorN<N>>,
     /// What the servo tracks.
     pub setpoint: ServoSetpoint,
 }
@@ -78,7 +78,10 @@ pub enum ServoSetpoint {
     Controller,
 }
 
-fn check_limits(field: &'static str, limits: &Option<JointVector>) -> Result<(), RapierError> {
+fn check_limits<const N: usize>(
+    field: &'static str,
+    limits: &Option<JointVectorN<N>>,
+) -> Result<(), RapierError> {
     match limits.and_then(|l| {
         l.iter()
             .position(|x| !(x.is_finite() && *x > 0.0))
@@ -92,7 +95,7 @@ fn check_limits(field: &'static str, limits: &Option<JointVector>) -> Result<(),
     }
 }
 
-impl Actuator {
+impl<const N: usize> Actuator<N> {
     /// Checks every field.
     pub fn validate(&self) -> Result<(), RapierError> {
         match self {
@@ -117,7 +120,7 @@ impl Actuator {
                         });
                     }
                 }
-                match (0..N_JOINTS)
+                match (0..N)
                     .find(|&i| servo.stiffness_nm_per_rad[i] + servo.damping_nm_s_per_rad[i] <= 0.0)
                 {
                     // Rapier reads k = c = 0 as an infinitely stiff velocity constraint, not as "off".
@@ -144,7 +147,9 @@ impl Actuator {
 /// The Rapier settings and actuator a scenario asks for: its `[rapier]` table (defaults when
 /// absent: torque path, 4 substeps), `[actuator] torque_limits_nm` as the motor's or servo's
 /// max_force, and the scenario's reference for a reference-driven servo.
-pub fn scenario_actuator(scenario: &Scenario) -> Result<(RapierSettings, Actuator), RapierError> {
+pub fn scenario_actuator<const N: usize>(
+    scenario: &Scenario<N>,
+) -> Result<(RapierSettings, Actuator<N>), RapierError> {
     let config = scenario.rapier.clone().unwrap_or_default();
     let settings = RapierSettings {
         num_solver_iterations: config.solver_iterations,
@@ -159,8 +164,8 @@ pub fn scenario_actuator(scenario: &Scenario) -> Result<(RapierSettings, Actuato
                 rule: "the [rapier.servo] table is required when actuator = \"servo\"".to_owned(),
             })?;
             Actuator::Servo(ServoSettings {
-                stiffness_nm_per_rad: JointVector::from(servo.stiffness_nm_per_rad),
-                damping_nm_s_per_rad: JointVector::from(servo.damping_nm_s_per_rad),
+                stiffness_nm_per_rad: JointVectorN::from(servo.stiffness_nm_per_rad),
+                damping_nm_s_per_rad: JointVectorN::from(servo.damping_nm_s_per_rad),
                 torque_limits_nm,
                 setpoint: match servo.setpoint {
                     ServoSetpointKind::Reference => ServoSetpoint::Reference(scenario.reference),

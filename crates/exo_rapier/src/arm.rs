@@ -1,6 +1,6 @@
 //! [`RapierArm`]: the multibody, its construction from an [`ArmDescription`], the [`Plant`] impl.
 
-use exo_model::{forward_dynamics, ArmState, JointMatrix, JointVector, N_JOINTS};
+use exo_model::{forward_dynamics, ArmStateN, JointMatrixN, JointVectorN};
 use exo_rigid::{ArmDescription, JointKind, RigidBodyModel};
 use exo_sim::{Plant, PlantLoad, Scenario, SimError};
 use nalgebra::{Isometry3, Vector3};
@@ -40,27 +40,27 @@ struct Link {
 /// The arm as a Rapier reduced-coordinate multibody, loaded by τ_d + τ_h, as an [`exo_sim::Plant`].
 ///
 /// See the crate documentation for the integrator and how torques are applied.
-pub struct RapierArm {
+pub struct RapierArm<const N: usize = 5> {
     world: PhysicsWorld,
     /// Any joint of the chain: the handle through which the multibody is reached.
     chain: MultibodyJointHandle,
-    links: [Link; N_JOINTS],
-    joint_names: [String; N_JOINTS],
+    links: [Link; N],
+    joint_names: [String; N],
     /// The same arm in closed form, for [`Plant::acceleration`].
-    model: RigidBodyModel<N_JOINTS>,
-    load: PlantLoad,
+    model: RigidBodyModel<N>,
+    load: PlantLoad<N>,
     /// τ_d and τ_h have zero gains: the load is exactly zero, so the step does not evaluate it.
     load_is_zero: bool,
     settings: RapierSettings,
-    actuator: Actuator,
+    actuator: Actuator<N>,
     /// Per-joint [lower, upper] enforced by Rapier, if any.
-    joint_limits: Option<[[f64; 2]; N_JOINTS]>,
+    joint_limits: Option<[[f64; 2]; N]>,
     /// Steps that ended with the joint at or beyond a limit (see [`RapierArm::limit_steps`]).
-    limit_steps: [usize; N_JOINTS],
-    state: ArmState,
+    limit_steps: [usize; N],
+    state: ArmStateN<N>,
     time_s: f64,
     /// The last step's start state, held load and size, for [`RapierArm::applied_torque_estimate_nm`].
-    last_step: Option<StepRecord>,
+    last_step: Option<StepRecord<N>>,
 }
 
 /// One joint motor's setting for a step (Rapier's `JointMotor` fields, force-based).
@@ -74,13 +74,13 @@ struct JointMotorCommand {
 
 /// What one step started from.
 #[derive(Debug, Clone, Copy)]
-struct StepRecord {
-    before: ArmState,
-    load_nm: JointVector,
+struct StepRecord<const N: usize> {
+    before: ArmStateN<N>,
+    load_nm: JointVectorN<N>,
     dt_s: f64,
 }
 
-impl std::fmt::Debug for RapierArm {
+impl<const N: usize> std::fmt::Debug for RapierArm<N> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("RapierArm")
             .field("joints", &self.joint_names)
@@ -104,7 +104,10 @@ fn pose(iso: &Isometry3<f64>) -> Pose {
     )
 }
 
-fn check_state(state: &ArmState, names: &[String; N_JOINTS]) -> Result<(), RapierError> {
+fn check_state<const N: usize>(
+    state: &ArmStateN<N>,
+    names: &[String; N],
+) -> Result<(), RapierError> {
     for (quantity, v) in [("q", &state.q), ("qd", &state.qd)] {
         if let Some(i) = v.iter().position(|x| !x.is_finite()) {
             return Err(RapierError::InvalidState {
@@ -118,7 +121,7 @@ fn check_state(state: &ArmState, names: &[String; N_JOINTS]) -> Result<(), Rapie
     Ok(())
 }
 
-impl RapierArm {
+impl<const N: usize> RapierArm<N> {
     /// Builds the multibody of `desc` at `initial` (t = 0).
     ///
     /// A fixed base body plus one dynamic body per description body (no colliders, never
@@ -130,131 +133,24 @@ impl RapierArm {
     pub fn new(
         desc: &ArmDescription,
         settings: RapierSettings,
-        load: PlantLoad,
-        initial: ArmState,
+        load: PlantLoad<N>,
+        initial: ArmStateN<N>,
     ) -> Result<Self, RapierError> {
         settings.validate()?;
-        let model = RigidBodyModel::<N_JOINTS>::new(desc)?;
-        let joint_names: [String; N_JOINTS] = std::array::from_fn(|i| desc.bodies[i].joint.clone());
+        let model = RigidBodyModel::<N>::new(desc)?;
+        let joint_names: [String; N] = std::array::from_fn(|i| desc.bodies[i].joint.clone());
         check_state(&initial, &joint_names)?;
-
-        let mut world = PhysicsWorld::new();
-        let g = desc.gravity_m_s2;
-        world.gravity = Vector::new(g.x, g.y, g.z);
-        world.integration_parameters.num_solver_iterations = settings.num_solver_iterations;
-        // No colliders, so nothing to sweep: CCD off skips its per-step fast-body checks.
-        world.integration_parameters.max_ccd_substeps = 0;
-        let base = world.insert_body(RigidBodyBuilder::fixed());
-
-        let mut bodies = [base; N_JOINTS];
-        let mut joints = Vec::with_capacity(N_JOINTS);
-        for (i, b) in desc.bodies.iter().enumerate() {
-            let inertia = &b.inertia;
-            let m = &inertia.inertia_about_com_kg_m2;
-            let inertia_matrix = rapier3d_f64::math::Matrix::from_cols(
-                vector(&m.column(0).into_owned()),
-                vector(&m.column(1).into_owned()),
-                vector(&m.column(2).into_owned()),
-            );
-            let handle = world.insert_body(
-                RigidBodyBuilder::dynamic()
-                    .can_sleep(false)
-                    .additional_mass_properties(MassProperties::with_inertia_matrix(
-                        vector(&inertia.com_m),
-                        inertia.mass_kg,
-                        inertia_matrix,
-                    )),
-            );
-            bodies[i] = handle;
-            let parent = match b.parent {
-                None => base,
-                Some(p) if p < i => bodies[p],
-                Some(p) => {
-                    return Err(RapierError::Build {
-                        joint: b.joint.clone(),
-                        reason: format!("parent body {p} does not come before body {i}"),
-                    })
-                }
-            };
-            let mask = match b.kind {
-                JointKind::Revolute => JointAxesMask::LOCKED_REVOLUTE_AXES,
-                JointKind::Prismatic => JointAxesMask::LOCKED_PRISMATIC_AXES,
-            };
-            // The joint's free axis is X of both joint frames; turn X onto the body-frame axis.
-            let x_to_axis = Rotation::from_rotation_arc(Vector::X, vector(&b.axis));
-            let joint = GenericJointBuilder::new(mask)
-                .local_frame1(pose(&b.joint_origin) * Pose::from_rotation(x_to_axis))
-                .local_frame2(Pose::from_rotation(x_to_axis));
-            let Some(h) = world.insert_multibody_joint(parent, handle, joint) else {
-                return Err(RapierError::Build {
-                    joint: b.joint.clone(),
-                    reason: "Rapier rejected the joint (it would close a kinematic loop)"
-                        .to_owned(),
-                });
-            };
-            joints.push(h);
-        }
+        let (mut world, base) = empty_world(desc, settings);
+        let (bodies, joints) = insert_chain::<N>(&mut world, desc, base)?;
         let chain = *joints.last().ok_or_else(|| RapierError::Build {
             joint: "<arm>".to_owned(),
             reason: "the arm has no joints".to_owned(),
         })?;
-
         // The COM reads as 0 until this runs (rapier.md pitfall 8).
         for h in &bodies {
             world.bodies[*h].recompute_mass_properties_from_colliders(&world.colliders);
         }
-
-        let mut links = [Link {
-            body: base,
-            parent_body: None,
-            link_id: 0,
-            dof: 0,
-            kind: JointKind::Revolute,
-            axis_body: Vector::X,
-            com_body: Vector::ZERO,
-        }; N_JOINTS];
-        {
-            let PhysicsWorld {
-                bodies: rb_set,
-                multibody_joints,
-                ..
-            } = &mut world;
-            let link_ids: Vec<usize> = joints
-                .iter()
-                .map(|h| multibody_joints.get(*h).map(|(_, id)| id))
-                .collect::<Option<_>>()
-                .ok_or_else(|| RapierError::Build {
-                    joint: "<arm>".to_owned(),
-                    reason: "a joint handle does not resolve to a link".to_owned(),
-                })?;
-            let mb = multibody_of(multibody_joints, chain)?;
-            // The fixed root still has 6 free DOFs until the first FK (pitfall 2).
-            mb.forward_kinematics(rb_set, true);
-            if mb.ndofs() != N_JOINTS {
-                return Err(RapierError::Build {
-                    joint: "<arm>".to_owned(),
-                    reason: format!("expected {N_JOINTS} DOFs, Rapier has {}", mb.ndofs()),
-                });
-            }
-            mb.damping_mut().fill(0.0); // Rapier's default 0.1 N·m·s/rad per DOF (pitfall 1).
-            for (i, b) in desc.bodies.iter().enumerate() {
-                let link = mb.link(link_ids[i]).ok_or_else(|| RapierError::Build {
-                    joint: b.joint.clone(),
-                    reason: "link missing from the multibody".to_owned(),
-                })?;
-                links[i] = Link {
-                    body: bodies[i],
-                    parent_body: b.parent.map(|p| bodies[p]),
-                    link_id: link_ids[i],
-                    dof: link.assembly_id(),
-                    kind: b.kind,
-                    axis_body: vector(&b.axis),
-                    com_body: vector(&b.inertia.com_m),
-                };
-                mb.armature_mut()[links[i].dof] = b.armature;
-            }
-        }
-
+        let links = configure_multibody(&mut world, desc, &bodies, &joints, chain)?;
         let mut arm = Self {
             world,
             chain,
@@ -268,7 +164,7 @@ impl RapierArm {
             settings,
             actuator: Actuator::Torque,
             joint_limits: None,
-            limit_steps: [0; N_JOINTS],
+            limit_steps: [0; N],
             state: initial,
             time_s: 0.0,
             last_step: None,
@@ -279,7 +175,10 @@ impl RapierArm {
 
     /// The arm `scenario` describes on `desc`: its `[rapier]` settings and actuator
     /// ([`scenario_actuator`]), its load τ_d + τ_h and its initial state.
-    pub fn for_scenario(desc: &ArmDescription, scenario: &Scenario) -> Result<Self, RapierError> {
+    pub fn for_scenario(
+        desc: &ArmDescription,
+        scenario: &Scenario<N>,
+    ) -> Result<Self, RapierError> {
         let (settings, actuator) = scenario_actuator(scenario)?;
         let arm = Self::new(
             desc,
@@ -303,7 +202,7 @@ impl RapierArm {
     /// saturated motor then brakes to reach the limit within one substep instead of pushing
     /// through, so near a limit it delivers less than |τ| ([`RapierArm::limit_steps`] counts
     /// those steps, [`RapierArm::applied_torque_estimate_nm`] shows the torque).
-    pub fn with_joint_limits(mut self, limits: [[f64; 2]; N_JOINTS]) -> Result<Self, RapierError> {
+    pub fn with_joint_limits(mut self, limits: [[f64; 2]; N]) -> Result<Self, RapierError> {
         for (i, [lower, upper]) in limits.iter().copied().enumerate() {
             let name = &self.joint_names[i];
             if !(lower.is_finite() && upper.is_finite() && lower < upper) {
@@ -339,12 +238,12 @@ impl RapierArm {
     /// Per joint, how many steps ended with the joint at a limit: beyond it, or within one
     /// substep's travel h·|q̇| (+1e-9) of it. Those are the steps in which Rapier's limit row or
     /// its motor target-velocity clamp acted. All zero without joint limits.
-    pub fn limit_steps(&self) -> [usize; N_JOINTS] {
+    pub fn limit_steps(&self) -> [usize; N] {
         self.limit_steps
     }
 
     /// The same arm driven through `actuator` ([`Actuator::Torque`] unless this is called).
-    pub fn with_actuator(mut self, actuator: Actuator) -> Result<Self, RapierError> {
+    pub fn with_actuator(mut self, actuator: Actuator<N>) -> Result<Self, RapierError> {
         actuator.validate()?;
         self.actuator = actuator;
         let links = self.links;
@@ -360,7 +259,7 @@ impl RapierArm {
     }
 
     /// How τ is applied.
-    pub fn actuator(&self) -> &Actuator {
+    pub fn actuator(&self) -> &Actuator<N> {
         &self.actuator
     }
 
@@ -374,7 +273,7 @@ impl RapierArm {
     /// `impulse` stays 0), so this is how a motor's or servo's torque is read. It is exact up to
     /// Rapier's O(h) discretisation: on the torque path, where τ is known, it is within 1.2e-2 N·m
     /// of τ over 2 s of a PD saturating at the PUMA limits, h = 0.25 ms (`tests/actuators.rs`).
-    pub fn applied_torque_estimate_nm(&self) -> Option<JointVector> {
+    pub fn applied_torque_estimate_nm(&self) -> Option<JointVectorN<N>> {
         let r = self.last_step?;
         let q = 0.5 * (r.before.q + self.state.q);
         let qd = 0.5 * (r.before.qd + self.state.qd);
@@ -390,13 +289,13 @@ impl RapierArm {
     /// Rapier's own `JointMotor::impulse` per joint after the last step (N·m·s). Rapier 0.36 never
     /// writes it for a multibody joint, so it reads 0 even while a motor works; kept so that a test
     /// notices when a Rapier release starts writing it back.
-    pub fn motor_impulses(&self) -> Result<JointVector, RapierError> {
+    pub fn motor_impulses(&self) -> Result<JointVectorN<N>, RapierError> {
         let (mb, _) = self
             .world
             .multibody_joints
             .get(self.chain)
             .ok_or_else(missing_multibody)?;
-        let mut out = JointVector::zeros();
+        let mut out = JointVectorN::zeros();
         for (i, l) in self.links.iter().enumerate() {
             let link = mb.link(l.link_id).ok_or_else(missing_multibody)?;
             out[i] = link.joint.data.motors[motor_axis(l.kind) as usize].impulse;
@@ -405,7 +304,7 @@ impl RapierArm {
     }
 
     /// Moves the arm to `state` (time unchanged).
-    pub fn set_state(&mut self, state: &ArmState) -> Result<(), RapierError> {
+    pub fn set_state(&mut self, state: &ArmStateN<N>) -> Result<(), RapierError> {
         check_state(state, &self.joint_names)?;
         let links = self.links;
         let PhysicsWorld {
@@ -415,8 +314,8 @@ impl RapierArm {
         } = &mut self.world;
         let mb = multibody_of(multibody_joints, self.chain)?;
         // `apply_displacements` adds to the coordinates, in DOF order.
-        let mut displacement = [0.0; N_JOINTS];
-        let mut velocity = [0.0; N_JOINTS];
+        let mut displacement = [0.0; N];
+        let mut velocity = [0.0; N];
         for (i, l) in links.iter().enumerate() {
             let now = mb
                 .link(l.link_id)
@@ -439,12 +338,12 @@ impl RapierArm {
     }
 
     /// The plant-side load τ_d + τ_h.
-    pub fn load(&self) -> &PlantLoad {
+    pub fn load(&self) -> &PlantLoad<N> {
         &self.load
     }
 
     /// URDF joint names in coordinate order.
-    pub fn joint_names(&self) -> &[String; N_JOINTS] {
+    pub fn joint_names(&self) -> &[String; N] {
         &self.joint_names
     }
 
@@ -459,7 +358,7 @@ impl RapierArm {
     /// `Multibody::dof_inverse_inertia` reassembles Rapier's M with dt = 0 (no damping terms) and
     /// factorises it; M is rebuilt from that LU as P⁻¹·L·U, which is one rounding away from the
     /// assembled matrix (inverting M⁻¹ would cost a factor cond(M)). Allocates; meant for checks.
-    pub fn mass_matrix(&mut self) -> Result<JointMatrix, RapierError> {
+    pub fn mass_matrix(&mut self) -> Result<JointMatrixN<N>, RapierError> {
         let PhysicsWorld {
             bodies,
             multibody_joints,
@@ -470,7 +369,7 @@ impl RapierArm {
         let (p, l, u) = mb.inv_augmented_mass().clone().unpack();
         let mut m_dof = l * u;
         p.inv_permute_rows(&mut m_dof);
-        Ok(JointMatrix::from_fn(|i, j| {
+        Ok(JointMatrixN::from_fn(|i, j| {
             m_dof[(self.links[i].dof, self.links[j].dof)]
         }))
     }
@@ -482,7 +381,7 @@ impl RapierArm {
     /// rejected before anything moves, so the arm stays usable. After
     /// [`RapierError::NonFiniteState`] [`Plant::state`] and [`Plant::time_s`] still report the last
     /// finite step, but the Rapier world holds the non-finite state: build a new arm.
-    pub fn try_step(&mut self, tau: &JointVector, dt_s: f64) -> Result<(), RapierError> {
+    pub fn try_step(&mut self, tau: &JointVectorN<N>, dt_s: f64) -> Result<(), RapierError> {
         if !(dt_s.is_finite() && dt_s > 0.0) {
             return Err(RapierError::InvalidStep {
                 time_s: self.time_s,
@@ -490,7 +389,7 @@ impl RapierArm {
             });
         }
         let load = if self.load_is_zero {
-            JointVector::zeros()
+            JointVectorN::zeros()
         } else {
             self.load.torque(self.time_s, &self.state.q, &self.state.qd)
         };
@@ -606,7 +505,7 @@ impl RapierArm {
     /// Method (a) of rapier.md: each joint's generalized force as an equal and opposite pair on
     /// the child and parent bodies, along the joint axis in world at the current pose. For every
     /// ancestor joint the pair cancels exactly, so Rapier's Jᵀf is τ on this joint alone.
-    fn apply_joint_forces(&mut self, tau: &JointVector) -> Result<(), RapierError> {
+    fn apply_joint_forces(&mut self, tau: &JointVectorN<N>) -> Result<(), RapierError> {
         let PhysicsWorld {
             bodies,
             multibody_joints,
@@ -649,14 +548,14 @@ impl RapierArm {
         Ok(())
     }
 
-    fn read_state(&self) -> Result<ArmState, RapierError> {
+    fn read_state(&self) -> Result<ArmStateN<N>, RapierError> {
         let (mb, _) = self
             .world
             .multibody_joints
             .get(self.chain)
             .ok_or_else(missing_multibody)?;
         let qd_dof = mb.generalized_velocity();
-        let mut state = ArmState::default();
+        let mut state = ArmStateN::default();
         for (i, l) in self.links.iter().enumerate() {
             let link = mb.link(l.link_id).ok_or_else(missing_multibody)?;
             state.q[i] = coordinate(link.joint().coords(), l.kind);
@@ -664,6 +563,140 @@ impl RapierArm {
         }
         Ok(state)
     }
+}
+
+/// A world with gravity and the solver settings, and the fixed base body (step 1 of
+/// [`RapierArm::new`]).
+fn empty_world(desc: &ArmDescription, settings: RapierSettings) -> (PhysicsWorld, RigidBodyHandle) {
+    let mut world = PhysicsWorld::new();
+    let g = desc.gravity_m_s2;
+    world.gravity = Vector::new(g.x, g.y, g.z);
+    world.integration_parameters.num_solver_iterations = settings.num_solver_iterations;
+    // No colliders, so nothing to sweep: CCD off skips its per-step fast-body checks.
+    world.integration_parameters.max_ccd_substeps = 0;
+    let base = world.insert_body(RigidBodyBuilder::fixed());
+    (world, base)
+}
+
+/// One dynamic body per description body, with its mass properties (step 2).
+fn insert_body(world: &mut PhysicsWorld, inertia: &exo_rigid::LinkInertia) -> RigidBodyHandle {
+    let m = &inertia.inertia_about_com_kg_m2;
+    let inertia_matrix = rapier3d_f64::math::Matrix::from_cols(
+        vector(&m.column(0).into_owned()),
+        vector(&m.column(1).into_owned()),
+        vector(&m.column(2).into_owned()),
+    );
+    world.insert_body(
+        RigidBodyBuilder::dynamic()
+            .can_sleep(false)
+            .additional_mass_properties(MassProperties::with_inertia_matrix(
+                vector(&inertia.com_m),
+                inertia.mass_kg,
+                inertia_matrix,
+            )),
+    )
+}
+
+/// The bodies and their joints to their parents, in description order (step 2): each joint a
+/// `GenericJoint` whose free axis (X of both joint frames) is the description's axis.
+fn insert_chain<const N: usize>(
+    world: &mut PhysicsWorld,
+    desc: &ArmDescription,
+    base: RigidBodyHandle,
+) -> Result<([RigidBodyHandle; N], Vec<MultibodyJointHandle>), RapierError> {
+    let mut bodies = [base; N];
+    let mut joints = Vec::with_capacity(N);
+    for (i, b) in desc.bodies.iter().enumerate() {
+        let handle = insert_body(world, &b.inertia);
+        bodies[i] = handle;
+        let parent = match b.parent {
+            None => base,
+            Some(p) if p < i => bodies[p],
+            Some(p) => {
+                return Err(RapierError::Build {
+                    joint: b.joint.clone(),
+                    reason: format!("parent body {p} does not come before body {i}"),
+                })
+            }
+        };
+        let mask = match b.kind {
+            JointKind::Revolute => JointAxesMask::LOCKED_REVOLUTE_AXES,
+            JointKind::Prismatic => JointAxesMask::LOCKED_PRISMATIC_AXES,
+        };
+        // The joint's free axis is X of both joint frames; turn X onto the body-frame axis.
+        let x_to_axis = Rotation::from_rotation_arc(Vector::X, vector(&b.axis));
+        let joint = GenericJointBuilder::new(mask)
+            .local_frame1(pose(&b.joint_origin) * Pose::from_rotation(x_to_axis))
+            .local_frame2(Pose::from_rotation(x_to_axis));
+        let Some(h) = world.insert_multibody_joint(parent, handle, joint) else {
+            return Err(RapierError::Build {
+                joint: b.joint.clone(),
+                reason: "Rapier rejected the joint (it would close a kinematic loop)".to_owned(),
+            });
+        };
+        joints.push(h);
+    }
+    Ok((bodies, joints))
+}
+
+/// The multibody's links as the hot path needs them (step 3): after the first forward kinematics
+/// (the fixed root still has 6 free DOFs until then, pitfall 2), the DOF count checked, Rapier's
+/// default joint damping (0.1 N·m·s/rad per DOF, pitfall 1) zeroed and the armature set per DOF.
+fn configure_multibody<const N: usize>(
+    world: &mut PhysicsWorld,
+    desc: &ArmDescription,
+    bodies: &[RigidBodyHandle; N],
+    joints: &[MultibodyJointHandle],
+    chain: MultibodyJointHandle,
+) -> Result<[Link; N], RapierError> {
+    let PhysicsWorld {
+        bodies: rb_set,
+        multibody_joints,
+        ..
+    } = world;
+    let link_ids: Vec<usize> = joints
+        .iter()
+        .map(|h| multibody_joints.get(*h).map(|(_, id)| id))
+        .collect::<Option<_>>()
+        .ok_or_else(|| RapierError::Build {
+            joint: "<arm>".to_owned(),
+            reason: "a joint handle does not resolve to a link".to_owned(),
+        })?;
+    let mb = multibody_of(multibody_joints, chain)?;
+    mb.forward_kinematics(rb_set, true);
+    if mb.ndofs() != N {
+        return Err(RapierError::Build {
+            joint: "<arm>".to_owned(),
+            reason: format!("expected {N} DOFs, Rapier has {}", mb.ndofs()),
+        });
+    }
+    mb.damping_mut().fill(0.0);
+    let mut links = [Link {
+        body: bodies[0],
+        parent_body: None,
+        link_id: 0,
+        dof: 0,
+        kind: JointKind::Revolute,
+        axis_body: Vector::X,
+        com_body: Vector::ZERO,
+    }; N];
+    for (i, b) in desc.bodies.iter().enumerate() {
+        let link = mb.link(link_ids[i]).ok_or_else(|| RapierError::Build {
+            joint: b.joint.clone(),
+            reason: "link missing from the multibody".to_owned(),
+        })?;
+        links[i] = Link {
+            body: bodies[i],
+            parent_body: b.parent.map(|p| bodies[p]),
+            link_id: link_ids[i],
+            dof: link.assembly_id(),
+            kind: b.kind,
+            axis_body: vector(&b.axis),
+            com_body: vector(&b.inertia.com_m),
+        };
+        mb.armature_mut()[links[i].dof] = b.armature;
+    }
+    Ok(links)
 }
 
 /// The joint axis a motor drives: the one free axis of the joint.
@@ -697,16 +730,16 @@ fn multibody_of(
         .ok_or_else(missing_multibody)
 }
 
-impl Plant for RapierArm {
+impl<const N: usize> Plant<N> for RapierArm<N> {
     fn time_s(&self) -> f64 {
         self.time_s
     }
 
-    fn state(&self) -> ArmState {
+    fn state(&self) -> ArmStateN<N> {
         self.state
     }
 
-    fn step(&mut self, tau: &JointVector, dt_s: f64) -> Result<(), SimError> {
+    fn step(&mut self, tau: &JointVectorN<N>, dt_s: f64) -> Result<(), SimError> {
         self.try_step(tau, dt_s).map_err(SimError::from)
     }
 
@@ -715,7 +748,7 @@ impl Plant for RapierArm {
     /// `generalized_acceleration` is the last substep's linearly-implicit solve, O(h) off and stale
     /// after the step), and the two models agree to rounding (M to 1e-15), so this is the
     /// acceleration the Rapier step approximates.
-    fn acceleration(&mut self, tau: &JointVector) -> Result<JointVector, SimError> {
+    fn acceleration(&mut self, tau: &JointVectorN<N>) -> Result<JointVectorN<N>, SimError> {
         let (q, qd) = (&self.state.q, &self.state.qd);
         let net = tau - self.load.torque(self.time_s, q, qd);
         forward_dynamics(&self.model, q, qd, &net).map_err(|reason| SimError::Plant {

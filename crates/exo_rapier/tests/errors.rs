@@ -19,7 +19,8 @@ fn settings(num_solver_iterations: usize) -> RapierSettings {
 #[test]
 fn zero_iterations_is_rejected_naming_the_field() {
     let desc = load(ARM_FILES[0]);
-    let e = RapierArm::new(&desc, settings(0), PlantLoad::none(), ArmState::default()).unwrap_err();
+    let e = RapierArm::<5>::new(&desc, settings(0), PlantLoad::none(), ArmState::default())
+        .unwrap_err();
     assert!(
         matches!(
             e,
@@ -131,7 +132,8 @@ fn bad_step_size_and_state_are_rejected() {
 fn wrong_joint_count_is_rejected() {
     let mut desc = load(ARM_FILES[0]);
     desc.bodies.pop();
-    let e = RapierArm::new(&desc, settings(1), PlantLoad::none(), ArmState::default()).unwrap_err();
+    let e = RapierArm::<5>::new(&desc, settings(1), PlantLoad::none(), ArmState::default())
+        .unwrap_err();
     assert!(matches!(e, RapierError::Description(_)), "{e:?}");
     println!("{e}");
 }

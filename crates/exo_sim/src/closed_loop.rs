@@ -11,7 +11,7 @@ use exo_control::{
     ControllerData, DisturbanceObserver, JointController, ObserverState, ReferenceSample,
     SinusoidReference,
 };
-use exo_model::{forward_dynamics, ArmDynamics, ArmState, JointVectorN};
+use exo_model::{forward_dynamics, ArmDynamics, ArmStateN, JointVectorN};
 
 use crate::plant::Plant;
 use crate::recording::{PassiveTrace, Recording, Sample, TorqueTerms};
@@ -77,7 +77,7 @@ impl LoopSettings {
 }
 
 pub(crate) fn check_state<const N: usize>(
-    state: &ArmState<N>,
+    state: &ArmStateN<N>,
     time_s: f64,
     settings: &LoopSettings,
 ) -> Result<(), SimError> {
@@ -127,7 +127,7 @@ pub trait SampledController<const N: usize = 5> {
     fn output(
         &mut self,
         t_s: f64,
-        measured: &ArmState<N>,
+        measured: &ArmStateN<N>,
         desired: &ReferenceSample<N>,
     ) -> Result<ControllerOutput<N>, SimError>;
 
@@ -148,7 +148,7 @@ impl<const N: usize, C: JointController<N>> SampledController<N> for NativeContr
     fn output(
         &mut self,
         t_s: f64,
-        measured: &ArmState<N>,
+        measured: &ArmStateN<N>,
         desired: &ReferenceSample<N>,
     ) -> Result<ControllerOutput<N>, SimError> {
         let tau = self
@@ -196,7 +196,7 @@ pub enum NominalAcceleration<'a, const N: usize = 5> {
     /// Forward dynamics of a nominal model (for a controller that does not report ė2, an FMU).
     Model(
         &'a dyn Fn(
-            &ArmState<N>,
+            &ArmStateN<N>,
             &JointVectorN<N>,
         ) -> Result<JointVectorN<N>, exo_model::ModelError>,
     ),
@@ -428,7 +428,7 @@ where
         record_disturbance: true,
         ..*settings
     };
-    let model = |state: &ArmState<N>, tau: &JointVectorN<N>| {
+    let model = |state: &ArmStateN<N>, tau: &JointVectorN<N>| {
         forward_dynamics(nominal, &state.q, &state.qd, tau)
     };
     let options = LoopOptions {

@@ -1,7 +1,7 @@
 //! Plants: what the controller drives. The analytic plant integrates a closed-form model with RK4.
 
 use exo_control::ReferenceSample;
-use exo_model::{ArmDynamics, ArmState, ConfigurationAnchor, JointVectorN};
+use exo_model::{ArmDynamics, ArmStateN, ConfigurationAnchor, JointVectorN};
 
 use crate::load::PlantLoad;
 use crate::SimError;
@@ -14,7 +14,7 @@ pub trait Plant<const N: usize = 5> {
     fn time_s(&self) -> f64;
 
     /// Current joint state.
-    fn state(&self) -> ArmState<N>;
+    fn state(&self) -> ArmStateN<N>;
 
     /// Advances by `dt_s` with the commanded torque `tau` held constant.
     fn step(&mut self, tau: &JointVectorN<N>, dt_s: f64) -> Result<(), SimError>;
@@ -40,7 +40,7 @@ pub struct AnalyticPlant<A, const N: usize = 5> {
     arm: A,
     load: PlantLoad<N>,
     substeps: u32,
-    state: ArmState<N>,
+    state: ArmStateN<N>,
     time_s: f64,
     /// (τ, q̈) from the last [`Plant::acceleration`] at the current state and time, if any.
     first_stage: Option<(JointVectorN<N>, JointVectorN<N>)>,
@@ -69,7 +69,7 @@ fn same_bits<const N: usize>(a: &JointVectorN<N>, b: &JointVectorN<N>) -> bool {
 
 impl<const N: usize, A: ArmDynamics<N>> AnalyticPlant<A, N> {
     /// A plant at `initial` and t = 0. `substeps` ≥ 1 RK4 steps are taken per [`Plant::step`].
-    pub fn new(arm: A, load: PlantLoad<N>, substeps: u32, initial: ArmState<N>) -> Self {
+    pub fn new(arm: A, load: PlantLoad<N>, substeps: u32, initial: ArmStateN<N>) -> Self {
         Self {
             arm,
             load,
@@ -83,7 +83,7 @@ impl<const N: usize, A: ArmDynamics<N>> AnalyticPlant<A, N> {
     }
 
     /// Moves the plant to `state` at time `time_s` (a restored FMU state, a start time other than 0).
-    pub fn set_state(&mut self, state: ArmState<N>, time_s: f64) {
+    pub fn set_state(&mut self, state: ArmStateN<N>, time_s: f64) {
         self.state = state;
         self.time_s = time_s;
         self.first_stage = None;
@@ -144,7 +144,7 @@ impl<const N: usize, A: ArmDynamics<N>> Plant<N> for AnalyticPlant<A, N> {
         self.time_s
     }
 
-    fn state(&self) -> ArmState<N> {
+    fn state(&self) -> ArmStateN<N> {
         self.state
     }
 
@@ -184,7 +184,7 @@ impl<const N: usize, A: ArmDynamics<N>> Plant<N> for AnalyticPlant<A, N> {
             v += (a1 + (a2 + a3) * 2.0 + a4) * (h / 6.0);
             start_load = end_load;
         }
-        self.state = ArmState { q, qd: v };
+        self.state = ArmStateN { q, qd: v };
         self.time_s = t0 + dt_s;
         self.end_load = Some(start_load);
         Ok(())
@@ -208,7 +208,7 @@ mod tests {
 
     use super::*;
     use crate::Scenario;
-    use exo_model::JointVector;
+    use exo_model::{ArmState, JointVector};
 
     /// Scenario 4.1's plant (paper arm, τ_d and τ_h) with `substeps`, from a moving start.
     fn plant(substeps: u32) -> AnalyticPlant<ClosedFormArm> {

@@ -7,7 +7,9 @@ use exo_control::{
     ControlLaw, ControllerConfig, ControllerData, FixedTimeBounds, FtdoGains, FtoGains,
     ObserverConfig, ObserverKind, ObserverState, SinusoidReference,
 };
-use exo_model::{ArmDynamics, ArmState, ClosedFormArm, JointVectorN, ModelVariant, PaperConstants};
+use exo_model::{
+    ArmDynamics, ArmStateN, ClosedFormArm, JointVectorN, ModelVariant, PaperConstants,
+};
 use serde::Deserialize;
 
 use crate::closed_loop::{run_closed_loop, LoopSettings, PassiveObserver};
@@ -640,8 +642,8 @@ impl<const N: usize> Scenario<N> {
     }
 
     /// The arm's initial state.
-    pub fn initial_arm_state(&self) -> ArmState<N> {
-        ArmState {
+    pub fn initial_arm_state(&self) -> ArmStateN<N> {
+        ArmStateN {
             q: JointVectorN::from(self.initial_state.q_rad),
             qd: JointVectorN::from(self.initial_state.qd_rad_per_s),
         }

@@ -1,7 +1,7 @@
 //! What the controller measures: the plant state, optionally delayed by whole samples and with
 //! additive Gaussian noise (`[sensor]` in a scenario).
 
-use exo_model::{ArmState, JointVectorN};
+use exo_model::{ArmStateN, JointVectorN};
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 use rand_pcg::Pcg64Mcg;
@@ -67,7 +67,7 @@ impl SensorConfig {
 #[derive(Debug, Clone)]
 pub(crate) struct Sensor<const N: usize> {
     config: SensorConfig,
-    history: [ArmState<N>; MAX_DELAY_SAMPLES + 1],
+    history: [ArmStateN<N>; MAX_DELAY_SAMPLES + 1],
     samples_seen: usize,
     rng: Pcg64Mcg,
 }
@@ -76,7 +76,7 @@ impl<const N: usize> Sensor<N> {
     pub(crate) fn new(config: SensorConfig) -> Self {
         Self {
             config,
-            history: [ArmState::default(); MAX_DELAY_SAMPLES + 1],
+            history: [ArmStateN::default(); MAX_DELAY_SAMPLES + 1],
             samples_seen: 0,
             rng: Pcg64Mcg::seed_from_u64(config.seed),
         }
@@ -85,7 +85,7 @@ impl<const N: usize> Sensor<N> {
     /// Records the true state of this sample and returns what the controller measures. Before
     /// `delay_samples` samples exist, the oldest one is repeated (the sensor starts settled).
     #[inline]
-    pub(crate) fn measure(&mut self, truth: &ArmState<N>) -> ArmState<N> {
+    pub(crate) fn measure(&mut self, truth: &ArmStateN<N>) -> ArmStateN<N> {
         if self.config.is_ideal() {
             return *truth;
         }
@@ -109,7 +109,7 @@ impl<const N: usize> Sensor<N> {
         };
         let dq = noise(self.config.noise_q_rad);
         let dqd = noise(self.config.noise_qd_rad_per_s);
-        ArmState {
+        ArmStateN {
             q: delayed.q + dq,
             qd: delayed.qd + dqd,
         }
