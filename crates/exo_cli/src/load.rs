@@ -21,12 +21,17 @@ pub struct LoadedScenario {
 
 const MAX_BASE_DEPTH: usize = 8;
 
-/// Makes the constant paths of one file independent of it (resolved against its folder, written
+/// Makes the model paths (constant and arm files) of one file independent of it (resolved against its folder, written
 /// as a path or an `embedded:` name), so that they stay relative to the file that wrote them when
 /// tables are merged.
 fn anchor_paths(table: &mut toml::Table, file: &ModelFile) -> Result<()> {
     if let Some(toml::Value::Table(model)) = table.get_mut("model") {
-        for key in ["plant_constants", "nominal_constants"] {
+        for key in [
+            "plant_constants",
+            "nominal_constants",
+            "plant_arm_file",
+            "nominal_arm_file",
+        ] {
             if let Some(toml::Value::String(p)) = model.get_mut(key) {
                 let resolved = file
                     .resolve(p)
@@ -108,6 +113,10 @@ pub fn scenario_files(dir: &std::path::Path) -> Result<Vec<ModelFile>> {
         .with_context(|| format!("cannot list scenario folder {}", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        // URDF scenarios run with `exofmu run`; a file that cannot be read is kept for its error.
+        .filter(|p| {
+            std::fs::read_to_string(p).map_or(true, |t| !crate::models::names_an_arm_file(&t))
+        })
         .collect();
     files.sort();
     if files.is_empty() {

@@ -6,6 +6,7 @@
 //! step-size convergence study, and scenario 4.1 with the controller FMU (also compiled in) on
 //! three plants.
 
+mod arm_run;
 mod compare;
 mod convergence;
 mod cost;
@@ -128,6 +129,19 @@ enum Command {
         /// Also write a 3D viewer page (`view.html`) into every scenario folder.
         #[arg(long)]
         view: bool,
+    },
+    /// Run one scenario of a URDF arm (`[model] nominal_arm_file`, `plant_arm_file`; 1 to 7
+    /// joints) with the native controller on the rigid-body and Rapier plants:
+    /// OUT/<scenario id>/<plant>/timeseries.csv and metrics.json.
+    Run {
+        /// The scenario file (a path or `embedded:models/scenarios/NAME.toml`).
+        scenario: String,
+        /// Which plants.
+        #[arg(long, value_enum, default_value = "all")]
+        plant: arm_run::PlantChoice,
+        /// Output folder.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
     },
     /// A self-contained 3D viewer page of one run folder (`out/<scenario id>`): RUN/view.html.
     View {
@@ -403,6 +417,11 @@ fn run_command(command: Command, budget: &exo_sim::Budget) -> Result<()> {
             }
             Ok(())
         }
+        Command::Run {
+            scenario,
+            plant,
+            out,
+        } => arm_run::run(&ModelFile::parse(&scenario)?, plant, &out, budget),
         Command::Scenarios(ScenariosCommand::List) => {
             print!("{}", models::listing());
             Ok(())

@@ -37,6 +37,7 @@ pub const FILES: &[(&str, &str)] = embed!(
     "models/scenarios/4.1-torque-limited.toml",
     "models/scenarios/4.2-observer-comparison.toml",
     "models/scenarios/4.2b-ftdo-in-the-loop.toml",
+    "models/scenarios/urdf-puma560-4.1.toml",
 );
 
 /// The folder of the scenarios `reproduce` runs by default.
@@ -149,12 +150,25 @@ impl ModelFile {
 pub fn default_scenarios() -> Vec<ModelFile> {
     FILES
         .iter()
-        .filter(|(path, _)| {
+        .filter(|(path, text)| {
             path.strip_prefix(SCENARIO_DIR)
                 .is_some_and(|rest| rest.starts_with('/') && rest.ends_with(".toml"))
+                && !names_an_arm_file(text)
         })
         .map(|(path, _)| ModelFile::Embedded(path))
         .collect()
+}
+
+/// Whether a scenario's `[model]` names an arm file (a URDF scenario, run by `exofmu run`, not by
+/// `reproduce`). Text that is not TOML counts as not naming one (its loader reports the error).
+pub fn names_an_arm_file(text: &str) -> bool {
+    let Ok(table) = toml::from_str::<toml::Table>(text) else {
+        return false;
+    };
+    table
+        .get("model")
+        .and_then(|m| m.as_table())
+        .is_some_and(|m| m.contains_key("nominal_arm_file") || m.contains_key("plant_arm_file"))
 }
 
 /// The embedded file `name` names: its path (`models/...`, with or without `embedded:` and

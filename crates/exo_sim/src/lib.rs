@@ -45,9 +45,9 @@ pub use recording::{PassiveTrace, Recording, Sample, TorqueTerms};
 // The controller's configuration is exo_control's; re-exported where scenarios are read.
 pub use exo_control::{ActuatorConfig, ControllerConfig, LawConfig, LawKind};
 pub use scenario::{
-    merge_toml, ClosedLoopSetup, InitialState, MetricsConfig, ModelConfig, PassiveObserverConfig,
-    RapierActuatorKind, RapierConfig, RapierServoConfig, Scenario, ServoSetpointKind,
-    SimulationConfig,
+    merge_toml, ClosedLoopSetup, InitialState, MetricsConfig, ModelConfig, ModelSource,
+    PassiveObserverConfig, RapierActuatorKind, RapierConfig, RapierServoConfig, Scenario,
+    ServoSetpointKind, SimulationConfig,
 };
 pub use sensor::{SensorConfig, MAX_DELAY_SAMPLES};
 
