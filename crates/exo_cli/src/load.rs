@@ -21,12 +21,17 @@ pub struct LoadedScenario {
 
 const MAX_BASE_DEPTH: usize = 8;
 
-/// Makes the constant paths of one file independent of it (resolved against its folder, written
+/// Makes the model paths (constant and arm files) of one file independent of it (resolved against its folder, written
 /// as a path or an `embedded:` name), so that they stay relative to the file that wrote them when
 /// tables are merged.
 fn anchor_paths(table: &mut toml::Table, file: &ModelFile) -> Result<()> {
     if let Some(toml::Value::Table(model)) = table.get_mut("model") {
-        for key in ["plant_constants", "nominal_constants"] {
+        for key in [
+            "plant_constants",
+            "nominal_constants",
+            "plant_arm_file",
+            "nominal_arm_file",
+        ] {
             if let Some(toml::Value::String(p)) = model.get_mut(key) {
                 let resolved = file
                     .resolve(p)
@@ -79,9 +84,17 @@ pub fn load_merged_table(file: &ModelFile) -> Result<toml::Table> {
 pub fn load_scenario(file: &ModelFile) -> Result<LoadedScenario> {
     let table = load_table(file, 0)?;
     let scenario = Scenario::from_table(table).with_context(|| format!("scenario file {file}"))?;
-    let plant_constants = load_constants(&scenario.model.plant_constants, "plant_constants", file)?;
-    let nominal_constants =
-        load_constants(&scenario.model.nominal_constants, "nominal_constants", file)?;
+    let context = || format!("scenario file {file}");
+    let plant_file = scenario
+        .model
+        .plant_constants_file()
+        .with_context(context)?;
+    let nominal_file = scenario
+        .model
+        .nominal_constants_file()
+        .with_context(context)?;
+    let plant_constants = load_constants(plant_file, "plant_constants", file)?;
+    let nominal_constants = load_constants(nominal_file, "nominal_constants", file)?;
     // Build once to check the gains and observer tables, so that a bad file fails before any run.
     scenario
         .build(&plant_constants, &nominal_constants)
@@ -100,6 +113,10 @@ pub fn scenario_files(dir: &std::path::Path) -> Result<Vec<ModelFile>> {
         .with_context(|| format!("cannot list scenario folder {}", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        // URDF scenarios run with `exofmu run`; a file that cannot be read is kept for its error.
+        .filter(|p| {
+            std::fs::read_to_string(p).map_or(true, |t| !crate::models::names_an_arm_file(&t))
+        })
         .collect();
     files.sort();
     if files.is_empty() {

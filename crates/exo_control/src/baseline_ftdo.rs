@@ -16,7 +16,7 @@
 //! control period (eqs 13 and 16, no boundary layer), with ẇ = M̂⁻¹τ_applied − M̂⁻¹(Ĉ q̇ + Ĝ) − ẍ_d
 //! + v_o, where τ_applied is the clipped torque when there are limits.
 
-use exo_model::{ArmDynamics, ArmState, JointVector};
+use exo_model::{ArmDynamics, ArmStateN, JointVectorN};
 
 use crate::data::{check_finite, clip_to_limits, nominal_terms, ControllerData};
 use crate::law::{BaselineController, BaselineKind, JointController};
@@ -27,20 +27,20 @@ use crate::ControlError;
 /// A classical baseline (PD + gravity or computed torque) with a disturbance observer whose
 /// estimate is fed forward (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
-pub struct BaselineFtdoController<A> {
-    baseline: BaselineController<A>,
+pub struct BaselineFtdoController<A, const N: usize = 5> {
+    baseline: BaselineController<A, N>,
     observer: DisturbanceObserver,
 }
 
-impl<A: ArmDynamics> BaselineFtdoController<A> {
+impl<const N: usize, A: ArmDynamics<N>> BaselineFtdoController<A, N> {
     /// `baseline` (its gains and torque limits) fed by `observer`; with limits, the observer is fed
     /// the clipped torque.
-    pub fn new(baseline: BaselineController<A>, observer: DisturbanceObserver) -> Self {
+    pub fn new(baseline: BaselineController<A, N>, observer: DisturbanceObserver) -> Self {
         Self { baseline, observer }
     }
 
     /// The baseline without the observer.
-    pub fn baseline(&self) -> &BaselineController<A> {
+    pub fn baseline(&self) -> &BaselineController<A, N> {
         &self.baseline
     }
 
@@ -55,13 +55,13 @@ impl<A: ArmDynamics> BaselineFtdoController<A> {
     }
 }
 
-impl<A: ArmDynamics> JointController for BaselineFtdoController<A> {
+impl<const N: usize, A: ArmDynamics<N>> JointController<N> for BaselineFtdoController<A, N> {
     fn evaluate(
         &self,
-        data: &mut ControllerData,
-        measured: &ArmState,
-        reference: &ReferenceSample,
-    ) -> Result<JointVector, ControlError> {
+        data: &mut ControllerData<N>,
+        measured: &ArmStateN<N>,
+        reference: &ReferenceSample<N>,
+    ) -> Result<JointVectorN<N>, ControlError> {
         let (terms, chol) = nominal_terms(self.baseline.nominal(), measured, reference)?;
         let e1 = measured.q - reference.q;
         let e2 = measured.qd - reference.qd;
@@ -95,7 +95,7 @@ impl<A: ArmDynamics> JointController for BaselineFtdoController<A> {
         Ok(tau)
     }
 
-    fn advance(&self, data: &mut ControllerData, dt_s: f64) -> Result<(), ControlError> {
+    fn advance(&self, data: &mut ControllerData<N>, dt_s: f64) -> Result<(), ControlError> {
         // The baseline's checks (a valid period, an evaluated sample) and step count first.
         self.baseline.advance(data, dt_s)?;
         self.observer.advance(
