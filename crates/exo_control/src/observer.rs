@@ -6,7 +6,7 @@
 //!     v = injection(s_o) + z,   ż = rate(s_o)  (16)
 //! ```
 //!
-//! so v converges to the lumped disturbance d. The vector norms are Euclidean over the 5 joints
+//! so v converges to the lumped disturbance d. The vector norms are Euclidean over the N joints
 //! (Basin's multivariable super-twisting algorithm), and s/‖s‖^α is 0 at s = 0.
 
 use exo_model::JointVectorN;

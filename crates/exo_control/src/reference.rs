@@ -26,9 +26,8 @@ impl<const N: usize> Default for ReferenceSample<N> {
     }
 }
 
-/// The parameters of x_d,i(t) = offset + A sin(ω t + i φ), i = 1..N (N joints: the formula is the
-/// same for any arm), as a
-/// scenario file writes them; [`SinusoidReference`] evaluates them.
+/// The parameters of x_d,i(t) = offset + A sin(ω t + i φ), i = 1..N (the same formula for any
+/// joint count N), as a scenario file writes them; [`SinusoidReference`] evaluates them.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SinusoidParameters {
@@ -55,7 +54,7 @@ impl SinusoidParameters {
     }
 }
 
-/// x_d,i(t) = offset + A sin(ω t + i φ), i = 1..5; the paper's section 4 uses A = 1, ω = 1,
+/// x_d,i(t) = offset + A sin(ω t + i φ), i = 1..N; the paper's section 4 uses A = 1, ω = 1,
 /// φ = π/5, offset 0.
 ///
 /// Deserialises from the fields of [`SinusoidParameters`]. The parameters are private so that
