@@ -135,7 +135,7 @@ pub fn run(file: &ModelFile, plants: PlantChoice, out: &Path, budget: &Budget) -
     )
 }
 
-/// What [`run_n`] needs.
+/// What [`dispatch`] needs.
 struct Job<'a> {
     file: &'a ModelFile,
     table: toml::Table,

@@ -132,7 +132,7 @@ enum Command {
     },
     /// Run one scenario of a URDF arm (`[model] nominal_arm_file`, `plant_arm_file`; 1 to 7
     /// joints) with the native controller on the rigid-body and Rapier plants:
-    /// OUT/<scenario id>/<plant>/timeseries.csv and metrics.json.
+    /// `OUT/<scenario id>/<plant>/timeseries.csv` and `metrics.json`.
     Run {
         /// The scenario file (a path or `embedded:models/scenarios/NAME.toml`).
         scenario: String,
