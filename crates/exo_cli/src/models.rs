@@ -41,6 +41,8 @@ pub const FILES: &[(&str, &str)] = embed!(
     "models/scenarios/4.1-torque-limited.toml",
     "models/scenarios/4.2-observer-comparison.toml",
     "models/scenarios/4.2b-ftdo-in-the-loop.toml",
+    "models/scenarios/own-arm-panda.toml",
+    "models/scenarios/own-arm-planar-2link.toml",
     "models/scenarios/urdf-puma560-4.1.toml",
 );
 
