@@ -2,7 +2,7 @@
 //! count N from 1 to 7, on the rigid-body plant (RK4 of `RigidBodyModel<N>`) and the Rapier plant.
 //! The controller's nominal model is a URDF arm too (`nominal_arm_file`), or the paper's closed
 //! form (`nominal_constants`, then N = 5). Writes `OUT/<scenario id>/<plant>/timeseries.csv` and
-//! `metrics.json`.
+//! `metrics.json`, and the figures `e1_log.png`, `tau.png` (`arm_figures.rs`).
 //!
 //! The joint count is known only once the arm files are read, so this is the one place where it
 //! goes from a run-time number to a type: [`dispatch`] monomorphises the run for N = 1..=7 (kept
@@ -245,6 +245,13 @@ fn run_one<const N: usize, A: ArmDynamics<N>, P: Plant<N>>(
     crate::csv_out::write(&dir.join("timeseries.csv"), &recording, 1)?;
     let json = serde_json::to_string_pretty(&record).context("serialising metrics.json")?;
     crate::files::write_atomically(&dir.join("metrics.json"), json.as_bytes())?;
+    crate::arm_figures::write(
+        &dir,
+        &format!("{} on the {} plant", sc.id, record.plant),
+        &recording.samples,
+        &sc.metrics.tracking_tolerances_rad,
+        record.fixed_time_bound_s,
+    )?;
     let settle = record
         .metrics
         .tracking

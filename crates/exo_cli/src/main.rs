@@ -6,6 +6,7 @@
 //! step-size convergence study, and scenario 4.1 with the controller FMU (also compiled in) on
 //! three plants.
 
+mod arm_figures;
 mod arm_run;
 mod compare;
 mod convergence;
