@@ -54,13 +54,24 @@ run_reproduce() {
 }
 
 run_own_arm() {
-    # docs/own-arm.md's figures: the example arms' inertia, gravity and gain bounds.
+    # docs/own-arm.md's figures: the example arms' inertia, gravity and gain bounds; the example
+    # arms' scenarios on both plants (metrics.json of each, the Panda's figures; not the CSV,
+    # 50 MB for the Panda) and the URDF PUMA's rigid run (the cost per period for N = 5).
     local out=docs/own-arm/gain-figures.json
     local cmd="cargo run --release -p exo_rigid --example arm_gain_figures -- $out"
     cargo run --release --locked -q -p exo_rigid --example arm_gain_figures -- "$out"
-    mapfile -t args < <(inputs crates/exo_rigid/src crates/exo_control/src \
-        crates/exo_rigid/examples/arm_gain_figures.rs models/arms \
-        models/scenarios/4.1-fixed-time-tracking.toml)
+    local tmp=target/docs-own-arm runs=docs/own-arm/runs
+    rm -rf "$tmp" "$runs"
+    "${EXOFMU[@]}" run models/scenarios/own-arm-planar-2link.toml --out "$tmp"
+    "${EXOFMU[@]}" run models/scenarios/own-arm-panda.toml --out "$tmp"
+    "${EXOFMU[@]}" run models/scenarios/urdf-puma560-4.1.toml --plant rigid --out "$tmp"
+    mkdir -p "$runs"
+    (cd "$tmp" && find . -name metrics.json -print0 | xargs -0 cp --parents -t "../../$runs")
+    (cd "$tmp" && find ./own-arm-panda -name '*.png' -print0 | xargs -0 cp --parents -t "../../$runs")
+    cmd="$cmd; cargo run --release -p exo_cli -- run models/scenarios/{own-arm-planar-2link,own-arm-panda}.toml --out $tmp, urdf-puma560-4.1.toml --plant rigid (metrics.json and the Panda's PNGs copied to $runs by bash docs/regenerate.sh own-arm)"
+    local cli=(arm_run.rs arm_figures.rs plots.rs load.rs models.rs)
+    mapfile -t args < <(inputs "${CORE[@]}" "${ARMS[@]}" "${cli[@]/#/crates/exo_cli/src/}" \
+        crates/exo_rigid/examples/arm_gain_figures.rs)
     stamp docs/own-arm --command "$cmd" "${args[@]}" --doc docs/own-arm.md
 }
 
