@@ -12,7 +12,8 @@
 //! there.
 //!
 //! Gains the paper's conditions refuse for an arm (the paper's g = 20 on the Panda, where
-//! L = 290; λ1 below √(2g) on the 2-link) are refused through the scenario path, the rule named.
+//! L = 290, and on the 2-link, where L = 8.2; λ1 below √(2g) on the 2-link) are refused through
+//! the scenario path, the rule named.
 
 #![allow(clippy::unwrap_used)]
 
@@ -194,30 +195,22 @@ fn refused(base: &str, overlay: &str) -> String {
 }
 
 #[test]
-fn the_papers_observer_gain_is_refused_on_the_panda_with_the_rule_named() {
-    // The paper's g = 20 (and λ1 = 20 > √40) with the Panda's L = 290.
-    let err = refused(
-        "models/scenarios/own-arm-panda.toml",
-        "[observer.fixed_time]\ng = 20.0\nlambda1 = 20.0\n",
-    );
-    assert!(
-        err.contains(
-            "invalid gain `observer.fixed_time.g`: need g > 4 L (L = observer.disturbance_rate_bound) (got g = 20, 4 L = 1160)"
+fn gains_the_papers_conditions_refuse_are_refused_with_the_rule_named() {
+    const G_RULE: &str =
+        "invalid gain `observer.fixed_time.g`: need g > 4 L (L = observer.disturbance_rate_bound)";
+    // The paper's observer gains g = 20, λ1 = 20 (λ1 > √40 holds) with each arm's own L.
+    let paper_gains = "[observer.fixed_time]\ng = 20.0\nlambda1 = 20.0\n";
+    let cases = [
+        ("own-arm-panda", paper_gains, format!("{G_RULE} (got g = 20, 4 L = 1160)")),
+        ("own-arm-planar-2link", paper_gains, format!("{G_RULE} (got g = 20, 4 L = 32.8)")),
+        (
+            "own-arm-planar-2link",
+            "[observer.fixed_time]\nlambda1 = 5.0\n",
+            "invalid gain `observer.fixed_time.lambda1`: need lambda1 > sqrt(2 g) (got lambda1 = 5, sqrt(2 g) = 9.0554)".to_owned(),
         ),
-        "{err}"
-    );
-}
-
-#[test]
-fn a_lambda1_below_the_root_of_2g_is_refused_on_the_2link_with_the_rule_named() {
-    let err = refused(
-        "models/scenarios/own-arm-planar-2link.toml",
-        "[observer.fixed_time]\nlambda1 = 5.0\n",
-    );
-    assert!(
-        err.contains(
-            "invalid gain `observer.fixed_time.lambda1`: need lambda1 > sqrt(2 g) (got lambda1 = 5, sqrt(2 g) = 9.0554)"
-        ),
-        "{err}"
-    );
+    ];
+    for (scenario, overlay, expected) in cases {
+        let err = refused(&format!("models/scenarios/{scenario}.toml"), overlay);
+        assert!(err.contains(&expected), "{scenario} + {overlay:?}: {err}");
+    }
 }
