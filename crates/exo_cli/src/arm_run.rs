@@ -14,7 +14,7 @@ use anyhow::{bail, Context, Result};
 use exo_model::{ArmDynamics, ClosedFormArm, PaperConstants, MAX_JOINTS, N_JOINTS};
 use exo_rapier::RapierArm;
 use exo_rigid::{ArmDescription, RigidBodyModel};
-use exo_sim::{AnalyticPlant, Budget, ModelSource, Plant, RunMetrics, Scenario};
+use exo_sim::{AnalyticPlant, Budget, Limit, ModelSource, Plant, RunMetrics, Scenario};
 use serde::Serialize;
 
 use crate::load::load_merged_table;
@@ -200,6 +200,22 @@ fn run_plants<const N: usize, A: ArmDynamics<N> + Clone>(
     };
     let cost = sc.cost();
     cost.check(sc, job.budget)
+        .with_context(|| format!("scenario {file}"))?;
+    // Every sample is written, one timeseries.csv per plant.
+    let plant_count = match job.plants {
+        PlantChoice::All => 2.0,
+        PlantChoice::Rigid | PlantChoice::Rapier => 1.0,
+    };
+    job.budget
+        .check(
+            Limit::Csv,
+            plant_count * sc.csv_bytes(1.0),
+            "duration_s, simulation.control_period_s",
+            &format!(
+                "{} s, {:e} s, every sample of {plant_count} plant run(s)",
+                sc.duration_s, sc.simulation.control_period_s
+            ),
+        )
         .with_context(|| format!("scenario {file}"))?;
     if matches!(job.plants, PlantChoice::Rigid | PlantChoice::All) {
         let plant = AnalyticPlant::new(

@@ -305,3 +305,25 @@ fn simulate_and_system_run_are_held_to_the_step_limit() {
     );
     assert_ran(&run("16000"));
 }
+
+#[test]
+fn exofmu_run_refuses_a_csv_over_the_budget_before_it_starts() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // 4.1 on the URDF paper arm writes every one of its 80,000 samples per plant: ~4e7 bytes.
+    let o = exofmu_in(
+        d,
+        &[
+            "run",
+            "embedded:models/scenarios/urdf-puma560-4.1.toml",
+            "--plant",
+            "rigid",
+            "--max-csv-mib",
+            "1",
+            "--out",
+            "out",
+        ],
+    );
+    assert_refused(&o, &["duration_s", "bytes of CSV", "--max-csv-mib"]);
+    assert!(!d.join("out/urdf-puma560-4.1/rigid/timeseries.csv").exists());
+}
