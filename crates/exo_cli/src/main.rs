@@ -30,7 +30,7 @@ mod sweep;
 mod system;
 mod view;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
@@ -364,16 +364,7 @@ fn run_command(command: Command, budget: &exo_sim::Budget) -> Result<()> {
             threads,
         }) => {
             let shard = exo_campaign::Shard::parse(&shard)?;
-            if let Some(n) = threads {
-                // Each worker is an OS thread with its own stack: a typo must not spawn millions.
-                if !(1..=MAX_THREADS).contains(&n) {
-                    anyhow::bail!("--threads must be 1..={MAX_THREADS}, got {n}");
-                }
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(n)
-                    .build_global()
-                    .context("cannot start the worker threads")?;
-            }
+            start_threads(threads)?;
             let loaded = sweep::load_campaign(&ModelFile::parse(&campaign)?)?;
             sweep::run(
                 &loaded,
@@ -402,41 +393,13 @@ fn run_command(command: Command, budget: &exo_sim::Budget) -> Result<()> {
             out,
             options,
             view,
-        } => {
-            let files = match (scenario_files.is_empty(), scenarios) {
-                (false, _) => scenario_files
-                    .iter()
-                    .map(|f| ModelFile::parse(f))
-                    .collect::<Result<_>>()?,
-                (true, Some(dir)) => load::scenario_files(&dir)?,
-                (true, None) => models::default_scenarios(),
-            };
-            let arm = ModelFile::parse(&options.rigid_arm).context("--rigid-arm")?;
-            reproduce(&files, &out, options, budget)?;
-            if view {
-                view::write_pages(&out, &arm)?;
-            }
-            Ok(())
-        }
+        } => reproduce_command(&scenario_files, scenarios, &out, options, view, budget),
         Command::Run {
             scenario,
             plant,
             out,
         } => arm_run::run(&ModelFile::parse(&scenario)?, plant, &out, budget),
-        Command::Scenarios(ScenariosCommand::List) => {
-            print!("{}", models::listing());
-            Ok(())
-        }
-        Command::Scenarios(ScenariosCommand::Show { name }) => {
-            print!("{}", models::find(&name)?.read()?);
-            Ok(())
-        }
-        Command::Scenarios(ScenariosCommand::Write { name, out, force }) => {
-            for path in models::write_out(&models::find(&name)?, &out, force)? {
-                println!("{}", path.display());
-            }
-            Ok(())
-        }
+        Command::Scenarios(command) => scenarios_command(command),
         Command::Fmu(FmuCommand::Export { out }) => {
             println!("{}", fmu_loop::write_controller_fmu(&out)?.display());
             Ok(())
@@ -485,23 +448,81 @@ fn run_command(command: Command, budget: &exo_sim::Budget) -> Result<()> {
             }
             system::run(&file, &output, jacobi, budget)
         }
-        Command::Convergence { scenario, out } => {
-            let loaded = load::load_scenario(&ModelFile::parse(&scenario)?)?;
-            let (steps, memory) = cost::study_cost(&loaded.scenario);
-            let (keys, values) = (
-                "duration_s, simulation.control_period_s",
-                format!(
-                    "{} s, {} s",
-                    exo_sim::show(loaded.scenario.duration_s),
-                    exo_sim::show(loaded.scenario.simulation.control_period_s)
-                ),
-            );
-            budget.check(exo_sim::Limit::Steps, steps, keys, &values)?;
-            budget.check(exo_sim::Limit::Memory, memory, keys, &values)?;
-            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
-            let study = convergence_outputs(&loaded, &out)?;
-            print!("{}", convergence::markdown(&study));
-            Ok(())
+        Command::Convergence { scenario, out } => convergence_command(&scenario, &out, budget),
+    }
+}
+
+/// `exofmu scenarios list|show|write`: the embedded scenarios, listed, printed or written out.
+fn scenarios_command(command: ScenariosCommand) -> Result<()> {
+    match command {
+        ScenariosCommand::List => print!("{}", models::listing()),
+        ScenariosCommand::Show { name } => print!("{}", models::find(&name)?.read()?),
+        ScenariosCommand::Write { name, out, force } => {
+            for path in models::write_out(&models::find(&name)?, &out, force)? {
+                println!("{}", path.display());
+            }
         }
     }
+    Ok(())
+}
+
+/// `sweep run --threads N`: the global worker pool of N threads (rayon's default without it).
+fn start_threads(threads: Option<usize>) -> Result<()> {
+    if let Some(n) = threads {
+        // Each worker is an OS thread with its own stack: a typo must not spawn millions.
+        if !(1..=MAX_THREADS).contains(&n) {
+            anyhow::bail!("--threads must be 1..={MAX_THREADS}, got {n}");
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .context("cannot start the worker threads")?;
+    }
+    Ok(())
+}
+
+/// `exofmu reproduce`: the scenarios named (files, a folder, or the embedded defaults), then the
+/// pages with `--view`.
+fn reproduce_command(
+    scenario_files: &[String],
+    scenarios: Option<PathBuf>,
+    out: &Path,
+    options: ReproduceOptions,
+    view: bool,
+    budget: &exo_sim::Budget,
+) -> Result<()> {
+    let files = match (scenario_files.is_empty(), scenarios) {
+        (false, _) => scenario_files
+            .iter()
+            .map(|f| ModelFile::parse(f))
+            .collect::<Result<_>>()?,
+        (true, Some(dir)) => load::scenario_files(&dir)?,
+        (true, None) => models::default_scenarios(),
+    };
+    let arm = ModelFile::parse(&options.rigid_arm).context("--rigid-arm")?;
+    reproduce(&files, out, options, budget)?;
+    if view {
+        view::write_pages(out, &arm)?;
+    }
+    Ok(())
+}
+
+/// `exofmu convergence`: the study's cost against the budget, then the study into `out`.
+fn convergence_command(scenario: &str, out: &Path, budget: &exo_sim::Budget) -> Result<()> {
+    let loaded = load::load_scenario(&ModelFile::parse(scenario)?)?;
+    let (steps, memory) = cost::study_cost(&loaded.scenario);
+    let (keys, values) = (
+        "duration_s, simulation.control_period_s",
+        format!(
+            "{} s, {} s",
+            exo_sim::show(loaded.scenario.duration_s),
+            exo_sim::show(loaded.scenario.simulation.control_period_s)
+        ),
+    );
+    budget.check(exo_sim::Limit::Steps, steps, keys, &values)?;
+    budget.check(exo_sim::Limit::Memory, memory, keys, &values)?;
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let study = convergence_outputs(&loaded, out)?;
+    print!("{}", convergence::markdown(&study));
+    Ok(())
 }

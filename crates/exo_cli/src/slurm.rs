@@ -145,11 +145,42 @@ pub fn run(args: &SlurmArgs, budget: &exo_sim::Budget) -> Result<()> {
     let loaded = load_campaign(&campaign_file)?;
     let c = &loaded.campaign;
     let n = args.shards;
-    if n == 0 || n > c.runs {
-        bail!(
-            "--shards {n}: must be 1 ..= the campaign's runs ({}), one shard per array task",
-            c.runs
-        );
+    check_args(args, c.runs)?;
+    // The largest shard against the budget now, not on the cluster.
+    let shard_runs = c.runs.div_ceil(n);
+    c.check_budget(
+        shard_runs.saturating_mul(c.controllers.len()),
+        loaded.base.scenario.simulation.plant_substeps,
+        budget,
+    )
+    .with_context(|| format!("campaign file {campaign_file} with --shards {n}"))?;
+    let paths = script_paths(args, &campaign_file)?;
+    let header = format!(
+        "# Written by `exofmu sweep slurm` for the campaign\n\
+         #   {campaign_file}\n\
+         # ({} runs x {} controllers, fingerprint {}) in {n} shards. Edit it freely.\n\
+         # OUT, the folder below, must be on a filesystem that every node mounts at the same path\n\
+         # (the shard files, the logs and the merged results are written there), and every node\n\
+         # must run the exofmu binary below.\n\
+         #   OUT = {out}\n\
+         #   exofmu = {exofmu}\n",
+        c.runs,
+        c.controllers.len(),
+        c.fingerprint(),
+        out = paths.out,
+        exofmu = paths.exofmu,
+    );
+    let (shards_text, merge_text) = scripts(args, &paths, &header, budget);
+    write_atomically(&paths.shards_sh, shards_text.as_bytes())?;
+    write_atomically(&paths.merge_sh, merge_text.as_bytes())?;
+    submit_or_show(args, &paths)
+}
+
+/// The option values that sbatch or the campaign constrain, checked before anything is written.
+fn check_args(args: &SlurmArgs, runs: usize) -> Result<()> {
+    let n = args.shards;
+    if n == 0 || n > runs {
+        bail!("--shards {n}: must be 1 ..= the campaign's runs ({runs}), one shard per array task");
     }
     if !(1..=crate::MAX_THREADS).contains(&args.cpus_per_task) {
         bail!(
@@ -177,15 +208,21 @@ pub fn run(args: &SlurmArgs, budget: &exo_sim::Budget) -> Result<()> {
             check_name(option, v)?;
         }
     }
-    // The largest shard against the budget now, not on the cluster.
-    let shard_runs = c.runs.div_ceil(n);
-    c.check_budget(
-        shard_runs.saturating_mul(c.controllers.len()),
-        loaded.base.scenario.simulation.plant_substeps,
-        budget,
-    )
-    .with_context(|| format!("campaign file {campaign_file} with --shards {n}"))?;
+    Ok(())
+}
 
+/// The absolute paths written into the scripts, and the scripts' own paths.
+struct ScriptPaths {
+    exofmu: String,
+    campaign_arg: String,
+    out: String,
+    shards_sh: PathBuf,
+    merge_sh: PathBuf,
+}
+
+/// Resolves the paths (the tasks start in another folder on another node: every path in the
+/// scripts is absolute), creates OUT's folders and refuses scripts written before without --force.
+fn script_paths(args: &SlurmArgs, campaign_file: &ModelFile) -> Result<ScriptPaths> {
     let exofmu = match &args.exofmu {
         Some(p) => {
             if !p.is_file() {
@@ -196,8 +233,7 @@ pub fn run(args: &SlurmArgs, budget: &exo_sim::Budget) -> Result<()> {
         None => std::env::current_exe().context("cannot find the running exofmu binary")?,
     };
     let exofmu = path_text(&exofmu, "--exofmu")?;
-    // The tasks start in another folder on another node: every path in the scripts is absolute.
-    let campaign_arg = match &campaign_file {
+    let campaign_arg = match campaign_file {
         ModelFile::Disk(p) => path_text(&absolute(p, "campaign file")?, "campaign file")?,
         ModelFile::Embedded(_) => args.campaign.clone(),
     };
@@ -220,6 +256,24 @@ pub fn run(args: &SlurmArgs, budget: &exo_sim::Budget) -> Result<()> {
             );
         }
     }
+    Ok(ScriptPaths {
+        exofmu,
+        campaign_arg,
+        out,
+        shards_sh,
+        merge_sh,
+    })
+}
+
+/// The texts of the array job's script and the merge job's script.
+fn scripts(
+    args: &SlurmArgs,
+    paths: &ScriptPaths,
+    header: &str,
+    budget: &exo_sim::Budget,
+) -> (String, String) {
+    let n = args.shards;
+    let out = &paths.out;
     let budget_flags = format!(
         "--max-steps {} --max-memory-mib {} --max-csv-mib {} --max-runs {}",
         budget.max_steps,
@@ -236,19 +290,6 @@ pub fn run(args: &SlurmArgs, budget: &exo_sim::Budget) -> Result<()> {
             common.push_str(&format!("#SBATCH --{key}={v}\n"));
         }
     }
-    let header = format!(
-        "# Written by `exofmu sweep slurm` for the campaign\n\
-         #   {campaign_file}\n\
-         # ({} runs x {} controllers, fingerprint {}) in {n} shards. Edit it freely.\n\
-         # OUT, the folder below, must be on a filesystem that every node mounts at the same path\n\
-         # (the shard files, the logs and the merged results are written there), and every node\n\
-         # must run the exofmu binary below.\n\
-         #   OUT = {out}\n\
-         #   exofmu = {exofmu}\n",
-        c.runs,
-        c.controllers.len(),
-        c.fingerprint(),
-    );
     let array = match args.max_running {
         Some(m) => format!("1-{n}%{m}"),
         None => format!("1-{n}"),
@@ -258,7 +299,8 @@ pub fn run(args: &SlurmArgs, budget: &exo_sim::Budget) -> Result<()> {
             .map_or_else(String::new, |m| format!("#SBATCH --mem={m}\n"))
     };
     let (mem, merge_mem) = (mem_line(&args.mem), mem_line(&args.merge_mem));
-    let (q_exofmu, q_campaign, q_out) = (quote(&exofmu), quote(&campaign_arg), quote(&out));
+    let (q_exofmu, q_campaign, q_out) =
+        (quote(&paths.exofmu), quote(&paths.campaign_arg), quote(out));
     let shards_text = format!(
         "#!/bin/bash\n\
          {header}\
@@ -287,8 +329,8 @@ pub fn run(args: &SlurmArgs, budget: &exo_sim::Budget) -> Result<()> {
          \x20   sweep run {q_campaign} --out {q_out}/shards \\\n\
          \x20   --shard \"$k/{n}\" --resume --threads \"${{SLURM_CPUS_PER_TASK:-{cpus}}}\"\n",
         name = args.job_name,
-        shards = shards_sh.display(),
-        merge = merge_sh.display(),
+        shards = paths.shards_sh.display(),
+        merge = paths.merge_sh.display(),
         cpus = args.cpus_per_task,
         time = args.time,
     );
@@ -313,8 +355,13 @@ pub fn run(args: &SlurmArgs, budget: &exo_sim::Budget) -> Result<()> {
         name = args.job_name,
         time = args.merge_time,
     );
-    write_atomically(&shards_sh, shards_text.as_bytes())?;
-    write_atomically(&merge_sh, merge_text.as_bytes())?;
+    (shards_text, merge_text)
+}
+
+/// Names the scripts written and either says how to submit them or, with `--submit`, submits them.
+fn submit_or_show(args: &SlurmArgs, paths: &ScriptPaths) -> Result<()> {
+    let (shards_sh, merge_sh, out, n) =
+        (&paths.shards_sh, &paths.merge_sh, &paths.out, args.shards);
     println!("array job script: {}", shards_sh.display());
     println!("merge job script: {}", merge_sh.display());
     if !args.submit {
@@ -325,8 +372,8 @@ pub fn run(args: &SlurmArgs, budget: &exo_sim::Budget) -> Result<()> {
         );
         return Ok(());
     }
-    let array_id = sbatch(&[], &shards_sh)?;
-    let merge_id = sbatch(&[format!("--dependency=afterok:{array_id}")], &merge_sh)?;
+    let array_id = sbatch(&[], shards_sh)?;
+    let merge_id = sbatch(&[format!("--dependency=afterok:{array_id}")], merge_sh)?;
     println!("submitted array job {array_id} ({n} tasks) and merge job {merge_id}");
     println!("results: {out}/runs.csv once job {merge_id} has run");
     Ok(())
