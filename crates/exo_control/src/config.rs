@@ -11,9 +11,10 @@ use serde::Deserialize;
 
 use crate::baseline_ftdo::BaselineFtdoController;
 use crate::bounds::FixedTimeBounds;
+use crate::control_law::ControlLaw;
 use crate::controller::FixedTimeController;
 use crate::gains::NtsmcGains;
-use crate::law::{BaselineController, BaselineGains, BaselineKind, ControlLaw};
+use crate::law::{BaselineController, BaselineGains, BaselineKind};
 use crate::observer::{ObserverConfig, ObserverKind};
 use crate::variant::{ObserverDiscretization, VariantConfig};
 use crate::ControlError;
