@@ -8,23 +8,16 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::Criterion;
-use exo_model::{ArmState, JointVector};
 use exo_rapier::{RapierArm, RapierSettings};
-use exo_rigid::{ArmDescription, RigidBodyModel};
+use exo_rigid::RigidBodyModel;
 use exo_sim::{AnalyticPlant, Plant, PlantLoad};
+
+mod common;
 
 fn main() {
     let mut c = Criterion::default().configure_from_args();
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../models/arms/puma560-5dof-paper.toml");
-    let desc = ArmDescription::load(&path).unwrap();
-    let initial = ArmState {
-        q: JointVector::new(0.1, 0.2, 0.3, 0.4, 0.5),
-        qd: JointVector::new(0.3, -0.2, 0.1, 0.05, 0.4),
-    };
-    // Gravity-holding at `initial`: the arm drifts slowly from there.
+    let (desc, initial, tau) = common::paper_arm_start();
     let model = RigidBodyModel::<5>::new(&desc).unwrap();
-    let tau = exo_model::ArmDynamics::gravity(&model, &initial.q);
 
     let mut g = c.benchmark_group("plant_step_1ms");
     for iterations in [1, 2, 4] {

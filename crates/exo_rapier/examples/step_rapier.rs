@@ -20,8 +20,10 @@ use std::time::Instant;
 
 use exo_model::{ArmState, JointVector};
 use exo_rapier::{RapierArm, RapierSettings};
-use exo_rigid::{ArmDescription, RigidBodyModel};
 use exo_sim::{Plant, PlantLoad};
+
+#[path = "../benches/common/mod.rs"]
+mod common;
 
 /// `--name value` from the arguments, parsed, or `default`.
 fn option<T: std::str::FromStr>(args: &[String], name: &str, default: T) -> T {
@@ -50,15 +52,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let iterations: usize = option(&args, "--iterations", 4);
     let steps: u64 = option(&args, "--steps", 2000);
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../models/arms/puma560-5dof-paper.toml");
-    let desc = ArmDescription::load(&path).unwrap();
-    let initial = ArmState {
-        q: JointVector::new(0.1, 0.2, 0.3, 0.4, 0.5),
-        qd: JointVector::new(0.3, -0.2, 0.1, 0.05, 0.4),
-    };
-    let model = RigidBodyModel::<5>::new(&desc).unwrap();
-    let tau = exo_model::ArmDynamics::gravity(&model, &initial.q);
+    let (desc, initial, tau) = common::paper_arm_start();
     let settings = RapierSettings {
         num_solver_iterations: iterations,
     };
