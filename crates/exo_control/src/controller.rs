@@ -7,10 +7,12 @@
 use exo_model::{ArmDynamics, ArmStateN, JointVectorN};
 
 use crate::data::{check_finite, clip_to_limits, nominal_terms, validate_limits, ControllerData};
+use crate::dispatch::{self, LaneKernel};
 use crate::gains::NtsmcGains;
 use crate::implicit::SurfacePredictor;
+use crate::lanes::{self, Lanes};
 use crate::observer::DisturbanceObserver;
-use crate::power::{odd_root, OddRoot};
+use crate::power::OddRoot;
 use crate::reference::ReferenceSample;
 use crate::variant::{LawVariant, ObserverDiscretization, SwitchingTerm};
 use crate::ControlError;
@@ -183,10 +185,33 @@ impl<const N: usize> JointLaws<N> {
     }
 }
 
-/// One value per joint.
-#[inline(always)]
-fn per_joint<const N: usize>(f: impl Fn(usize) -> f64) -> [f64; N] {
-    std::array::from_fn(f)
+/// [`JointLaws`] for one block of L lanes.
+struct LaneLaws<const L: usize> {
+    s: Lanes<L>,
+    reach: Lanes<L>,
+    switching: Lanes<L>,
+    smooth: Lanes<L>,
+    feedback: Lanes<L>,
+}
+
+/// The law of one sample as a [`LaneKernel`], so that [`dispatch::run`] compiles it for each
+/// instruction set.
+struct LawKernel<'a, A, E, const N: usize> {
+    controller: &'a FixedTimeController<A, N>,
+    exponents: E,
+    e1: &'a JointVectorN<N>,
+    e2: &'a JointVectorN<N>,
+    twisting: &'a JointVectorN<N>,
+}
+
+impl<const N: usize, A: ArmDynamics<N>, E: Exponents> LaneKernel for LawKernel<'_, A, E, N> {
+    type Output = JointLaws<N>;
+
+    #[inline(always)]
+    fn run<const L: usize>(self) -> JointLaws<N> {
+        self.controller
+            .joint_laws_with::<L, E>(self.exponents, self.e1, self.e2, self.twisting)
+    }
 }
 
 impl<const N: usize, A: ArmDynamics<N>> FixedTimeController<A, N> {
@@ -281,7 +306,8 @@ impl<const N: usize, A: ArmDynamics<N>> FixedTimeController<A, N> {
         (laws.s, laws.feedback)
     }
 
-    /// The per-joint part of eq (21) for all joints, on the constant path for Table 1's exponents.
+    /// The per-joint part of eq (21) for all joints, on the constant path for Table 1's exponents,
+    /// with the best instruction set found ([`crate::dispatch`]).
     #[inline]
     fn joint_laws(
         &self,
@@ -290,68 +316,123 @@ impl<const N: usize, A: ArmDynamics<N>> FixedTimeController<A, N> {
         twisting: &JointVectorN<N>,
     ) -> JointLaws<N> {
         if self.table_one {
-            self.joint_laws_with(TableOneExponents, e1, e2, twisting)
+            dispatch::run(LawKernel {
+                controller: self,
+                exponents: TableOneExponents,
+                e1,
+                e2,
+                twisting,
+            })
         } else {
-            self.joint_laws_with(self.exponents, e1, e2, twisting)
+            dispatch::run(LawKernel {
+                controller: self,
+                exponents: self.exponents,
+                e1,
+                e2,
+                twisting,
+            })
         }
     }
 
-    /// The law in phases across the joints: each phase's roots are independent of each other, so
-    /// placing them side by side lets the processor overlap their latency chains (a root's Newton
-    /// steps depend on each other; the roots of s depend on those of e1 and e2). Each joint's
-    /// arithmetic is the same as one joint at a time, so are the bits.
+    /// The law for all joints, L joints at a time.
     #[inline(always)]
-    fn joint_laws_with<E: Exponents>(
+    fn joint_laws_with<const L: usize, E: Exponents>(
         &self,
         x: E,
         e1: &JointVectorN<N>,
         e2: &JointVectorN<N>,
         twisting: &JointVectorN<N>,
     ) -> JointLaws<N> {
+        let mut laws = JointLaws::zero();
+        for start in (0..N).step_by(L) {
+            let block = self.lane_laws::<L, E>(
+                x,
+                N - start,
+                &lanes::load(e1, start),
+                &lanes::load(e2, start),
+                &lanes::load(twisting, start),
+            );
+            lanes::store(&block.s, &mut laws.s, start);
+            lanes::store(&block.reach, &mut laws.reach, start);
+            lanes::store(&block.switching, &mut laws.switching, start);
+            lanes::store(&block.smooth, &mut laws.smooth, start);
+            lanes::store(&block.feedback, &mut laws.feedback, start);
+        }
+        laws
+    }
+
+    /// The law for one block of joints, in phases across the lanes: each phase is one operation
+    /// sequence for every lane (vector instructions; a root's Newton steps depend on each other,
+    /// the roots of s on those of e1 and e2, so the law is a latency chain per joint, and the
+    /// lanes run the joints' chains side by side). Each lane's arithmetic is that of one joint at
+    /// a time, in the same order, so are the bits.
+    #[inline(always)]
+    fn lane_laws<const L: usize, E: Exponents>(
+        &self,
+        x: E,
+        joints: usize,
+        e1: &Lanes<L>,
+        e2: &Lanes<L>,
+        twisting: &Lanes<L>,
+    ) -> LaneLaws<L> {
         let g = &self.gains;
         let pow = OddRoot::power;
-        let root_e2 = per_joint::<N>(|i| odd_root(x.n1(), e2[i]));
-        let root2_e1 = per_joint::<N>(|i| odd_root(x.n2(), e1[i]));
+        let root_e2 = lanes::odd_roots(x.n1(), e2);
+        let root2_e1 = lanes::odd_roots(x.n2(), e1);
         let root3_e1 = if x.n3() == x.n2() {
             root2_e1
         } else {
-            per_joint::<N>(|i| odd_root(x.n3(), e1[i]))
+            lanes::odd_roots(x.n3(), e1)
         };
-        let s = per_joint::<N>(|i| {
-            pow(e2[i], root_e2[i], x.m1())
+        let mut s = [0.0; L];
+        for i in 0..L {
+            s[i] = pow(e2[i], root_e2[i], x.m1())
                 + g.a * pow(e1[i], root2_e1[i], x.m2())
-                + g.b * pow(e1[i], root3_e1[i], x.m3())
-        });
+                + g.b * pow(e1[i], root3_e1[i], x.m3());
+        }
 
-        let root2_s = per_joint::<N>(|i| odd_root(x.n2(), s[i]));
+        let root2_s = lanes::odd_roots(x.n2(), &s);
         let root3_s = if x.n3() == x.n2() {
             root2_s
         } else {
-            per_joint::<N>(|i| odd_root(x.n3(), s[i]))
+            lanes::odd_roots(x.n3(), &s)
         };
-        let bracket = per_joint::<N>(|i| {
-            g.a * pow(s[i], root2_s[i], x.m2()) + g.b * pow(s[i], root3_s[i], x.m3())
-        });
-        let root_bracket = per_joint::<N>(|i| odd_root(x.m1(), bracket[i]));
+        let mut bracket = [0.0; L];
+        for i in 0..L {
+            bracket[i] = g.a * pow(s[i], root2_s[i], x.m2()) + g.b * pow(s[i], root3_s[i], x.m3());
+        }
+        let root_bracket = lanes::odd_roots(x.m1(), &bracket);
 
-        let mut laws = JointLaws::zero();
-        for i in 0..N {
+        let mut cancel = [0.0; L];
+        let mut outer = [0.0; L];
+        let mut phi_argument = [0.0; L];
+        for i in 0..L {
             let surface_rate = g.a * x.m2_over_n2() * pow(e1[i], root2_e1[i], x.m2() - x.n2())
                 + g.b * x.m3_over_n3() * pow(e1[i], root3_e1[i], x.m3() - x.n3());
-            let cancel =
-                x.n1_over_m1() * surface_rate * pow(e2[i], root_e2[i], 2 * x.n1() - x.m1());
-            let outer = pow(bracket[i], root_bracket[i], x.n1());
-            let phi = self
-                .variant
-                .phi
-                .over_argument(pow(e2[i], root_e2[i], x.m1() - x.n1()), g.eta);
-            let reach_i = x.n1_over_m1() * phi * outer;
+            cancel[i] = x.n1_over_m1() * surface_rate * pow(e2[i], root_e2[i], 2 * x.n1() - x.m1());
+            outer[i] = pow(bracket[i], root_bracket[i], x.n1());
+            phi_argument[i] = pow(e2[i], root_e2[i], x.m1() - x.n1());
+        }
+        // φ one joint at a time (`libm::sin` has no vector form with the same bits), and not for
+        // the padded lanes.
+        let mut phi = [0.0; L];
+        for i in 0..joints.min(L) {
+            phi[i] = self.variant.phi.over_argument(phi_argument[i], g.eta);
+        }
+        let mut laws = LaneLaws {
+            s,
+            reach: [0.0; L],
+            switching: [0.0; L],
+            smooth: [0.0; L],
+            feedback: [0.0; L],
+        };
+        for i in 0..L {
+            let reach_i = x.n1_over_m1() * phi[i] * outer[i];
             let switch_i = self.variant.switching.acceleration(s[i], g.k1, twisting[i]);
-            laws.s[i] = s[i];
             laws.reach[i] = -reach_i;
             laws.switching[i] = switch_i;
-            laws.smooth[i] = -cancel - reach_i;
-            laws.feedback[i] = -cancel - reach_i + switch_i;
+            laws.smooth[i] = -cancel[i] - reach_i;
+            laws.feedback[i] = -cancel[i] - reach_i + switch_i;
         }
         laws
     }
@@ -471,6 +552,7 @@ mod tests {
 
     use super::*;
     use crate::gains::FtdoGains;
+    use crate::lanes::{NARROW_LANES, WIDE_LANES};
     use crate::variant::PhiForm;
     use exo_model::JointVector;
 
@@ -515,11 +597,10 @@ mod tests {
         }
     }
 
-    /// The constant path for Table 1 must be the run-time path with the exponents folded, so the
-    /// same bits, for every form of the law.
-    #[test]
-    fn table_one_constants_give_the_run_time_path_bit_for_bit() {
-        let variants = [
+    /// The paper's law, super-twisting with the smoothed φ and the observer's layer, and the
+    /// boundary layer.
+    fn variants() -> [LawVariant; 3] {
+        [
             LawVariant::default(),
             LawVariant {
                 switching: SwitchingTerm::SuperTwisting {
@@ -530,9 +611,89 @@ mod tests {
                 observer_layer: 0.01,
                 observer_discretization: ObserverDiscretization::Explicit,
             },
-        ];
+            LawVariant {
+                switching: SwitchingTerm::BoundaryLayer { width: 0.05 },
+                ..LawVariant::default()
+            },
+        ]
+    }
+
+    /// Errors of [`random_error`], or now and then beyond the roots' Newton range (subnormal,
+    /// huge), so that blocks mix the vector path and the one-lane fix.
+    fn random_wide_error(rng: &mut Pcg64) -> f64 {
+        match rng.random_range(0..40) {
+            0 => 1e-310,
+            1 => -3e301,
+            _ => random_error(rng),
+        }
+    }
+
+    /// The law with L lanes per block, without dispatch (compiled for the baseline), and with
+    /// the dispatch (AVX2 where the processor has it).
+    fn layouts<E: Exponents>(
+        c: &FixedTimeController<PaperArm>,
+        x: E,
+        [e1, e2, nu]: [&JointVector; 3],
+    ) -> [JointLaws<5>; 4] {
+        let kernel = LawKernel {
+            controller: c,
+            exponents: x,
+            e1,
+            e2,
+            twisting: nu,
+        };
+        [
+            c.joint_laws_with::<1, E>(x, e1, e2, nu),
+            c.joint_laws_with::<NARROW_LANES, E>(x, e1, e2, nu),
+            c.joint_laws_with::<WIDE_LANES, E>(x, e1, e2, nu),
+            dispatch::run(kernel),
+        ]
+    }
+
+    /// One joint at a time (L = 1: no vectors), the baseline's lanes, the wide lanes and the
+    /// dispatched copy give the same bits (NaN: any NaN), for every form of the law and both
+    /// exponent paths.
+    #[test]
+    fn every_lane_layout_and_instruction_set_gives_the_same_bits() {
+        let mut rng = Pcg64::seed_from_u64(32);
+        let same = |x: f64, y: f64| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan());
+        for variant in variants() {
+            let c = controller(variant);
+            for _ in 0..5_000 {
+                let e1 = JointVector::from_fn(|_, _| random_wide_error(&mut rng));
+                let e2 = JointVector::from_fn(|_, _| random_wide_error(&mut rng));
+                let nu = JointVector::from_fn(|_, _| rng.random_range(-2.0..2.0));
+                let args = [&e1, &e2, &nu];
+                let runs = [
+                    layouts(&c, TableOneExponents, args),
+                    layouts(&c, c.exponents, args),
+                ];
+                let first = &runs[0][0];
+                for laws in runs.iter().flatten() {
+                    for (x, y) in [
+                        (laws.s, first.s),
+                        (laws.reach, first.reach),
+                        (laws.switching, first.switching),
+                        (laws.smooth, first.smooth),
+                        (laws.feedback, first.feedback),
+                    ] {
+                        assert!(
+                            x.iter().zip(&y).all(|(&x, &y)| same(x, y)),
+                            "e1 = {e1}, e2 = {e2}: {x} against {y} ({})",
+                            dispatch::instruction_set()
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// The constant path for Table 1 must be the run-time path with the exponents folded, so the
+    /// same bits, for every form of the law.
+    #[test]
+    fn table_one_constants_give_the_run_time_path_bit_for_bit() {
         let mut rng = Pcg64::seed_from_u64(31);
-        for variant in variants {
+        for variant in variants() {
             let fast = controller(variant);
             assert!(fast.table_one, "Table 1's gains take the constant path");
             let mut slow = fast.clone();

@@ -107,9 +107,8 @@ pub(crate) fn odd_root(den: i64, x: f64) -> f64 {
     if den == 1 || m == 0.0 {
         return m;
     }
-    // The bit-pattern guess needs a normal m, and m^(±1) must not overflow in the Newton
-    // steps: beyond 1e±300 (and for ∞, NaN) the root is exp(ln m / den).
-    if !(1e-300..=1e300).contains(&m) {
+    // Beyond 1e±300 (and for ∞, NaN) the root is exp(ln m / den).
+    if !in_newton_range(m) {
         return root_by_logarithm(den, m);
     }
     // Newton steps instead of exp(ln m / den): no libm call, 18 % fewer instructions in the
@@ -154,23 +153,74 @@ fn powi_small(r: f64, n: u64) -> f64 {
 /// (s needs the roots of e1 and e2), so their latency adds up.
 #[inline(always)]
 fn newton_root<const N: u32>(m: f64) -> f64 {
+    let mut r = root_guess::<N>(m);
+    for _ in 0..root_steps::<N>() {
+        r = root_step::<N>(m, r);
+    }
+    root_final::<N>(m, r)
+}
+
+/// The bit-pattern guess for m^(−1/N). It and the steps below are the phases of [`newton_root`],
+/// each a function of one lane, so that `crate::lanes` runs each phase for all joints side by
+/// side with the same operations (so the same bits).
+#[inline(always)]
+pub(crate) fn root_guess<const N: u32>(m: f64) -> f64 {
+    // m's bits are < 2^63, and the guess lies in [2^61, 2^63), so the casts through i64 are
+    // single instructions.
+    root_guess_with::<N>(m, |bits| bits as i64 as f64, |guess| guess as i64 as u64)
+}
+
+/// [`root_guess`] with its two conversions given: `to_f64` of m's bits (< 2^63), rounded to
+/// nearest, and `to_bits` of the guess (an integer-valued float in [2^61, 2^63)), exact. The
+/// lanes pass a second one that vectorizes (`crate::lanes`).
+#[inline(always)]
+pub(crate) fn root_guess_with<const N: u32>(
+    m: f64,
+    to_f64: impl Fn(u64) -> f64,
+    to_bits: impl Fn(f64) -> u64,
+) -> f64 {
     const ONE_BITS: f64 = 0x3FF0_0000_0000_0000_u64 as f64;
     // Lowers the guess by 2^-4 of an exponent step: centres its error (measured 3.6 % → 3.3 %).
     const CENTRING_BITS: f64 = (1_u64 << 48) as f64;
+    let c1 = 1.0 / f64::from(N);
+    let guess_bits = ONE_BITS * (1.0 + c1) - to_f64(m.to_bits()) * c1 - CENTRING_BITS;
+    f64::from_bits(to_bits(guess_bits))
+}
+
+/// How many third-order steps: two leave < 1 ulp after the final one for N ≤ 5; 7 and 9 need a
+/// third (tested).
+#[inline(always)]
+pub(crate) const fn root_steps<const N: u32>() -> usize {
+    if N <= 5 {
+        2
+    } else {
+        3
+    }
+}
+
+/// One division-free third-order step on r ≈ m^(−1/N).
+#[inline(always)]
+pub(crate) fn root_step<const N: u32>(m: f64, r: f64) -> f64 {
     let n = f64::from(N);
     let (c1, c2) = (1.0 / n, (n + 1.0) / (2.0 * n * n));
-    // m's bits are < 2^63, so the casts through i64 are single instructions.
-    let guess_bits = ONE_BITS * (1.0 + c1) - (m.to_bits() as i64) as f64 * c1 - CENTRING_BITS;
-    let mut r = f64::from_bits(guess_bits as i64 as u64);
-    // Two steps leave < 1 ulp after the final one for N ≤ 5; 7 and 9 need a third (tested).
-    let steps = if N <= 5 { 2 } else { 3 };
-    for _ in 0..steps {
-        let delta = 1.0 - (m * r) * powi_small(r, u64::from(N - 1));
-        r += (r * delta) * (c1 + delta * c2);
-    }
+    let delta = 1.0 - (m * r) * powi_small(r, u64::from(N - 1));
+    r + (r * delta) * (c1 + delta * c2)
+}
+
+/// The final Newton step on y = m r^(N−1) ≈ m^(1/N).
+#[inline(always)]
+pub(crate) fn root_final<const N: u32>(m: f64, r: f64) -> f64 {
+    let c1 = 1.0 / f64::from(N);
     let r_n_minus_1 = powi_small(r, u64::from(N - 1));
     let y = m * r_n_minus_1;
     y - (powi_small(y, u64::from(N)) - m) * (r_n_minus_1 * c1)
+}
+
+/// Whether [`odd_root`] takes the Newton steps for |x| = m (the bit-pattern guess needs a
+/// normal m, and m^(±1) must not overflow in the steps); 0, ∞ and NaN are outside.
+#[inline(always)]
+pub(crate) fn in_newton_range(m: f64) -> bool {
+    (1e-300..=1e300).contains(&m)
 }
 
 /// sgn(x) with sgn(0) = 0.
