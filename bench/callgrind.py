@@ -9,7 +9,8 @@ import re
 # Where a control period's instructions go: callgrind's self cost summed by the source file the
 # (possibly inlined) code was written in, so the table does not depend on what got inlined where.
 CALLGRIND_GROUPS = [
-    ("exo_control: power.rs (odd roots, integer powers)", ("exo_control/src/power.rs",)),
+    ("exo_control: power.rs, lanes.rs (odd roots, integer powers, SIMD lanes)",
+     ("exo_control/src/power.rs", "exo_control/src/lanes.rs", "exo_control/src/dispatch.rs")),
     ("exo_control: controller.rs (sliding law, eq 21)", ("exo_control/src/controller.rs",)),
     ("exo_control: observer.rs, reference.rs", ("exo_control/src/observer.rs",
                                                 "exo_control/src/reference.rs")),

@@ -328,9 +328,25 @@ raw measurements are in `docs/performance/bench.json`.
   | e85b4eb | reference phase rotation precomputed; RK4 stages 2-4 rotate stage 1's sines and cosines; `libm::sincos` | 8,226 |
   | 1627bc2 | the sliding law in phases across the joints, and before the model (for wall time; same bits) | 8,078 |
   | 10f43cd | `libm::sin` in the law's φ (the same on every host; glibc's depends on the processor) | 8,017 |
+  | 5483e2e | the same loop after later changes (the library generic over N among them), measured again | 8,355 |
+  | 14a1692 | the sliding law in SIMD lanes, AVX2 chosen at run time (`EXO_SIMD=baseline`: 7,940) | 7,455 |
 
   Tried and dropped: the paper arm's sparse Cholesky factor for the controller's M̂ in place of
   nalgebra's dense one (no gain: +43 per period, the returned factor costs its copies).
+- SIMD across the joints (issue 23, 14a1692): each phase of the sliding law (a level of odd
+  roots, the powers, the terms of eq 21) runs on a block of lanes, plain loops over `[f64; L]`
+  that the compiler vectorizes (`exo_control/src/lanes.rs`), every lane the scalar operations in
+  the scalar order, so the same bits (no FMA: Rust never contracts; the identity check of all
+  outputs is unchanged). 8 lanes (two f64x4) in an AVX2 copy chosen at run time
+  (`exo_control/src/dispatch.rs`), 6 lanes (three f64x2) in the baseline build (SSE2 on any
+  x86-64, NEON on aarch64). power.rs + lanes.rs per period: 1,557 → 840 (AVX2), 1,236 (baseline);
+  the controller FMU's step (`fmu/exo_controller/benches/instructions.sh`): natively 3,640 → 2,904
+  (baseline 3,318), through the C ABI 4,402 → 3,684 (4,099). The root's first guess casts f64 →
+  i64, which has no vector instruction before AVX-512: a per-lane shift of the mantissa does it
+  exactly (−62 per period with AVX2, −115 with SSE2); an exact vector form of the other cast
+  (u64 → f64) cost 10 more, so it stays scalar. Tried and dropped: 8 lanes in the baseline
+  (8,323 per period), two blocks of 4 (8,831). Still scalar: φ (`libm::sin`, per joint), the
+  observer (the order of its norm's sum is part of its bits) and the plant.
 - The last pass is about wall time, not instructions. A root's Newton steps depend on each other
   and the roots of s wait for those of e1 and e2, so the law is a latency chain; computed one joint
   at a time, the processor overlapped little of one joint's chain with the next's. The law now
@@ -346,9 +362,10 @@ raw measurements are in `docs/performance/bench.json`.
   gives the same bits and a 7 % faster loop (median of 15 runs, 110.3 → 102.6 ms); part of it is
   likely VEX's three-operand form, which removes register-to-register copies (`movapd`: 892 of the
   10,499 instructions of the compiled `evaluate`). The shipped build stays on baseline x86-64 so that the FMU loads on any x86-64
-  host; runtime dispatch would be the way to get both.
+  host; runtime dispatch would be the way to get both (done for the sliding law since:
+  `exo_control/src/dispatch.rs`, above).
 - What remains, per period: 20 odd roots and ~50 integer powers in the sliding law
-  (~1,500 instructions; the roots of e1, e2, s and the bracket depend on each other, so they are
+  (~1,500 instructions scalar, ~840 in the AVX2 lanes; the roots of e1, e2, s and the bracket depend on each other, so they are
   also a latency chain), four forward-dynamics evaluations in the RK4 plant and one model
   evaluation in the controller (~2,000 in exo_model, ~900 in libm for 2 + 2 `sincos` of q and
   the reference and the load's `sin`), and five 5-pivot Cholesky factorisations (a `sqrt` and a
