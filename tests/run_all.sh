@@ -11,26 +11,51 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# --- phase timing: `phase TITLE` starts a section (printed as `== TITLE`) and ends the one before;
+# the seconds of every section are printed as a table when the run ends, also when a check fails,
+# so that each CI log says where its time went. A new section starts with `phase`, not `echo`.
+ci_start=$SECONDS phase_title="" phase_start=$SECONDS phase_table=""
+phase_close() {
+    [[ -z "$phase_title" ]] ||
+        phase_table+="$(printf '%6d s  %.100s' "$((SECONDS - phase_start))" "$phase_title")"$'\n'
+    phase_title=""
+}
+phase() {
+    phase_close
+    phase_title="$1" phase_start=$SECONDS
+    echo "== $1"
+}
+ci_exit() {
+    local rc=$?
+    phase_close
+    echo "== time per section, $((SECONDS - ci_start)) s in all$( ((rc == 0)) || echo ", stopped by a failure (exit $rc) in the last one"):"
+    printf '%s' "$phase_table"
+}
+trap ci_exit EXIT
+trap 'exit 130' INT
+trap 'exit 143' TERM
+# --- end of phase timing
+
 # --- docs check (issue 28): every marked number in README.md, ARCHITECTURE.md and docs/ against its
 # data, and each generated folder's inputs against provenance.json; the checker's own tests first.
-echo "== docs check: marked figures against their data (tests/docs/check_docs.py)"
+phase "docs check: marked figures against their data (tests/docs/check_docs.py)"
 python3 tests/docs/test_check_docs.py -q
 python3 tests/docs/check_docs.py
 # --- end of docs check
-echo "== cargo fmt --check"
+phase "cargo fmt --check"
 cargo fmt --all -- --check
-echo "== cargo clippy (warnings are errors)"
+phase "cargo clippy (warnings are errors)"
 cargo clippy --release --workspace --all-targets --locked -- -D warnings
-echo "== cargo doc (warnings are errors)"
+phase "cargo doc (warnings are errors)"
 RUSTDOCFLAGS="-D warnings" cargo doc --release --no-deps --workspace --locked --quiet
-echo "== controller FMU: build target/fmu/exo_controller.fmu (the importer's tests load it)"
+phase "controller FMU: build target/fmu/exo_controller.fmu (the importer's tests load it)"
 bash fmu/exo_controller/build.sh
-echo "== plant FMUs: build target/fmu/exo_plant_paper.fmu, exo_plant_rapier.fmu (their tests load them)"
+phase "plant FMUs: build target/fmu/exo_plant_paper.fmu, exo_plant_rapier.fmu (their tests load them)"
 bash fmu/exo_plant_paper/build.sh
 bash fmu/exo_plant_rapier/build.sh
-echo "== system files: target/system/ (OSP, SSD, .ssp + FMUs) for the libcosim tests"
+phase "system files: target/system/ (OSP, SSD, .ssp + FMUs) for the libcosim tests"
 cargo run --release --locked -q -p cosim_master --example write_system -- target/system
-echo "== Pinocchio goldens: target/golden/pinocchio-{puma560-5dof,panda,planar-2link}.json (pinned venv in target/py-venv)"
+phase "Pinocchio goldens: target/golden/pinocchio-{puma560-5dof,panda,planar-2link}.json (pinned venv in target/py-venv)"
 bash tests/python/setup_venv.sh
 target/py-venv/bin/python tests/python/pinocchio_golden.py --out target/golden/pinocchio-puma560-5dof.json
 target/py-venv/bin/python tests/python/pinocchio_golden.py --golden panda --out target/golden/pinocchio-panda.json
@@ -38,19 +63,19 @@ target/py-venv/bin/python tests/python/pinocchio_golden.py --golden planar-2link
 export EXO_PINOCCHIO_GOLDEN="$PWD/target/golden/pinocchio-puma560-5dof.json"
 export EXO_PINOCCHIO_GOLDEN_PANDA="$PWD/target/golden/pinocchio-panda.json"
 export EXO_PINOCCHIO_GOLDEN_PLANAR_2LINK="$PWD/target/golden/pinocchio-planar-2link.json"
-echo "== cargo test"
+phase "cargo test"
 cargo test --release --workspace --locked
 # ---- issue 19 (import): the Reference FMUs, FMI 2.0 and 3.0 -------------------------------------
 # Our master's result equals fmpy's bit for bit on every Co-Simulation Reference FMU of both
 # versions, and the reference CSV inside each archive; Clocks (Scheduled Execution) is refused.
-echo "== Reference FMUs: our master = fmpy (FMI 2.0 and 3.0)"
+phase "Reference FMUs: our master = fmpy (FMI 2.0 and 3.0)"
 bash tests/reference/run.sh
 # ---- end issue 19 (import) ------------------------------------------------------------------------
 # ---- issue 22: exofmu as an installed tool --------------------------------------------------------
 # `cargo install` (reusing the release build above) into target/install, `exofmu reproduce` from an
 # empty folder, and the README's main command in the repository: the two summary.json must be the
 # same but for wall times (the FMU rows included: the controller FMU is compiled into exofmu).
-echo "== installed exofmu: reproduce from an empty folder = the README command in the repository"
+phase "installed exofmu: reproduce from an empty folder = the README command in the repository"
 CARGO_TARGET_DIR="$PWD/target" cargo install --locked --quiet --path crates/exo_cli --root target/install
 rm -rf target/reproduce && mkdir -p target/reproduce/empty-folder
 (cd target/reproduce/empty-folder && ../../install/bin/exofmu reproduce --out installed > ../installed.log)
@@ -81,21 +106,21 @@ if ! command -v valgrind > /dev/null; then
     SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
     $SUDO apt-get update -qq && $SUDO apt-get install -y -qq valgrind
 fi
-echo "== leak check: 300 lifecycle cycles of each FMU under valgrind (10^5: bash tests/fuzz/valgrind_cycles.sh)"
+phase "leak check: 300 lifecycle cycles of each FMU under valgrind (10^5: bash tests/fuzz/valgrind_cycles.sh)"
 bash tests/fuzz/valgrind_cycles.sh 300
-echo "== the call-sequence fuzzer under valgrind: 3000 calls per FMU (more: bash tests/fuzz/valgrind_fuzz.sh)"
+phase "the call-sequence fuzzer under valgrind: 3000 calls per FMU (more: bash tests/fuzz/valgrind_fuzz.sh)"
 bash tests/fuzz/valgrind_fuzz.sh 3000
-echo "== the FMUs in fmpy, FMI 2.0 and 3.0 (pinned venv in target/py-venv; the 3.0 ones: tests/python/test_fmi3_fmus.py)"
+phase "the FMUs in fmpy, FMI 2.0 and 3.0 (pinned venv in target/py-venv; the 3.0 ones: tests/python/test_fmi3_fmus.py)"
 bash tests/python/run.sh
 # ---- 3D viewer (issue 25): the page in headless chromium (tests/view/; installs chromium) ----
-echo "== 3D viewer: exofmu view of 4.1 in headless chromium (poses against exo_rigid's FK, screenshots)"
+phase "3D viewer: exofmu view of 4.1 in headless chromium (poses against exo_rigid's FK, screenshots)"
 bash tests/view/run.sh
 # ---- end of the 3D viewer block ----
 # --- scale (issue 20): campaigns on a local Slurm and a local Ray, started and stopped here ------
-echo "== scale: a campaign through Slurm (8 array tasks + merge), a task killed and resumed, the lock, Ray; merges exact"
+phase "scale: a campaign through Slurm (8 array tasks + merge), a task killed and resumed, the lock, Ray; merges exact"
 bash tests/scale/run.sh
 # --- end scale ---------------------------------------------------------------------------------
 # --- platforms (issue 18): every platform's binary of the three FMUs -------------------------
-echo "== platforms: cross-builds into target/fmu-all, darwin64 symbols, fmpy, Wine and qemu closed loops"
+phase "platforms: cross-builds into target/fmu-all, darwin64 symbols, fmpy, Wine and qemu closed loops"
 bash tests/platforms/run.sh
 # --- end platforms ---------------------------------------------------------------------------
