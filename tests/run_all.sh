@@ -25,8 +25,11 @@ phase() {
     phase_title="$1" phase_start=$SECONDS
     echo "== $1"
 }
+# The background cross-builds (the platforms block) are stopped with the run, whatever ends it.
+cross_pid=""
 ci_exit() {
     local rc=$?
+    [[ -z "$cross_pid" ]] || kill -- "-$cross_pid" 2>/dev/null || true
     phase_close
     echo "== time per section, $((SECONDS - ci_start)) s in all$( ((rc == 0)) || echo ", stopped by a failure (exit $rc) in the last one"):"
     printf '%s' "$phase_table"
@@ -65,6 +68,19 @@ export EXO_PINOCCHIO_GOLDEN_PANDA="$PWD/target/golden/pinocchio-panda.json"
 export EXO_PINOCCHIO_GOLDEN_PLANAR_2LINK="$PWD/target/golden/pinocchio-planar-2link.json"
 phase "cargo test"
 cargo test --release --workspace --locked
+# --- platforms (issue 18), part 1: the cross-builds, in the background ---------------------------
+# fmu/cross.sh is CPU-bound and the sections from here to the platforms block are mostly
+# single-threaded (fmpy, valgrind, pytest, chromium, Slurm/Ray waits), so it runs beside them at a
+# lower priority, its output in target/ci/cross.log. The installs stay in the foreground (apt's
+# lock: the valgrind section may install too). The platforms block waits for it, shows its log
+# and fails if it failed; tests/platforms/run.sh then finds the builds up to date.
+phase "platforms: installs (tests/platforms/setup.sh), then fmu/cross.sh in the background (log: target/ci/cross.log)"
+bash tests/platforms/setup.sh
+mkdir -p target/ci
+# setsid: the build gets a process group of its own, which ci_exit stops if the run ends first.
+setsid nice -n 10 bash fmu/cross.sh > target/ci/cross.log 2>&1 &
+cross_pid=$!
+# --- end of platforms part 1
 # ---- issue 19 (import): the Reference FMUs, FMI 2.0 and 3.0 -------------------------------------
 # Our master's result equals fmpy's bit for bit on every Co-Simulation Reference FMU of both
 # versions, and the reference CSV inside each archive; Clocks (Scheduled Execution) is refused.
@@ -121,6 +137,15 @@ phase "scale: a campaign through Slurm (8 array tasks + merge), a task killed an
 bash tests/scale/run.sh
 # --- end scale ---------------------------------------------------------------------------------
 # --- platforms (issue 18): every platform's binary of the three FMUs -------------------------
+phase "platforms: waiting for the background cross-builds (fmu/cross.sh, target/ci/cross.log)"
+cross_rc=0
+wait "$cross_pid" || cross_rc=$?
+cross_pid=""
+cat target/ci/cross.log
+if ((cross_rc != 0)); then
+    echo "FAIL: fmu/cross.sh (run in the background) exited $cross_rc; its log is above (target/ci/cross.log)" >&2
+    exit 1
+fi
 phase "platforms: cross-builds into target/fmu-all, darwin64 symbols, fmpy, Wine and qemu closed loops"
 bash tests/platforms/run.sh
 # --- end platforms ---------------------------------------------------------------------------
