@@ -43,7 +43,26 @@ impl FmuPlant {
         }
         let mut p = fmu.instantiate("plant")?;
         let init = &scenario.initial_state;
-        let (d, r) = (&scenario.disturbance, scenario.reference.parameters());
+        // The plant FMU's parameters are the paper's one-number forms of the loads.
+        let per_joint = |key: &str| {
+            unsupported(format!(
+                "`{key}` is given per joint; the plant FMU takes one value for every joint"
+            ))
+        };
+        let (d, h) = (&scenario.disturbance, &scenario.interaction);
+        let r = scenario.reference.parameters().ok_or_else(|| {
+            unsupported(
+                "`reference` gives joints their own amplitude_rad, offset_rad or phase_rad; the \
+                 plant FMU takes one amplitude and offset and phase_step_rad"
+                    .into(),
+            )
+        })?;
+        if d.phase_rad.is_some() {
+            return Err(per_joint("disturbance.phase_rad"));
+        }
+        let uniform = |key: &str, v: &exo_model::per_joint::PerJoint<N_JOINTS>| {
+            v.uniform().ok_or_else(|| per_joint(key))
+        };
         for i in 0..N_JOINTS {
             let joint = |base: &str| format!("{base}[{}]", i + 1);
             p.set_real_by_name(&joint("q0"), init.q_rad[i])?;
@@ -51,9 +70,21 @@ impl FmuPlant {
             p.set_real_by_name(&joint("disturbance_amplitude"), d.amplitude_nm[i])?;
         }
         for (name, value) in [
-            ("disturbance_frequency", d.angular_frequency_rad_per_s),
-            ("k_s", scenario.interaction.stiffness_nm_per_rad),
-            ("k_d", scenario.interaction.damping_nm_s_per_rad),
+            (
+                "disturbance_frequency",
+                uniform(
+                    "disturbance.angular_frequency_rad_per_s",
+                    &d.angular_frequency_rad_per_s,
+                )?,
+            ),
+            (
+                "k_s",
+                uniform("interaction.stiffness_nm_per_rad", &h.stiffness_nm_per_rad)?,
+            ),
+            (
+                "k_d",
+                uniform("interaction.damping_nm_s_per_rad", &h.damping_nm_s_per_rad)?,
+            ),
             ("intent_amplitude", r.amplitude_rad),
             ("intent_frequency", r.angular_frequency_rad_per_s),
             ("intent_phase_step", r.phase_step_rad),

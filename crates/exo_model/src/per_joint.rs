@@ -44,3 +44,123 @@ where
 {
     serializer.collect_seq(values.iter())
 }
+
+/// A per-joint quantity that a scenario writes either as one number, the same for every joint,
+/// or as a list of one entry per joint (`stiffness_nm_per_rad = 50.0` or `= [50.0, 20.0]`).
+/// Kept as written, so that the one-number form can keep its own (scalar) arithmetic.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PerJoint<const N: usize> {
+    /// One number for every joint.
+    All(f64),
+    /// One number per joint.
+    Each([f64; N]),
+}
+
+impl<const N: usize> PerJoint<N> {
+    /// Joint `i`'s value (0-based).
+    #[inline]
+    pub fn get(&self, i: usize) -> f64 {
+        match self {
+            Self::All(v) => *v,
+            Self::Each(values) => values[i],
+        }
+    }
+
+    /// Every joint's value.
+    pub fn to_array(&self) -> [f64; N] {
+        match self {
+            Self::All(v) => [*v; N],
+            Self::Each(values) => *values,
+        }
+    }
+
+    /// The one number, when it was written as one.
+    pub fn uniform(&self) -> Option<f64> {
+        match self {
+            Self::All(v) => Some(*v),
+            Self::Each(_) => None,
+        }
+    }
+}
+
+impl<'de, const N: usize> Deserialize<'de> for PerJoint<N> {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Visitor<const N: usize>;
+
+        impl<'de, const N: usize> serde::de::Visitor<'de> for Visitor<N> {
+            type Value = PerJoint<N>;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                write!(
+                    f,
+                    "a number (every joint) or a list of {N} numbers (one per joint)"
+                )
+            }
+
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Self::Value, E> {
+                Ok(PerJoint::All(v))
+            }
+
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Self::Value, E> {
+                Ok(PerJoint::All(v as f64))
+            }
+
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Self::Value, E> {
+                Ok(PerJoint::All(v as f64))
+            }
+
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                seq: A,
+            ) -> Result<Self::Value, A::Error> {
+                let values = deserialize(serde::de::value::SeqAccessDeserializer::new(seq))?;
+                Ok(PerJoint::Each(values))
+            }
+        }
+
+        deserializer.deserialize_any(Visitor::<N>)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+
+    use super::*;
+
+    #[derive(Debug, Deserialize)]
+    struct Table {
+        gain: PerJoint<3>,
+    }
+
+    fn parse(text: &str) -> Result<PerJoint<3>, String> {
+        toml::from_str::<Table>(text)
+            .map(|t| t.gain)
+            .map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn one_number_is_every_joint_and_a_list_is_each_joint() {
+        assert_eq!(parse("gain = 2.5").unwrap(), PerJoint::All(2.5));
+        assert_eq!(parse("gain = 3").unwrap(), PerJoint::All(3.0));
+        let each = parse("gain = [1.0, 2, -3.5]").unwrap();
+        assert_eq!(each, PerJoint::Each([1.0, 2.0, -3.5]));
+        assert_eq!((each.get(1), each.uniform()), (2.0, None));
+        assert_eq!(PerJoint::<3>::All(2.5).to_array(), [2.5; 3]);
+        assert_eq!(PerJoint::<3>::All(2.5).uniform(), Some(2.5));
+    }
+
+    #[test]
+    fn a_list_of_another_length_names_the_key_the_length_and_the_joint_count() {
+        let e = parse("gain = [1.0, 2.0]").unwrap_err();
+        assert!(
+            e.contains("gain") && e.contains("has 2 entries, the arm has 3 joints"),
+            "{e}"
+        );
+        let e = parse("gain = \"x\"").unwrap_err();
+        assert!(
+            e.contains("a number (every joint) or a list of 3 numbers"),
+            "{e}"
+        );
+    }
+}

@@ -64,15 +64,15 @@ pub struct ServoSettings<const N: usize = 5> {
     /// Per-joint max_force (N·m); `None` = unlimited.
     pub torque_limits_nm: Option<JointVectorN<N>>,
     /// What the servo tracks.
-    pub setpoint: ServoSetpoint,
+    pub setpoint: ServoSetpoint<N>,
 }
 
 /// The servo's setpoint (q_sp, q̇_sp), taken at the end of the step, t_{k+1}, and held over it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum ServoSetpoint {
+pub enum ServoSetpoint<const N: usize = 5> {
     /// The reference x_d(t_{k+1}), ẋ_d(t_{k+1}): the servo is the whole controller (a baseline); the
     /// commanded τ is ignored.
-    Reference(SinusoidReference),
+    Reference(SinusoidReference<N>),
     /// The state the commanded τ_k would reach at t_{k+1} on the arm's own closed-form model without
     /// the load: q̈ = M⁻¹(τ − C q̇ − G), q̇_sp = q̇ + T q̈, q_sp = q + T q̇ + T²/2 q̈.
     Controller,

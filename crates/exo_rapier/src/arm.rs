@@ -158,8 +158,7 @@ impl<const N: usize> RapierArm<N> {
             joint_names,
             model,
             load_is_zero: load.disturbance.amplitude_nm.iter().all(|a| *a == 0.0)
-                && load.interaction.stiffness_nm_per_rad == 0.0
-                && load.interaction.damping_nm_s_per_rad == 0.0,
+                && load.interaction.is_zero(),
             load,
             settings,
             actuator: Actuator::Torque,

@@ -467,7 +467,7 @@ fn press_joint_5(actuator: Actuator, limits: bool) -> LimitRun {
     let mut pd = Pd::new(&desc);
     pd.reference = SinusoidReference::new(SinusoidParameters {
         amplitude_rad: 0.0,
-        ..*pd.reference.parameters()
+        ..*pd.reference.parameters().unwrap()
     });
     let mut plant = driven(&desc, 4, ArmState::default(), actuator);
     if limits {

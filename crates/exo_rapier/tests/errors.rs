@@ -90,7 +90,7 @@ fn non_finite_load_is_rejected_naming_the_load() {
     let desc = load(ARM_FILES[0]);
     let mut load = PlantLoad::none();
     load.disturbance.amplitude_nm[4] = f64::INFINITY;
-    load.disturbance.angular_frequency_rad_per_s = 1.0;
+    load.disturbance.angular_frequency_rad_per_s = exo_model::per_joint::PerJoint::All(1.0);
     let mut plant = RapierArm::new(&desc, settings(1), load, ArmState::default()).unwrap();
     // τ_d = ∞·sin(ω t) is already NaN at t = 0 (0·∞).
     let e = plant.try_step(&JointVector::zeros(), 1e-3);

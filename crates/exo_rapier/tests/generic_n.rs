@@ -4,7 +4,9 @@
 
 #![allow(clippy::unwrap_used)]
 
-use exo_control::{ControllerConfig, ControllerData, JointController, LawConfig};
+use exo_control::{
+    ControllerConfig, ControllerData, JointController, LawConfig, SinusoidReference,
+};
 use exo_model::{forward_dynamics, ArmDynamics, ArmStateN, JointVectorN};
 use exo_rigid::{ArmDescription, ArmFile, RigidBodyModel};
 #[path = "common/chain.rs"]
@@ -69,8 +71,9 @@ fn tracks_without_allocating<const N: usize>() {
     };
     let model = chain::<N>();
     let controller = config.build(model).unwrap();
-    let reference = paper.reference;
-    let start = reference.sample::<N>(0.0);
+    // The paper's reference formula, on N joints.
+    let reference = SinusoidReference::<N>::new(*paper.reference.parameters().unwrap());
+    let start = reference.sample(0.0);
     let initial = ArmStateN {
         q: start.q.add_scalar(0.1),
         qd: JointVectorN::zeros(),

@@ -103,7 +103,7 @@ fn benches(c: &mut Criterion) {
         })
     });
     c.bench_function("reference sample (5 joints)", |b| {
-        b.iter(|| s.reference.sample::<5>(black_box(t)))
+        b.iter(|| s.reference.sample(black_box(t)))
     });
     let mut plant = s.plant.clone();
     c.bench_function("plant step (1 RK4 step, loads included)", |b| {

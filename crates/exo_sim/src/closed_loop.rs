@@ -217,7 +217,7 @@ pub struct LoopOptions<'a, const N: usize = 5> {
 pub fn run_loop<const N: usize, C, P, F>(
     controller: &mut C,
     plant: &mut P,
-    reference: &SinusoidReference,
+    reference: &SinusoidReference<N>,
     options: LoopOptions<'_, N>,
     settings: &LoopSettings,
     mut sink: F,
@@ -311,7 +311,7 @@ pub fn run_closed_loop_with<const N: usize, C, P, F>(
     controller: &C,
     data: &mut ControllerData<N>,
     plant: &mut P,
-    reference: &SinusoidReference,
+    reference: &SinusoidReference<N>,
     passive: &mut [PassiveObserver<N>],
     settings: &LoopSettings,
     mut sink: F,
@@ -342,7 +342,7 @@ pub fn run_closed_loop_until<const N: usize, C, P, F>(
     controller: &C,
     data: &mut ControllerData<N>,
     plant: &mut P,
-    reference: &SinusoidReference,
+    reference: &SinusoidReference<N>,
     passive: &mut [PassiveObserver<N>],
     settings: &LoopSettings,
     sink: F,
@@ -385,7 +385,7 @@ pub fn run_closed_loop<const N: usize, C: JointController<N>, P: Plant<N>>(
     controller: &C,
     data: &mut ControllerData<N>,
     plant: &mut P,
-    reference: &SinusoidReference,
+    reference: &SinusoidReference<N>,
     passive: &mut [PassiveObserver<N>],
     settings: &LoopSettings,
 ) -> Result<Recording<N>, SimError> {
@@ -415,7 +415,7 @@ pub fn run_sampled_loop<const N: usize, C, A, P>(
     controller: &mut C,
     nominal: &A,
     plant: &mut P,
-    reference: &SinusoidReference,
+    reference: &SinusoidReference<N>,
     settings: &LoopSettings,
 ) -> Result<Recording<N>, SimError>
 where

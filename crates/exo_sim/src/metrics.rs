@@ -197,7 +197,7 @@ impl<const N: usize> ObserverConvergence<N> {
 /// on the reference). A yardstick for the chattering index.
 pub fn ideal_torque_variation<const N: usize, A: ArmDynamics<N>>(
     arm: &A,
-    reference: &SinusoidReference,
+    reference: &SinusoidReference<N>,
     disturbance: &SinusoidDisturbance<N>,
     (t0, t1): (f64, f64),
     dt_s: f64,

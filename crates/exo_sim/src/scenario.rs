@@ -345,11 +345,11 @@ pub struct Scenario<const N: usize = 5> {
     /// Initial conditions.
     pub initial_state: InitialState<N>,
     /// Desired trajectory (also the human's intent in τ_h).
-    pub reference: SinusoidReference,
+    pub reference: SinusoidReference<N>,
     /// τ_d.
     pub disturbance: SinusoidDisturbance<N>,
     /// τ_h gains.
-    pub interaction: InteractionTorque,
+    pub interaction: InteractionTorque<N>,
     /// The controller: the `[law]`, `[controller]`, `[variant]`, `[observer]` and `[actuator]`
     /// tables, at the top level of the file.
     #[serde(flatten)]
@@ -383,7 +383,7 @@ pub struct ClosedLoopSetup<P = AnalyticPlant<ClosedFormArm>, A = ClosedFormArm, 
     /// The plant at its initial state.
     pub plant: P,
     /// Desired trajectory.
-    pub reference: SinusoidReference,
+    pub reference: SinusoidReference<N>,
     /// Observers that only watch the loop.
     pub passive: Vec<PassiveObserver<N>>,
     /// Loop timing.
@@ -569,28 +569,7 @@ impl<const N: usize> Scenario<N> {
         check_finite_array("initial_state.qd_rad_per_s", &init.qd_rad_per_s)?;
         check_finite_array("initial_state.observer_w", &init.observer_w)?;
         check_finite_array("initial_state.observer_z", &init.observer_z)?;
-        let r = self.reference.parameters();
-        check_finite_array(
-            "reference",
-            &[
-                r.amplitude_rad,
-                r.angular_frequency_rad_per_s,
-                r.phase_step_rad,
-                r.offset_rad,
-            ],
-        )?;
-        check_finite_array("disturbance.amplitude_nm", &self.disturbance.amplitude_nm)?;
-        check_finite_array(
-            "disturbance.angular_frequency_rad_per_s",
-            &[self.disturbance.angular_frequency_rad_per_s],
-        )?;
-        check_finite_array(
-            "interaction",
-            &[
-                self.interaction.stiffness_nm_per_rad,
-                self.interaction.damping_nm_s_per_rad,
-            ],
-        )?;
+        self.validate_loads()?;
         if self.metrics.tracking_tolerances_rad.is_empty() {
             return Err(invalid(
                 "metrics.tracking_tolerances_rad",
@@ -622,6 +601,37 @@ impl<const N: usize> Scenario<N> {
             check_finite_array(&format!("passive_observers[{i}].initial_z"), &p.initial_z)?;
         }
         Ok(())
+    }
+
+    /// The reference's, τ_d's and τ_h's parameters are finite (each per joint).
+    fn validate_loads(&self) -> Result<(), SimError> {
+        let r = &self.reference;
+        check_finite_array("reference.amplitude_rad", r.amplitude_rad())?;
+        check_finite_array(
+            "reference.angular_frequency_rad_per_s",
+            &[r.angular_frequency_rad_per_s()],
+        )?;
+        match r.phase_step_rad() {
+            Some(step) => check_finite_array("reference.phase_step_rad", &[step])?,
+            None => check_finite_array("reference.phase_rad", &r.phase_rad())?,
+        }
+        check_finite_array("reference.offset_rad", r.offset_rad())?;
+        let d = &self.disturbance;
+        check_finite_array("disturbance.amplitude_nm", &d.amplitude_nm)?;
+        check_finite_array(
+            "disturbance.angular_frequency_rad_per_s",
+            &d.angular_frequency_rad_per_s.to_array(),
+        )?;
+        check_finite_array("disturbance.phase_rad", &d.phase_rad.unwrap_or([0.0; N]))?;
+        let h = &self.interaction;
+        check_finite_array(
+            "interaction.stiffness_nm_per_rad",
+            &h.stiffness_nm_per_rad.to_array(),
+        )?;
+        check_finite_array(
+            "interaction.damping_nm_s_per_rad",
+            &h.damping_nm_s_per_rad.to_array(),
+        )
     }
 
     /// The fixed-time bounds, if the law is the NTSMC, the observer is the FTDO and

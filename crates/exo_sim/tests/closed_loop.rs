@@ -16,14 +16,8 @@ use exo_sim::{
 
 fn paper_load() -> PlantLoad {
     PlantLoad {
-        disturbance: SinusoidDisturbance {
-            amplitude_nm: [0.5; 5],
-            angular_frequency_rad_per_s: 1.0,
-        },
-        interaction: InteractionTorque {
-            stiffness_nm_per_rad: 50.0,
-            damping_nm_s_per_rad: 9.47,
-        },
+        disturbance: SinusoidDisturbance::uniform([0.5; 5], 1.0),
+        interaction: InteractionTorque::uniform(50.0, 9.47),
         human_intent: SinusoidReference::paper(),
     }
 }
@@ -188,10 +182,7 @@ fn ideal_torque_variation_of_a_sinusoid_is_four_amplitudes_per_period() {
     );
     let zero = exo_model::PaperConstants::from_toml_str(&text).unwrap();
     let arm = PaperArm::new(&zero);
-    let disturbance = SinusoidDisturbance {
-        amplitude_nm: [0.5, 1.0, 2.0, 0.0, 3.0],
-        angular_frequency_rad_per_s: 1.0,
-    };
+    let disturbance = SinusoidDisturbance::uniform([0.5, 1.0, 2.0, 0.0, 3.0], 1.0);
     let period = 2.0 * std::f64::consts::PI;
     let tv = ideal_torque_variation(
         &arm,

@@ -98,14 +98,11 @@ impl Parameters {
     pub fn load(&self) -> PlantLoad {
         let [amplitude_rad, angular_frequency_rad_per_s, phase_step_rad, offset_rad] = self.intent;
         PlantLoad {
-            disturbance: SinusoidDisturbance {
-                amplitude_nm: self.disturbance_amplitude,
-                angular_frequency_rad_per_s: self.disturbance_frequency,
-            },
-            interaction: InteractionTorque {
-                stiffness_nm_per_rad: self.stiffness,
-                damping_nm_s_per_rad: self.damping,
-            },
+            disturbance: SinusoidDisturbance::uniform(
+                self.disturbance_amplitude,
+                self.disturbance_frequency,
+            ),
+            interaction: InteractionTorque::uniform(self.stiffness, self.damping),
             human_intent: SinusoidReference::new(SinusoidParameters {
                 amplitude_rad,
                 angular_frequency_rad_per_s,
