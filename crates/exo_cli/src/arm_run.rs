@@ -1,7 +1,8 @@
 //! `exofmu run`: one scenario whose plant is a URDF arm (`[model] plant_arm_file`), with any joint
-//! count N from 1 to 7, on the rigid-body plant (RK4 of `RigidBodyModel<N>`) and the Rapier plant.
-//! The controller's nominal model is a URDF arm too (`nominal_arm_file`), or the paper's closed
-//! form (`nominal_constants`, then N = 5). Writes `OUT/<scenario id>/<plant>/timeseries.csv` and
+//! count N from 1 to 7, on the rigid-body plant (RK4 of `RigidBodyModel<N>`) and the Rapier plant;
+//! or the paper's closed-form plant (`plant_constants`, N = 5; `--plant analytic`, the plant of
+//! `exofmu reproduce`, bit for bit). The controller's nominal model is a URDF arm too
+//! (`nominal_arm_file`), or the paper's closed form (`nominal_constants`, then N = 5). Writes `OUT/<scenario id>/<plant>/timeseries.csv` and
 //! `metrics.json`, and the figures `e1_log.png`, `tau.png` (`arm_figures.rs`).
 //!
 //! The joint count is known only once the arm files are read, so this is the one place where it
@@ -17,7 +18,7 @@ use exo_rigid::{ArmDescription, RigidBodyModel};
 use exo_sim::{AnalyticPlant, Budget, Limit, ModelSource, Plant, RunMetrics, Scenario};
 use serde::Serialize;
 
-use crate::load::load_merged_table;
+use crate::load::{load_constants, load_merged_table};
 use crate::models::{load_arm, ModelFile};
 
 /// Which plants `exofmu run` drives.
@@ -27,23 +28,55 @@ pub enum PlantChoice {
     Rigid,
     /// The Rapier multibody (the scenario's `[rapier]` table).
     Rapier,
-    /// Both, one after the other.
+    /// Both URDF plants, one after the other.
     All,
+    /// The paper's closed-form arm integrated by RK4 (`model.plant_constants`, 5 joints): the
+    /// plant of `exofmu reproduce`.
+    #[value(alias = "paper")]
+    Analytic,
 }
 
-/// The controller's nominal model as a scenario names it.
-enum Nominal {
-    /// A URDF arm.
+impl PlantChoice {
+    fn name(self) -> &'static str {
+        match self {
+            Self::Rigid => "rigid",
+            Self::Rapier => "rapier",
+            Self::All => "all",
+            Self::Analytic => "analytic",
+        }
+    }
+}
+
+/// One of the scenario's two models, read.
+enum Model {
+    /// A URDF arm (`*_arm_file`).
     Arm(ArmDescription),
-    /// The paper's closed form (5 joints).
+    /// The paper's closed form (`*_constants`, 5 joints).
     ClosedForm(PaperConstants),
 }
 
-/// The models a URDF scenario names, read.
+impl Model {
+    fn joints(&self) -> usize {
+        match self {
+            Self::Arm(desc) => desc.dof(),
+            Self::ClosedForm(_) => N_JOINTS,
+        }
+    }
+
+    /// The `[model]` key that named it.
+    fn key(&self, role: &str) -> String {
+        match self {
+            Self::Arm(_) => format!("model.{role}_arm_file"),
+            Self::ClosedForm(_) => format!("model.{role}_constants"),
+        }
+    }
+}
+
+/// The models a scenario names, read, with the files as written.
 struct Arms {
-    nominal: Nominal,
+    nominal: Model,
     nominal_file: String,
-    plant: ArmDescription,
+    plant: Model,
     plant_file: String,
 }
 
@@ -53,8 +86,14 @@ struct RunRecord<'a, const N: usize> {
     scenario: &'a str,
     plant: &'a str,
     joints: usize,
-    nominal_arm_file: &'a str,
-    plant_arm_file: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    nominal_arm_file: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    nominal_constants: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    plant_arm_file: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    plant_constants: Option<&'a str>,
     /// The paper's T = T_o + T_r + T_s of eq (48) for N joints (s), when the scenario gives the
     /// FTDO and L.
     fixed_time_bound_s: Option<f64>,
@@ -62,14 +101,18 @@ struct RunRecord<'a, const N: usize> {
     metrics: RunMetrics<N>,
 }
 
-fn arm_file_of(source: ModelSource<'_>, key: &str) -> Result<String> {
-    match source {
-        ModelSource::ArmFile(f) => Ok(f.to_owned()),
-        ModelSource::ClosedForm(_) => bail!(
-            "`exofmu run` takes URDF arms: set model.{key}_arm_file (the paper's closed form \
-             runs with `exofmu reproduce`)"
+fn read_model(source: ModelSource<'_>, role: &str, file: &ModelFile) -> Result<(Model, String)> {
+    Ok(match source {
+        ModelSource::ArmFile(f) => {
+            let desc = load_arm(&ModelFile::parse(f)?)
+                .with_context(|| format!("scenario file {file}: key `model.{role}_arm_file`"))?;
+            (Model::Arm(desc), f.to_owned())
+        }
+        ModelSource::ClosedForm(c) => (
+            Model::ClosedForm(load_constants(c, &format!("{role}_constants"), file)?),
+            c.to_owned(),
         ),
-    }
+    })
 }
 
 fn read_arms(table: &toml::Table, file: &ModelFile) -> Result<Arms> {
@@ -81,47 +124,67 @@ fn read_arms(table: &toml::Table, file: &ModelFile) -> Result<Arms> {
         .context("missing table `[model]`")?
         .try_into()
         .context("table `[model]`")?;
-    let plant_file = arm_file_of(model.plant()?, "plant")?;
-    let read = |written: &str, key: &str| {
-        load_arm(&ModelFile::parse(written)?)
-            .with_context(|| format!("scenario file {file}: key `model.{key}_arm_file`"))
-    };
-    let (nominal, nominal_file) = match model.nominal()? {
-        ModelSource::ArmFile(f) => (Nominal::Arm(read(f, "nominal")?), f.to_owned()),
-        ModelSource::ClosedForm(c) => {
-            let text = ModelFile::parse(c)?
-                .read()
-                .with_context(|| format!("scenario file {file}: key `model.nominal_constants`"))?;
-            let constants = PaperConstants::from_toml_str(&text)
-                .with_context(|| format!("constant file {c}"))?;
-            (Nominal::ClosedForm(constants), c.to_owned())
-        }
-    };
+    let (nominal, nominal_file) = read_model(model.nominal()?, "nominal", file)?;
+    let (plant, plant_file) = read_model(model.plant()?, "plant", file)?;
     Ok(Arms {
         nominal,
         nominal_file,
-        plant: read(&plant_file, "plant")?,
+        plant,
         plant_file,
     })
 }
 
-/// Runs the URDF scenario `file` on `plants` and writes its outputs into `out`.
-pub fn run(file: &ModelFile, plants: PlantChoice, out: &Path, budget: &Budget) -> Result<()> {
+/// The plants asked for, or the scenario's own (`all` for a URDF plant, `analytic` for the
+/// closed form); a plant the scenario's `[model]` cannot give is refused by key.
+fn plants_of(choice: Option<PlantChoice>, arms: &Arms, file: &ModelFile) -> Result<PlantChoice> {
+    match (&arms.plant, choice) {
+        (Model::Arm(_), None) => Ok(PlantChoice::All),
+        (Model::ClosedForm(_), None) => Ok(PlantChoice::Analytic),
+        (Model::ClosedForm(_), Some(c @ PlantChoice::Analytic))
+        | (
+            Model::Arm(_),
+            Some(c @ (PlantChoice::Rigid | PlantChoice::Rapier | PlantChoice::All)),
+        ) => Ok(c),
+        (Model::ClosedForm(_), Some(c)) => bail!(
+            "scenario file {file}: --plant {}: the rigid-body and Rapier plants are URDF arms \
+             (model.plant_arm_file); this scenario's plant is the paper's closed form \
+             (model.plant_constants = {}): run it with --plant analytic",
+            c.name(),
+            arms.plant_file
+        ),
+        (Model::Arm(desc), Some(PlantChoice::Analytic)) => bail!(
+            "scenario file {file}: --plant analytic: the closed-form plant is the paper's \
+             {N_JOINTS}-joint arm of model.plant_constants; this scenario's plant is the URDF arm \
+             {} (model.plant_arm_file, {} joints): run it with --plant rigid, rapier or all",
+            arms.plant_file,
+            desc.dof()
+        ),
+    }
+}
+
+/// Runs the scenario `file` on `plants` (default: the scenario's own, [`plants_of`]) and writes
+/// its outputs into `out`.
+pub fn run(
+    file: &ModelFile,
+    plants: Option<PlantChoice>,
+    out: &Path,
+    budget: &Budget,
+) -> Result<()> {
     let table = load_merged_table(file)?;
     let arms = read_arms(&table, file)?;
-    let (n, key) = match &arms.nominal {
-        Nominal::Arm(desc) => (desc.dof(), "nominal_arm_file"),
-        Nominal::ClosedForm(_) => (N_JOINTS, "nominal_constants (the closed form)"),
-    };
-    if arms.plant.dof() != n {
+    let n = arms.nominal.joints();
+    if arms.plant.joints() != n {
         bail!(
-            "scenario file {file}: model.{key} ({}) has {n} joints, model.plant_arm_file ({}) \
-             has {}: the controller and the plant must have the same joints",
+            "scenario file {file}: {} ({}) has {n} joints, {} ({}) has {}: the controller and \
+             the plant must have the same joints",
+            arms.nominal.key("nominal"),
             arms.nominal_file,
+            arms.plant.key("plant"),
             arms.plant_file,
-            arms.plant.dof()
+            arms.plant.joints()
         );
     }
+    let plants = plants_of(plants, &arms, file)?;
     dispatch(
         n,
         &Job {
@@ -147,18 +210,33 @@ struct Job<'a> {
 
 /// The one run-time dispatch over the joint count (module documentation).
 fn dispatch(n: usize, job: &Job<'_>) -> Result<()> {
-    if let Nominal::ClosedForm(constants) = &job.arms.nominal {
+    let (nominal, plant) = (&job.arms.nominal, &job.arms.plant);
+    if let Model::ClosedForm(plant_constants) = plant {
+        // The closed-form plant: N = 5, checked against the nominal model's joints in `run`.
         let sc = parse::<N_JOINTS>(job)?;
-        let arm = ClosedFormArm::new(sc.model.nominal_variant, constants);
-        return run_plants(job, &sc, arm);
+        return match nominal {
+            Model::ClosedForm(k) => {
+                let arm = ClosedFormArm::new(sc.model.nominal_variant, k);
+                run_analytic(job, &sc, arm, plant_constants)
+            }
+            Model::Arm(desc) => run_analytic(job, &sc, RigidBodyModel::new(desc)?, plant_constants),
+        };
     }
-    let Nominal::Arm(desc) = &job.arms.nominal else {
-        unreachable!("the closed form returned above")
+    let Model::Arm(plant) = plant else {
+        unreachable!("the closed-form plant returned above")
+    };
+    let desc = match nominal {
+        Model::Arm(desc) => desc,
+        Model::ClosedForm(constants) => {
+            let sc = parse::<N_JOINTS>(job)?;
+            let arm = ClosedFormArm::new(sc.model.nominal_variant, constants);
+            return run_plants(job, &sc, arm, plant);
+        }
     };
     macro_rules! joints {
         ($($n:literal)*) => {
             match n {
-                $($n => run_plants(job, &parse::<$n>(job)?, RigidBodyModel::<$n>::new(desc)?),)*
+                $($n => run_plants(job, &parse::<$n>(job)?, RigidBodyModel::<$n>::new(desc)?, plant),)*
                 _ => bail!(
                     "scenario file {}: the arm {} has {n} movable joints; exofmu takes 1 to {MAX_JOINTS}",
                     job.file,
@@ -174,37 +252,49 @@ fn dispatch(n: usize, job: &Job<'_>) -> Result<()> {
 fn parse<const N: usize>(job: &Job<'_>) -> Result<Scenario<N>> {
     Scenario::<N>::parse_table(job.table.clone()).with_context(|| {
         format!(
-            "scenario file {} (the arm {} has {N} joints: every per-joint list needs {N} entries)",
+            "scenario file {} (the plant {} has {N} joints: every per-joint list needs {N} entries)",
             job.file, job.arms.plant_file
         )
     })
 }
 
-fn run_plants<const N: usize, A: ArmDynamics<N> + Clone>(
-    job: &Job<'_>,
-    sc: &Scenario<N>,
-    nominal: A,
-) -> Result<()> {
-    let file = job.file;
+/// The record of one plant's run, before it ran.
+fn record<'a, const N: usize>(
+    job: &'a Job<'_>,
+    sc: &'a Scenario<N>,
+    plant: &'static str,
+) -> RunRecord<'a, N> {
+    let files = |model: &Model, file: &'a str| match model {
+        Model::Arm(_) => (Some(file), None),
+        Model::ClosedForm(_) => (None, Some(file)),
+    };
     let arms = job.arms;
-    let plant_model = RigidBodyModel::<N>::new(&arms.plant)?;
-    let record = |plant: &'static str| RunRecord::<N> {
+    let (nominal_arm_file, nominal_constants) = files(&arms.nominal, &arms.nominal_file);
+    let (plant_arm_file, plant_constants) = files(&arms.plant, &arms.plant_file);
+    RunRecord::<N> {
         scenario: &sc.id,
         plant,
         joints: N,
-        nominal_arm_file: &arms.nominal_file,
-        plant_arm_file: &arms.plant_file,
+        nominal_arm_file,
+        nominal_constants,
+        plant_arm_file,
+        plant_constants,
         fixed_time_bound_s: None,
         wall_time_s: 0.0,
         metrics: RunMetrics::compute(&[], &[], 1.0),
-    };
-    let cost = sc.cost();
-    cost.check(sc, job.budget)
+    }
+}
+
+/// The whole command's steps and CSV bytes against the budget, before anything runs.
+fn check_budget<const N: usize>(job: &Job<'_>, sc: &Scenario<N>) -> Result<()> {
+    let file = job.file;
+    sc.cost()
+        .check(sc, job.budget)
         .with_context(|| format!("scenario {file}"))?;
     // Every sample is written, one timeseries.csv per plant.
     let plant_count = match job.plants {
         PlantChoice::All => 2.0,
-        PlantChoice::Rigid | PlantChoice::Rapier => 1.0,
+        PlantChoice::Rigid | PlantChoice::Rapier | PlantChoice::Analytic => 1.0,
     };
     job.budget
         .check(
@@ -216,7 +306,36 @@ fn run_plants<const N: usize, A: ArmDynamics<N> + Clone>(
                 sc.duration_s, sc.simulation.control_period_s
             ),
         )
-        .with_context(|| format!("scenario {file}"))?;
+        .with_context(|| format!("scenario {file}"))
+}
+
+/// The paper's closed-form plant, as `exofmu reproduce` builds it (`Scenario::build`).
+fn run_analytic<A: ArmDynamics<N_JOINTS>>(
+    job: &Job<'_>,
+    sc: &Scenario,
+    nominal: A,
+    plant_constants: &PaperConstants,
+) -> Result<()> {
+    check_budget(job, sc)?;
+    let plant = AnalyticPlant::new(
+        ClosedFormArm::new(sc.model.plant_variant, plant_constants),
+        sc.plant_load(),
+        sc.simulation.plant_substeps,
+        sc.initial_arm_state(),
+    );
+    run_one(sc, nominal, plant, record(job, sc, "analytic"), job.out)
+}
+
+/// The URDF plants: the rigid-body arm by RK4 and the Rapier multibody.
+fn run_plants<const N: usize, A: ArmDynamics<N> + Clone>(
+    job: &Job<'_>,
+    sc: &Scenario<N>,
+    nominal: A,
+    plant_desc: &ArmDescription,
+) -> Result<()> {
+    let file = job.file;
+    let plant_model = RigidBodyModel::<N>::new(plant_desc)?;
+    check_budget(job, sc)?;
     if matches!(job.plants, PlantChoice::Rigid | PlantChoice::All) {
         let plant = AnalyticPlant::new(
             plant_model,
@@ -224,16 +343,22 @@ fn run_plants<const N: usize, A: ArmDynamics<N> + Clone>(
             sc.simulation.plant_substeps,
             sc.initial_arm_state(),
         );
-        run_one(sc, nominal.clone(), plant, record("rigid"), job.out)?;
+        run_one(
+            sc,
+            nominal.clone(),
+            plant,
+            record(job, sc, "rigid"),
+            job.out,
+        )?;
     }
     if matches!(job.plants, PlantChoice::Rapier | PlantChoice::All) {
         let iterations = sc.rapier.as_ref().map_or(4, |r| r.solver_iterations);
         sc.cost_at(sc.simulation.control_period_s, iterations as f64)
             .check(sc, job.budget)
             .with_context(|| format!("scenario {file} on the Rapier plant"))?;
-        let plant = RapierArm::<N>::for_scenario(&arms.plant, sc)
+        let plant = RapierArm::<N>::for_scenario(plant_desc, sc)
             .with_context(|| format!("scenario {file}: the Rapier arm"))?;
-        run_one(sc, nominal, plant, record("rapier"), job.out)?;
+        run_one(sc, nominal, plant, record(job, sc, "rapier"), job.out)?;
     }
     Ok(())
 }

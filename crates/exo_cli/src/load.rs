@@ -67,7 +67,11 @@ fn load_table(file: &ModelFile, depth: usize) -> Result<toml::Table> {
     }
 }
 
-fn load_constants(path: &str, key: &str, scenario: &ModelFile) -> Result<PaperConstants> {
+pub(crate) fn load_constants(
+    path: &str,
+    key: &str,
+    scenario: &ModelFile,
+) -> Result<PaperConstants> {
     let file = ModelFile::parse(path)?;
     let text = file
         .read()

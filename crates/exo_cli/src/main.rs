@@ -131,15 +131,16 @@ enum Command {
         #[arg(long)]
         view: bool,
     },
-    /// Run one scenario of a URDF arm (`[model] nominal_arm_file`, `plant_arm_file`; 1 to 7
-    /// joints) with the native controller on the rigid-body and Rapier plants:
-    /// `OUT/<scenario id>/<plant>/timeseries.csv` and `metrics.json`.
+    /// Run one scenario with the native controller: a URDF arm (`[model] nominal_arm_file`,
+    /// `plant_arm_file`; 1 to 7 joints) on the rigid-body and Rapier plants, or the paper's
+    /// closed-form plant (`plant_constants`, 5 joints): `OUT/<scenario id>/<plant>/timeseries.csv`
+    /// and `metrics.json`.
     Run {
         /// The scenario file (a path or `embedded:models/scenarios/NAME.toml`).
         scenario: String,
-        /// Which plants.
-        #[arg(long, value_enum, default_value = "all")]
-        plant: arm_run::PlantChoice,
+        /// Which plants [default: `all` for a URDF plant, `analytic` for the closed form].
+        #[arg(long, value_enum)]
+        plant: Option<arm_run::PlantChoice>,
         /// Output folder.
         #[arg(long, default_value = "out")]
         out: PathBuf,
