@@ -160,3 +160,39 @@ fn a_plant_fmu_error_stops_the_run_with_its_message() {
     };
     assert!(err.contains("q[") && err.contains("0.15"), "{err}");
 }
+
+/// The plant FMUs take one value for every joint: a scenario with per-joint loads is refused
+/// before it runs, naming the key.
+#[test]
+fn per_joint_loads_are_refused_for_the_plant_fmu_by_key() {
+    let (sc, k) = scenario(0.1);
+    let plant_fmu = fmu("exo_plant_paper");
+    let five = |v: f64| exo_model::per_joint::PerJoint::Each([v; 5]);
+    let mut cases = Vec::new();
+    let mut s = sc.clone();
+    s.interaction.stiffness_nm_per_rad = five(50.0);
+    cases.push((s, "`interaction.stiffness_nm_per_rad` is given per joint"));
+    let mut s = sc.clone();
+    s.interaction.damping_nm_s_per_rad = five(9.47);
+    cases.push((s, "`interaction.damping_nm_s_per_rad` is given per joint"));
+    let mut s = sc.clone();
+    s.disturbance.angular_frequency_rad_per_s = five(1.0);
+    cases.push((
+        s,
+        "`disturbance.angular_frequency_rad_per_s` is given per joint",
+    ));
+    let mut s = sc.clone();
+    s.disturbance.phase_rad = Some([0.0; 5]);
+    cases.push((s, "`disturbance.phase_rad` is given per joint"));
+    let mut s = sc.clone();
+    s.reference = s.reference.with_offsets([0.0; 5]);
+    cases.push((s, "`reference` gives joints their own"));
+    for (s, expected) in cases {
+        match FmuPlant::for_scenario(&plant_fmu, &s, &k.name) {
+            Err(e) => assert!(e.to_string().contains(expected), "{e}"),
+            Ok(_) => panic!("accepted: {expected}"),
+        }
+    }
+    // The one-number forms are accepted.
+    assert!(FmuPlant::for_scenario(&plant_fmu, &sc, &k.name).is_ok());
+}
