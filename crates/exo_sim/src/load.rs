@@ -35,7 +35,7 @@ impl<const N: usize> SinusoidDisturbance<N> {
     /// τ_d(t) (N·m). `libm::sin` like the rest of the loop's trigonometry (exo_model's Trig).
     #[inline]
     pub fn torque(&self, t_s: f64) -> JointVectorN<N> {
-        match (self.angular_frequency_rad_per_s, &self.phase_rad) {
+        match (&self.angular_frequency_rad_per_s, &self.phase_rad) {
             // The paper's form: one sine for every joint (its bits and its cost).
             (PerJoint::All(w), None) => JointVectorN::from(self.amplitude_nm) * libm::sin(w * t_s),
             (w, phase) => JointVectorN::from_fn(|i, _| {
@@ -82,8 +82,8 @@ impl<const N: usize> InteractionTorque<N> {
         q_intent: &JointVectorN<N>,
         qd_intent: &JointVectorN<N>,
     ) -> JointVectorN<N> {
-        match (self.stiffness_nm_per_rad, self.damping_nm_s_per_rad) {
-            (PerJoint::All(ks), PerJoint::All(kd)) => (q - q_intent) * ks + (qd - qd_intent) * kd,
+        match (&self.stiffness_nm_per_rad, &self.damping_nm_s_per_rad) {
+            (PerJoint::All(ks), PerJoint::All(kd)) => (q - q_intent) * *ks + (qd - qd_intent) * *kd,
             (ks, kd) => {
                 (q - q_intent).component_mul(&JointVectorN::from(ks.to_array()))
                     + (qd - qd_intent).component_mul(&JointVectorN::from(kd.to_array()))
