@@ -49,7 +49,7 @@ run_reproduce() {
     # The CLI files that compute or write these JSON files (not the PNG, CSV or other commands').
     local cli=(main.rs run.rs summary.rs plants.rs fmu_loop.rs convergence.rs load.rs)
     mapfile -t args < <(inputs "${CORE[@]}" "${ARMS[@]}" "${cli[@]/#/crates/exo_cli/src/}" \
-        crates/cosim_master/src fmu/exo_controller/src crates/fmi_export/src)
+        crates/cosim_master/src fmu/exo_controller/src fmu/exo_controller_core/src crates/fmi_export/src)
     stamp docs/reproduce --command "cargo run --release -p exo_cli -- reproduce (JSON copied by bash docs/regenerate.sh reproduce)" "${args[@]}"
 }
 

@@ -63,6 +63,7 @@ fn main() {
         "Cargo.toml",
         "Cargo.lock",
         "fmu/exo_controller",
+        "fmu/exo_controller_core",
         "crates/exo_model",
         "crates/exo_control",
         "crates/fmi_export",

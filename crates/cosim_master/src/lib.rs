@@ -14,7 +14,7 @@
 //! last log message in the error.
 
 use exo_control::{ControllerConfig, ReferenceSample};
-use exo_model::{ArmState, JointVector, N_JOINTS};
+use exo_model::{ArmStateN, JointVectorN, N_JOINTS};
 use exo_sim::{ControllerOutput, SampledController, Scenario, SimError, TorqueTerms};
 use fmi_import::{Fmu, Instance, Instantiated, Stepping};
 
@@ -33,23 +33,24 @@ pub use system::{
 };
 
 /// Value references of one per-joint variable group.
-fn joints(fmu: &Fmu, base: &str) -> Result<[u32; N_JOINTS], CosimError> {
-    let mut vrs = [0; N_JOINTS];
+fn joints<const N: usize>(fmu: &Fmu, base: &str) -> Result<[u32; N], CosimError> {
+    let mut vrs = [0; N];
     for (i, vr) in vrs.iter_mut().enumerate() {
         *vr = fmu.vr_by_name(&format!("{base}[{}]", i + 1))?;
     }
     Ok(vrs)
 }
 
-/// The controller FMU as a [`SampledController`].
-pub struct FmuController {
+/// The controller FMU as a [`SampledController`] of N joints: the paper's `exo_controller`
+/// (N = 5, [`Self::for_scenario`]) or an arm's `exo_arm_controller` ([`Self::for_arm_scenario`]).
+pub struct FmuController<const N: usize = N_JOINTS> {
     instance: Instance<Stepping>,
-    /// q, qd, q_ref, qd_ref, qdd_ref value references, in that order (25).
-    inputs: [u32; 5 * N_JOINTS],
-    /// tau, v_o, s, s_o, e1, e2 value references, in that order (30).
-    outputs: [u32; 6 * N_JOINTS],
-    input_values: [f64; 5 * N_JOINTS],
-    output_values: [f64; 6 * N_JOINTS],
+    /// q, qd, q_ref, qd_ref, qdd_ref value references, in that order (5 N, contiguous).
+    inputs: [[u32; N]; 5],
+    /// tau, v_o, s, s_o, e1, e2 value references, in that order (6 N, contiguous).
+    outputs: [[u32; N]; 6],
+    input_values: [[f64; N]; 5],
+    output_values: [[f64; N]; 6],
 }
 
 impl FmuController {
@@ -79,6 +80,33 @@ impl FmuController {
                 "the FMU's nominal model is the corrected one".into(),
             ));
         }
+        Self::instantiate(fmu, scenario, |c| {
+            c.set_integer_by_name("constant_set", constant_set)?;
+            c.set_boolean_by_name("use_internal_reference", false)?;
+            Ok(())
+        })
+    }
+}
+
+impl<const N: usize> FmuController<N> {
+    /// Instantiates an arm's controller FMU (`exofmu fmu arm`) with the scenario's controller,
+    /// as [`FmuController::for_scenario`] does for the paper's: its nominal model is the arm in
+    /// the FMU's `resources/`, the reference comes in through the reference inputs.
+    pub fn for_arm_scenario(fmu: &Fmu, scenario: &Scenario<N>) -> Result<Self, CosimError> {
+        Self::instantiate(fmu, scenario, |_| Ok(()))
+    }
+
+    /// The common part: the checks, the parameters (with `extra`'s), initialization and the
+    /// value references.
+    fn instantiate(
+        fmu: &Fmu,
+        scenario: &Scenario<N>,
+        extra: impl FnOnce(&mut Instance<Instantiated>) -> Result<(), CosimError>,
+    ) -> Result<Self, CosimError> {
+        let unsupported = |reason: String| CosimError::Unsupported {
+            scenario: scenario.id.clone(),
+            reason,
+        };
         let control = &scenario.control;
         if control.law.kind != exo_sim::LawKind::Ntsmc {
             return Err(unsupported(format!(
@@ -104,30 +132,35 @@ impl FmuController {
             )),
             ParameterError::Fmu(e) => e,
         })?;
-        c.set_integer_by_name("constant_set", constant_set)?;
-        c.set_boolean_by_name("use_internal_reference", false)?;
+        extra(&mut c)?;
         let init = &scenario.initial_state;
-        for i in 0..N_JOINTS {
+        for i in 0..N {
             c.set_real_by_name(&format!("w0[{}]", i + 1), init.observer_w[i])?;
             c.set_real_by_name(&format!("z0[{}]", i + 1), init.observer_z[i])?;
         }
         c.setup_experiment(None, 0.0, Some(scenario.duration_s))?;
         let instance = c.enter_initialization_mode()?.exit_initialization_mode()?;
 
-        let mut inputs = [0; 5 * N_JOINTS];
-        for (k, base) in ["q", "qd", "q_ref", "qd_ref", "qdd_ref"].iter().enumerate() {
-            inputs[k * N_JOINTS..(k + 1) * N_JOINTS].copy_from_slice(&joints(fmu, base)?);
+        let mut inputs = [[0; N]; 5];
+        for (vrs, base) in inputs
+            .iter_mut()
+            .zip(["q", "qd", "q_ref", "qd_ref", "qdd_ref"])
+        {
+            *vrs = joints(fmu, base)?;
         }
-        let mut outputs = [0; 6 * N_JOINTS];
-        for (k, base) in ["tau", "v_o", "s", "s_o", "e1", "e2"].iter().enumerate() {
-            outputs[k * N_JOINTS..(k + 1) * N_JOINTS].copy_from_slice(&joints(fmu, base)?);
+        let mut outputs = [[0; N]; 6];
+        for (vrs, base) in outputs
+            .iter_mut()
+            .zip(["tau", "v_o", "s", "s_o", "e1", "e2"])
+        {
+            *vrs = joints(fmu, base)?;
         }
         Ok(Self {
             instance,
             inputs,
             outputs,
-            input_values: [0.0; 5 * N_JOINTS],
-            output_values: [0.0; 6 * N_JOINTS],
+            input_values: [[0.0; N]; 5],
+            output_values: [[0.0; N]; 6],
         })
     }
 }
@@ -149,9 +182,9 @@ impl<E: Into<CosimError>> From<E> for ParameterError {
 /// Sets the controller FMU's parameters from `config`: each field to the parameter of its name,
 /// each enumeration to its code (`exo_control`'s `code()`, which the FMU reads back with
 /// `from_code()`). Optional gains that are absent keep the FMU's start values.
-fn set_controller(
+fn set_controller<const N: usize>(
     c: &mut Instance<Instantiated>,
-    config: &ControllerConfig,
+    config: &ControllerConfig<N>,
 ) -> Result<(), ParameterError> {
     let g = &config.gains;
     for (name, value) in [
@@ -223,37 +256,37 @@ fn external(time_s: f64, e: &fmi_import::Fmi2Error) -> SimError {
     }
 }
 
-fn block(values: &[f64], k: usize) -> JointVector {
-    JointVector::from_column_slice(&values[k * N_JOINTS..(k + 1) * N_JOINTS])
-}
-
-impl SampledController for FmuController {
+impl<const N: usize> SampledController<N> for FmuController<N> {
     fn output(
         &mut self,
         t_s: f64,
-        measured: &ArmState,
-        r: &ReferenceSample,
-    ) -> Result<ControllerOutput, SimError> {
-        for (k, v) in [measured.q, measured.qd, r.q, r.qd, r.qdd]
-            .iter()
-            .enumerate()
+        measured: &ArmStateN<N>,
+        r: &ReferenceSample<N>,
+    ) -> Result<ControllerOutput<N>, SimError> {
+        for (dst, v) in
+            self.input_values
+                .iter_mut()
+                .zip([measured.q, measured.qd, r.q, r.qd, r.qdd])
         {
-            self.input_values[k * N_JOINTS..(k + 1) * N_JOINTS].copy_from_slice(v.as_slice());
+            dst.copy_from_slice(v.as_slice());
         }
         self.instance
-            .set_real(&self.inputs, &self.input_values)
+            .set_real(self.inputs.as_flattened(), self.input_values.as_flattened())
             .map_err(|e| external(t_s, &e))?;
         self.instance
-            .get_real(&self.outputs, &mut self.output_values)
+            .get_real(
+                self.outputs.as_flattened(),
+                self.output_values.as_flattened_mut(),
+            )
             .map_err(|e| external(t_s, &e))?;
-        let o = &self.output_values;
+        let block = |k: usize| JointVectorN::<N>::from(self.output_values[k]);
         Ok(ControllerOutput {
-            tau: block(o, 0),
-            v_o: block(o, 1),
-            s: block(o, 2),
-            s_o: block(o, 3),
-            e1: block(o, 4),
-            e2: block(o, 5),
+            tau: block(0),
+            v_o: block(1),
+            s: block(2),
+            s_o: block(3),
+            e1: block(4),
+            e2: block(5),
             // The FMU reports neither the model's rate of e2 nor the parts of τ.
             e2_rate_model: None,
             tau_terms: TorqueTerms::default(),

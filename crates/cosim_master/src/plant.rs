@@ -82,7 +82,10 @@ impl FmuPlant {
         }
         p.setup_experiment(None, 0.0, Some(scenario.duration_s))?;
         let mut instance = p.enter_initialization_mode()?.exit_initialization_mode()?;
-        let (q, qd) = (joints(fmu, "q")?, joints(fmu, "qd")?);
+        let (q, qd) = (
+            joints::<N_JOINTS>(fmu, "q")?,
+            joints::<N_JOINTS>(fmu, "qd")?,
+        );
         let mut state_vrs = [0; 2 * N_JOINTS];
         state_vrs[..N_JOINTS].copy_from_slice(&q);
         state_vrs[N_JOINTS..].copy_from_slice(&qd);

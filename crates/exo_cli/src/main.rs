@@ -15,6 +15,7 @@ mod csv_out;
 mod errors;
 mod figures;
 mod files;
+mod fmu_arm;
 mod fmu_loop;
 mod load;
 mod models;
@@ -291,6 +292,25 @@ enum FmuCommand {
         #[arg(long, default_value = ".")]
         out: PathBuf,
     },
+    /// Pack the controller FMU for an arm (exo_arm_controller): the arm file and the URDF it names
+    /// into resources/, the variables sized to its joints, the parameters from a scenario (or the
+    /// documented defaults; docs/own-arm.md).
+    Arm {
+        /// The arm file (`models/arms/*.toml` style; it names its URDF, which must lie beside it).
+        #[arg(long)]
+        arm: String,
+        /// A scenario whose controller (gains, observer, variant, torque limits, observer start)
+        /// the FMU's start values take, so that the FMU reproduces `exofmu run`.
+        #[arg(long)]
+        scenario: Option<String>,
+        /// PLATFORM=LIBRARY (an FMI 2.0 folder or a Rust target triple), repeatable; by default
+        /// the host's libexo_arm_controller beside this executable.
+        #[arg(long)]
+        binary: Vec<String>,
+        /// The .fmu to write.
+        #[arg(long)]
+        out: PathBuf,
+    },
 }
 
 #[derive(Subcommand)]
@@ -402,6 +422,21 @@ fn run_command(command: Command, budget: &exo_sim::Budget) -> Result<()> {
         Command::Scenarios(command) => scenarios_command(command),
         Command::Fmu(FmuCommand::Export { out }) => {
             println!("{}", fmu_loop::write_controller_fmu(&out)?.display());
+            Ok(())
+        }
+        Command::Fmu(FmuCommand::Arm {
+            arm,
+            scenario,
+            binary,
+            out,
+        }) => {
+            let arm = ModelFile::parse(&arm).context("--arm")?;
+            let scenario = scenario
+                .map(|s| ModelFile::parse(&s))
+                .transpose()
+                .context("--scenario")?;
+            fmu_arm::pack(&arm, scenario.as_ref(), &binary, &out)?;
+            println!("{}", out.display());
             Ok(())
         }
         Command::View { run, arm, out } => {

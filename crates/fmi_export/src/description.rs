@@ -396,8 +396,12 @@ fn attributes<S>(g: &Group<S>) -> (&'static str, &'static str, &'static str) {
 /// Escapes text for an XML attribute or HTML: the workspace's one escaper.
 pub use fmi_ffi::xml::escape;
 
+/// The start value of a variable as the XML writes it: the table's, or one given at packaging
+/// time (an FMU whose start values come from its `resources/`).
+pub type Starts<'a, S> = &'a dyn Fn(&Variable<S>) -> Option<f64>;
+
 impl<S> ModelDescription<S> {
-    fn write(&self, guid: &str) -> String {
+    fn write(&self, guid: &str, starts: Starts<'_, S>) -> String {
         let id = self.model_identifier;
         let mut x = String::new();
         let w = &mut x;
@@ -434,8 +438,7 @@ impl<S> ModelDescription<S> {
                 .unit
                 .map(|u| format!(r#" unit="{}""#, escape(u)))
                 .unwrap_or_default();
-            let start = v
-                .start()
+            let start = starts(&v)
                 .map(|s| format!(r#" start="{}""#, v.format(s)))
                 .unwrap_or_default();
             let _ = writeln!(w, "      <{tag}{unit}{start}/>\n    </ScalarVariable>");
@@ -612,17 +615,32 @@ impl<S> ModelDescription<S> {
 
     /// The GUID: `{` + the first 16 bytes of SHA-256(description with an empty GUID), as a UUID, `}`.
     pub fn guid(&self) -> String {
-        uuid_of(&self.write(""))
+        self.guid_with_starts(&Variable::start)
     }
 
     /// The complete `modelDescription.xml`.
     pub fn xml(&self) -> String {
-        self.write(&self.guid())
+        self.xml_with_starts(&Variable::start)
+    }
+
+    /// [`Self::guid`] of the description with the start values `starts`.
+    pub fn guid_with_starts(&self, starts: Starts<'_, S>) -> String {
+        uuid_of(&self.write("", starts))
+    }
+
+    /// [`Self::xml`] with the start values `starts`.
+    pub fn xml_with_starts(&self, starts: Starts<'_, S>) -> String {
+        self.write(&self.guid_with_starts(starts), starts)
     }
 
     /// The rows of the documentation's variable table (name, value reference, causality, unit,
     /// start, description), one `<tr>` per variable.
     pub fn variable_rows_html(&self) -> String {
+        self.variable_rows_html_with_starts(&Variable::start)
+    }
+
+    /// [`Self::variable_rows_html`] with the start values `starts`.
+    pub fn variable_rows_html_with_starts(&self, starts: Starts<'_, S>) -> String {
         let mut rows = String::new();
         for v in self.table.all() {
             let g = v.group;
@@ -632,7 +650,7 @@ impl<S> ModelDescription<S> {
                 Role::Parameter => "parameter (fixed)",
                 Role::Tunable => "parameter (tunable)",
             };
-            let start = v.start().map(|s| v.format(s)).unwrap_or_default();
+            let start = starts(&v).map(|s| v.format(s)).unwrap_or_default();
             let _ = writeln!(
                 rows,
                 "<tr><td><code>{}</code></td><td>{}</td><td>{role}</td><td>{}</td><td>{}</td><td>{}</td></tr>",

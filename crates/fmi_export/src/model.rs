@@ -65,6 +65,10 @@ pub struct InstantiationContext {
     pub instance_name: String,
     /// The resources folder, when the URI named a local folder.
     pub resource_folder: Option<PathBuf>,
+    /// The host's `fmuGUID` (`instantiationToken` in FMI 3.0): checked by the export layer
+    /// against [`CoSimulationModel::guid`], or by the model itself when
+    /// [`CoSimulationModel::GUID_FROM_RESOURCES`].
+    pub guid: Option<String>,
 }
 
 /// A Co-Simulation model. The export layer (`export_fmi2!`) turns it into the 44 `fmi2*` functions:
@@ -74,8 +78,13 @@ pub trait CoSimulationModel: Sized + Clone + 'static {
     /// The `modelIdentifier` (and the shared library's name).
     const MODEL_IDENTIFIER: &'static str;
 
-    /// The instantiation token (`guid`) this binary accepts.
+    /// The instantiation token (`guid`) this binary accepts (and writes into its FMU states).
     fn guid() -> String;
+
+    /// Whether the GUID the binary accepts depends on the FMU's `resources/` (an FMU whose
+    /// modelDescription is written for the files it is packed with): the export layer then
+    /// leaves the check to [`Self::instantiate`] (`InstantiationContext::guid`).
+    const GUID_FROM_RESOURCES: bool = false;
 
     /// A new instance with its start values.
     fn instantiate(context: &InstantiationContext) -> Result<Self, FmuError>;

@@ -80,7 +80,7 @@ pub unsafe fn instantiate<M: CoSimulationModel>(
             return std::ptr::null_mut();
         }
         let expected = M::guid();
-        if guid.as_deref() != Some(expected.as_str()) {
+        if !M::GUID_FROM_RESOURCES && guid.as_deref() != Some(expected.as_str()) {
             logger.error(&format!(
                 "fmi2Instantiate: wrong GUID {:?}, this binary is {expected}: the modelDescription.xml and the binary do not belong together",
                 guid.unwrap_or_default()
@@ -90,6 +90,7 @@ pub unsafe fn instantiate<M: CoSimulationModel>(
         let context = InstantiationContext {
             instance_name: name,
             resource_folder: location.as_deref().and_then(resource_folder),
+            guid,
         };
         super::new_instance::<M>("fmi2Instantiate", logger, &context)
     }));

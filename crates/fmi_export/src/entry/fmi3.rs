@@ -91,7 +91,7 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
             return std::ptr::null_mut();
         }
         let expected = M::instantiation_token();
-        if token.as_deref() != Some(expected.as_str()) {
+        if !M::GUID_FROM_RESOURCES && token.as_deref() != Some(expected.as_str()) {
             logger.error(&format!(
                 "fmi3InstantiateCoSimulation: wrong instantiationToken {:?}, this binary is {expected}: the modelDescription.xml and the binary do not belong together",
                 token.unwrap_or_default()
@@ -102,6 +102,7 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
         let context = InstantiationContext {
             instance_name: name,
             resource_folder: resources.filter(|r| !r.is_empty()).map(PathBuf::from),
+            guid: token,
         };
         super::new_instance::<M>("fmi3InstantiateCoSimulation", logger, &context)
     }));

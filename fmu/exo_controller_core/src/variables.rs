@@ -281,6 +281,91 @@ fmi_export::variable_table! {
     pub static TABLE: Slot = GROUPS, joints = N_JOINTS;
 }
 
+/// The groups of the controller FMU for an arm read from `resources/` (`exo_arm_controller`):
+/// [`GROUPS`] without `use_internal_reference` (the paper's sin(t + iπ/5)) and `constant_set`
+/// (the paper's closed form); the reference comes in through the inputs and the nominal model is
+/// the arm.
+pub const ARM_GROUPS: [Group; 42] = without(&GROUPS, ["use_internal_reference", "constant_set"]);
+
+/// `groups` without the groups named in `skip`, in order (`K` = the length left).
+const fn without<const K: usize, const S: usize>(groups: &[Group], skip: [&str; S]) -> [Group; K] {
+    let mut out = [groups[0]; K];
+    let (mut g, mut k) = (0, 0);
+    while g < groups.len() {
+        let mut skipped = false;
+        let mut s = 0;
+        while s < S {
+            skipped |= const_str_eq(groups[g].name, skip[s]);
+            s += 1;
+        }
+        if !skipped {
+            out[k] = groups[g];
+            k += 1;
+        }
+        g += 1;
+    }
+    assert!(
+        k == K,
+        "ARM_GROUPS' length differs from GROUPS without the skipped groups"
+    );
+    out
+}
+
+const fn const_str_eq(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+macro_rules! arm_tables {
+    ($($name:ident = $n:literal),*) => {
+        $(fmi_export::variable_table! {
+            /// The arm controller's variables for this joint count.
+            static $name: Slot = ARM_GROUPS, joints = $n;
+        })*
+        /// The arm controller's variable table for `joints` joints (1 to
+        /// [`exo_model::MAX_JOINTS`]).
+        pub fn arm_table(joints: usize) -> Option<&'static fmi_export::description::Table<Slot>> {
+            match joints {
+                $($n => Some(&$name),)*
+                _ => None,
+            }
+        }
+    };
+}
+
+/// [`arm_table`] for a joint count known at compile time (1 to [`exo_model::MAX_JOINTS`], checked
+/// when the caller is compiled).
+pub fn arm_table_for<const N: usize>() -> &'static fmi_export::description::Table<Slot> {
+    const {
+        assert!(
+            N >= 1 && N <= exo_model::MAX_JOINTS,
+            "1 to MAX_JOINTS joints"
+        )
+    };
+    // The assertion above makes the fallback unreachable.
+    arm_table(N).unwrap_or(&ARM1)
+}
+
+arm_tables!(
+    ARM1 = 1,
+    ARM2 = 2,
+    ARM3 = 3,
+    ARM4 = 4,
+    ARM5 = 5,
+    ARM6 = 6,
+    ARM7 = 7
+);
+
 /// Number of scalar variables.
 pub const N_VARIABLES: usize = fmi_export::description::count(&GROUPS, N_JOINTS);
 

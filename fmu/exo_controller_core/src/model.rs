@@ -5,12 +5,15 @@ use exo_control::{
     LawConfig, NtsmcGains, ObserverConfig, ObserverDiscretization, ObserverKind, PhiKind,
     ReferenceSample, SinusoidReference, SwitchingKind, VariantConfig,
 };
-use exo_model::{ArmState, ClosedFormArm, JointVector, ModelVariant, PaperConstants, N_JOINTS};
-use fmi_export::description::Grid;
+use exo_model::{
+    ArmDynamics, ArmStateN, ClosedFormArm, JointVectorN, ModelVariant, PaperConstants, N_JOINTS,
+};
+use fmi_export::description::{Grid, Table};
 use fmi_export::{
     CoSimulationModel, FmuError, InstantiationContext, ModelState, StateReader, StateWriter,
 };
 
+use crate::variables::{Role, Slot, Variable};
 use crate::MODEL_IDENTIFIER;
 
 const PAPER_CONSTANTS: &str = include_str!("../../../models/constants/paper.toml");
@@ -20,7 +23,7 @@ const ARMSTRONG_CONSTANTS: &str = include_str!("../../../models/constants/armstr
 /// in the FMU's types: Integer as i32, Boolean as bool. The names are the configuration's
 /// ([`ControllerConfig`]); `config` maps them, with the enumerations' codes.
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) struct Parameters {
+pub struct Parameters<const N: usize = N_JOINTS> {
     pub(crate) use_internal_reference: bool,
     pub(crate) observer_kind: i32,
     pub(crate) constant_set: i32,
@@ -43,10 +46,10 @@ pub(crate) struct Parameters {
     pub(crate) kf3: f64,
     pub(crate) kf4: f64,
     pub(crate) disturbance_rate_bound: f64,
-    pub(crate) w0: [f64; N_JOINTS],
-    pub(crate) z0: [f64; N_JOINTS],
+    pub(crate) w0: [f64; N],
+    pub(crate) z0: [f64; N],
     pub(crate) torque_limited: bool,
-    pub(crate) tau_max: [f64; N_JOINTS],
+    pub(crate) tau_max: [f64; N],
     pub(crate) switching: i32,
     pub(crate) phi_form: i32,
     pub(crate) boundary_layer_width: f64,
@@ -54,6 +57,98 @@ pub(crate) struct Parameters {
     pub(crate) super_twisting_k_int: f64,
     pub(crate) phi_epsilon: f64,
     pub(crate) observer_boundary_layer: f64,
+}
+
+impl<const N: usize> Parameters<N> {
+    /// The parameters of `table` that give the controller `config` with the observer starting
+    /// at (`w0`, `z0`); what `config` leaves open (the gains of forms it does not use) keeps the
+    /// table's start value. The inverse of the FMU's own mapping: `Controller::build` of the
+    /// result builds `config`'s controller.
+    pub fn from_config(
+        table: &'static Table<Slot>,
+        config: &ControllerConfig<N>,
+        w0: [f64; N],
+        z0: [f64; N],
+    ) -> Result<Self, FmuError> {
+        let (mut p, _) = crate::access::start_values::<N>(table)?;
+        let g = &config.gains;
+        let int = |name: &str, value: i64| {
+            i32::try_from(value).map_err(|_| {
+                FmuError::error(format!(
+                    "controller.{name} = {value} does not fit an fmi2Integer"
+                ))
+            })
+        };
+        (p.m1, p.n1, p.m2, p.n2) = (
+            int("m1", g.m1)?,
+            int("n1", g.n1)?,
+            int("m2", g.m2)?,
+            int("n2", g.n2)?,
+        );
+        (p.m3, p.n3) = (int("m3", g.m3)?, int("n3", g.n3)?);
+        (p.a, p.b, p.eta, p.k1) = (g.a, g.b, g.eta, g.k1);
+        let o = &config.observer;
+        p.observer_kind = o.kind.code();
+        if let Some(f) = o.fixed_time {
+            (p.lambda1, p.lambda2, p.p, p.g) = (f.lambda1, f.lambda2, f.p, f.g);
+        }
+        if let Some(f) = o.finite_time {
+            (p.kf1, p.kf2, p.kf3, p.kf4) = (f.kf1, f.kf2, f.kf3, f.kf4);
+        }
+        if let Some(l) = o.disturbance_rate_bound {
+            p.disturbance_rate_bound = l;
+        }
+        if let Some(actuator) = &config.actuator {
+            p.torque_limited = true;
+            p.tau_max = actuator.torque_limits_nm;
+        }
+        let v = &config.variant;
+        p.switching = v.switching.code();
+        p.phi_form = v.phi.code();
+        for (field, value) in [
+            (&mut p.boundary_layer_width, v.boundary_layer_width),
+            (&mut p.super_twisting_k_sqrt, v.super_twisting_k_sqrt),
+            (&mut p.super_twisting_k_int, v.super_twisting_k_int),
+            (&mut p.phi_epsilon, v.phi_epsilon),
+            (&mut p.observer_boundary_layer, v.observer_boundary_layer),
+        ] {
+            if let Some(x) = value {
+                *field = x;
+            }
+        }
+        (p.w0, p.z0) = (w0, z0);
+        Ok(p)
+    }
+
+    /// The start values of `table`'s variables.
+    pub fn start_values(table: &'static Table<Slot>) -> Result<Self, FmuError> {
+        Ok(crate::access::start_values::<N>(table)?.0)
+    }
+
+    /// The value of the parameter `v` as the XML writes a start value; an input its
+    /// table start value, an output none.
+    pub fn value(&self, v: &Variable) -> Option<f64> {
+        match v.group.role {
+            Role::Output => None,
+            Role::Input => v.start(),
+            Role::Parameter | Role::Tunable => {
+                crate::access::value_of(&mut self.clone(), &mut Inputs::default(), *v)
+            }
+        }
+    }
+
+    /// Sets the parameter `v` to `value` (as the XML writes it); an input or output is refused.
+    pub fn set(&mut self, v: &Variable, value: f64) -> Result<(), FmuError> {
+        match v.group.role {
+            Role::Parameter | Role::Tunable => {
+                Ok(crate::access::put(self, &mut Inputs::default(), *v, value)?)
+            }
+            Role::Input | Role::Output => Err(FmuError::error(format!(
+                "`{}` is not a parameter",
+                v.name()
+            ))),
+        }
+    }
 }
 
 /// The FMU's message for a configuration error: the FMU's parameters carry the configuration's
@@ -80,24 +175,81 @@ fn parameter_error(e: exo_control::ControlError) -> FmuError {
 
 /// Input values, in the controller's types, so that an evaluation reads them in place.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub(crate) struct Inputs {
+pub(crate) struct Inputs<const N: usize = N_JOINTS> {
     /// q, q̇.
-    pub(crate) measured: ArmState,
+    pub(crate) measured: ArmStateN<N>,
     /// x_d, ẋ_d, ẍ_d (ignored with `use_internal_reference`).
-    pub(crate) reference: ReferenceSample,
+    pub(crate) reference: ReferenceSample<N>,
 }
 
-/// The controller FMU's instance data.
+/// What distinguishes one controller FMU from another: its variable table, its nominal model
+/// (built from the parameters) and how an instance starts. The paper's FMU is [`PaperNominal`]
+/// (the closed form, N = 5); `exo_arm_controller` wraps a URDF arm read from `resources/`.
+pub trait Nominal<const N: usize>: Clone + std::fmt::Debug + Sized + 'static {
+    /// The nominal model.
+    type Arm: ArmDynamics<N> + Clone + std::fmt::Debug;
+    /// The variable table (its per-joint groups have N elements).
+    fn table() -> &'static Table<Slot>;
+    /// The GUID the binary accepts ([`CoSimulationModel::guid`]).
+    fn guid() -> String;
+    /// The instance's nominal-model source at `fmi2Instantiate`.
+    fn instantiate(context: &InstantiationContext) -> Result<Self, FmuError>;
+    /// The nominal model for these parameters.
+    fn nominal(&self, p: &Parameters<N>) -> Result<Self::Arm, FmuError>;
+}
+
+/// The paper's FMU: the corrected closed form with the constant set `constant_set`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PaperNominal;
+
+impl Nominal<N_JOINTS> for PaperNominal {
+    type Arm = ClosedFormArm;
+
+    fn table() -> &'static Table<Slot> {
+        &crate::variables::TABLE
+    }
+
+    fn guid() -> String {
+        crate::description::guid()
+    }
+
+    fn instantiate(_context: &InstantiationContext) -> Result<Self, FmuError> {
+        Ok(Self)
+    }
+
+    fn nominal(&self, p: &Parameters) -> Result<ClosedFormArm, FmuError> {
+        let text = match p.constant_set {
+            1 => PAPER_CONSTANTS,
+            2 => ARMSTRONG_CONSTANTS,
+            other => {
+                return Err(FmuError::error(format!(
+                    "parameter `constant_set` must be 1 (paper) or 2 (Armstrong), got {other}"
+                )))
+            }
+        };
+        let constants = PaperConstants::from_toml_str(text)
+            .map_err(|e| FmuError::error(format!("built-in constant set: {e}")))?;
+        Ok(ClosedFormArm::new(ModelVariant::Corrected, &constants))
+    }
+}
+
+/// The paper's controller FMU: the closed form, 5 joints.
+pub type ControllerFmu = Controller<PaperNominal, N_JOINTS>;
+
+/// A controller FMU's instance data, for N joints and the nominal model of `K`.
 #[derive(Debug, Clone)]
-pub struct ControllerFmu {
-    pub(crate) parameters: Parameters,
-    pub(crate) inputs: Inputs,
+pub struct Controller<K: Nominal<N>, const N: usize> {
+    pub(crate) kind: K,
+    /// The parameters it started with, for `fmi2Reset`.
+    pub(crate) initial: Parameters<N>,
+    pub(crate) parameters: Parameters<N>,
+    pub(crate) inputs: Inputs<N>,
     /// Built from the parameters at the end of initialization (or on first use during it).
-    pub(crate) controller: Option<FixedTimeController<ClosedFormArm>>,
+    pub(crate) controller: Option<FixedTimeController<K::Arm, N>>,
     /// The paper's reference for `use_internal_reference`, built once: building it takes the
     /// sines and cosines of the joints' phases (five `sincos`).
     pub(crate) internal_reference: SinusoidReference,
-    pub(crate) data: ControllerData,
+    pub(crate) data: ControllerData<N>,
     pub(crate) start_time_s: f64,
     pub(crate) time_s: f64,
     /// A run of equal steps: time = anchor + count · step, as a fixed-step host computes its grid
@@ -105,15 +257,36 @@ pub struct ControllerFmu {
     pub(crate) grid: Grid,
 }
 
-impl ControllerFmu {
+impl<K: Nominal<N>, const N: usize> Controller<K, N> {
     /// A new instance with the table's start values.
-    fn fresh() -> Result<Self, FmuError> {
-        let (parameters, inputs) = crate::access::start_values()?;
+    pub fn fresh(kind: K) -> Result<Self, FmuError> {
+        let (parameters, inputs) = crate::access::start_values::<N>(K::table())?;
+        Self::with_inputs(kind, parameters, inputs)
+    }
+
+    /// The joint count N.
+    pub const fn joints(&self) -> usize {
+        N
+    }
+
+    /// A new instance with these parameters (inputs at their start values, 0); `fmi2Reset`
+    /// returns to them.
+    pub fn with_parameters(kind: K, parameters: Parameters<N>) -> Result<Self, FmuError> {
+        Self::with_inputs(kind, parameters, Inputs::default())
+    }
+
+    fn with_inputs(
+        kind: K,
+        parameters: Parameters<N>,
+        inputs: Inputs<N>,
+    ) -> Result<Self, FmuError> {
         let data = ControllerData::new(
-            JointVector::from(parameters.w0),
-            JointVector::from(parameters.z0),
+            JointVectorN::<N>::from(parameters.w0),
+            JointVectorN::<N>::from(parameters.z0),
         );
         Ok(Self {
+            kind,
+            initial: parameters.clone(),
             parameters,
             inputs,
             controller: None,
@@ -126,18 +299,11 @@ impl ControllerFmu {
     }
 
     /// Builds and validates the controller from the parameters; the message names the parameter.
-    pub(crate) fn build(p: &Parameters) -> Result<FixedTimeController<ClosedFormArm>, FmuError> {
-        let text = match p.constant_set {
-            1 => PAPER_CONSTANTS,
-            2 => ARMSTRONG_CONSTANTS,
-            other => {
-                return Err(FmuError::error(format!(
-                    "parameter `constant_set` must be 1 (paper) or 2 (Armstrong), got {other}"
-                )))
-            }
-        };
-        let constants = PaperConstants::from_toml_str(text)
-            .map_err(|e| FmuError::error(format!("built-in constant set: {e}")))?;
+    pub(crate) fn build(
+        kind: &K,
+        p: &Parameters<N>,
+    ) -> Result<FixedTimeController<K::Arm, N>, FmuError> {
+        let nominal = kind.nominal(p)?;
         for (name, values) in [("w0", &p.w0), ("z0", &p.z0)] {
             if let Some(j) = values.iter().position(|v| !v.is_finite()) {
                 return Err(FmuError::error(format!(
@@ -149,14 +315,13 @@ impl ControllerFmu {
         let config = Self::config(p)?;
         // Checks g > 4 L (Lemma 2) with the given L.
         config.bounds().map_err(parameter_error)?;
-        let nominal = ClosedFormArm::new(ModelVariant::Corrected, &constants);
         config.ntsmc(nominal, false).map_err(parameter_error)
     }
 
     /// The parameters as the controller's configuration. The enumerations are read with
     /// `from_code`; the variant's gains only where the chosen forms use them (the others keep
     /// their start values and are ignored, as their descriptions say).
-    fn config(p: &Parameters) -> Result<ControllerConfig, FmuError> {
+    fn config(p: &Parameters<N>) -> Result<ControllerConfig<N>, FmuError> {
         let code = |name: &str, codes: &str, got: i32| {
             FmuError::error(format!("parameter `{name}` must be {codes}, got {got}"))
         };
@@ -231,9 +396,9 @@ impl ControllerFmu {
         })
     }
 
-    fn controller(&mut self) -> Result<&FixedTimeController<ClosedFormArm>, FmuError> {
+    fn controller(&mut self) -> Result<&FixedTimeController<K::Arm, N>, FmuError> {
         if self.controller.is_none() {
-            self.controller = Some(Self::build(&self.parameters)?);
+            self.controller = Some(Self::build(&self.kind, &self.parameters)?);
         }
         self.controller
             .as_ref()
@@ -268,25 +433,25 @@ impl ControllerFmu {
     }
 }
 
-fn put_vector(w: &mut StateWriter, v: &JointVector) {
+fn put_vector<const N: usize>(w: &mut StateWriter, v: &JointVectorN<N>) {
     w.f64s(v.as_slice());
 }
 
-fn get_vector(r: &mut StateReader<'_>) -> Result<JointVector, String> {
-    let mut v = JointVector::zeros();
+fn get_vector<const N: usize>(r: &mut StateReader<'_>) -> Result<JointVectorN<N>, String> {
+    let mut v = JointVectorN::<N>::zeros();
     r.f64s(v.as_mut_slice())?;
     Ok(v)
 }
 
-impl CoSimulationModel for ControllerFmu {
+impl<K: Nominal<N>, const N: usize> CoSimulationModel for Controller<K, N> {
     const MODEL_IDENTIFIER: &'static str = MODEL_IDENTIFIER;
 
     fn guid() -> String {
-        crate::description::guid()
+        K::guid()
     }
 
-    fn instantiate(_context: &InstantiationContext) -> Result<Self, FmuError> {
-        Self::fresh()
+    fn instantiate(context: &InstantiationContext) -> Result<Self, FmuError> {
+        Self::fresh(K::instantiate(context)?)
     }
 
     fn setup_experiment(
@@ -365,7 +530,7 @@ impl CoSimulationModel for ControllerFmu {
     }
 
     fn reset(&mut self) -> Result<(), FmuError> {
-        *self = Self::fresh()?;
+        *self = Self::with_parameters(self.kind.clone(), self.initial.clone())?;
         Ok(())
     }
 
@@ -505,11 +670,13 @@ impl CoSimulationModel for ControllerFmu {
         let time = r.f64()?;
         let grid = Grid::deserialize(r)?;
         let controller = if built {
-            Some(Self::build(&p).map_err(|e| e.message)?)
+            Some(Self::build(&self.kind, &p).map_err(|e| e.message)?)
         } else {
             None
         };
         *self = Self {
+            kind: self.kind.clone(),
+            initial: self.initial.clone(),
             parameters: p,
             inputs: i,
             controller,

@@ -6,13 +6,12 @@
 //! rules of that group checked once, a finiteness scan, and a copy.
 
 use exo_control::ControllerData;
-use exo_model::{JointVector, N_JOINTS};
+use exo_model::JointVectorN;
+use fmi_export::description::Table;
 use fmi_export::{run_vr, FmuError, ModelState};
 
-use crate::model::{ControllerFmu, Inputs, Parameters};
-use crate::variables::{
-    all, BooleanField, IntegerField, RealField, Role, Slot, Type, Variable, TABLE,
-};
+use crate::model::{Controller, Inputs, Nominal, Parameters};
+use crate::variables::{BooleanField, IntegerField, RealField, Role, Slot, Type, Variable};
 
 /// A refused get or set, naming the variable and the rule.
 #[derive(Debug, Clone, thiserror::Error)]
@@ -68,18 +67,22 @@ impl From<AccessError> for FmuError {
 /// The variable `vr` if its slot is of the type `kind`, with that slot's field.
 #[inline]
 fn lookup<F>(
+    table: &'static Table<Slot>,
     vr: u32,
     kind: Type,
     field: impl Fn(Slot) -> Option<F>,
 ) -> Result<(Variable, F), AccessError> {
-    TABLE
+    table
         .variable(vr)
         .and_then(|v| Some((v, field(v.group.slot)?)))
         .ok_or(AccessError::Unknown { kind, vr })
 }
 
-fn real_variable(vr: u32) -> Result<(Variable, RealField), AccessError> {
-    lookup(vr, Type::Real, |s| match s {
+fn real_variable(
+    table: &'static Table<Slot>,
+    vr: u32,
+) -> Result<(Variable, RealField), AccessError> {
+    lookup(table, vr, Type::Real, |s| match s {
         Slot::Real(f) => Some(f),
         _ => None,
     })
@@ -95,8 +98,8 @@ fn element(v: Variable, k: usize) -> Variable {
 }
 
 /// How many of `remaining` consecutive references from `v` stay in its group.
-fn run_len(v: Variable, remaining: usize) -> usize {
-    let group_len = if v.group.per_joint { N_JOINTS } else { 1 };
+fn run_len<const N: usize>(v: Variable, remaining: usize) -> usize {
+    let group_len = if v.group.per_joint { N } else { 1 };
     group_len.saturating_sub(v.joint).min(remaining)
 }
 
@@ -121,10 +124,10 @@ fn finite_prefix(run: &[f64]) -> usize {
 /// `dst = src` (equal lengths); a whole joint vector as one fixed-size move, which the compiler
 /// inlines, where a slice copy of unknown length is a call to `memcpy`.
 #[inline]
-fn copy(dst: &mut [f64], src: &[f64]) {
+fn copy<const N: usize>(dst: &mut [f64], src: &[f64]) {
     match (
-        <&mut [f64; N_JOINTS]>::try_from(&mut *dst),
-        <&[f64; N_JOINTS]>::try_from(src),
+        <&mut [f64; N]>::try_from(&mut *dst),
+        <&[f64; N]>::try_from(src),
     ) {
         (Ok(d), Ok(s)) => *d = *s,
         _ => {
@@ -150,9 +153,9 @@ fn unknown(v: Variable) -> AccessError {
 
 /// The storage of a writable f64 field: an input or a parameter; outputs are `ReadOnly`.
 #[inline]
-fn reals_mut<'a>(
-    p: &'a mut Parameters,
-    i: &'a mut Inputs,
+fn reals_mut<'a, const N: usize>(
+    p: &'a mut Parameters<N>,
+    i: &'a mut Inputs<N>,
     field: RealField,
     v: Variable,
 ) -> Result<&'a mut [f64], AccessError> {
@@ -171,9 +174,9 @@ fn read_only(variable: Variable) -> AccessError {
 /// the address of every arm out of it and spills them (72 instructions per call before the
 /// first value was set); called, the match is one jump, and the slice comes back in registers.
 #[inline(never)]
-fn field_mut<'a>(
-    p: &'a mut Parameters,
-    i: &'a mut Inputs,
+fn field_mut<'a, const N: usize>(
+    p: &'a mut Parameters<N>,
+    i: &'a mut Inputs<N>,
     field: RealField,
 ) -> Option<&'a mut [f64]> {
     use std::slice::from_mut as one;
@@ -212,7 +215,7 @@ fn field_mut<'a>(
 /// The storage of an output (the controller's data); `None` for inputs and parameters (not
 /// inlined, as [`field_mut`]).
 #[inline(never)]
-fn output(d: &ControllerData, field: RealField) -> Option<&[f64]> {
+fn output<const N: usize>(d: &ControllerData<N>, field: RealField) -> Option<&[f64]> {
     use RealField as R;
     Some(match field {
         R::Tau => d.tau.as_slice(),
@@ -225,7 +228,7 @@ fn output(d: &ControllerData, field: RealField) -> Option<&[f64]> {
     })
 }
 
-fn integer_mut(p: &mut Parameters, field: IntegerField) -> &mut i32 {
+fn integer_mut<const N: usize>(p: &mut Parameters<N>, field: IntegerField) -> &mut i32 {
     use IntegerField as I;
     match field {
         I::ObserverKind => &mut p.observer_kind,
@@ -241,15 +244,18 @@ fn integer_mut(p: &mut Parameters, field: IntegerField) -> &mut i32 {
     }
 }
 
-fn boolean_mut(p: &mut Parameters, field: BooleanField) -> &mut bool {
+fn boolean_mut<const N: usize>(p: &mut Parameters<N>, field: BooleanField) -> &mut bool {
     match field {
         BooleanField::UseInternalReference => &mut p.use_internal_reference,
         BooleanField::TorqueLimited => &mut p.torque_limited,
     }
 }
 
-/// The parameters and inputs at the table's start values (the modelDescription's, so they agree).
-pub(crate) fn start_values() -> Result<(Parameters, Inputs), AccessError> {
+/// The parameters and inputs at the start values of `table` (the modelDescription's, so they
+/// agree).
+pub(crate) fn start_values<const N: usize>(
+    table: &'static Table<Slot>,
+) -> Result<(Parameters<N>, Inputs<N>), AccessError> {
     let mut p = Parameters {
         use_internal_reference: false,
         observer_kind: 0,
@@ -273,10 +279,10 @@ pub(crate) fn start_values() -> Result<(Parameters, Inputs), AccessError> {
         kf3: 0.0,
         kf4: 0.0,
         disturbance_rate_bound: 0.0,
-        w0: [0.0; N_JOINTS],
-        z0: [0.0; N_JOINTS],
+        w0: [0.0; N],
+        z0: [0.0; N],
         torque_limited: false,
-        tau_max: [0.0; N_JOINTS],
+        tau_max: [0.0; N],
         switching: 0,
         phi_form: 0,
         boundary_layer_width: 0.0,
@@ -286,34 +292,59 @@ pub(crate) fn start_values() -> Result<(Parameters, Inputs), AccessError> {
         observer_boundary_layer: 0.0,
     };
     let mut inputs = Inputs::default();
-    for v in all() {
-        // The table writes start values as f64 (its XML does too); an Integer's is an integer.
+    for v in table.all() {
         let Some(start) = v.start() else { continue };
-        match v.group.slot {
-            Slot::Real(f) => elements(reals_mut(&mut p, &mut inputs, f, v)?, v, 1)?[0] = start,
-            Slot::Integer(f) => *integer_mut(&mut p, f) = start as i32,
-            Slot::Boolean(f) => *boolean_mut(&mut p, f) = start != 0.0,
-        }
+        put(&mut p, &mut inputs, v, start)?;
     }
     Ok((p, inputs))
 }
 
-impl ControllerFmu {
+/// Writes `value` into the field of `v` (an input or a parameter), as the XML writes a start
+/// value: an f64, an Integer's an integer, a Boolean's 0 or 1.
+pub(crate) fn put<const N: usize>(
+    p: &mut Parameters<N>,
+    inputs: &mut Inputs<N>,
+    v: Variable,
+    value: f64,
+) -> Result<(), AccessError> {
+    match v.group.slot {
+        Slot::Real(f) => elements(reals_mut(p, inputs, f, v)?, v, 1)?[0] = value,
+        Slot::Integer(f) => *integer_mut(p, f) = value as i32,
+        Slot::Boolean(f) => *boolean_mut(p, f) = value != 0.0,
+    }
+    Ok(())
+}
+
+/// The value of the parameter or input `v` as the XML writes a start value (`None` for an
+/// output).
+pub(crate) fn value_of<const N: usize>(
+    p: &mut Parameters<N>,
+    inputs: &mut Inputs<N>,
+    v: Variable,
+) -> Option<f64> {
+    Some(match v.group.slot {
+        Slot::Real(f) => *reals_mut(p, inputs, f, v).ok()?.get(v.joint)?,
+        Slot::Integer(f) => f64::from(*integer_mut(p, f)),
+        Slot::Boolean(f) => f64::from(u8::from(*boolean_mut(p, f))),
+    })
+}
+
+impl<K: Nominal<N>, const N: usize> Controller<K, N> {
     /// Reals `first_vr..` into `out`, a group at a time; outputs are computed first if stale.
     #[inline]
     pub(crate) fn read_reals(&mut self, first_vr: u32, out: &mut [f64]) -> Result<(), AccessError> {
         let mut k = 0;
         while k < out.len() {
-            let (v, field) = real_variable(run_vr(first_vr, k)?)?;
-            let len = run_len(v, out.len() - k);
+            let (v, field) = real_variable(K::table(), run_vr(first_vr, k)?)?;
+            let len = run_len::<N>(v, out.len() - k);
             let dst = &mut out[k..k + len];
             if v.group.role == Role::Output {
                 self.evaluate()?;
                 let src = output(&self.data, field).and_then(|s| s.get(v.joint..v.joint + len));
-                copy(dst, src.ok_or_else(|| unknown(v))?);
+                copy::<N>(dst, src.ok_or_else(|| unknown(v))?);
             } else {
                 let src = reals_mut(&mut self.parameters, &mut self.inputs, field, v)?;
-                copy(dst, elements(src, v, len)?);
+                copy::<N>(dst, elements(src, v, len)?);
             }
             k += len;
         }
@@ -331,8 +362,8 @@ impl ControllerFmu {
     ) -> Result<(), AccessError> {
         let mut k = 0;
         while k < values.len() {
-            let (v, field) = real_variable(run_vr(first_vr, k)?)?;
-            let len = run_len(v, values.len() - k);
+            let (v, field) = real_variable(K::table(), run_vr(first_vr, k)?)?;
+            let len = run_len::<N>(v, values.len() - k);
             let run = &values[k..k + len];
             if v.group.role == Role::Input {
                 // The hot path (q, q̇ at every period). An input may be set in every state that
@@ -340,7 +371,7 @@ impl ControllerFmu {
                 let finite = finite_prefix(run);
                 if finite > 0 {
                     let dst = reals_mut(&mut self.parameters, &mut self.inputs, field, v)?;
-                    copy(elements(dst, v, finite)?, &run[..finite]);
+                    copy::<N>(elements(dst, v, finite)?, &run[..finite]);
                     self.data.evaluated = false;
                 }
                 if let Some(&value) = run.get(finite) {
@@ -378,7 +409,7 @@ impl ControllerFmu {
             }
         } else if let Some(&first) = good.first() {
             self.store(state, v, first, |p, i| {
-                copy(elements(reals_mut(p, i, field, v)?, v, good.len())?, good);
+                copy::<N>(elements(reals_mut(p, i, field, v)?, v, good.len())?, good);
                 Ok(())
             })?;
         }
@@ -395,18 +426,19 @@ impl ControllerFmu {
         state: ModelState,
         v: Variable,
         value: f64,
-        write: impl Fn(&mut Parameters, &mut Inputs) -> Result<(), AccessError>,
+        write: impl Fn(&mut Parameters<N>, &mut Inputs<N>) -> Result<(), AccessError>,
     ) -> Result<(), AccessError> {
         match v.group.role {
             Role::Tunable if state == ModelState::STEP_COMPLETE => {
                 // Validate the new gain before it takes effect; the observer keeps its state.
                 let mut candidate = self.parameters.clone();
                 write(&mut candidate, &mut self.inputs)?;
-                let controller = Self::build(&candidate).map_err(|e| AccessError::Refused {
-                    variable: v,
-                    value,
-                    reason: e.message,
-                })?;
+                let controller =
+                    Self::build(&self.kind, &candidate).map_err(|e| AccessError::Refused {
+                        variable: v,
+                        value,
+                        reason: e.message,
+                    })?;
                 self.parameters = candidate;
                 self.controller = Some(controller);
                 self.data.evaluated = false;
@@ -417,8 +449,8 @@ impl ControllerFmu {
                 self.controller = None;
                 write(&mut self.parameters, &mut self.inputs)?;
                 self.data = ControllerData::new(
-                    JointVector::from(self.parameters.w0),
-                    JointVector::from(self.parameters.z0),
+                    JointVectorN::<N>::from(self.parameters.w0),
+                    JointVectorN::<N>::from(self.parameters.z0),
                 );
             }
             Role::Input | Role::Output => {
@@ -430,7 +462,7 @@ impl ControllerFmu {
     }
 
     pub(crate) fn read_integer(&mut self, vr: u32) -> Result<i32, AccessError> {
-        let (_, field) = lookup(vr, Type::Integer, |s| match s {
+        let (_, field) = lookup(K::table(), vr, Type::Integer, |s| match s {
             Slot::Integer(f) => Some(f),
             _ => None,
         })?;
@@ -443,7 +475,7 @@ impl ControllerFmu {
         vr: u32,
         value: i32,
     ) -> Result<(), AccessError> {
-        let (v, field) = lookup(vr, Type::Integer, |s| match s {
+        let (v, field) = lookup(K::table(), vr, Type::Integer, |s| match s {
             Slot::Integer(f) => Some(f),
             _ => None,
         })?;
@@ -455,7 +487,7 @@ impl ControllerFmu {
     }
 
     pub(crate) fn read_boolean(&mut self, vr: u32) -> Result<bool, AccessError> {
-        let (_, field) = lookup(vr, Type::Boolean, |s| match s {
+        let (_, field) = lookup(K::table(), vr, Type::Boolean, |s| match s {
             Slot::Boolean(f) => Some(f),
             _ => None,
         })?;
@@ -468,7 +500,7 @@ impl ControllerFmu {
         vr: u32,
         value: bool,
     ) -> Result<(), AccessError> {
-        let (v, field) = lookup(vr, Type::Boolean, |s| match s {
+        let (v, field) = lookup(K::table(), vr, Type::Boolean, |s| match s {
             Slot::Boolean(f) => Some(f),
             _ => None,
         })?;
@@ -483,13 +515,15 @@ impl ControllerFmu {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::variables::{all, TABLE};
+    use exo_model::N_JOINTS;
 
     /// Every variable's slot has the table's type, and its field holds exactly the group's
     /// elements, so a run never leaves its field.
     #[test]
     fn each_slot_is_a_field_of_the_variables_type_and_length() {
-        let (mut p, mut i) = start_values().unwrap();
-        let d = ControllerData::default();
+        let (mut p, mut i) = start_values::<N_JOINTS>(&TABLE).unwrap();
+        let d = ControllerData::<N_JOINTS>::default();
         for v in all() {
             assert_eq!(v.group.slot.ty(), v.group.ty, "{}", v.name());
             let len = if v.group.per_joint { N_JOINTS } else { 1 };
@@ -512,7 +546,7 @@ mod tests {
     /// Distinct variables are distinct fields: writing one changes no other.
     #[test]
     fn slots_do_not_alias() {
-        let (p0, i0) = start_values().unwrap();
+        let (p0, i0) = start_values::<N_JOINTS>(&TABLE).unwrap();
         for v in all().filter(|v| v.group.role != Role::Output) {
             let (mut p, mut i) = (p0.clone(), i0);
             match v.group.slot {

@@ -3,7 +3,7 @@
 //! The GUID is the SHA-256 of the description written with an empty GUID, so any change to the
 //! variables, units or flags changes it, and a stale binary/XML pair is refused at instantiation.
 
-use fmi_export::description::{ModelDescription, VARIABLE_TABLE_HEADER};
+use fmi_export::description::{ModelDescription, Table, VARIABLE_TABLE_HEADER};
 
 use crate::variables::{RealField as R, Slot, Variable, TABLE};
 use crate::MODEL_IDENTIFIER;
@@ -11,7 +11,8 @@ use crate::MODEL_IDENTIFIER;
 /// Default communication step (s): the control period of section 4.1's converged run.
 pub const DEFAULT_STEP_S: f64 = 1.25e-4;
 
-const UNITS: [(&str, &str); 6] = [
+/// The units the variables use, with their base units.
+pub const UNITS: [(&str, &str); 6] = [
     ("rad", r#"rad="1""#),
     ("rad/s", r#"s="-1" rad="1""#),
     ("rad/s2", r#"s="-2" rad="1""#),
@@ -22,7 +23,12 @@ const UNITS: [(&str, &str); 6] = [
 
 /// 1-based indices of the inputs an output depends on.
 fn dependencies(v: &Variable) -> Vec<usize> {
-    let index = |field: R, joint: usize| TABLE.index_of(&Slot::Real(field), joint);
+    dependencies_in(&TABLE, exo_model::N_JOINTS, v)
+}
+
+/// 1-based indices of the inputs of `table` (with `joints` joints) that the output `v` depends on.
+pub fn dependencies_in(table: &Table<Slot>, joints: usize, v: &Variable) -> Vec<usize> {
+    let index = |field: R, joint: usize| table.index_of(&Slot::Real(field), joint);
     let same_joint = |slots: &[R]| {
         slots
             .iter()
@@ -30,7 +36,7 @@ fn dependencies(v: &Variable) -> Vec<usize> {
             .collect::<Vec<_>>()
     };
     let every_joint = |slots: &[R]| {
-        (0..exo_model::N_JOINTS)
+        (0..joints)
             .flat_map(|j| slots.iter().filter_map(move |s| index(*s, j)))
             .collect::<Vec<_>>()
     };

@@ -1,0 +1,260 @@
+//! What the packaging command (`exofmu fmu arm`) puts into the archive besides the binary: the
+//! modelDescription for the arm's N, `documentation/index.html` naming the arm, and `resources/`
+//! (the manifest, the arm file, the URDF). No I/O: the caller reads the files and writes the zip.
+
+use exo_control::{ControllerConfig, LawKind, ObserverDiscretization};
+use exo_controller_core::description::{dependencies_in, DEFAULT_STEP_S, UNITS};
+use exo_controller_core::variables::{arm_table_for, Role, Slot, Variable};
+use exo_controller_core::Parameters;
+use exo_model::MAX_JOINTS;
+use exo_rigid::{ArmDescription, ArmFile};
+use fmi_export::description::{escape, ModelDescription, VARIABLE_TABLE_HEADER};
+use fmi_export::package::Entry;
+
+use crate::resources::{is_plain_file_name, ArmFmuError, Manifest};
+use crate::{MANIFEST_FILE, MODEL_IDENTIFIER};
+
+fn dependencies<const N: usize>(v: &Variable) -> Vec<usize> {
+    dependencies_in(arm_table_for::<N>(), N, v)
+}
+
+/// The description of the N-joint controller (the start values come with it: [`guid`],
+/// [`model_description`]).
+pub fn description<const N: usize>() -> ModelDescription<Slot> {
+    ModelDescription {
+        model_identifier: MODEL_IDENTIFIER,
+        description: "Fixed-time disturbance observer (FTDO) and non-singular terminal sliding-mode fixed-time controller (NTSMC) of Zhang et al. 2020 for a serial arm read from resources/ (URDF + arm file)",
+        version: env!("CARGO_PKG_VERSION"),
+        units: &UNITS,
+        default_experiment: [0.0, 10.0, DEFAULT_STEP_S],
+        table: arm_table_for::<N>(),
+        output_dependencies: dependencies::<N>,
+        initial_dependencies: dependencies::<N>,
+    }
+}
+
+/// The GUID of the description with the start values `p`: what the binary accepts for these
+/// resources.
+pub fn guid<const N: usize>(p: &Parameters<N>) -> String {
+    description::<N>().guid_with_starts(&|v| p.value(v))
+}
+
+/// `modelDescription.xml` with the start values `p`.
+pub fn model_description<const N: usize>(p: &Parameters<N>) -> String {
+    description::<N>().xml_with_starts(&|v| p.value(v))
+}
+
+/// Where the controller's parameters come from.
+pub enum Source<'a> {
+    /// A scenario file (its name, for the documentation, and its merged table).
+    Scenario {
+        /// As the user wrote it.
+        name: &'a str,
+        /// The scenario, `base` resolved.
+        table: toml::Table,
+    },
+    /// The documented defaults: the table's start values (Table 1 of the paper), w(0) = z(0) = 0.
+    Defaults,
+}
+
+/// The arm's files as the user gave them.
+pub struct ArmFiles<'a> {
+    /// The arm file's name (its last path component goes into `resources/`).
+    pub arm_file_name: &'a str,
+    /// Its text.
+    pub arm_file_text: &'a str,
+    /// The URDF's text (the arm file names it; it goes beside the arm file in `resources/`).
+    pub urdf_text: &'a str,
+}
+
+/// The parameters of the N-joint FMU from `source`.
+fn parameters<const N: usize>(source: &Source<'_>) -> Result<Parameters<N>, ArmFmuError> {
+    let table = arm_table_for::<N>();
+    let fail = |m: String| ArmFmuError::Parameter(m);
+    match source {
+        Source::Defaults => {
+            let mut p = Parameters::<N>::start_values(table).map_err(|e| fail(e.message))?;
+            for v in table.all().filter(|v| matches!(v.group.name, "w0" | "z0")) {
+                p.set(&v, 0.0).map_err(|e| fail(e.message))?;
+            }
+            Ok(p)
+        }
+        Source::Scenario { name, table: t } => {
+            let sc = exo_sim::Scenario::<N>::parse_table(t.clone()).map_err(|e| {
+                fail(format!(
+                    "scenario {name} (the arm has {N} joints: every per-joint list needs {N} entries): {e}"
+                ))
+            })?;
+            check_controller(name, &sc.control)?;
+            let init = &sc.initial_state;
+            Parameters::from_config(table, &sc.control, init.observer_w, init.observer_z)
+                .map_err(|e| fail(format!("scenario {name}: {}", e.message)))
+        }
+    }
+}
+
+/// The controller FMU implements the NTSMC, and its switching code selects the observer's
+/// discretization: a scenario that asks otherwise would run another controller than natively.
+fn check_controller<const N: usize>(
+    name: &str,
+    control: &ControllerConfig<N>,
+) -> Result<(), ArmFmuError> {
+    if control.law.kind != LawKind::Ntsmc {
+        return Err(ArmFmuError::Parameter(format!(
+            "scenario {name}: law.kind = {:?}: the controller FMU implements the NTSMC",
+            control.law.kind
+        )));
+    }
+    let v = &control.variant;
+    let implied = ObserverDiscretization::implied_by(v.switching);
+    if v.observer_discretization != implied {
+        return Err(ArmFmuError::Parameter(format!(
+            "scenario {name}: variant.observer_discretization = {:?} with variant.switching = {:?}: in the FMU the switching code selects the observer's discretization ({implied:?})",
+            v.observer_discretization, v.switching
+        )));
+    }
+    Ok(())
+}
+
+fn text_entry(path: String, text: &str) -> Entry {
+    Entry {
+        path,
+        bytes: text.as_bytes().to_vec(),
+        mode: 0o644,
+    }
+}
+
+/// Every entry of the archive but the binary: the modelDescription, the documentation, and the
+/// manifest, arm file and URDF in `resources/`. The arm is checked as the FMU will read it.
+pub fn entries(files: &ArmFiles<'_>, source: &Source<'_>) -> Result<Vec<Entry>, ArmFmuError> {
+    let arm_name = std::path::Path::new(files.arm_file_name)
+        .file_name()
+        .and_then(|f| f.to_str())
+        .unwrap_or(files.arm_file_name)
+        .to_owned();
+    let arm_error = |source| ArmFmuError::Arm {
+        file: arm_name.clone(),
+        source,
+    };
+    let options =
+        ArmFile::from_toml_str(files.arm_file_text, files.arm_file_name).map_err(arm_error)?;
+    if !is_plain_file_name(&options.urdf)
+        || options.urdf == MANIFEST_FILE
+        || options.urdf == arm_name
+    {
+        return Err(ArmFmuError::Manifest(format!(
+            "the arm file {} names the URDF `{}`: for packing it must be a file name beside the arm file (not {MANIFEST_FILE} or the arm file itself)",
+            files.arm_file_name, options.urdf
+        )));
+    }
+    let arm = ArmDescription::from_urdf_str(files.urdf_text, &options.urdf, &options)
+        .map_err(arm_error)?;
+    macro_rules! joints {
+        ($($n:literal)*) => {
+            match arm.dof() {
+                $($n => described::<$n>(&arm, &arm_name, &options.urdf, source)?,)*
+                other => return Err(ArmFmuError::JointCount {
+                    file: arm_name.clone(),
+                    robot: arm.name.clone(),
+                    arm: other,
+                    declared: MAX_JOINTS,
+                }),
+            }
+        };
+    }
+    let (xml, manifest, html) = joints!(1 2 3 4 5 6 7);
+    Ok(vec![
+        text_entry("modelDescription.xml".into(), &xml),
+        text_entry("documentation/index.html".into(), &html),
+        text_entry(format!("resources/{MANIFEST_FILE}"), &manifest.to_toml()),
+        text_entry(format!("resources/{arm_name}"), files.arm_file_text),
+        text_entry(format!("resources/{}", options.urdf), files.urdf_text),
+    ])
+}
+
+/// The modelDescription, manifest and documentation for N joints.
+fn described<const N: usize>(
+    arm: &ArmDescription,
+    arm_file: &str,
+    urdf: &str,
+    source: &Source<'_>,
+) -> Result<(String, Manifest, String), ArmFmuError> {
+    let p = parameters::<N>(source)?;
+    let table = arm_table_for::<N>();
+    let start = table
+        .all()
+        .filter(|v| matches!(v.group.role, Role::Parameter | Role::Tunable))
+        .filter_map(|v| Some((v.name(), p.value(&v)?)))
+        .collect();
+    let manifest = Manifest {
+        joints: N,
+        arm_file: arm_file.to_owned(),
+        start,
+    };
+    let source_text = match source {
+        Source::Scenario { name, .. } => format!("the scenario <code>{}</code> (its <code>[controller]</code>, <code>[variant]</code>, <code>[observer]</code>, <code>[actuator]</code> tables and <code>initial_state.observer_w</code>, <code>observer_z</code>)", escape(name)),
+        Source::Defaults => "the defaults: Table 1 of the paper for the gains (L = 3, g = 20: check them against the arm, docs/own-arm.md), w(0) = z(0) = 0, no torque limits".to_owned(),
+    };
+    let rows = description::<N>().variable_rows_html_with_starts(&|v| p.value(v));
+    let html = documentation(arm, N, arm_file, urdf, &source_text, &rows);
+    Ok((model_description::<N>(&p), manifest, html))
+}
+
+/// `documentation/index.html`: the arm (robot name, N, joints, files), where the parameters come
+/// from, the timing and the variables.
+fn documentation(
+    arm: &ArmDescription,
+    n: usize,
+    arm_file: &str,
+    urdf: &str,
+    source: &str,
+    rows: &str,
+) -> String {
+    let joints: Vec<String> = arm
+        .joint_names()
+        .enumerate()
+        .map(|(i, j)| {
+            format!(
+                "<li><code>q[{}]</code>: joint <code>{}</code></li>",
+                i + 1,
+                escape(j)
+            )
+        })
+        .collect();
+    let robot = escape(&arm.name);
+    let (arm_file, urdf) = (escape(arm_file), escape(urdf));
+    let joints = joints.join("\n");
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{MODEL_IDENTIFIER}: {robot}</title></head>
+<body>
+<h1>{MODEL_IDENTIFIER}: fixed-time controller for the arm <code>{robot}</code>, {n} joints</h1>
+<p>An FMI 2.0 Co-Simulation FMU of the controller of Zhang, Yang, Wang and Sun (Control Theory &amp;
+Applications 37(1), 2020): the fixed-time disturbance observer (FTDO, eqs 13-16) or the finite-time
+observer of section 4.2, feeding the non-singular terminal sliding-mode controller (eqs 19-21),
+tau = M(q) u, with the rigid-body model of the arm below as the nominal model.</p>
+<h2>The arm</h2>
+<p>URDF robot <code>{robot}</code> (<code>resources/{urdf}</code>) with the arm file
+<code>resources/{arm_file}</code> (gravity, armature, reversed joints), {n} movable joints (fixed
+joints merged), read at <code>fmi2Instantiate</code>:</p>
+<ul>
+{joints}
+</ul>
+<p>The parameters' start values come from {source}; they are in
+<code>resources/{MANIFEST_FILE}</code> too, which the binary reads. An arm file or URDF that breaks
+a rule, an arm of another joint count than this modelDescription, or a modelDescription that is not
+the one these resources give is refused at instantiation with a message naming the file, link or
+joint and the rule (fmi2Instantiate returns NULL).</p>
+<h2>Timing</h2>
+<p>At each communication point the host sets the measured <code>q</code>, <code>qd</code> and the
+reference <code>q_ref</code>, <code>qd_ref</code>, <code>qdd_ref</code>, and reads <code>tau</code>
+(direct feedthrough). <code>fmi2DoStep(t, h)</code> advances the observer by one explicit Euler step
+of <code>h</code>: the communication step is the control period. The default step is
+{DEFAULT_STEP_S} s.</p>
+<h2>Variables</h2>
+{VARIABLE_TABLE_HEADER}
+{rows}</table>
+</body></html>
+"#
+    )
+}
