@@ -65,6 +65,7 @@ fn compare<const N: usize>(arm: &str, duration_s: f64) {
     .unwrap();
     assert_eq!(native.samples.len(), cosim.samples.len());
     assert!(native.samples.len() > 1000, "{}", native.samples.len());
+    write_replay(arm, &native, &setup.reference);
     for (a, b) in native.samples.iter().zip(&cosim.samples) {
         assert_eq!(
             (a.q, a.qd, a.tau, a.v_o, a.s, a.s_o),
@@ -73,6 +74,34 @@ fn compare<const N: usize>(arm: &str, duration_s: f64) {
             a.t_s
         );
     }
+}
+
+/// `target/arm-fmu-replay/ARM.csv`: each period's inputs and native τ, every value as Rust's
+/// shortest round-trip decimal, for `tests/python/test_arm_fmu.py` (fmpy) to replay; ẍ_d, which
+/// the recording does not keep, from the loop's own reference at the sample's time (checked
+/// against the recorded x_d, ẋ_d).
+fn write_replay<const N: usize>(
+    arm: &str,
+    native: &exo_sim::Recording<N>,
+    reference: &exo_control::SinusoidReference,
+) {
+    let mut header = vec!["t_s".to_owned()];
+    for base in ["q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau"] {
+        header.extend((1..=N).map(|i| format!("{base}[{i}]")));
+    }
+    let mut text = header.join(",") + "\n";
+    for a in &native.samples {
+        let r = reference.sample::<N>(a.t_s);
+        assert_eq!((r.q, r.qd), (a.q_ref, a.qd_ref), "{arm}: t = {}", a.t_s);
+        let mut row = vec![format!("{:?}", a.t_s)];
+        for v in [a.q, a.qd, r.q, r.qd, r.qdd, a.tau] {
+            row.extend(v.iter().map(|x| format!("{x:?}")));
+        }
+        text += &(row.join(",") + "\n");
+    }
+    let dir = format!("{}/target/arm-fmu-replay", root());
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(format!("{dir}/{arm}.csv"), text).unwrap();
 }
 
 #[test]
