@@ -16,6 +16,7 @@
 //! Build the binary with `bash fmu/exo_arm_controller/build.sh` (also packs the two example arms
 //! into `target/fmu/exo_arm_controller-{planar-2link,panda}.fmu`).
 
+pub mod description;
 pub mod package;
 pub mod resources;
 

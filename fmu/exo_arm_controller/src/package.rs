@@ -3,46 +3,17 @@
 //! (the manifest, the arm file, the URDF). No I/O: the caller reads the files and writes the zip.
 
 use exo_control::{ControllerConfig, LawKind, ObserverDiscretization};
-use exo_controller_core::description::{dependencies_in, DEFAULT_STEP_S, UNITS};
-use exo_controller_core::variables::{arm_table_for, Role, Slot, Variable};
+use exo_controller_core::description::DEFAULT_STEP_S;
+use exo_controller_core::variables::{arm_table_for, Role};
 use exo_controller_core::Parameters;
 use exo_model::MAX_JOINTS;
 use exo_rigid::{ArmDescription, ArmFile};
-use fmi_export::description::{escape, ModelDescription, VARIABLE_TABLE_HEADER};
+use fmi_export::description::{escape, VARIABLE_TABLE_HEADER};
 use fmi_export::package::Entry;
 
+use crate::description::{description, model_description};
 use crate::resources::{is_plain_file_name, ArmFmuError, Manifest};
 use crate::{MANIFEST_FILE, MODEL_IDENTIFIER};
-
-fn dependencies<const N: usize>(v: &Variable) -> Vec<usize> {
-    dependencies_in(arm_table_for::<N>(), N, v)
-}
-
-/// The description of the N-joint controller (the start values come with it: [`guid`],
-/// [`model_description`]).
-pub fn description<const N: usize>() -> ModelDescription<Slot> {
-    ModelDescription {
-        model_identifier: MODEL_IDENTIFIER,
-        description: "Fixed-time disturbance observer (FTDO) and non-singular terminal sliding-mode fixed-time controller (NTSMC) of Zhang et al. 2020 for a serial arm read from resources/ (URDF + arm file)",
-        version: env!("CARGO_PKG_VERSION"),
-        units: &UNITS,
-        default_experiment: [0.0, 10.0, DEFAULT_STEP_S],
-        table: arm_table_for::<N>(),
-        output_dependencies: dependencies::<N>,
-        initial_dependencies: dependencies::<N>,
-    }
-}
-
-/// The GUID of the description with the start values `p`: what the binary accepts for these
-/// resources.
-pub fn guid<const N: usize>(p: &Parameters<N>) -> String {
-    description::<N>().guid_with_starts(&|v| p.value(v))
-}
-
-/// `modelDescription.xml` with the start values `p`.
-pub fn model_description<const N: usize>(p: &Parameters<N>) -> String {
-    description::<N>().xml_with_starts(&|v| p.value(v))
-}
 
 /// Where the controller's parameters come from.
 pub enum Source<'a> {

@@ -239,7 +239,7 @@ fn build<const N: usize>(
         source,
     })?;
     let parameters = manifest.parameters::<N>()?;
-    let expected = crate::package::guid::<N>(&parameters);
+    let expected = crate::description::guid::<N>(&parameters);
     if host_guid != Some(expected.as_str()) {
         return Err(ArmFmuError::Guid {
             host: host_guid.unwrap_or_default().to_owned(),

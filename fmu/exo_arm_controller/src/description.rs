@@ -1,0 +1,39 @@
+//! The arm controller's modelDescription for N joints, with the start values of its resources:
+//! the packaging command writes it, the binary recomputes its GUID at instantiation.
+
+use exo_controller_core::description::{dependencies_in, DEFAULT_STEP_S, UNITS};
+use exo_controller_core::variables::{arm_table_for, Slot, Variable};
+use exo_controller_core::Parameters;
+use fmi_export::description::ModelDescription;
+
+use crate::MODEL_IDENTIFIER;
+
+fn dependencies<const N: usize>(v: &Variable) -> Vec<usize> {
+    dependencies_in(arm_table_for::<N>(), N, v)
+}
+
+/// The description of the N-joint controller (the start values come with it: [`guid`],
+/// [`model_description`]).
+pub fn description<const N: usize>() -> ModelDescription<Slot> {
+    ModelDescription {
+        model_identifier: MODEL_IDENTIFIER,
+        description: "Fixed-time disturbance observer (FTDO) and non-singular terminal sliding-mode fixed-time controller (NTSMC) of Zhang et al. 2020 for a serial arm read from resources/ (URDF + arm file)",
+        version: env!("CARGO_PKG_VERSION"),
+        units: &UNITS,
+        default_experiment: [0.0, 10.0, DEFAULT_STEP_S],
+        table: arm_table_for::<N>(),
+        output_dependencies: dependencies::<N>,
+        initial_dependencies: dependencies::<N>,
+    }
+}
+
+/// The GUID of the description with the start values `p`: what the binary accepts for these
+/// resources.
+pub fn guid<const N: usize>(p: &Parameters<N>) -> String {
+    description::<N>().guid_with_starts(&|v| p.value(v))
+}
+
+/// `modelDescription.xml` with the start values `p`.
+pub fn model_description<const N: usize>(p: &Parameters<N>) -> String {
+    description::<N>().xml_with_starts(&|v| p.value(v))
+}
