@@ -5,9 +5,10 @@
 //! (`nominal_arm_file`), or the paper's closed form (`nominal_constants`, then N = 5). Writes `OUT/<scenario id>/<plant>/timeseries.csv` and
 //! `metrics.json`, and the figures `e1_log.png`, `tau.png` (`arm_figures.rs`).
 //!
-//! The joint count is known only once the arm files are read, so this is the one place where it
-//! goes from a run-time number to a type: [`dispatch`] monomorphises the run for N = 1..=7 (kept
-//! here alone so that the rest of the workspace compiles for the paper's 5 only).
+//! The joint count is known only once the arm files are read, so this is where a run's N goes
+//! from a run-time number to a type: [`dispatch`] monomorphises the run for N = 1..=7 (kept here so
+//! that the rest of the CLI compiles for the paper's 5 only; the arm controller FMU has its own
+//! dispatch, at instantiation).
 
 use std::path::Path;
 
