@@ -83,7 +83,7 @@ fn compare<const N: usize>(arm: &str, duration_s: f64) {
 fn write_replay<const N: usize>(
     arm: &str,
     native: &exo_sim::Recording<N>,
-    reference: &exo_control::SinusoidReference,
+    reference: &exo_control::SinusoidReference<N>,
 ) {
     let mut header = vec!["t_s".to_owned()];
     for base in ["q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau"] {
@@ -91,7 +91,7 @@ fn write_replay<const N: usize>(
     }
     let mut text = header.join(",") + "\n";
     for a in &native.samples {
-        let r = reference.sample::<N>(a.t_s);
+        let r = reference.sample(a.t_s);
         assert_eq!((r.q, r.qd), (a.q_ref, a.qd_ref), "{arm}: t = {}", a.t_s);
         let mut row = vec![format!("{:?}", a.t_s)];
         for v in [a.q, a.qd, r.q, r.qd, r.qdd, a.tau] {

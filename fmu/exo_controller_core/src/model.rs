@@ -248,7 +248,7 @@ pub struct Controller<K: Nominal<N>, const N: usize> {
     pub(crate) controller: Option<FixedTimeController<K::Arm, N>>,
     /// The paper's reference for `use_internal_reference`, built once: building it takes the
     /// sines and cosines of the joints' phases (five `sincos`).
-    pub(crate) internal_reference: SinusoidReference,
+    pub(crate) internal_reference: SinusoidReference<N>,
     pub(crate) data: ControllerData<N>,
     pub(crate) start_time_s: f64,
     pub(crate) time_s: f64,
