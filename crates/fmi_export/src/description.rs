@@ -12,8 +12,8 @@ use std::fmt::Write;
 
 use sha2::{Digest, Sha256};
 
+use crate::error::FmuError;
 use crate::logger::LOG_CATEGORIES;
-use crate::model::FmuError;
 use crate::state::ModelState;
 
 /// FMI base type.

@@ -25,6 +25,7 @@
 
 pub mod description;
 pub mod entry;
+mod error;
 mod export3;
 mod logger;
 mod model;
@@ -33,10 +34,11 @@ mod serial;
 mod state;
 mod uri;
 
+pub use error::FmuError;
 pub use fmi_ffi::fmi2 as ffi;
 pub use fmi_ffi::fmi3 as ffi3;
 pub use logger::{Logger, LOG_CATEGORIES};
-pub use model::{run_vr, CoSimulationModel, Fmi3Model, FmuError, InstantiationContext};
+pub use model::{run_vr, CoSimulationModel, Fmi3Model, InstantiationContext};
 pub use serial::{StateReader, StateWriter};
 pub use state::{mask, mask3, ModelState};
 pub use uri::resource_folder;

@@ -385,9 +385,9 @@ pub enum Fmi2Error {
         /// The name.
         name: String,
         /// The type the accessor handles.
-        expected: crate::DataType,
+        expected: crate::data_type::DataType,
         /// The variable's type.
-        found: crate::DataType,
+        found: crate::data_type::DataType,
     },
     /// Value references and values have different lengths.
     #[error("{function}: {references} value references but {values} values")]

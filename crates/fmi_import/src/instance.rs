@@ -21,7 +21,8 @@ use std::sync::Arc;
 use fmi_ffi::fmi2::{fmi2Boolean, fmi2False, fmi2Status, fmi2StatusKind, fmi2True};
 
 use crate::binding::RawInstance;
-use crate::description::{DataType, ModelDescription};
+use crate::data_type::DataType;
+use crate::description::ModelDescription;
 use crate::error::{Fmi2Error, Result};
 use crate::logger::LogMessage;
 

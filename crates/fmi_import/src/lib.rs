@@ -91,6 +91,7 @@
 
 mod archive;
 mod binding;
+mod data_type;
 mod description;
 mod error;
 pub mod fmi3;
@@ -103,13 +104,13 @@ pub use archive::{
     unpack_archive, Limits, MAX_ENTRIES, MAX_MODEL_DESCRIPTION_BYTES, MAX_UNPACKED_BYTES,
 };
 pub use binding::COSIMULATION_FUNCTIONS;
+pub use data_type::DataType;
 pub use description::MAX_XML_DEPTH;
 pub use description::{
-    BaseUnit, BooleanAttributes, Causality, CoSimulation, DataType, DefaultExperiment,
-    DependencyKind, DisplayUnit, EnumerationAttributes, EnumerationItem, Initial,
-    IntegerAttributes, LogCategory, ModelDescription, ModelStructure, NamingConvention,
-    RealAttributes, ScalarVariable, SimpleType, SimpleTypeKind, StringAttributes, Unit, Unknown,
-    Variability, VariableKind,
+    BaseUnit, BooleanAttributes, Causality, CoSimulation, DefaultExperiment, DependencyKind,
+    DisplayUnit, EnumerationAttributes, EnumerationItem, Initial, IntegerAttributes, LogCategory,
+    ModelDescription, ModelStructure, NamingConvention, RealAttributes, ScalarVariable, SimpleType,
+    SimpleTypeKind, StringAttributes, Unit, Unknown, Variability, VariableKind,
 };
 pub use error::{Fmi2Error, Result};
 pub use fmi_ffi::fmi2 as ffi;

@@ -18,8 +18,9 @@ use fmi_ffi::fmi2::{
 };
 
 use super::{copy_string, for_each_run, input, ok, output, with_instance, Instance};
+use crate::error::FmuError;
 use crate::logger::{Callback, Logger};
-use crate::model::{CoSimulationModel, FmuError, InstantiationContext};
+use crate::model::{CoSimulationModel, InstantiationContext};
 use crate::state::{mask, ModelState};
 use crate::uri::resource_folder;
 

@@ -22,8 +22,9 @@ use fmi_ffi::fmi3::{
 
 use super::{copy_string, input, ok, output, with_instance};
 use crate::description::{Array, Type, TIME_VR};
+use crate::error::FmuError;
 use crate::logger::{Callback, Logger};
-use crate::model::{run_vr, Fmi3Model, FmuError, InstantiationContext};
+use crate::model::{run_vr, Fmi3Model, InstantiationContext};
 use crate::state::{mask3, ModelState};
 
 /// FMI 3.0's status for the shared layer's: the codes 0..4 are the same in both versions.

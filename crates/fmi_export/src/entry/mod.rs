@@ -16,8 +16,9 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use fmi_ffi::fmi2::fmi2Status;
 
+use crate::error::FmuError;
 use crate::logger::{Logger, LOG_CATEGORIES};
-use crate::model::{CoSimulationModel, FmuError};
+use crate::model::CoSimulationModel;
 use crate::serial::{StateReader, StateWriter};
 use crate::state::{mask, ModelState};
 

@@ -4,9 +4,9 @@
 //! or variable and the attribute).
 
 use std::collections::HashMap;
-use std::fmt;
 use std::path::Path;
 
+use crate::data_type::DataType;
 use crate::error::{Fmi2Error, Result};
 
 // ===== public, validated model ==================================================================
@@ -252,33 +252,6 @@ pub enum Initial {
     Approx,
     /// `calculated`.
     Calculated,
-}
-
-/// The five FMI 2.0 variable types.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum DataType {
-    /// `Real` (`f64`).
-    Real,
-    /// `Integer` (`i32`).
-    Integer,
-    /// `Boolean` (`bool`).
-    Boolean,
-    /// `String`.
-    String,
-    /// `Enumeration` (an `i32` accessed with the Integer functions).
-    Enumeration,
-}
-
-impl fmt::Display for DataType {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Self::Real => "Real",
-            Self::Integer => "Integer",
-            Self::Boolean => "Boolean",
-            Self::String => "String",
-            Self::Enumeration => "Enumeration",
-        })
-    }
 }
 
 /// `<ScalarVariable>`.
