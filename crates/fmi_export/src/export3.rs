@@ -26,11 +26,27 @@ macro_rules! export_fmi3 {
         pub extern "C" fn fmi3GetVersion() -> *const c_char {
             e::get_version()
         }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetDebugLogging(c: Inst, on: Bool, n: usize, cats: *const Str) -> Status {
-            unsafe { e::set_debug_logging::<$model>(c, on, n, cats) }
+        // The functions that forward their arguments unchanged to `entry::fmi3`.
+        $crate::__fmi3_forward! {
+            $model;
+            fmi3SetDebugLogging(on: Bool, n: usize, cats: *const Str) => set_debug_logging;
+            fmi3EnterInitializationMode(tol_defined: Bool, tol: F64, start: F64, stop_defined: Bool, stop: F64) => enter_initialization_mode;
+            fmi3ExitInitializationMode() => exit_initialization_mode;
+            fmi3Terminate() => terminate;
+            fmi3Reset() => reset;
+            fmi3GetFloat64(vr: *const Vr, nvr: usize, v: *mut F64, nv: usize) => get_float64;
+            fmi3SetFloat64(vr: *const Vr, nvr: usize, v: *const F64, nv: usize) => set_float64;
+            fmi3GetInt32(vr: *const Vr, nvr: usize, v: *mut i32, nv: usize) => get_int32;
+            fmi3SetInt32(vr: *const Vr, nvr: usize, v: *const i32, nv: usize) => set_int32;
+            fmi3GetBoolean(vr: *const Vr, nvr: usize, v: *mut Bool, nv: usize) => get_boolean;
+            fmi3SetBoolean(vr: *const Vr, nvr: usize, v: *const u8, nv: usize) => set_boolean;
+            fmi3GetFMUState(s: *mut State) => get_fmu_state;
+            fmi3SetFMUState(s: State) => set_fmu_state;
+            fmi3FreeFMUState(s: *mut State) => free_fmu_state;
+            fmi3SerializedFMUStateSize(s: State, size: *mut usize) => serialized_fmu_state_size;
+            fmi3SerializeFMUState(s: State, bytes: *mut u8, size: usize) => serialize_fmu_state;
+            fmi3DeserializeFMUState(bytes: *const u8, size: usize, s: *mut State) => deserialize_fmu_state;
+            fmi3DoStep(t: F64, h: F64, no_set: Bool, event: *mut Bool, terminate: *mut Bool, early: *mut Bool, last: *mut F64) => do_step;
         }
         /// # Safety
         /// The host keeps the FMI 3.0 calling contract for every pointer argument.
@@ -56,157 +72,21 @@ macro_rules! export_fmi3 {
                 )
             }
         }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3InstantiateModelExchange(
-            name: Str,
-            _token: Str,
-            _resources: Str,
-            _visible: Bool,
-            logging_on: Bool,
-            env: Env,
-            log: Option<Log>,
-        ) -> Inst {
-            unsafe {
-                e::instantiate_unsupported::<$model>("fmi3InstantiateModelExchange", name, logging_on, env, log)
-            }
-        }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
-            name: Str,
-            _token: Str,
-            _resources: Str,
-            _visible: Bool,
-            logging_on: Bool,
-            env: Env,
-            log: Option<Log>,
-            _clock_update: Option<ClockUpdate>,
-            _lock: Option<Lock>,
-            _unlock: Option<Unlock>,
-        ) -> Inst {
-            unsafe {
-                e::instantiate_unsupported::<$model>("fmi3InstantiateScheduledExecution", name, logging_on, env, log)
-            }
+        // The two other interfaces: NULL and a log line.
+        $crate::__fmi3_instantiate_unsupported! {
+            $model;
+            fmi3InstantiateModelExchange();
+            fmi3InstantiateScheduledExecution(
+                _clock_update: Option<ClockUpdate>,
+                _lock: Option<Lock>,
+                _unlock: Option<Unlock>
+            );
         }
         /// # Safety
         /// The host keeps the FMI 3.0 calling contract for every pointer argument.
         #[no_mangle]
         pub unsafe extern "C" fn fmi3FreeInstance(c: Inst) {
             unsafe { e::free_instance::<$model>(c) }
-        }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3EnterInitializationMode(c: Inst, tol_defined: Bool, tol: F64, start: F64, stop_defined: Bool, stop: F64) -> Status {
-            unsafe { e::enter_initialization_mode::<$model>(c, tol_defined, tol, start, stop_defined, stop) }
-        }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3ExitInitializationMode(c: Inst) -> Status {
-            unsafe { e::exit_initialization_mode::<$model>(c) }
-        }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3Terminate(c: Inst) -> Status {
-            unsafe { e::terminate::<$model>(c) }
-        }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3Reset(c: Inst) -> Status {
-            unsafe { e::reset::<$model>(c) }
-        }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetFloat64(c: Inst, vr: *const Vr, nvr: usize, v: *mut F64, nv: usize) -> Status {
-            unsafe { e::get_float64::<$model>(c, vr, nvr, v, nv) }
-        }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetFloat64(c: Inst, vr: *const Vr, nvr: usize, v: *const F64, nv: usize) -> Status {
-            unsafe { e::set_float64::<$model>(c, vr, nvr, v, nv) }
-        }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetInt32(c: Inst, vr: *const Vr, nvr: usize, v: *mut i32, nv: usize) -> Status {
-            unsafe { e::get_int32::<$model>(c, vr, nvr, v, nv) }
-        }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetInt32(c: Inst, vr: *const Vr, nvr: usize, v: *const i32, nv: usize) -> Status {
-            unsafe { e::set_int32::<$model>(c, vr, nvr, v, nv) }
-        }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetBoolean(c: Inst, vr: *const Vr, nvr: usize, v: *mut Bool, nv: usize) -> Status {
-            unsafe { e::get_boolean::<$model>(c, vr, nvr, v, nv) }
-        }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetBoolean(c: Inst, vr: *const Vr, nvr: usize, v: *const u8, nv: usize) -> Status {
-            unsafe { e::set_boolean::<$model>(c, vr, nvr, v, nv) }
-        }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetFMUState(c: Inst, s: *mut State) -> Status {
-            unsafe { e::get_fmu_state::<$model>(c, s) }
-        }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetFMUState(c: Inst, s: State) -> Status {
-            unsafe { e::set_fmu_state::<$model>(c, s) }
-        }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3FreeFMUState(c: Inst, s: *mut State) -> Status {
-            unsafe { e::free_fmu_state::<$model>(c, s) }
-        }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SerializedFMUStateSize(c: Inst, s: State, size: *mut usize) -> Status {
-            unsafe { e::serialized_fmu_state_size::<$model>(c, s, size) }
-        }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SerializeFMUState(c: Inst, s: State, bytes: *mut u8, size: usize) -> Status {
-            unsafe { e::serialize_fmu_state::<$model>(c, s, bytes, size) }
-        }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3DeserializeFMUState(c: Inst, bytes: *const u8, size: usize, s: *mut State) -> Status {
-            unsafe { e::deserialize_fmu_state::<$model>(c, bytes, size, s) }
-        }
-        /// # Safety
-        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3DoStep(
-            c: Inst,
-            t: F64,
-            h: F64,
-            no_set: Bool,
-            event: *mut Bool,
-            terminate: *mut Bool,
-            early: *mut Bool,
-            last: *mut F64,
-        ) -> Status {
-            unsafe { e::do_step::<$model>(c, t, h, no_set, event, terminate, early, last) }
         }
 
         // Get/Set of the types without variables: OK for no references, else fmi3Error naming
@@ -299,6 +179,45 @@ macro_rules! __fmi3_no_variables {
         #[no_mangle]
         pub unsafe extern "C" fn $name(c: Inst, vr: *const Vr, nvr: usize, $($arg: $t),*) -> Status {
             unsafe { e::no_variables_of_type::<$model>(c, stringify!($name), $ty, $getter, vr, nvr) }
+        }
+    )*};
+}
+
+/// The `fmi3*` functions whose body is one call into [`entry::fmi3`](crate::entry::fmi3) with
+/// the same arguments (part of [`export_fmi3!`]).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi3_forward {
+    ($model:ty; $($name:ident($($arg:ident: $t:ty),*) => $target:ident;)*) => {$(
+        /// # Safety
+        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(c: Inst, $($arg: $t),*) -> Status {
+            unsafe { e::$target::<$model>(c, $($arg),*) }
+        }
+    )*};
+}
+
+/// `fmi3InstantiateModelExchange` and `fmi3InstantiateScheduledExecution` (part of
+/// [`export_fmi3!`]): the arguments both share, then `$extra` ones; each logs and returns NULL.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi3_instantiate_unsupported {
+    ($model:ty; $($name:ident($($extra:ident: $t:ty),*);)*) => {$(
+        /// # Safety
+        /// The host keeps the FMI 3.0 calling contract for every pointer argument.
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(
+            name: Str,
+            _token: Str,
+            _resources: Str,
+            _visible: Bool,
+            logging_on: Bool,
+            env: Env,
+            log: Option<Log>,
+            $($extra: $t),*
+        ) -> Inst {
+            unsafe { e::instantiate_unsupported::<$model>(stringify!($name), name, logging_on, env, log) }
         }
     )*};
 }

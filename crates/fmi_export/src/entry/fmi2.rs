@@ -210,35 +210,21 @@ pub unsafe fn reset<M: CoSimulationModel>(c: fmi2Component) -> fmi2Status {
     unsafe { super::reset::<M>("fmi2Reset", c) }
 }
 
-macro_rules! getter {
-    ($(#[$doc:meta])* $name:ident, $c_name:literal, $t:ty, $method:ident, $convert:expr) => {
-        $(#[$doc])*
-        ///
-        /// # Safety
-        /// See `with_instance` (c is NULL or a live instance of this model, one thread at a time); `vr` and `value` point to `n` elements.
-        pub unsafe fn $name<M: CoSimulationModel>(
-            c: fmi2Component,
-            vr: *const fmi2ValueReference,
-            n: usize,
-            value: *mut $t,
-        ) -> fmi2Status {
-            // SAFETY: forwarded contract.
-            unsafe {
-                with_instance::<M>(c, $c_name, mask::GET, |inst| {
-                    // SAFETY: forwarded contract: `n` readable references, `n` writable values.
-                    let (vrs, out) = (input(vr, n, "vr")?, output(value, n, "value")?);
-                    for (v, slot) in vrs.iter().zip(out.iter_mut()) {
-                        *slot = $convert(inst.model.$method(*v)?);
-                    }
-                    ok()
-                })
-            }
+/// A scalar Get (`get`) or Set (`set`) of `fmi2Integer`/`fmi2Boolean`: the guard, the two
+/// arrays, then the model's `method` per reference, the value converted by `convert`.
+macro_rules! scalar_access {
+    (@each get, $model:expr, $state:expr, $vrs:ident, $values:ident, $method:ident, $convert:expr) => {
+        for (v, slot) in $vrs.iter().zip($values.iter_mut()) {
+            *slot = $convert($model.$method(*v)?);
         }
     };
-}
-
-macro_rules! setter {
-    ($(#[$doc:meta])* $name:ident, $c_name:literal, $t:ty, $method:ident, $convert:expr) => {
+    (@each set, $model:expr, $state:expr, $vrs:ident, $values:ident, $method:ident, $convert:expr) => {
+        for (v, x) in $vrs.iter().zip($values) {
+            $model.$method($state, *v, $convert(*x))?;
+        }
+    };
+    ($(#[$doc:meta])* $dir:ident $name:ident, $c_name:literal, $allowed:expr,
+     $slice:ident: $ptr:ty, $method:ident, $convert:expr) => {
         $(#[$doc])*
         ///
         /// # Safety
@@ -247,17 +233,14 @@ macro_rules! setter {
             c: fmi2Component,
             vr: *const fmi2ValueReference,
             n: usize,
-            value: *const $t,
+            value: $ptr,
         ) -> fmi2Status {
             // SAFETY: forwarded contract.
             unsafe {
-                with_instance::<M>(c, $c_name, mask::SET, |inst| {
-                    // SAFETY: forwarded contract: `n` readable references and values.
-                    let (vrs, values) = (input(vr, n, "vr")?, input(value, n, "value")?);
-                    let state = inst.state;
-                    for (v, x) in vrs.iter().zip(values) {
-                        inst.model.$method(state, *v, $convert(*x))?;
-                    }
+                with_instance::<M>(c, $c_name, $allowed, |inst| {
+                    // SAFETY: forwarded contract: `n` readable references, `n` values.
+                    let (vrs, values) = (input(vr, n, "vr")?, $slice(value, n, "value")?);
+                    scalar_access!(@each $dir, inst.model, inst.state, vrs, values, $method, $convert);
                     ok()
                 })
             }
@@ -312,14 +295,14 @@ pub unsafe fn set_real<M: CoSimulationModel>(
     }
 }
 
-getter!(/// `fmi2GetInteger`.
-    get_integer, "fmi2GetInteger", fmi2Integer, get_integer, |x: i32| x);
-getter!(/// `fmi2GetBoolean`.
-    get_boolean, "fmi2GetBoolean", fmi2Boolean, get_boolean, |x: bool| if x { fmi2True } else { fmi2False });
-setter!(/// `fmi2SetInteger`.
-    set_integer, "fmi2SetInteger", fmi2Integer, set_integer, |x: i32| x);
-setter!(/// `fmi2SetBoolean`.
-    set_boolean, "fmi2SetBoolean", fmi2Boolean, set_boolean, |x: fmi2Boolean| x != fmi2False);
+scalar_access!(/// `fmi2GetInteger`.
+    get get_integer, "fmi2GetInteger", mask::GET, output: *mut fmi2Integer, get_integer, |x: i32| x);
+scalar_access!(/// `fmi2GetBoolean`.
+    get get_boolean, "fmi2GetBoolean", mask::GET, output: *mut fmi2Boolean, get_boolean, |x: bool| if x { fmi2True } else { fmi2False });
+scalar_access!(/// `fmi2SetInteger`.
+    set set_integer, "fmi2SetInteger", mask::SET, input: *const fmi2Integer, set_integer, |x: i32| x);
+scalar_access!(/// `fmi2SetBoolean`.
+    set set_boolean, "fmi2SetBoolean", mask::SET, input: *const fmi2Boolean, set_boolean, |x: fmi2Boolean| x != fmi2False);
 
 /// `fmi2GetString`: the model has no String variables, so any reference is unknown.
 ///
@@ -332,14 +315,7 @@ pub unsafe fn get_string<M: CoSimulationModel>(
     _value: *mut fmi2String,
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
-    unsafe {
-        with_instance::<M>(c, "fmi2GetString", mask::GET, |_| {
-            match input(vr, n, "vr")?.first() {
-                None => ok(),
-                Some(v) => Err(FmuError::unknown_variable("String", *v)),
-            }
-        })
-    }
+    unsafe { no_string_variables::<M>(c, "fmi2GetString", mask::GET, vr, n) }
 }
 
 /// `fmi2SetString`: the model has no String variables.
@@ -353,8 +329,24 @@ pub unsafe fn set_string<M: CoSimulationModel>(
     _value: *const fmi2String,
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
+    unsafe { no_string_variables::<M>(c, "fmi2SetString", mask::SET, vr, n) }
+}
+
+/// `fmi2GetString` and `fmi2SetString` (`function`, in the states `allowed`): OK for no
+/// references, else `fmi2Error` naming the first one.
+///
+/// # Safety
+/// See `with_instance`; `vr` points to `n` references.
+unsafe fn no_string_variables<M: CoSimulationModel>(
+    c: fmi2Component,
+    function: &'static str,
+    allowed: ModelState,
+    vr: *const fmi2ValueReference,
+    n: usize,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
     unsafe {
-        with_instance::<M>(c, "fmi2SetString", mask::SET, |_| {
+        with_instance::<M>(c, function, allowed, |_| {
             match input(vr, n, "vr")?.first() {
                 None => ok(),
                 Some(v) => Err(FmuError::unknown_variable("String", *v)),

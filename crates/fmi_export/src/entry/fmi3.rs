@@ -215,47 +215,6 @@ impl TimeValue for bool {
     }
 }
 
-macro_rules! getter3 {
-    ($(#[$doc:meta])* $name:ident, $c_name:literal, $ty:expr, $type_name:literal, $t:ty) => {
-        $(#[$doc])*
-        ///
-        /// # Safety
-        /// See `with_instance` (c is NULL or a live instance of this model, one thread at a time); `vr` points to `nvr` references, `value` to `n_values` elements.
-        pub unsafe fn $name<M: Fmi3Model>(
-            c: fmi3Instance,
-            vr: *const fmi3ValueReference,
-            nvr: usize,
-            value: *mut $t,
-            n_values: usize,
-        ) -> fmi3Status {
-            // SAFETY: forwarded contract.
-            status(unsafe {
-                with_instance::<M>(c, $c_name, mask3::GET, |inst| {
-                    // SAFETY: forwarded contract: `nvr` readable references, `n_values` writable values.
-                    let (vrs, out) = (input(vr, nvr, "valueReferences")?, output(value, n_values, "values")?);
-                    let time = <$t as TimeValue>::from_time(inst.model.time_s());
-                    let n = elements::<M>(vrs, $ty, $type_name, time.is_some())?;
-                    if n != n_values {
-                        return Err(count_mismatch(n_values, n));
-                    }
-                    let mut k = 0;
-                    for &v in vrs {
-                        if let (TIME_VR, Some(t)) = (v, time) {
-                            out[k] = t;
-                            k += 1;
-                            continue;
-                        }
-                        let a = typed::<M>(v, $ty, $type_name)?;
-                        <$t as GetElements>::get(&mut inst.model, a.first_vr, &mut out[k..k + a.len])?;
-                        k += a.len;
-                    }
-                    ok()
-                })
-            })
-        }
-    };
-}
-
 /// How a Get of this type reaches the model: a Float64 array as one run of the FMI 2.0 scalars
 /// (`get_real_run`: one table lookup), the others element by element.
 trait GetElements: Sized {
@@ -331,8 +290,9 @@ impl SetElements for u8 {
     }
 }
 
-macro_rules! setter3 {
-    ($(#[$doc:meta])* $name:ident, $c_name:literal, $ty:expr, $type_name:literal, $t:ty) => {
+macro_rules! array_access3 {
+    ($(#[$doc:meta])* $name:ident, $c_name:literal, $allowed:expr, $ty:expr, $type_name:literal,
+     $values:ident: $ptr:ty => $body:ident) => {
         $(#[$doc])*
         ///
         /// # Safety
@@ -341,49 +301,90 @@ macro_rules! setter3 {
             c: fmi3Instance,
             vr: *const fmi3ValueReference,
             nvr: usize,
-            value: *const $t,
+            value: $ptr,
             n_values: usize,
         ) -> fmi3Status {
             // SAFETY: forwarded contract.
             status(unsafe {
-                with_instance::<M>(c, $c_name, mask3::SET, |inst| {
+                with_instance::<M>(c, $c_name, $allowed, |inst| {
                     // SAFETY: forwarded contract: `nvr` readable references, `n_values` values.
-                    let (vrs, values) = (input(vr, nvr, "valueReferences")?, input(value, n_values, "values")?);
-                    if vrs.contains(&TIME_VR) {
-                        return Err(FmuError::error(format!(
-                            "value reference {TIME_VR} is the independent variable `time`; it cannot be set"
-                        )));
-                    }
-                    let n = elements::<M>(vrs, $ty, $type_name, false)?;
-                    if n != n_values {
-                        return Err(count_mismatch(n_values, n));
-                    }
-                    let state = inst.state;
-                    let mut k = 0;
-                    for &v in vrs {
-                        let a = typed::<M>(v, $ty, $type_name)?;
-                        <$t as SetElements>::set(&mut inst.model, state, a.first_vr, &values[k..k + a.len])?;
-                        k += a.len;
-                    }
-                    ok()
+                    let (vrs, values) = (input(vr, nvr, "valueReferences")?, $values(value, n_values, "values")?);
+                    $body::<M, _>(&mut inst.model, inst.state, vrs, values, $ty, $type_name)
                 })
             })
         }
     };
 }
 
-getter3!(/// `fmi3GetFloat64` (also `time`, value reference 0).
-    get_float64, "fmi3GetFloat64", Type::Real, "Float64", fmi3Float64);
-getter3!(/// `fmi3GetInt32`.
-    get_int32, "fmi3GetInt32", Type::Integer, "Int32", fmi3Int32);
-getter3!(/// `fmi3GetBoolean`.
-    get_boolean, "fmi3GetBoolean", Type::Boolean, "Boolean", fmi3Boolean);
-setter3!(/// `fmi3SetFloat64`.
-    set_float64, "fmi3SetFloat64", Type::Real, "Float64", fmi3Float64);
-setter3!(/// `fmi3SetInt32`.
-    set_int32, "fmi3SetInt32", Type::Integer, "Int32", fmi3Int32);
-setter3!(/// `fmi3SetBoolean` (the values read as bytes, see `SetElements`).
-    set_boolean, "fmi3SetBoolean", Type::Boolean, "Boolean", u8);
+/// The body of an array Get: `time` (value reference 0) where the type reads it, every other
+/// reference one run of the model's scalars.
+fn get_elements<M: Fmi3Model, T: GetElements + TimeValue + Copy>(
+    model: &mut M,
+    _state: ModelState,
+    vrs: &[u32],
+    out: &mut [T],
+    ty: Type,
+    type_name: &'static str,
+) -> Result<fmi2Status, FmuError> {
+    let time = T::from_time(model.time_s());
+    let n = elements::<M>(vrs, ty, type_name, time.is_some())?;
+    if n != out.len() {
+        return Err(count_mismatch(out.len(), n));
+    }
+    let mut k = 0;
+    for &v in vrs {
+        if let (TIME_VR, Some(t)) = (v, time) {
+            out[k] = t;
+            k += 1;
+            continue;
+        }
+        let a = typed::<M>(v, ty, type_name)?;
+        T::get(model, a.first_vr, &mut out[k..k + a.len])?;
+        k += a.len;
+    }
+    ok()
+}
+
+/// The body of an array Set: `time` is refused, every other reference one run of the model's
+/// scalars.
+fn set_elements<M: Fmi3Model, T: SetElements>(
+    model: &mut M,
+    state: ModelState,
+    vrs: &[u32],
+    values: &[T],
+    ty: Type,
+    type_name: &'static str,
+) -> Result<fmi2Status, FmuError> {
+    if vrs.contains(&TIME_VR) {
+        return Err(FmuError::error(format!(
+            "value reference {TIME_VR} is the independent variable `time`; it cannot be set"
+        )));
+    }
+    let n = elements::<M>(vrs, ty, type_name, false)?;
+    if n != values.len() {
+        return Err(count_mismatch(values.len(), n));
+    }
+    let mut k = 0;
+    for &v in vrs {
+        let a = typed::<M>(v, ty, type_name)?;
+        T::set(model, state, a.first_vr, &values[k..k + a.len])?;
+        k += a.len;
+    }
+    ok()
+}
+
+array_access3!(/// `fmi3GetFloat64` (also `time`, value reference 0).
+    get_float64, "fmi3GetFloat64", mask3::GET, Type::Real, "Float64", output: *mut fmi3Float64 => get_elements);
+array_access3!(/// `fmi3GetInt32`.
+    get_int32, "fmi3GetInt32", mask3::GET, Type::Integer, "Int32", output: *mut fmi3Int32 => get_elements);
+array_access3!(/// `fmi3GetBoolean`.
+    get_boolean, "fmi3GetBoolean", mask3::GET, Type::Boolean, "Boolean", output: *mut fmi3Boolean => get_elements);
+array_access3!(/// `fmi3SetFloat64`.
+    set_float64, "fmi3SetFloat64", mask3::SET, Type::Real, "Float64", input: *const fmi3Float64 => set_elements);
+array_access3!(/// `fmi3SetInt32`.
+    set_int32, "fmi3SetInt32", mask3::SET, Type::Integer, "Int32", input: *const fmi3Int32 => set_elements);
+array_access3!(/// `fmi3SetBoolean` (the values read as bytes, see `SetElements`).
+    set_boolean, "fmi3SetBoolean", mask3::SET, Type::Boolean, "Boolean", input: *const u8 => set_elements);
 
 /// Get or Set of a type the model has no variables of (Float32, the 8/16/64-bit and unsigned
 /// integers, String, Binary, Clock): OK for no references, else `fmi3Error` naming the first one.
