@@ -8,10 +8,14 @@
 //! with the interface each belongs to; the exporter, the importer and the stress tests read it
 //! instead of spelling the names again.
 //!
+//! [`c_string::copy`] is the one copy of a C string that crosses the ABI (the host's in the
+//! exporter, the FMU's in the importer).
+//!
 //! [`xml::escape`] is the one XML escaper of the files written about FMUs (the exporter's model
 //! description, the master's SSD and OSP files): a few lines of text logic, here because this is
 //! the only crate below both writers.
 
+pub mod c_string;
 pub mod fmi2;
 pub mod fmi3;
 pub mod xml;

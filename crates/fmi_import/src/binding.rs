@@ -20,7 +20,7 @@ use fmi_ffi::{names_of, Interface};
 
 use crate::error::{Fmi2Error, Result};
 use crate::logger::LogSink;
-use crate::symbols::copy_fmu_string;
+use crate::symbols::{copy_fmu_string, InstanceCore, PendingInstance};
 
 fn boolean(b: bool) -> fmi2Boolean {
     if b {
@@ -126,11 +126,10 @@ pub(crate) struct RawInstance {
     component: NonNull<c_void>,
     /// Saved FMU states; NULL marks a free slot.
     states: Vec<fmi2FMUstate>,
-    id: u64,
     _callbacks: Box<fmi2CallbackFunctions>,
-    sink: Box<LogSink>,
-    /// Instance name, GUID and resource URI, kept for the instance's lifetime.
-    strings: [CString; 3],
+    /// The id, the sink and the instance name, GUID and resource URI, kept for the instance's
+    /// lifetime.
+    core: InstanceCore,
     library: Arc<Library>,
 }
 
@@ -142,21 +141,14 @@ unsafe impl Send for RawInstance {}
 impl std::fmt::Debug for RawInstance {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("RawInstance")
-            .field("name", &self.strings[0])
-            .field("id", &self.id)
+            .field("name", &self.core.name())
+            .field("id", &self.core.id())
             .field(
                 "saved_states",
                 &self.states.iter().filter(|s| !s.is_null()).count(),
             )
             .finish_non_exhaustive()
     }
-}
-
-fn c_string(what: &'static str, value: &str) -> Result<CString> {
-    CString::new(value).map_err(|_| Fmi2Error::NulInString {
-        what,
-        value: value.to_owned(),
-    })
 }
 
 fn same_length(function: &'static str, references: usize, values: usize) -> Result<()> {
@@ -174,13 +166,12 @@ fn same_length(function: &'static str, references: usize, values: usize) -> Resu
 impl RawInstance {
     /// `fmi2Instantiate` as Co-Simulation.
     pub(crate) fn instantiate(library: &Arc<Library>, args: &InstantiateArgs<'_>) -> Result<Self> {
-        let strings = [
-            c_string("instance name", args.name)?,
-            c_string("GUID", args.guid)?,
-            c_string("resource URI", args.resource_uri)?,
-        ];
-        let sink = LogSink::new();
-        let callbacks = Box::new(sink.callbacks());
+        let pending = PendingInstance::new([
+            ("instance name", args.name),
+            ("GUID", args.guid),
+            ("resource URI", args.resource_uri),
+        ])?;
+        let (strings, callbacks) = (&pending.strings, Box::new(pending.sink.callbacks()));
         // SAFETY: the strings are NUL-terminated; `callbacks` and the sink it points to are
         // boxed and owned by the returned instance (or dropped right here on failure, after the
         // FMU returned NULL and so holds no instance that could use them).
@@ -195,21 +186,14 @@ impl RawInstance {
                 boolean(args.logging_on),
             )
         };
-        match NonNull::new(component) {
-            Some(component) => Ok(Self {
-                component,
-                states: Vec::new(),
-                id: NEXT_INSTANCE_ID.fetch_add(1, Ordering::Relaxed),
-                _callbacks: callbacks,
-                sink,
-                strings,
-                library: Arc::clone(library),
-            }),
-            None => Err(Fmi2Error::InstantiationFailed {
-                instance_name: args.name.to_owned(),
-                last_message: sink.message_since(0),
-            }),
-        }
+        let (component, core) = pending.finish(component, &NEXT_INSTANCE_ID)?;
+        Ok(Self {
+            component,
+            states: Vec::new(),
+            _callbacks: callbacks,
+            core,
+            library: Arc::clone(library),
+        })
     }
 
     fn c(&self) -> ffi::fmi2Component {
@@ -225,15 +209,15 @@ impl RawInstance {
     }
 
     pub(crate) fn sink(&self) -> &LogSink {
-        &self.sink
+        self.core.sink()
     }
 
     pub(crate) fn id(&self) -> u64 {
-        self.id
+        self.core.id()
     }
 
     pub(crate) fn name(&self) -> &CStr {
-        &self.strings[0]
+        self.core.name()
     }
 
     pub(crate) fn set_debug_logging(&mut self, on: bool, categories: &[CString]) -> fmi2Status {

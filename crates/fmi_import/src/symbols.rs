@@ -5,11 +5,13 @@
 
 #![allow(unsafe_code)]
 
-use std::ffi::{c_char, c_void, CStr};
+use std::ffi::{c_void, CStr, CString};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::ptr::NonNull;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use crate::error::{Fmi2Error, Result};
+use crate::logger::LogSink;
 
 /// Declares a struct of C function pointers, `field: Type = "symbol",` one per line, with
 /// `NAMES` (the symbols in binding order) and `resolve(&libloading::Library)`, which looks up
@@ -156,19 +158,81 @@ impl<F> Library<F> {
     }
 }
 
-/// Copies a string the FMU returned; `None` for NULL.
-///
-/// # Safety
-/// `ptr` is NULL or NUL-terminated and valid until the copy is made.
-pub(crate) unsafe fn copy_fmu_string(ptr: *const c_char) -> Option<String> {
-    if ptr.is_null() {
-        None
-    } else {
-        // SAFETY: non-NULL and NUL-terminated per the caller's contract; copied at once.
-        Some(
-            unsafe { CStr::from_ptr(ptr) }
-                .to_string_lossy()
-                .into_owned(),
-        )
+pub(crate) use fmi_ffi::c_string::copy as copy_fmu_string;
+
+/// A string argument of an instantiate call as C wants it; `what` names it in the error.
+pub(crate) fn c_string(what: &'static str, value: &str) -> Result<CString> {
+    CString::new(value).map_err(|_| Fmi2Error::NulInString {
+        what,
+        value: value.to_owned(),
+    })
+}
+
+/// The three strings (instance name first) and the log sink of an instantiate call of either
+/// version, before the FMU has answered.
+pub(crate) struct PendingInstance {
+    pub(crate) strings: [CString; 3],
+    pub(crate) sink: Box<LogSink>,
+}
+
+impl PendingInstance {
+    /// The strings checked for NUL bytes in order (`(what, value)`), then a new sink.
+    pub(crate) fn new(strings: [(&'static str, &str); 3]) -> Result<Self> {
+        let [a, b, c] = strings;
+        let strings = [
+            c_string(a.0, a.1)?,
+            c_string(b.0, b.1)?,
+            c_string(c.0, c.1)?,
+        ];
+        Ok(Self {
+            strings,
+            sink: LogSink::new(),
+        })
+    }
+
+    /// The FMU's answer: a live handle with the instance's bookkeeping (the next id of `ids`),
+    /// or, for NULL, the failure with the FMU's log.
+    pub(crate) fn finish(
+        self,
+        handle: *mut c_void,
+        ids: &AtomicU64,
+    ) -> Result<(NonNull<c_void>, InstanceCore)> {
+        match NonNull::new(handle) {
+            Some(handle) => Ok((
+                handle,
+                InstanceCore {
+                    id: ids.fetch_add(1, Ordering::Relaxed),
+                    sink: self.sink,
+                    strings: self.strings,
+                },
+            )),
+            None => Err(Fmi2Error::InstantiationFailed {
+                instance_name: self.strings[0].to_string_lossy().into_owned(),
+                last_message: self.sink.message_since(0),
+            }),
+        }
+    }
+}
+
+/// What a live raw instance of either version keeps besides the FMU's handle: the id an
+/// `FmuState` is matched against, the sink the FMU logs into and the strings it may point to.
+/// Dropped after the FMU instance is freed (a field after the handle's owner).
+pub(crate) struct InstanceCore {
+    id: u64,
+    sink: Box<LogSink>,
+    strings: [CString; 3],
+}
+
+impl InstanceCore {
+    pub(crate) fn sink(&self) -> &LogSink {
+        &self.sink
+    }
+
+    pub(crate) fn id(&self) -> u64 {
+        self.id
+    }
+
+    pub(crate) fn name(&self) -> &CStr {
+        &self.strings[0]
     }
 }

@@ -11,7 +11,7 @@
 pub mod fmi2;
 pub mod fmi3;
 
-use std::ffi::{c_void, CStr};
+use std::ffi::c_void;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use fmi_ffi::fmi2::fmi2Status;
@@ -83,22 +83,7 @@ pub(crate) fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "(no message)".to_owned())
 }
 
-/// Copies a C string the host passes; `None` for NULL.
-///
-/// # Safety
-/// `ptr` is NULL or points to a NUL-terminated string valid for the duration of the call.
-pub(crate) unsafe fn copy_string(ptr: *const std::ffi::c_char) -> Option<String> {
-    if ptr.is_null() {
-        None
-    } else {
-        // SAFETY: non-NULL, and the caller guarantees a NUL-terminated string for this call.
-        Some(
-            unsafe { CStr::from_ptr(ptr) }
-                .to_string_lossy()
-                .into_owned(),
-        )
-    }
-}
+pub(crate) use fmi_ffi::c_string::copy as copy_string;
 
 /// Runs `body` on the instance behind `c` if the call is legal in its state.
 ///

@@ -15,9 +15,9 @@ use fmi_ffi::fmi3 as ffi;
 use fmi_ffi::fmi3::{fmi3FMUState, fmi3InstanceEnvironment, fmi3Status, fmi3String};
 use fmi_ffi::{names_of, Interface};
 
-use crate::error::{Fmi2Error, Result};
+use crate::error::Result;
 use crate::logger::LogSink;
-use crate::symbols::copy_fmu_string;
+use crate::symbols::{copy_fmu_string, InstanceCore, PendingInstance};
 
 crate::function_table! {
     /// The functions this importer calls, resolved when the library is loaded.
@@ -141,9 +141,8 @@ pub struct StepResult {
 pub(crate) struct RawInstance3 {
     instance: NonNull<c_void>,
     pub(crate) states: Vec<fmi3FMUState>,
-    id: u64,
-    sink: Box<LogSink>,
-    strings: [CString; 3],
+    /// The id, the sink and the instance name, token and resource path.
+    core: InstanceCore,
     library: Arc<Library3>,
 }
 
@@ -154,17 +153,10 @@ unsafe impl Send for RawInstance3 {}
 impl std::fmt::Debug for RawInstance3 {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("RawInstance3")
-            .field("name", &self.strings[0])
-            .field("id", &self.id)
+            .field("name", &self.core.name())
+            .field("id", &self.core.id())
             .finish_non_exhaustive()
     }
-}
-
-fn c_string(what: &'static str, value: &str) -> Result<CString> {
-    CString::new(value).map_err(|_| Fmi2Error::NulInString {
-        what,
-        value: value.to_owned(),
-    })
 }
 
 macro_rules! get_set {
@@ -199,13 +191,13 @@ impl RawInstance3 {
         library: &Arc<Library3>,
         args: &InstantiateArgs3<'_>,
     ) -> Result<Self> {
-        let strings = [
-            c_string("instance name", args.name)?,
-            c_string("instantiation token", args.token)?,
-            c_string("resource path", args.resource_path)?,
-        ];
-        let sink = LogSink::new();
-        let env: fmi3InstanceEnvironment = std::ptr::from_ref(&*sink).cast_mut().cast();
+        let pending = PendingInstance::new([
+            ("instance name", args.name),
+            ("instantiation token", args.token),
+            ("resource path", args.resource_path),
+        ])?;
+        let strings = &pending.strings;
+        let env: fmi3InstanceEnvironment = std::ptr::from_ref(&*pending.sink).cast_mut().cast();
         // SAFETY: NUL-terminated strings and the boxed sink are owned by the returned instance
         // (or dropped here after the FMU returned NULL); no event mode, no early return, no
         // intermediate variables: the importer runs plain fixed communication steps.
@@ -225,20 +217,13 @@ impl RawInstance3 {
                 None,
             )
         };
-        match NonNull::new(instance) {
-            Some(instance) => Ok(Self {
-                instance,
-                states: Vec::new(),
-                id: NEXT_INSTANCE_ID.fetch_add(1, Ordering::Relaxed),
-                sink,
-                strings,
-                library: Arc::clone(library),
-            }),
-            None => Err(Fmi2Error::InstantiationFailed {
-                instance_name: args.name.to_owned(),
-                last_message: sink.message_since(0),
-            }),
-        }
+        let (instance, core) = pending.finish(instance, &NEXT_INSTANCE_ID)?;
+        Ok(Self {
+            instance,
+            states: Vec::new(),
+            core,
+            library: Arc::clone(library),
+        })
     }
 
     fn c(&self) -> ffi::fmi3Instance {
@@ -250,15 +235,15 @@ impl RawInstance3 {
     }
 
     pub(crate) fn sink(&self) -> &LogSink {
-        &self.sink
+        self.core.sink()
     }
 
     pub(crate) fn id(&self) -> u64 {
-        self.id
+        self.core.id()
     }
 
     pub(crate) fn name(&self) -> &CStr {
-        &self.strings[0]
+        self.core.name()
     }
 
     pub(crate) fn set_debug_logging(&mut self, on: bool, categories: &[CString]) -> fmi3Status {
