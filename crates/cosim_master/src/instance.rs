@@ -299,6 +299,25 @@ macro_rules! in_state {
     };
 }
 
+/// Moves the life from `$from` (`$i` binds its typed instance) to the state `$next` evaluates
+/// to; in any other state the life is kept and the wrong-state error of `$f` returned. A
+/// transition that fails (`?` inside `$next`) leaves `Gone`: the instance was consumed.
+macro_rules! transition {
+    ($self:ident, $f:literal, $from:ident, $allowed:literal, $i:pat => $next:expr) => {
+        match std::mem::replace(&mut $self.life, Life2::Gone) {
+            Life2::$from($i) => {
+                $self.life = $next;
+                Ok(())
+            }
+            other => {
+                let e = wrong2($f, &other, $allowed);
+                $self.life = other;
+                Err(e)
+            }
+        }
+    };
+}
+
 /// `in_state!` for the setters (FMI 2.0: before and during initialization, and stepping).
 macro_rules! in_set_state {
     ($self:ident, $f:literal, $i:ident => $body:expr) => {
@@ -325,6 +344,22 @@ macro_rules! in_get_state {
     };
 }
 
+/// A Get/Set pair of `FmuInstance` whose slices the FMI 2.0 instance takes as they are (in the
+/// states `in_get_state!` and `in_set_state!` allow).
+macro_rules! get_set_unchanged {
+    ($get:ident, $set:ident, $t:ty, $get_fn:literal, $set_fn:literal) => {
+        fn $get(&mut self, vrs: &[u32], out: &mut [$t]) -> Result<(), Fmi2Error> {
+            in_get_state!(self, $get_fn, i => i.$get(vrs, out)?);
+            Ok(())
+        }
+
+        fn $set(&mut self, vrs: &[u32], values: &[$t]) -> Result<(), Fmi2Error> {
+            in_set_state!(self, $set_fn, i => i.$set(vrs, values)?);
+            Ok(())
+        }
+    };
+}
+
 fn to_i32(function: &'static str, v: i64) -> Result<i32, Fmi2Error> {
     i32::try_from(v).map_err(|_| Fmi2Error::ContractViolation {
         function,
@@ -334,32 +369,16 @@ fn to_i32(function: &'static str, v: i64) -> Result<i32, Fmi2Error> {
 
 impl FmuInstance for Fmi2Instance {
     fn enter_initialization(&mut self, start_s: f64, stop_s: Option<f64>) -> Result<(), Fmi2Error> {
-        match std::mem::replace(&mut self.life, Life2::Gone) {
-            Life2::Instantiated(mut i) => {
-                i.setup_experiment(None, start_s, stop_s)?;
-                self.life = Life2::Initializing(i.enter_initialization_mode()?);
-                Ok(())
-            }
-            other => {
-                let e = wrong2("fmi2EnterInitializationMode", &other, "Instantiated");
-                self.life = other;
-                Err(e)
-            }
-        }
+        transition!(self, "fmi2EnterInitializationMode", Instantiated, "Instantiated", mut i => {
+            i.setup_experiment(None, start_s, stop_s)?;
+            Life2::Initializing(i.enter_initialization_mode()?)
+        })
     }
 
     fn exit_initialization(&mut self) -> Result<(), Fmi2Error> {
-        match std::mem::replace(&mut self.life, Life2::Gone) {
-            Life2::Initializing(i) => {
-                self.life = Life2::Stepping(i.exit_initialization_mode()?);
-                Ok(())
-            }
-            other => {
-                let e = wrong2("fmi2ExitInitializationMode", &other, "InitializationMode");
-                self.life = other;
-                Err(e)
-            }
-        }
+        transition!(self, "fmi2ExitInitializationMode", Initializing, "InitializationMode", i => {
+            Life2::Stepping(i.exit_initialization_mode()?)
+        })
     }
 
     fn do_step(&mut self, t_s: f64, h_s: f64) -> Result<StepOutcome, Fmi2Error> {
@@ -392,28 +411,12 @@ impl FmuInstance for Fmi2Instance {
     }
 
     fn terminate(&mut self) -> Result<(), Fmi2Error> {
-        match std::mem::replace(&mut self.life, Life2::Gone) {
-            Life2::Stepping(i) => {
-                self.life = Life2::Terminated(i.terminate()?);
-                Ok(())
-            }
-            other => {
-                let e = wrong2("fmi2Terminate", &other, "StepComplete");
-                self.life = other;
-                Err(e)
-            }
-        }
+        transition!(self, "fmi2Terminate", Stepping, "StepComplete", i => {
+            Life2::Terminated(i.terminate()?)
+        })
     }
 
-    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), Fmi2Error> {
-        in_get_state!(self, "fmi2GetReal", i => i.get_real(vrs, out)?);
-        Ok(())
-    }
-
-    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Fmi2Error> {
-        in_set_state!(self, "fmi2SetReal", i => i.set_real(vrs, values)?);
-        Ok(())
-    }
+    get_set_unchanged!(get_real, set_real, f64, "fmi2GetReal", "fmi2SetReal");
 
     fn get_integer(&mut self, vrs: &[u32], out: &mut [i64]) -> Result<(), Fmi2Error> {
         self.scratch.resize(out.len(), 0);
@@ -435,15 +438,13 @@ impl FmuInstance for Fmi2Instance {
         Ok(())
     }
 
-    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), Fmi2Error> {
-        in_get_state!(self, "fmi2GetBoolean", i => i.get_boolean(vrs, out)?);
-        Ok(())
-    }
-
-    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), Fmi2Error> {
-        in_set_state!(self, "fmi2SetBoolean", i => i.set_boolean(vrs, values)?);
-        Ok(())
-    }
+    get_set_unchanged!(
+        get_boolean,
+        set_boolean,
+        bool,
+        "fmi2GetBoolean",
+        "fmi2SetBoolean"
+    );
 
     fn get_string(&mut self, vrs: &[u32], out: &mut [String]) -> Result<(), Fmi2Error> {
         let values = in_get_state!(self, "fmi2GetString", i => i.get_string(vrs)?);
