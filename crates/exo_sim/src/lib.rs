@@ -25,6 +25,7 @@ mod closed_loop;
 mod load;
 pub mod metrics;
 mod plant;
+mod rapier_config;
 mod recording;
 mod scenario;
 mod sensor;
@@ -44,10 +45,10 @@ pub use plant::{AnalyticPlant, Plant};
 pub use recording::{PassiveTrace, Recording, Sample, TorqueTerms};
 // The controller's configuration is exo_control's; re-exported where scenarios are read.
 pub use exo_control::{ActuatorConfig, ControllerConfig, LawConfig, LawKind};
+pub use rapier_config::{RapierActuatorKind, RapierConfig, RapierServoConfig, ServoSetpointKind};
 pub use scenario::{
     merge_toml, ClosedLoopSetup, InitialState, MetricsConfig, ModelConfig, ModelSource,
-    PassiveObserverConfig, RapierActuatorKind, RapierConfig, RapierServoConfig, Scenario,
-    ServoSetpointKind, SimulationConfig,
+    PassiveObserverConfig, Scenario, SimulationConfig,
 };
 pub use sensor::{SensorConfig, MAX_DELAY_SAMPLES};
 
@@ -149,4 +150,12 @@ pub enum SimError {
         /// The parser's message with key, line and column.
         message: String,
     },
+}
+
+/// The error of a scenario key that breaks a rule (`key` as the file spells it).
+pub(crate) fn invalid(key: &str, rule: &str) -> SimError {
+    SimError::InvalidScenario {
+        key: key.to_owned(),
+        rule: rule.to_owned(),
+    }
 }
