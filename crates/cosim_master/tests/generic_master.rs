@@ -9,6 +9,8 @@
 
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use cosim_master::system::{closed_loop, CONTROLLER, PLANT};
@@ -17,6 +19,8 @@ use cosim_master::{
 };
 use exo_model::{PaperConstants, N_JOINTS};
 use exo_sim::Scenario;
+
+use common::error_chain;
 
 const CONTROLLER_FMU: &str = "exo_controller.fmu";
 const PLANT_FMU: &str = "exo_plant_paper.fmu";
@@ -153,16 +157,9 @@ fn connection(from: (&str, &str), to: (&str, &str)) -> Connection {
     }
 }
 
-/// The error and its causes, `a: b: c` (each cause is its `source()`, not part of the message).
+/// The error of simulating `spec` and its causes, `a: b: c`.
 fn error_of(spec: &SystemSpec) -> String {
-    let e = master::simulate(spec, &fmu_dir()).unwrap_err();
-    let mut text = e.to_string();
-    let mut cause = std::error::Error::source(&e);
-    while let Some(c) = cause {
-        text.push_str(&format!(": {c}"));
-        cause = c.source();
-    }
-    text
+    error_chain(&master::simulate(spec, &fmu_dir()).unwrap_err())
 }
 
 #[test]

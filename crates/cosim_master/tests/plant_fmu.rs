@@ -6,6 +6,8 @@
 
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use cosim_master::{FmuController, FmuPlant};
@@ -13,6 +15,8 @@ use exo_model::PaperConstants;
 use exo_rapier::{RapierArm, RapierSettings};
 use exo_rigid::ArmDescription;
 use exo_sim::{run_sampled_loop, NativeController, Recording, RunMetrics, Scenario};
+
+use common::error_chain;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -133,15 +137,7 @@ fn a_plant_fmu_error_stops_the_run_with_its_message() {
     let plant_fmu = fmu("exo_plant_paper");
     let err = match FmuPlant::for_scenario(&plant_fmu, &sc, &k.name) {
         // The message and its causes (each cause is a `source()`, not part of the message).
-        Err(e) => {
-            let mut text = e.to_string();
-            let mut cause = std::error::Error::source(&e);
-            while let Some(c) = cause {
-                text.push_str(&format!(": {c}"));
-                cause = c.source();
-            }
-            text
-        }
+        Err(e) => error_chain(&e),
         Ok(mut plant) => {
             let setup = sc.build(&k, &k).unwrap();
             let controller_fmu = fmu("exo_controller");

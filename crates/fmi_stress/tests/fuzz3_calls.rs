@@ -8,7 +8,11 @@
 
 #![allow(clippy::unwrap_used)]
 
-use std::path::{Path, PathBuf};
+// The importer's tests find the Reference FMUs; one rule for where they are.
+#[path = "../../fmi_import/tests/reference/mod.rs"]
+mod reference;
+
+use std::path::Path;
 
 use fmi_stress::fuzz3::Rules;
 
@@ -28,19 +32,6 @@ fn check(fmu: &Path, step_s: f64, rules: Rules) {
         "{}: {r:?}",
         fmu.display()
     );
-}
-
-fn reference() -> PathBuf {
-    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    [
-        std::env::var_os("EXO_REFERENCE_FMUS").map(PathBuf::from),
-        Some(repo.join("../shared/reference-fmus")),
-        Some(PathBuf::from("/work/shared/reference-fmus")),
-    ]
-    .into_iter()
-    .flatten()
-    .find(|p| p.join("fmi3").is_dir())
-    .expect("no Reference FMUs: set EXO_REFERENCE_FMUS")
 }
 
 /// Our FMI 3.0 FMUs against exofmu's documented rules (`Rules::Exofmu`: they differ from the
@@ -63,18 +54,7 @@ fn our_fmi3_fmus_follow_the_state_machine() {
 
 #[test]
 fn the_fmi3_reference_fmus_follow_the_state_machine() {
-    for model in [
-        "BouncingBall",
-        "Dahlquist",
-        "Feedthrough",
-        "Stair",
-        "VanDerPol",
-        "StateSpace",
-    ] {
-        check(
-            &reference().join("fmi3").join(format!("{model}.fmu")),
-            0.01,
-            Rules::Reference,
-        );
+    for model in reference::CO_SIMULATION_MODELS {
+        check(&reference::fmu("fmi3", model), 0.01, Rules::Reference);
     }
 }
