@@ -25,16 +25,9 @@ use exo_sim::{Plant, PlantLoad};
 #[path = "../benches/common/mod.rs"]
 mod common;
 
-/// `--name value` from the arguments, parsed, or `default`.
-fn option<T: std::str::FromStr>(args: &[String], name: &str, default: T) -> T {
-    match args.iter().position(|a| a == name) {
-        Some(i) => args
-            .get(i + 1)
-            .and_then(|v| v.parse().ok())
-            .unwrap_or_else(|| panic!("{name} needs a value")),
-        None => default,
-    }
-}
+#[path = "../../exo_sim/examples/common/args.rs"]
+mod args;
+use args::option;
 
 /// One 1 ms plant step: the unit callgrind collects.
 #[inline(never)]

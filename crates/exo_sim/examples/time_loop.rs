@@ -43,16 +43,9 @@ fn scenario(duration_s: f64) -> (Scenario, PaperConstants) {
     (scenario, constants)
 }
 
-/// `--name value` from the arguments, parsed, or `default`.
-fn option<T: std::str::FromStr>(args: &[String], name: &str, default: T) -> T {
-    match args.iter().position(|a| a == name) {
-        Some(i) => args
-            .get(i + 1)
-            .and_then(|v| v.parse().ok())
-            .unwrap_or_else(|| panic!("{name} needs a value")),
-        None => default,
-    }
-}
+#[path = "common/args.rs"]
+mod args;
+use args::option;
 
 fn json_list(values: &[f64]) -> String {
     let items: Vec<String> = values.iter().map(|v| format!("{v:.17e}")).collect();
