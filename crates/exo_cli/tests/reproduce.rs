@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{exofmu, exofmu_in, repo, stderr};
+use common::{assert_fails_naming, exofmu, exofmu_in, repo, stderr};
 
 use std::path::{Path, PathBuf};
 
@@ -208,12 +208,7 @@ fn a_missing_scenario_file_is_named() {
         "--out",
         "/tmp/never",
     ]);
-    assert!(!o.status.success());
-    assert!(
-        stderr(&o).contains("models/scenarios/nope.toml"),
-        "{}",
-        stderr(&o)
-    );
+    assert_fails_naming(&o, "models/scenarios/nope.toml", "the error names it");
 }
 
 fn write_scenario(dir: &Path, body: &str) -> PathBuf {
@@ -320,11 +315,10 @@ fn simulate_runs_an_fmu_from_csv_to_csv() {
         "--start",
         "m1=4",
     ]);
-    assert!(!o.status.success());
-    assert!(
-        stderr(&o).contains("invalid gain `m1`"),
-        "the FMU's own message, naming its parameter, reaches the user: {}",
-        stderr(&o)
+    assert_fails_naming(
+        &o,
+        "invalid gain `m1`",
+        "the FMU's own message, naming its parameter, reaches the user",
     );
 }
 
@@ -409,10 +403,9 @@ fn system_export_and_run_reproduce_the_native_loop() {
         "--fmu-dir",
         "/nonexistent",
     ]);
-    assert!(!o.status.success());
-    assert!(
-        stderr(&o).contains("/nonexistent/exo_controller.fmu not found"),
-        "{}",
-        stderr(&o)
+    assert_fails_naming(
+        &o,
+        "/nonexistent/exo_controller.fmu not found",
+        "the error names it",
     );
 }

@@ -21,6 +21,13 @@ pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// The run failed and its stderr contains `needle` (`why`: what the message shows, for the
+/// failure report, which also prints the whole stderr).
+pub fn assert_fails_naming(o: &Output, needle: &str, why: &str) {
+    assert!(!o.status.success(), "expected a failure: {}", stderr(o));
+    assert!(stderr(o).contains(needle), "{why}: {}", stderr(o));
+}
+
 /// Runs `exofmu` in `dir` (another folder than the repository).
 pub fn exofmu_in(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_exofmu"))
