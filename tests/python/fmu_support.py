@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import os
+import subprocess
 from ctypes import byref
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,6 +25,21 @@ REPO_ROOT = Path(__file__).resolve().parents[2]
 # EXOFMU_TEST_FMU overrides the FMU under test (for trying the harness on another build).
 FMU_PATH = Path(os.environ.get("EXOFMU_TEST_FMU", REPO_ROOT / "target" / "fmu" / "exo_controller.fmu"))
 BUILD_HINT = "run `bash fmu/exo_controller/build.sh` from the repository root to build it"
+
+NATIVE_BIN = REPO_ROOT / "target" / "release" / "exofmu"
+
+
+def exofmu_bin() -> Path:
+    """The release `exofmu` binary, built first if it is not there."""
+    if not NATIVE_BIN.is_file():
+        build = subprocess.run(
+            ["cargo", "build", "--release", "-p", "exo_cli"],
+            cwd=REPO_ROOT,
+            capture_output=True,
+            text=True,
+        )
+        assert build.returncode == 0, f"cargo build --release -p exo_cli failed:\n{build.stderr}"
+    return NATIVE_BIN
 
 
 def fmu_path(model_identifier: str) -> Path:

@@ -33,6 +33,7 @@ from fmu_support import (
     REPO_ROOT,
     Driver,
     LogCapture,
+    exofmu_bin,
     joint_names,
     new_slave,
     start,
@@ -40,7 +41,6 @@ from fmu_support import (
 )
 
 SCENARIO = "models/scenarios/4.1-fixed-time-tracking.toml"
-NATIVE_BIN = REPO_ROOT / "target" / "release" / "exofmu"
 N_ROWS = 8001  # k = 0..8000: the first second at 1.25e-4 s
 REL_TOL = 1e-12
 
@@ -94,17 +94,10 @@ def fmu(tmp_path_factory) -> FmuUnderTest:
 @pytest.fixture(scope="session")
 def native(tmp_path_factory) -> dict[str, np.ndarray]:
     """The first N_ROWS rows of the native 4.1 run (one row per control period), by column."""
-    if not NATIVE_BIN.is_file():
-        build = subprocess.run(
-            ["cargo", "build", "--release", "-p", "exo_cli"],
-            cwd=REPO_ROOT,
-            capture_output=True,
-            text=True,
-        )
-        assert build.returncode == 0, f"cargo build --release -p exo_cli failed:\n{build.stderr}"
+    native_bin = exofmu_bin()
     out = tmp_path_factory.mktemp("native")
     cmd = [
-        str(NATIVE_BIN), "reproduce", "--scenario", SCENARIO, "--csv-period-s", "0",
+        str(native_bin), "reproduce", "--scenario", SCENARIO, "--csv-period-s", "0",
         "--skip-convergence", "--out", str(out),
     ]  # fmt: skip
     run = subprocess.run(cmd, cwd=REPO_ROOT, capture_output=True, text=True)

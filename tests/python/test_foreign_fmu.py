@@ -39,9 +39,16 @@ import pytest
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
-from fmu_support import BUILD_HINT, CONTROL_PERIOD_S, FMU_PATH, REPO_ROOT, joint_names, new_slave
+from fmu_support import (
+    BUILD_HINT,
+    CONTROL_PERIOD_S,
+    FMU_PATH,
+    REPO_ROOT,
+    exofmu_bin,
+    joint_names,
+    new_slave,
+)
 
-NATIVE_BIN = REPO_ROOT / "target" / "release" / "exofmu"
 PYTHONFMU = REPO_ROOT / "target" / "py-venv" / "bin" / "pythonfmu"
 PLANT_SRC = Path(__file__).with_name("plants") / "MassSpringDamper.py"
 
@@ -68,16 +75,6 @@ FMPY_TOL = 1e-14
 # helpers
 
 
-def exofmu_bin() -> Path:
-    if not NATIVE_BIN.is_file():
-        build = subprocess.run(
-            ["cargo", "build", "--release", "-p", "exo_cli"],
-            cwd=REPO_ROOT,
-            capture_output=True,
-            text=True,
-        )
-        assert build.returncode == 0, f"cargo build --release -p exo_cli failed:\n{build.stderr}"
-    return NATIVE_BIN
 
 
 def libpython() -> Path:

@@ -302,7 +302,7 @@ print(ex.status().current_time, repr(obs.last_real_values(i, [vr["q[1]"]])[0]))
 def rapier_system(tmp_path_factory) -> Path:
     """`exofmu system export --plant rapier` into a temp dir, and the project's master on its
     `.ssp` with libcosim's scheme (`exofmu system run --jacobi`)."""
-    from test_foreign_fmu import exofmu_bin
+    from fmu_support import exofmu_bin
 
     if not (FMU_DIR / "exo_plant_rapier.fmu").is_file():
         pytest.fail(f"{FMU_DIR / 'exo_plant_rapier.fmu'} not found: run `bash fmu/exo_plant_rapier/build.sh`",
