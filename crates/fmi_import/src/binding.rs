@@ -5,7 +5,7 @@
 
 #![allow(unsafe_code)]
 
-use std::ffi::{c_void, CStr, CString};
+use std::ffi::{c_void, CString};
 use std::path::Path;
 use std::ptr::{null, null_mut, NonNull};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -19,7 +19,6 @@ use fmi_ffi::fmi2::{
 use fmi_ffi::{names_of, Interface};
 
 use crate::error::{Fmi2Error, Result};
-use crate::logger::LogSink;
 use crate::symbols::{copy_fmu_string, InstanceCore, PendingInstance};
 
 fn boolean(b: bool) -> fmi2Boolean {
@@ -208,16 +207,9 @@ impl RawInstance {
         &self.library
     }
 
-    pub(crate) fn sink(&self) -> &LogSink {
-        self.core.sink()
-    }
-
-    pub(crate) fn id(&self) -> u64 {
-        self.core.id()
-    }
-
-    pub(crate) fn name(&self) -> &CStr {
-        self.core.name()
+    /// The id, the log sink and the instance name.
+    pub(crate) fn core(&self) -> &InstanceCore {
+        &self.core
     }
 
     pub(crate) fn set_debug_logging(&mut self, on: bool, categories: &[CString]) -> fmi2Status {

@@ -151,7 +151,7 @@ impl<S: State> Instance<S> {
 
     /// Maps a raw status; `before` is the log count taken before the call.
     fn check(&self, function: &'static str, before: u64, status: fmi2Status) -> Result<Status> {
-        let last_message = || self.raw.sink().message_since(before);
+        let last_message = || self.raw.core().sink().message_since(before);
         match status {
             fmi2Status::OK => Ok(Status::Ok),
             fmi2Status::Warning => Ok(Status::Warning),
@@ -188,14 +188,14 @@ impl<S: State> Instance<S> {
         if self.raw.library().is_fatal() {
             return Err(Fmi2Error::FmuCorrupted { function });
         }
-        let before = self.raw.sink().count();
+        let before = self.raw.core().sink().count();
         let status = f(&mut self.raw)?;
         self.check(function, before, status)
     }
 
     /// The instance name given to `fmi2Instantiate`.
     pub fn name(&self) -> &str {
-        self.raw.name().to_str().unwrap_or_default()
+        self.raw.core().name().to_str().unwrap_or_default()
     }
 
     /// The model description of the FMU.
@@ -210,17 +210,17 @@ impl<S: State> Instance<S> {
 
     /// The messages the FMU logged for this instance (the last [`crate::MAX_LOG_MESSAGES`]).
     pub fn log_messages(&self) -> Vec<LogMessage> {
-        self.raw.sink().snapshot()
+        self.raw.core().sink().snapshot()
     }
 
     /// Takes the logged messages out, leaving the log empty.
     pub fn take_log_messages(&mut self) -> Vec<LogMessage> {
-        self.raw.sink().take()
+        self.raw.core().sink().take()
     }
 
     /// The most recent log message.
     pub fn last_log_message(&self) -> Option<LogMessage> {
-        self.raw.sink().last()
+        self.raw.core().sink().last()
     }
 
     /// `fmi2SetDebugLogging`: `categories` empty means all categories.
@@ -252,13 +252,13 @@ impl<S: State> Instance<S> {
             problem: "returned success but no state",
         })?;
         Ok(FmuState {
-            instance: self.raw.id(),
+            instance: self.raw.core().id(),
             slot,
         })
     }
 
     fn slot(&self, state: &FmuState) -> Result<usize> {
-        if state.instance == self.raw.id() {
+        if state.instance == self.raw.core().id() {
             Ok(state.slot)
         } else {
             Err(Fmi2Error::ForeignFmuState)
@@ -288,7 +288,7 @@ impl<S: State> Instance<S> {
                 function: "fmi2SerializeFMUstate",
             });
         }
-        let before = self.raw.sink().count();
+        let before = self.raw.core().sink().count();
         let (function, status) = self.raw.serialize_fmu_state(slot, &mut bytes)?;
         self.check(function, before, status)?;
         Ok(bytes)
@@ -308,7 +308,7 @@ impl<S: State> Instance<S> {
             problem: "returned success but no state",
         })?;
         Ok(FmuState {
-            instance: self.raw.id(),
+            instance: self.raw.core().id(),
             slot,
         })
     }

@@ -234,16 +234,9 @@ impl RawInstance3 {
         &self.library
     }
 
-    pub(crate) fn sink(&self) -> &LogSink {
-        self.core.sink()
-    }
-
-    pub(crate) fn id(&self) -> u64 {
-        self.core.id()
-    }
-
-    pub(crate) fn name(&self) -> &CStr {
-        self.core.name()
+    /// The id, the log sink and the instance name.
+    pub(crate) fn core(&self) -> &InstanceCore {
+        &self.core
     }
 
     pub(crate) fn set_debug_logging(&mut self, on: bool, categories: &[CString]) -> fmi3Status {

@@ -97,7 +97,7 @@ impl Instance3 {
 
     /// The instance name.
     pub fn name(&self) -> &str {
-        self.raw.name().to_str().unwrap_or_default()
+        self.raw.core().name().to_str().unwrap_or_default()
     }
 
     /// The model description.
@@ -112,7 +112,7 @@ impl Instance3 {
 
     /// The messages logged so far (at most [`crate::MAX_LOG_MESSAGES`]).
     pub fn log_messages(&self) -> Vec<LogMessage> {
-        self.raw.sink().snapshot()
+        self.raw.core().sink().snapshot()
     }
 
     fn allowed(
@@ -142,9 +142,9 @@ impl Instance3 {
         if self.raw.library().is_fatal() {
             return Err(Fmi2Error::FmuCorrupted { function });
         }
-        let before = self.raw.sink().count();
+        let before = self.raw.core().sink().count();
         let status = f(&mut self.raw);
-        let last_message = || self.raw.sink().message_since(before);
+        let last_message = || self.raw.core().sink().message_since(before);
         match status {
             fmi3Status::OK => Ok(Status::Ok),
             fmi3Status::Warning => Ok(Status::Warning),
@@ -273,7 +273,7 @@ impl Instance3 {
     }
 
     fn slot(&self, state: &FmuState3) -> Result<usize> {
-        if state.instance == self.raw.id() {
+        if state.instance == self.raw.core().id() {
             Ok(state.slot)
         } else {
             Err(Fmi2Error::ForeignFmuState)
@@ -298,7 +298,7 @@ impl Instance3 {
             }
         };
         Ok(FmuState3 {
-            instance: self.raw.id(),
+            instance: self.raw.core().id(),
             slot,
         })
     }
