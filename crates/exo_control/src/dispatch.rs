@@ -33,7 +33,7 @@ pub(crate) fn run<K: LaneKernel>(kernel: K) -> K::Output {
     kernel.run::<NARROW_LANES>()
 }
 
-/// Which copy [`run`] takes: "avx2" or "baseline" (for the tests and the benchmarks' notes).
+/// Which copy `run` takes: "avx2" or "baseline" (for the tests and the benchmarks' notes).
 pub fn instruction_set() -> &'static str {
     #[cfg(target_arch = "x86_64")]
     if x86::has_avx2() {
