@@ -392,29 +392,38 @@ def test_do_step_before_initialization_is_illegal_call_sequence(fmu):
     assert_logged(log, r"illegal call", "doStep before initialization")
 
 
+def first_call_error(slave, calls):
+    """Makes the `calls` (functions of no argument) in order until one raises FMICallException,
+    then disposes of `slave` whatever happened; returns that exception (None if every call
+    returned) and the results of the calls that returned."""
+    results = []
+    try:
+        for call in calls:
+            try:
+                results.append(call())
+            except FMICallException as e:
+                return e, results
+    finally:
+        dispose(slave)
+    return None, results
+
+
 def test_nan_input_is_an_error(fmu):
     fmu.require()
     md = fmu.md
     log = LogCapture()
     slave = new_slave(md, fmu.unzipdir, "nan_input")
     start(slave, md, log)
-    calls = [
-        ("fmi2SetReal", lambda: slave.setReal(value_refs(md, ["q[1]"]), [float("nan")])),
-        ("fmi2GetReal", lambda: slave.getReal(value_refs(md, joint_names("tau")))),
-        ("fmi2DoStep", lambda: slave.doStep(0.0, CONTROL_PERIOD_S)),
-    ]
-    raised = None
-    try:
-        for name, call in calls:
-            try:
-                result = call()
-            except FMICallException as e:
-                raised = e
-                break
-            if name == "fmi2GetReal":
-                print(f"fmi2GetReal after q[1] = NaN returned OK with tau = {result}")
-    finally:
-        dispose(slave)
+    raised, results = first_call_error(
+        slave,
+        [
+            lambda: slave.setReal(value_refs(md, ["q[1]"]), [float("nan")]),
+            lambda: slave.getReal(value_refs(md, joint_names("tau"))),
+            lambda: slave.doStep(0.0, CONTROL_PERIOD_S),
+        ],
+    )
+    if len(results) >= 2:
+        print(f"fmi2GetReal after q[1] = NaN returned OK with tau = {results[1]}")
     assert raised is not None, f"no FMI call failed after q[1] = NaN; log:\n{log.text()}"
     assert raised.status >= FMI2_ERROR, f"{raised}"
     assert_logged(log, r"\bNaN\b|non-finite|not finite", "q[1] = NaN")
@@ -426,18 +435,16 @@ def test_out_of_range_gain_is_rejected(fmu):
     log = LogCapture()
     slave = new_slave(md, fmu.unzipdir, "bad_gain")
     slave.instantiate(callbacks=log.callbacks)
-    raised = None
-    try:
-        try:
-            slave.setInteger(value_refs(md, ["m1"]), [4])
-            slave.setBoolean(value_refs(md, ["use_internal_reference"]), [True])
-            slave.setupExperiment(startTime=0.0)
-            slave.enterInitializationMode()
-            slave.exitInitializationMode()
-        except FMICallException as e:
-            raised = e
-    finally:
-        dispose(slave)
+    raised, _ = first_call_error(
+        slave,
+        [
+            lambda: slave.setInteger(value_refs(md, ["m1"]), [4]),
+            lambda: slave.setBoolean(value_refs(md, ["use_internal_reference"]), [True]),
+            lambda: slave.setupExperiment(startTime=0.0),
+            slave.enterInitializationMode,
+            slave.exitInitializationMode,
+        ],
+    )
     assert raised is not None, f"m1 = 4 was accepted through initialization; log:\n{log.text()}"
     assert raised.function in ("fmi2SetInteger", "fmi2EnterInitializationMode",
                                "fmi2ExitInitializationMode"), f"{raised}"  # fmt: skip

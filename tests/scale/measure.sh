@@ -12,9 +12,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 repo="$PWD"
 m="$repo/target/scale-measure"
-export EXO_SLURM_DIR="${EXO_SLURM_DIR:-/tmp/exofmu-slurm}"
-export SLURM_CONF="$EXO_SLURM_DIR/slurm.conf"
-cargo build --release --locked -q -p exo_cli
+source tests/scale/common.sh
 x="$repo/target/release/exofmu"
 c10k="$repo/models/campaigns/throughput-10k.toml"
 rm -rf "$m" && mkdir -p "$m"
@@ -37,14 +35,9 @@ for n in 8 64; do
     t0=$(now)
     "$x" sweep slurm "$c10k" --shards "$n" --out "$m/slurm-$n" --submit > "$m/slurm-$n.log"
     ids=$(sed -n 's/^submitted array job \([0-9]*\) .* merge job \([0-9]*\)$/\1,\2/p' "$m/slurm-$n.log")
-    deadline=$((SECONDS + 1800))
-    while squeue -h -j "$ids" 2>/dev/null | grep -q .; do
-        (( SECONDS < deadline )) || { echo "slurm $n: still running after 30 min" >&2; exit 1; }
-        sleep 0.5
-    done
+    wait_jobs "$ids" 1800 0.5
     wall=$(since "$t0")
-    state=$(scontrol show job "${ids#*,}" -o | grep -o 'JobState=[A-Z_]*')
-    [ "$state" = JobState=COMPLETED ] || { echo "slurm $n: merge $state" >&2; exit 1; }
+    require_completed "${ids#*,}"
     python3 tests/scale/compare.py "$m/one" "$m/slurm-$n" "slurm-$n" >> "$m/compare.txt"
     note "Slurm: \`exofmu sweep slurm models/campaigns/throughput-10k.toml --shards $n --submit\` (tasks of 1 CPU, 2 CPUs): wall $wall s from submission to merged results (merge exact: $(tail -1 "$m/compare.txt" | cut -c1-60)...)"
 done

@@ -17,25 +17,13 @@ repo="$PWD"
 work="$repo/target/scale"
 campaign="$repo/tests/scale/scale-ci.toml"
 shards=8
-export EXO_SLURM_DIR="${EXO_SLURM_DIR:-/tmp/exofmu-slurm}"
-export SLURM_CONF="$EXO_SLURM_DIR/slurm.conf"
-fail() { echo "scale: FAILED: $*" >&2; exit 1; }
-
-cargo build --release --locked -q -p exo_cli
+source tests/scale/common.sh
 exofmu="$repo/target/release/exofmu"
 rm -rf "$work" && mkdir -p "$work"
 
 trap 'bash tests/scale/slurm_down.sh' EXIT
 bash tests/scale/slurm_up.sh || fail "Slurm (slurm-wlm, munge) could not be installed or started"
 
-# Waits until the jobs (comma-separated ids) have left the queue, at most $2 seconds.
-wait_jobs() {
-    local deadline=$((SECONDS + $2))
-    while squeue -h -j "$1" 2>/dev/null | grep -q .; do
-        (( SECONDS < deadline )) || { squeue >&2; fail "jobs $1 still queued after $2 s"; }
-        sleep 1
-    done
-}
 # The states of a job's tasks, one per line (COMPLETED, FAILED, CANCELLED, ...).
 states() { scontrol show job "$1" -o | grep -o 'JobState=[A-Z_]*' | cut -d= -f2; }
 submitted() { # log -> "ARRAY MERGE"

@@ -8,9 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 shards="${1:-16}"
 out="$PWD/target/scale-1e5"
-export EXO_SLURM_DIR="${EXO_SLURM_DIR:-/tmp/exofmu-slurm}"
-export SLURM_CONF="$EXO_SLURM_DIR/slurm.conf"
-cargo build --release --locked -q -p exo_cli
+source tests/scale/common.sh
 rm -rf "$out"
 trap 'bash tests/scale/slurm_down.sh' EXIT
 bash tests/scale/slurm_up.sh
@@ -20,14 +18,9 @@ target/release/exofmu sweep slurm tests/scale/scale-1e5.toml --shards "$shards" 
     --time 06:00:00 --job-name exofmu-1e5 --submit | tee "$out.log"
 ids=$(sed -n 's/^submitted array job \([0-9]*\) .* merge job \([0-9]*\)$/\1,\2/p' "$out.log")
 merge=${ids#*,}
-deadline=$((SECONDS + 4 * 3600))
-while squeue -h -j "$ids" 2>/dev/null | grep -q .; do
-    (( SECONDS < deadline )) || { echo "still running after 4 h" >&2; exit 1; }
-    sleep 5
-done
+wait_jobs "$ids" $((4 * 3600)) 5
 t1=$(date +%s.%N)
-state=$(scontrol show job "$merge" -o | grep -o 'JobState=[A-Z_]*')
-[ "$state" = JobState=COMPLETED ] || { echo "merge job $merge: $state" >&2; exit 1; }
+require_completed "$merge"
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
 rows=$(($(wc -l < "$out/runs.csv") - 1))
 bytes=$(stat -c %s "$out/runs.csv")

@@ -30,6 +30,20 @@ REFUSALS = {
     5: "raise RuntimeError",
 }
 
+# The two kinds of variable: a fixed parameter set before initialization, and a discrete output.
+PARAMETER = dict(
+    causality=Fmi2Causality.parameter, variability=Fmi2Variability.fixed, initial=Fmi2Initial.exact
+)
+OUTPUT = dict(causality=Fmi2Causality.output, variability=Fmi2Variability.discrete)
+
+# (type, name, role, description), in registration order (pythonfmu numbers the variables so).
+VARIABLES = (
+    (Real, "discard_time", PARAMETER, "first communication point whose step is refused [s]"),
+    (Integer, "refuse_with", PARAMETER, "how do_step refuses, a key of REFUSALS (0: return False)"),
+    (Integer, "steps", OUTPUT, "accepted steps"),
+    (Real, "t_end", OUTPUT, "end of the last accepted step [s]"),
+)
+
 
 class Discarding(Fmi2Slave):
     author = "exofmu tests"
@@ -41,40 +55,8 @@ class Discarding(Fmi2Slave):
         self.refuse_with = 0
         self.steps = 0
         self.t_end = 0.0
-        self.register_variable(
-            Real(
-                "discard_time",
-                causality=Fmi2Causality.parameter,
-                variability=Fmi2Variability.fixed,
-                initial=Fmi2Initial.exact,
-                description="first communication point whose step is refused [s]",
-            )
-        )
-        self.register_variable(
-            Integer(
-                "refuse_with",
-                causality=Fmi2Causality.parameter,
-                variability=Fmi2Variability.fixed,
-                initial=Fmi2Initial.exact,
-                description="how do_step refuses, a key of REFUSALS (0: return False)",
-            )
-        )
-        self.register_variable(
-            Integer(
-                "steps",
-                causality=Fmi2Causality.output,
-                variability=Fmi2Variability.discrete,
-                description="accepted steps",
-            )
-        )
-        self.register_variable(
-            Real(
-                "t_end",
-                causality=Fmi2Causality.output,
-                variability=Fmi2Variability.discrete,
-                description="end of the last accepted step [s]",
-            )
-        )
+        for kind, name, role, description in VARIABLES:
+            self.register_variable(kind(name, description=description, **role))
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         if current_time >= self.discard_time:
