@@ -4,11 +4,11 @@
 #![allow(unsafe_code, clippy::unwrap_used)]
 
 use std::ffi::CString;
-use std::ptr::null_mut;
+use std::ptr::{null, null_mut};
 
 use fmi_export::entry;
 use fmi_export::ffi::{
-    fmi2CallbackFunctions, fmi2Component, fmi2False, fmi2Status, fmi2True, fmi2Type,
+    fmi2Boolean, fmi2CallbackFunctions, fmi2Component, fmi2False, fmi2Status, fmi2True, fmi2Type,
 };
 use fmi_export::package::{write_fmu, Entry};
 use fmi_export::{
@@ -99,32 +99,70 @@ impl CoSimulationModel for Fragile {
     }
 }
 
-fn instance() -> fmi2Component {
-    let callbacks = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: null_mut(),
-    };
-    let (name, guid) = (
-        CString::new("f").unwrap(),
-        CString::new("{fragile}").unwrap(),
-    );
-    // SAFETY: valid strings and callbacks for the duration of the call.
-    let c = unsafe {
+/// `fmi2Instantiate` of a Fragile through the export layer, not visible: `name` (None: NULL),
+/// `guid`, no resource location; `callbacks` may be NULL.
+fn try_instantiate(
+    name: Option<&str>,
+    kind: fmi2Type,
+    guid: &str,
+    callbacks: *const fmi2CallbackFunctions,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
+    let name = name.map(|n| CString::new(n).unwrap());
+    let guid = CString::new(guid).unwrap();
+    // SAFETY: the strings are valid (or NULL) and `callbacks` is NULL or valid for the duration of
+    // the call (the layer copies what it keeps).
+    unsafe {
         entry::fmi2::instantiate::<Fragile>(
-            name.as_ptr(),
-            fmi2Type::CoSimulation,
+            name.as_ref().map_or(std::ptr::null(), |n| n.as_ptr()),
+            kind,
             guid.as_ptr(),
             std::ptr::null(),
-            &callbacks,
+            callbacks,
             fmi2False,
-            fmi2True,
+            logging_on,
         )
-    };
+    }
+}
+
+fn instance() -> fmi2Component {
+    let c = try_instantiate(
+        Some("f"),
+        fmi2Type::CoSimulation,
+        "{fragile}",
+        &fmi2CallbackFunctions::NONE,
+        fmi2True,
+    );
     assert!(!c.is_null());
     c
+}
+
+/// `fmi2DoStep` of the Fragile instance `c` from `t` by `h`.
+///
+/// # Safety
+/// `c` is a live Fragile instance used by this thread only (as for every call below).
+unsafe fn step(c: fmi2Component, t: f64, h: f64) -> fmi2Status {
+    // SAFETY: the caller's.
+    unsafe { entry::fmi2::do_step::<Fragile>(c, t, h, fmi2True) }
+}
+
+/// `fmi2SetReal` of the model's one variable, x (value reference 0).
+///
+/// # Safety
+/// As for [`step`].
+unsafe fn set_x(c: fmi2Component, x: f64) -> fmi2Status {
+    // SAFETY: the caller's; the arrays outlive the call.
+    unsafe { entry::fmi2::set_real::<Fragile>(c, [0].as_ptr(), 1, [x].as_ptr()) }
+}
+
+/// `fmi2GetReal` of x (the value is not needed, only the status).
+///
+/// # Safety
+/// As for [`step`].
+unsafe fn get_x(c: fmi2Component) -> fmi2Status {
+    let mut x = [0.0];
+    // SAFETY: the caller's; the arrays outlive the call.
+    unsafe { entry::fmi2::get_real::<Fragile>(c, [0].as_ptr(), 1, x.as_mut_ptr()) }
 }
 
 /// An instance after fmi2ExitInitializationMode.
@@ -149,38 +187,18 @@ fn a_panic_in_the_model_is_an_error_status_and_terminates_the_instance() {
     let c = stepping();
     // SAFETY: `c` is a live Fragile instance used by this thread only; arrays outlive the calls.
     unsafe {
-        assert_eq!(
-            entry::fmi2::do_step::<Fragile>(c, 0.0, 0.5, fmi2True),
-            fmi2Status::OK
-        );
-        assert_eq!(
-            entry::fmi2::set_real::<Fragile>(c, [0].as_ptr(), 1, [5.0].as_ptr()),
-            fmi2Status::OK
-        );
+        assert_eq!(step(c, 0.0, 0.5), fmi2Status::OK);
+        assert_eq!(set_x(c, 5.0), fmi2Status::OK);
         // The model panics inside: the host sees fmi2Error and keeps running.
-        assert_eq!(
-            entry::fmi2::do_step::<Fragile>(c, 0.5, 0.5, fmi2True),
-            fmi2Status::Error
-        );
+        assert_eq!(step(c, 0.5, 0.5), fmi2Status::Error);
         // Escalated to Terminated: stepping is illegal, reading and resetting are allowed.
-        assert_eq!(
-            entry::fmi2::do_step::<Fragile>(c, 0.5, 0.5, fmi2True),
-            fmi2Status::Error
-        );
-        let mut x = [0.0];
-        assert_eq!(
-            entry::fmi2::get_real::<Fragile>(c, [0].as_ptr(), 1, x.as_mut_ptr()),
-            fmi2Status::OK
-        );
+        assert_eq!(step(c, 0.5, 0.5), fmi2Status::Error);
+        assert_eq!(get_x(c), fmi2Status::OK);
         // Terminate after an error (a host's cleanup) is a no-op with a warning, not a refusal:
         // OMSimulator aborts its process when an FMU refuses it.
         for _ in 0..2 {
             assert_eq!(entry::fmi2::terminate::<Fragile>(c), fmi2Status::Warning);
-            assert_eq!(
-                entry::fmi2::do_step::<Fragile>(c, 0.5, 0.5, fmi2True),
-                fmi2Status::Error,
-                "still Terminated"
-            );
+            assert_eq!(step(c, 0.5, 0.5), fmi2Status::Error, "still Terminated");
         }
         assert_eq!(entry::fmi2::reset::<Fragile>(c), fmi2Status::OK);
         assert_eq!(
@@ -196,14 +214,8 @@ fn fatal_stays_fatal() {
     let c = stepping();
     // SAFETY: as above.
     unsafe {
-        assert_eq!(
-            entry::fmi2::set_real::<Fragile>(c, [0].as_ptr(), 1, [20.0].as_ptr()),
-            fmi2Status::OK
-        );
-        assert_eq!(
-            entry::fmi2::do_step::<Fragile>(c, 0.0, 0.5, fmi2True),
-            fmi2Status::Fatal
-        );
+        assert_eq!(set_x(c, 20.0), fmi2Status::OK);
+        assert_eq!(step(c, 0.0, 0.5), fmi2Status::Fatal);
         // Calls that run in the Fatal state and fail (an unsupported function, freeing a
         // state that is not the instance's) must not de-escalate it to Terminated.
         assert_eq!(
@@ -220,11 +232,7 @@ fn fatal_stays_fatal() {
             fmi2Status::Error,
             "reset after fmi2Fatal"
         );
-        let mut x = [0.0];
-        assert_eq!(
-            entry::fmi2::get_real::<Fragile>(c, [0].as_ptr(), 1, x.as_mut_ptr()),
-            fmi2Status::Error
-        );
+        assert_eq!(get_x(c), fmi2Status::Error);
         entry::fmi2::free_instance::<Fragile>(c);
     }
 }
@@ -240,16 +248,11 @@ fn calls_out_of_sequence_are_refused() {
             "exit before enter"
         );
         assert_eq!(
-            entry::fmi2::do_step::<Fragile>(c, 0.0, 0.1, fmi2True),
+            step(c, 0.0, 0.1),
             fmi2Status::Error,
             "step while Instantiated"
         );
-        let mut x = [0.0];
-        assert_eq!(
-            entry::fmi2::get_real::<Fragile>(c, [0].as_ptr(), 1, x.as_mut_ptr()),
-            fmi2Status::Error,
-            "get while Instantiated"
-        );
+        assert_eq!(get_x(c), fmi2Status::Error, "get while Instantiated");
         assert_eq!(entry::fmi2::terminate::<Fragile>(c), fmi2Status::Error);
         assert_eq!(
             entry::fmi2::enter_initialization_mode::<Fragile>(c),
@@ -264,11 +267,7 @@ fn calls_out_of_sequence_are_refused() {
             entry::fmi2::exit_initialization_mode::<Fragile>(c),
             fmi2Status::OK
         );
-        assert_eq!(
-            entry::fmi2::do_step::<Fragile>(c, 0.0, f64::NAN, fmi2True),
-            fmi2Status::Error,
-            "NaN step"
-        );
+        assert_eq!(step(c, 0.0, f64::NAN), fmi2Status::Error, "NaN step");
         assert_eq!(
             entry::fmi2::cancel_step::<Fragile>(c),
             fmi2Status::Error,
@@ -280,62 +279,21 @@ fn calls_out_of_sequence_are_refused() {
         );
         entry::fmi2::free_instance::<Fragile>(c);
     }
-    // Wrong type and wrong GUID give NULL.
-    let callbacks = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: null_mut(),
-    };
-    let (name, guid, bad) = (
-        CString::new("f").unwrap(),
-        CString::new("{fragile}").unwrap(),
-        CString::new("{other}").unwrap(),
-    );
-    // SAFETY: valid strings and callbacks.
+    // Wrong type, wrong GUID and no instance name give NULL.
+    let none: *const fmi2CallbackFunctions = &fmi2CallbackFunctions::NONE;
+    let co_simulation = fmi2Type::CoSimulation;
+    for (name, kind, guid) in [
+        (Some("f"), fmi2Type::ModelExchange, "{fragile}"),
+        (Some("f"), co_simulation, "{other}"),
+        (None, co_simulation, "{fragile}"),
+    ] {
+        assert!(try_instantiate(name, kind, guid, none, fmi2False).is_null());
+    }
+    // No callbacks at all is legal (nothing can be logged).
+    let c = try_instantiate(Some("f"), co_simulation, "{fragile}", null(), fmi2False);
+    assert!(!c.is_null());
+    // SAFETY: `c` is a live Fragile instance, not used afterwards.
     unsafe {
-        assert!(entry::fmi2::instantiate::<Fragile>(
-            name.as_ptr(),
-            fmi2Type::ModelExchange,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &callbacks,
-            0,
-            0
-        )
-        .is_null());
-        assert!(entry::fmi2::instantiate::<Fragile>(
-            name.as_ptr(),
-            fmi2Type::CoSimulation,
-            bad.as_ptr(),
-            std::ptr::null(),
-            &callbacks,
-            0,
-            0
-        )
-        .is_null());
-        assert!(entry::fmi2::instantiate::<Fragile>(
-            std::ptr::null(),
-            fmi2Type::CoSimulation,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &callbacks,
-            0,
-            0
-        )
-        .is_null());
-        // No callbacks at all is legal (nothing can be logged).
-        let c = entry::fmi2::instantiate::<Fragile>(
-            name.as_ptr(),
-            fmi2Type::CoSimulation,
-            guid.as_ptr(),
-            std::ptr::null(),
-            std::ptr::null(),
-            0,
-            0,
-        );
-        assert!(!c.is_null());
         entry::fmi2::free_instance::<Fragile>(c);
     }
 }
@@ -428,15 +386,25 @@ fn fmi3_a_panic_in_the_model_is_fmi3_error_and_the_out_arguments_are_written() {
             step(c, 0.0, &mut event, &mut terminate, &mut early, &mut last),
             fmi3Status::Error
         );
-        assert_eq!(entry::fmi3::reset::<Fragile>(c), fmi3Status::OK);
-        assert_eq!(
-            entry::fmi3::enter_initialization_mode::<Fragile>(c, false, 0.0, 0.0, false, 0.0),
-            fmi3Status::OK
-        );
-        assert_eq!(
-            entry::fmi3::exit_initialization_mode::<Fragile>(c),
-            fmi3Status::OK
-        );
+        // Reset, then initialize again (with x set to `x`, if given).
+        let reinitialize = |x: Option<f64>| {
+            assert_eq!(entry::fmi3::reset::<Fragile>(c), fmi3Status::OK);
+            assert_eq!(
+                entry::fmi3::enter_initialization_mode::<Fragile>(c, false, 0.0, 0.0, false, 0.0),
+                fmi3Status::OK
+            );
+            if let Some(x) = x {
+                assert_eq!(
+                    entry::fmi3::set_float64::<Fragile>(c, [1].as_ptr(), 1, [x].as_ptr(), 1),
+                    fmi3Status::OK
+                );
+            }
+            assert_eq!(
+                entry::fmi3::exit_initialization_mode::<Fragile>(c),
+                fmi3Status::OK
+            );
+        };
+        reinitialize(None);
         assert_eq!(
             step(c, 0.0, &mut event, &mut terminate, &mut early, &mut last),
             fmi3Status::OK
@@ -456,19 +424,7 @@ fn fmi3_a_panic_in_the_model_is_fmi3_error_and_the_out_arguments_are_written() {
             ),
             fmi3Status::Error
         );
-        assert_eq!(entry::fmi3::reset::<Fragile>(c), fmi3Status::OK);
-        assert_eq!(
-            entry::fmi3::enter_initialization_mode::<Fragile>(c, false, 0.0, 0.0, false, 0.0),
-            fmi3Status::OK
-        );
-        assert_eq!(
-            entry::fmi3::set_float64::<Fragile>(c, [1].as_ptr(), 1, [5.0].as_ptr(), 1),
-            fmi3Status::OK
-        );
-        assert_eq!(
-            entry::fmi3::exit_initialization_mode::<Fragile>(c),
-            fmi3Status::OK
-        );
+        reinitialize(Some(5.0));
         // The model panics inside (x > 1): fmi3Error, terminateSimulation, no abort.
         assert_eq!(
             step(c, 0.0, &mut event, &mut terminate, &mut early, &mut last),

@@ -125,6 +125,18 @@ pub struct fmi2CallbackFunctions {
     pub componentEnvironment: fmi2ComponentEnvironment,
 }
 
+impl fmi2CallbackFunctions {
+    /// No callbacks at all, which is legal: the FMU then logs nothing (the tests' and benches'
+    /// host).
+    pub const NONE: Self = Self {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    };
+}
+
 // ---------------------------------------------------------------------------------------------
 // Function-pointer types of `fmi2FunctionTypes.h` (`fmi2<Name>TYPE`), used by importers that bind
 // the functions at run time. All are `unsafe extern "C"`: the callee trusts its pointer arguments.

@@ -171,45 +171,49 @@ pub type fmi3SetDebugLoggingTYPE = unsafe extern "C" fn(
     nCategories: usize,
     categories: *const fmi3String,
 ) -> fmi3Status;
-/// `fmi3InstantiateModelExchangeTYPE`: NULL on failure.
-pub type fmi3InstantiateModelExchangeTYPE = unsafe extern "C" fn(
-    instanceName: fmi3String,
-    instantiationToken: fmi3String,
-    resourcePath: fmi3String,
-    visible: fmi3Boolean,
-    loggingOn: fmi3Boolean,
-    instanceEnvironment: fmi3InstanceEnvironment,
-    logMessage: Option<fmi3LogMessageCallback>,
-) -> fmi3Instance;
-/// `fmi3InstantiateCoSimulationTYPE`: NULL on failure. `resourcePath` is a native path ending in
-/// a separator, not a URI as in FMI 2.0.
-pub type fmi3InstantiateCoSimulationTYPE = unsafe extern "C" fn(
-    instanceName: fmi3String,
-    instantiationToken: fmi3String,
-    resourcePath: fmi3String,
-    visible: fmi3Boolean,
-    loggingOn: fmi3Boolean,
-    eventModeUsed: fmi3Boolean,
-    earlyReturnAllowed: fmi3Boolean,
-    requiredIntermediateVariables: *const fmi3ValueReference,
-    nRequiredIntermediateVariables: usize,
-    instanceEnvironment: fmi3InstanceEnvironment,
-    logMessage: Option<fmi3LogMessageCallback>,
-    intermediateUpdate: Option<fmi3IntermediateUpdateCallback>,
-) -> fmi3Instance;
-/// `fmi3InstantiateScheduledExecutionTYPE`: NULL on failure.
-pub type fmi3InstantiateScheduledExecutionTYPE = unsafe extern "C" fn(
-    instanceName: fmi3String,
-    instantiationToken: fmi3String,
-    resourcePath: fmi3String,
-    visible: fmi3Boolean,
-    loggingOn: fmi3Boolean,
-    instanceEnvironment: fmi3InstanceEnvironment,
-    logMessage: Option<fmi3LogMessageCallback>,
-    clockUpdate: Option<fmi3ClockUpdateCallback>,
-    lockPreemption: Option<fmi3LockPreemptionCallback>,
-    unlockPreemption: Option<fmi3UnlockPreemptionCallback>,
-) -> fmi3Instance;
+/// Declares an `fmi3Instantiate*TYPE`: the arguments every interface's instantiation takes, with
+/// the interface's own after `loggingOn` (`$mid`) and after `logMessage` (`$end`).
+macro_rules! instantiate_type {
+    ($(#[$doc:meta])* $name:ident { $($mid:ident: $mid_ty:ty,)* } { $($end:ident: $end_ty:ty,)* }) => {
+        $(#[$doc])*
+        pub type $name = unsafe extern "C" fn(
+            instanceName: fmi3String,
+            instantiationToken: fmi3String,
+            resourcePath: fmi3String,
+            visible: fmi3Boolean,
+            loggingOn: fmi3Boolean,
+            $($mid: $mid_ty,)*
+            instanceEnvironment: fmi3InstanceEnvironment,
+            logMessage: Option<fmi3LogMessageCallback>,
+            $($end: $end_ty,)*
+        ) -> fmi3Instance;
+    };
+}
+
+instantiate_type! {
+    /// `fmi3InstantiateModelExchangeTYPE`: NULL on failure.
+    fmi3InstantiateModelExchangeTYPE {} {}
+}
+instantiate_type! {
+    /// `fmi3InstantiateCoSimulationTYPE`: NULL on failure. `resourcePath` is a native path ending
+    /// in a separator, not a URI as in FMI 2.0.
+    fmi3InstantiateCoSimulationTYPE {
+        eventModeUsed: fmi3Boolean,
+        earlyReturnAllowed: fmi3Boolean,
+        requiredIntermediateVariables: *const fmi3ValueReference,
+        nRequiredIntermediateVariables: usize,
+    } {
+        intermediateUpdate: Option<fmi3IntermediateUpdateCallback>,
+    }
+}
+instantiate_type! {
+    /// `fmi3InstantiateScheduledExecutionTYPE`: NULL on failure.
+    fmi3InstantiateScheduledExecutionTYPE {} {
+        clockUpdate: Option<fmi3ClockUpdateCallback>,
+        lockPreemption: Option<fmi3LockPreemptionCallback>,
+        unlockPreemption: Option<fmi3UnlockPreemptionCallback>,
+    }
+}
 /// `fmi3FreeInstanceTYPE`.
 pub type fmi3FreeInstanceTYPE = unsafe extern "C" fn(instance: fmi3Instance);
 /// `fmi3EnterInitializationModeTYPE`: the experiment (FMI 2.0's `fmi2SetupExperiment`) is here.
@@ -231,198 +235,41 @@ pub type fmi3TerminateTYPE = unsafe extern "C" fn(instance: fmi3Instance) -> fmi
 /// `fmi3ResetTYPE`.
 pub type fmi3ResetTYPE = unsafe extern "C" fn(instance: fmi3Instance) -> fmi3Status;
 
-/// `fmi3GetFloat32TYPE`: `nValues` counts the scalar elements of all arrays.
-pub type fmi3GetFloat32TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3Float32,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3GetFloat64TYPE`: `nValues` counts the scalar elements of all arrays.
-pub type fmi3GetFloat64TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3Float64,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3GetInt8TYPE`: `nValues` counts the scalar elements of all arrays.
-pub type fmi3GetInt8TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3Int8,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3GetUInt8TYPE`: `nValues` counts the scalar elements of all arrays.
-pub type fmi3GetUInt8TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3UInt8,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3GetInt16TYPE`: `nValues` counts the scalar elements of all arrays.
-pub type fmi3GetInt16TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3Int16,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3GetUInt16TYPE`: `nValues` counts the scalar elements of all arrays.
-pub type fmi3GetUInt16TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3UInt16,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3GetInt32TYPE`: `nValues` counts the scalar elements of all arrays.
-pub type fmi3GetInt32TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3Int32,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3GetUInt32TYPE`: `nValues` counts the scalar elements of all arrays.
-pub type fmi3GetUInt32TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3UInt32,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3GetInt64TYPE`: `nValues` counts the scalar elements of all arrays.
-pub type fmi3GetInt64TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3Int64,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3GetUInt64TYPE`: `nValues` counts the scalar elements of all arrays.
-pub type fmi3GetUInt64TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3UInt64,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3GetBooleanTYPE`: `nValues` counts the scalar elements of all arrays.
-pub type fmi3GetBooleanTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3Boolean,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3GetStringTYPE`: `nValues` counts the scalar elements of all arrays.
-pub type fmi3GetStringTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3String,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3SetFloat32TYPE`.
-pub type fmi3SetFloat32TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3Float32,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3SetFloat64TYPE`.
-pub type fmi3SetFloat64TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3Float64,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3SetInt8TYPE`.
-pub type fmi3SetInt8TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3Int8,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3SetUInt8TYPE`.
-pub type fmi3SetUInt8TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3UInt8,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3SetInt16TYPE`.
-pub type fmi3SetInt16TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3Int16,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3SetUInt16TYPE`.
-pub type fmi3SetUInt16TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3UInt16,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3SetInt32TYPE`.
-pub type fmi3SetInt32TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3Int32,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3SetUInt32TYPE`.
-pub type fmi3SetUInt32TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3UInt32,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3SetInt64TYPE`.
-pub type fmi3SetInt64TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3Int64,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3SetUInt64TYPE`.
-pub type fmi3SetUInt64TYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3UInt64,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3SetBooleanTYPE`.
-pub type fmi3SetBooleanTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3Boolean,
-    nValues: usize,
-) -> fmi3Status;
-/// `fmi3SetStringTYPE`.
-pub type fmi3SetStringTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3String,
-    nValues: usize,
-) -> fmi3Status;
+/// Declares `fmi3Get<T>TYPE` and `fmi3Set<T>TYPE` of each value type `T` that FMI 3.0 gets and
+/// sets by reference list and value array (every type but Binary and Clock): the two differ only
+/// in the values' pointer (`*mut` to get, `*const` to set).
+macro_rules! get_set_types {
+    (@one $name:ident, $doc:expr, $values:ty) => {
+        #[doc = $doc]
+        pub type $name = unsafe extern "C" fn(
+            instance: fmi3Instance,
+            valueReferences: *const fmi3ValueReference,
+            nValueReferences: usize,
+            values: $values,
+            nValues: usize,
+        ) -> fmi3Status;
+    };
+    ($($get:ident, $set:ident: $value:ty;)*) => {$(
+        get_set_types!(@one $get, concat!("`", stringify!($get), "`: `nValues` counts the scalar elements of all arrays."), *mut $value);
+        get_set_types!(@one $set, concat!("`", stringify!($set), "`."), *const $value);
+    )*};
+}
+
+get_set_types! {
+    fmi3GetFloat32TYPE, fmi3SetFloat32TYPE: fmi3Float32;
+    fmi3GetFloat64TYPE, fmi3SetFloat64TYPE: fmi3Float64;
+    fmi3GetInt8TYPE, fmi3SetInt8TYPE: fmi3Int8;
+    fmi3GetUInt8TYPE, fmi3SetUInt8TYPE: fmi3UInt8;
+    fmi3GetInt16TYPE, fmi3SetInt16TYPE: fmi3Int16;
+    fmi3GetUInt16TYPE, fmi3SetUInt16TYPE: fmi3UInt16;
+    fmi3GetInt32TYPE, fmi3SetInt32TYPE: fmi3Int32;
+    fmi3GetUInt32TYPE, fmi3SetUInt32TYPE: fmi3UInt32;
+    fmi3GetInt64TYPE, fmi3SetInt64TYPE: fmi3Int64;
+    fmi3GetUInt64TYPE, fmi3SetUInt64TYPE: fmi3UInt64;
+    fmi3GetBooleanTYPE, fmi3SetBooleanTYPE: fmi3Boolean;
+    fmi3GetStringTYPE, fmi3SetStringTYPE: fmi3String;
+}
+
 /// `fmi3GetBinaryTYPE`: the FMU owns the returned buffers until the next call on the instance.
 pub type fmi3GetBinaryTYPE = unsafe extern "C" fn(
     instance: fmi3Instance,
@@ -513,18 +360,8 @@ pub type fmi3GetDirectionalDerivativeTYPE = unsafe extern "C" fn(
     sensitivity: *mut fmi3Float64,
     nSensitivity: usize,
 ) -> fmi3Status;
-/// `fmi3GetAdjointDerivativeTYPE`.
-pub type fmi3GetAdjointDerivativeTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    unknowns: *const fmi3ValueReference,
-    nUnknowns: usize,
-    knowns: *const fmi3ValueReference,
-    nKnowns: usize,
-    seed: *const fmi3Float64,
-    nSeed: usize,
-    sensitivity: *mut fmi3Float64,
-    nSensitivity: usize,
-) -> fmi3Status;
+/// `fmi3GetAdjointDerivativeTYPE`: the arguments of [`fmi3GetDirectionalDerivativeTYPE`].
+pub type fmi3GetAdjointDerivativeTYPE = fmi3GetDirectionalDerivativeTYPE;
 /// `fmi3EnterConfigurationModeTYPE`.
 pub type fmi3EnterConfigurationModeTYPE =
     unsafe extern "C" fn(instance: fmi3Instance) -> fmi3Status;
@@ -584,14 +421,8 @@ pub type fmi3SetShiftDecimalTYPE = unsafe extern "C" fn(
     nValueReferences: usize,
     shifts: *const fmi3Float64,
 ) -> fmi3Status;
-/// `fmi3SetShiftFractionTYPE`.
-pub type fmi3SetShiftFractionTYPE = unsafe extern "C" fn(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    counters: *const fmi3UInt64,
-    resolutions: *const fmi3UInt64,
-) -> fmi3Status;
+/// `fmi3SetShiftFractionTYPE`: the arguments of [`fmi3SetIntervalFractionTYPE`].
+pub type fmi3SetShiftFractionTYPE = fmi3SetIntervalFractionTYPE;
 /// `fmi3EvaluateDiscreteStatesTYPE`.
 pub type fmi3EvaluateDiscreteStatesTYPE =
     unsafe extern "C" fn(instance: fmi3Instance) -> fmi3Status;

@@ -11,7 +11,6 @@
 
 use std::ffi::CString;
 use std::hint::black_box;
-use std::ptr::null_mut;
 
 use criterion::Criterion;
 use exo_control::JointController;
@@ -42,13 +41,7 @@ struct AbiLoop {
 
 impl AbiLoop {
     fn new() -> Self {
-        let callbacks = fmi2CallbackFunctions {
-            logger: None,
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: null_mut(),
-        };
+        let callbacks = fmi2CallbackFunctions::NONE;
         let (name, guid) = (
             CString::new("bench").unwrap(),
             CString::new(exo_controller::description::guid()).unwrap(),

@@ -27,14 +27,6 @@ fn joints(base: &str) -> [u32; 5] {
     std::array::from_fn(|i| vr(&format!("{base}[{}]", i + 1)))
 }
 
-const CALLBACKS: fmi2CallbackFunctions = fmi2CallbackFunctions {
-    logger: None,
-    allocateMemory: None,
-    freeMemory: None,
-    stepFinished: None,
-    componentEnvironment: null_mut(),
-};
-
 fn instantiate_with(guid: &str) -> fmi2Component {
     let name = CString::new("test").unwrap();
     let guid = CString::new(guid).unwrap();
@@ -46,7 +38,7 @@ fn instantiate_with(guid: &str) -> fmi2Component {
             fmi2Type::CoSimulation,
             guid.as_ptr(),
             uri.as_ptr(),
-            &CALLBACKS,
+            &fmi2CallbackFunctions::NONE,
             fmi2False,
             fmi2False,
         )

@@ -94,13 +94,7 @@ fn ready3() -> *mut c_void {
 }
 
 fn ready2() -> *mut c_void {
-    let callbacks = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: null_mut(),
-    };
+    let callbacks = fmi2CallbackFunctions::NONE;
     let (name, guid, uri) = (
         CString::new("test2").unwrap(),
         CString::new(description::guid()).unwrap(),
