@@ -1,11 +1,6 @@
-//! Compiles `src/logger.c`: FMI 2's logger callback is C-variadic, which stable Rust cannot define.
+//! Compiles `src/logger.c`, the C side of the raw driver's logger callback
+//! (`crates/fmi_import/logger_build.rs`).
 
-fn main() {
-    println!("cargo:rerun-if-changed=src/logger.c");
-    cc::Build::new()
-        .file("src/logger.c")
-        .std("c99")
-        .warnings(true)
-        .extra_warnings(true)
-        .compile("fmi_stress_logger");
-}
+const LOGGER_LIBRARY: &str = "fmi_stress_logger";
+
+include!("../fmi_import/logger_build.rs");

@@ -16,7 +16,6 @@ use fmi_ffi::fmi2::{
     fmi2Boolean, fmi2CallbackFunctions, fmi2FMUstate, fmi2False, fmi2Integer, fmi2Real, fmi2Status,
     fmi2StatusKind, fmi2String, fmi2True, fmi2Type,
 };
-use fmi_ffi::{names_of, Interface};
 
 use crate::error::{Fmi2Error, Result};
 use crate::symbols::{copy_fmu_string, InstanceCore, PendingInstance};
@@ -82,25 +81,7 @@ impl Library {
     pub(crate) fn load(path: &Path, folder: Option<tempfile::TempDir>) -> Result<Self> {
         // The required names come from fmi_ffi's one table of FMI 2.0 names; the typed binding
         // then resolves the same 34 (a unit test keeps the two lists equal).
-        Self::open(
-            path,
-            folder,
-            names_of(&ffi::FUNCTION_NAMES, Interface::Common)
-                .chain(names_of(&ffi::FUNCTION_NAMES, Interface::CoSimulation)),
-            Functions::resolve,
-        )
-    }
-
-    /// `fmi2GetVersion`, copied.
-    pub(crate) fn version(&self) -> Option<String> {
-        // SAFETY: no arguments; the FMU returns a static NUL-terminated string (NULL checked).
-        unsafe { copy_fmu_string((self.functions.get_version)()) }
-    }
-
-    /// `fmi2GetTypesPlatform`, copied.
-    pub(crate) fn types_platform(&self) -> Option<String> {
-        // SAFETY: as for `version`.
-        unsafe { copy_fmu_string((self.functions.get_types_platform)()) }
+        Self::open_co_simulation(path, folder, &ffi::FUNCTION_NAMES, Functions::resolve)
     }
 }
 
@@ -577,6 +558,8 @@ impl Drop for RawInstance {
 
 #[cfg(test)]
 mod tests {
+    use fmi_ffi::{names_of, Interface};
+
     use super::*;
 
     /// The typed binding's names are exactly fmi_ffi's common + Co-Simulation FMI 2.0 names.

@@ -64,8 +64,16 @@ impl Fmu {
         }
         let library = Library::load(&binary, Some(unpacked.dir))?;
         for (function, found, expected) in [
-            ("fmi2GetVersion", library.version(), "2.0"),
-            ("fmi2GetTypesPlatform", library.types_platform(), "default"),
+            (
+                "fmi2GetVersion",
+                library.static_string(|f| f.get_version),
+                "2.0",
+            ),
+            (
+                "fmi2GetTypesPlatform",
+                library.static_string(|f| f.get_types_platform),
+                "default",
+            ),
         ] {
             if found.as_deref() != Some(expected) {
                 return Err(Fmi2Error::BinaryMismatch {
@@ -170,14 +178,10 @@ pub fn load_with_limits(path: impl AsRef<Path>, limits: &Limits) -> Result<AnyFm
     let unpacked = unpack(path, limits)?;
     let md = unpacked.dir.path().join("modelDescription.xml");
     let text = crate::description::read_limited(&md, limits.max_model_description_bytes)?;
-    let version = crate::description::fmi_version(&text).map_err(|e| match e {
-        // Name the file inside the archive, not in the temporary folder.
-        Fmi2Error::MalformedXml { source, .. } => Fmi2Error::MalformedXml {
-            file: path.join("modelDescription.xml"),
-            source,
-        },
-        other => other,
-    })?;
+    // Name the file inside the archive, not in the temporary folder.
+    let version = crate::description::fmi_version(&text).map_err(crate::description::in_file(
+        &path.join("modelDescription.xml"),
+    ))?;
     match version.as_str() {
         "2.0" => Ok(AnyFmu::Fmi2(Fmu::from_unpacked(unpacked, path, limits)?)),
         v if v == "3.0" || v.starts_with("3.0.") => Ok(AnyFmu::Fmi3(

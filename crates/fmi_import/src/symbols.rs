@@ -5,10 +5,12 @@
 
 #![allow(unsafe_code)]
 
-use std::ffi::{c_void, CStr, CString};
+use std::ffi::{c_char, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
 use std::ptr::NonNull;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+use fmi_ffi::{names_of, FunctionName, Interface};
 
 use crate::error::{Fmi2Error, Result};
 use crate::logger::LogSink;
@@ -124,6 +126,30 @@ impl<F> Library<F> {
             _library: library,
             _folder: folder,
         })
+    }
+
+    /// [`Library::open`] for an FMU binary of the version whose function names are `table`
+    /// (`fmi_ffi`'s): every common and Co-Simulation function of it is required.
+    pub(crate) fn open_co_simulation(
+        path: &Path,
+        folder: Option<tempfile::TempDir>,
+        table: &'static [FunctionName],
+        resolve: impl FnOnce(&libloading::Library) -> std::result::Result<F, Vec<&'static str>>,
+    ) -> Result<Self> {
+        let required =
+            names_of(table, Interface::Common).chain(names_of(table, Interface::CoSimulation));
+        Self::open(path, folder, required, resolve)
+    }
+
+    /// The static string that the table's function without arguments that `function` picks
+    /// returns (`fmi2GetVersion`, `fmi2GetTypesPlatform`, `fmi3GetVersion`), copied; `None` for
+    /// NULL.
+    pub(crate) fn static_string(
+        &self,
+        function: impl FnOnce(&F) -> unsafe extern "C" fn() -> *const c_char,
+    ) -> Option<String> {
+        // SAFETY: no arguments; the FMU returns a static NUL-terminated string (NULL checked).
+        unsafe { copy_fmu_string(function(&self.functions)()) }
     }
 
     /// The shared library's path.

@@ -442,6 +442,28 @@ pub(crate) fn check_depth(xml: &str) -> Result<()> {
     }
 }
 
+/// Parses `xml` (elements at most [`MAX_XML_DEPTH`] deep) into the raw serde structs `R` of a
+/// model description of either version.
+pub(crate) fn parse_raw<R: serde::de::DeserializeOwned>(xml: &str) -> Result<R> {
+    check_depth(xml)?;
+    quick_xml::de::from_str(xml).map_err(|source| Fmi2Error::MalformedXml {
+        file: "modelDescription.xml".into(),
+        source,
+    })
+}
+
+/// Names `file` in a [`Fmi2Error::MalformedXml`] (which [`parse_raw`] cannot know); any other
+/// error is kept.
+pub(crate) fn in_file(file: &Path) -> impl FnOnce(Fmi2Error) -> Fmi2Error + '_ {
+    move |e| match e {
+        Fmi2Error::MalformedXml { source, .. } => Fmi2Error::MalformedXml {
+            file: file.to_owned(),
+            source,
+        },
+        other => other,
+    }
+}
+
 /// The `fmiVersion` attribute of a model description of any version.
 pub(crate) fn fmi_version(xml: &str) -> Result<String> {
     #[derive(serde::Deserialize)]
@@ -449,11 +471,7 @@ pub(crate) fn fmi_version(xml: &str) -> Result<String> {
         #[serde(rename = "@fmiVersion")]
         fmi_version: Option<String>,
     }
-    check_depth(xml)?;
-    let root: Root = quick_xml::de::from_str(xml).map_err(|source| Fmi2Error::MalformedXml {
-        file: "modelDescription.xml".into(),
-        source,
-    })?;
+    let root: Root = parse_raw(xml)?;
     root.fmi_version.ok_or_else(|| Fmi2Error::MissingAttribute {
         element: "fmiModelDescription".into(),
         attribute: "fmiVersion",
@@ -492,26 +510,13 @@ impl ModelDescription {
 
     /// As [`ModelDescription::from_file`], refusing files larger than `max_bytes`.
     pub fn from_file_with_limit(path: &Path, max_bytes: u64) -> Result<Self> {
-        let text = read_limited(path, max_bytes)?;
-        Self::parse(&text).map_err(|e| match e {
-            Fmi2Error::MalformedXml { source, .. } => Fmi2Error::MalformedXml {
-                file: path.to_owned(),
-                source,
-            },
-            other => other,
-        })
+        Self::parse(&read_limited(path, max_bytes)?).map_err(in_file(path))
     }
 
     /// Parses and checks the text of a `modelDescription.xml`; elements may nest at most
     /// [`MAX_XML_DEPTH`] deep.
     pub fn parse(xml: &str) -> Result<Self> {
-        check_depth(xml)?;
-        let raw: raw::ModelDescription =
-            quick_xml::de::from_str(xml).map_err(|source| Fmi2Error::MalformedXml {
-                file: "modelDescription.xml".into(),
-                source,
-            })?;
-        validate(raw)
+        validate(parse_raw(xml)?)
     }
 
     /// The variable with this name.

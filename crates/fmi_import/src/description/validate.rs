@@ -226,7 +226,7 @@ fn check_unit(owner: &str, unit: Option<&String>, units: &[Unit]) -> Result<()> 
     }
 }
 
-fn validate_simple_type(t: raw::SimpleType, units: &[Unit]) -> Result<SimpleType> {
+fn validate_simple_type(t: raw::Element, units: &[Unit]) -> Result<SimpleType> {
     let anonymous = || "TypeDefinitions/SimpleType".to_owned();
     let name = required(&anonymous, "name", t.name.as_deref())?.to_owned();
     let element = || format!("SimpleType {name:?}");
@@ -290,7 +290,7 @@ fn validate_simple_type(t: raw::SimpleType, units: &[Unit]) -> Result<SimpleType
 
 fn validate_variable(
     position: usize,
-    v: raw::ScalarVariable,
+    v: raw::Element,
     units: &[Unit],
     types: &[SimpleType],
 ) -> Result<ScalarVariable> {

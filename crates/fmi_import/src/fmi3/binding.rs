@@ -13,11 +13,10 @@ use std::sync::Arc;
 
 use fmi_ffi::fmi3 as ffi;
 use fmi_ffi::fmi3::{fmi3FMUState, fmi3InstanceEnvironment, fmi3Status, fmi3String};
-use fmi_ffi::{names_of, Interface};
 
 use crate::error::Result;
 use crate::logger::LogSink;
-use crate::symbols::{copy_fmu_string, InstanceCore, PendingInstance};
+use crate::symbols::{InstanceCore, PendingInstance};
 
 crate::function_table! {
     /// The functions this importer calls, resolved when the library is loaded.
@@ -74,19 +73,7 @@ impl Library3 {
     /// `fmi_ffi::fmi3::FUNCTION_NAMES` (the error lists all missing ones), then binds those
     /// this importer calls.
     pub(crate) fn load(path: &Path, folder: Option<tempfile::TempDir>) -> Result<Self> {
-        Self::open(
-            path,
-            folder,
-            names_of(&ffi::FUNCTION_NAMES, Interface::Common)
-                .chain(names_of(&ffi::FUNCTION_NAMES, Interface::CoSimulation)),
-            Functions::resolve,
-        )
-    }
-
-    /// `fmi3GetVersion`, copied.
-    pub(crate) fn version(&self) -> Option<String> {
-        // SAFETY: no arguments; the FMU returns a static NUL-terminated string (NULL checked).
-        unsafe { copy_fmu_string((self.functions.get_version)()) }
+        Self::open_co_simulation(path, folder, &ffi::FUNCTION_NAMES, Functions::resolve)
     }
 }
 

@@ -7,13 +7,12 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use super::raw;
 use super::validate::validate;
 use crate::description::{
-    check_depth, Causality, DefaultExperiment, DependencyKind, Initial, LogCategory, Unit,
-    Variability,
+    in_file, parse_raw, read_limited, Causality, DefaultExperiment, DependencyKind, Initial,
+    LogCategory, Unit, Variability,
 };
-use crate::error::{Fmi2Error, Result};
+use crate::error::Result;
 
 /// A parsed and checked FMI 3.0 model description (Co-Simulation).
 #[derive(Debug, Clone, PartialEq)]
@@ -225,25 +224,12 @@ pub struct Unknown3 {
 impl ModelDescription3 {
     /// Parses and checks the text of an FMI 3.0 `modelDescription.xml`.
     pub fn parse(xml: &str) -> Result<Self> {
-        check_depth(xml)?;
-        let raw: raw::ModelDescription =
-            quick_xml::de::from_str(xml).map_err(|source| Fmi2Error::MalformedXml {
-                file: "modelDescription.xml".into(),
-                source,
-            })?;
-        validate(raw)
+        validate(parse_raw(xml)?)
     }
 
     /// Reads and checks the file at `path` (at most `max_bytes`).
     pub fn from_file_with_limit(path: &Path, max_bytes: u64) -> Result<Self> {
-        let text = crate::description::read_limited(path, max_bytes)?;
-        Self::parse(&text).map_err(|e| match e {
-            Fmi2Error::MalformedXml { source, .. } => Fmi2Error::MalformedXml {
-                file: path.to_owned(),
-                source,
-            },
-            other => other,
-        })
+        Self::parse(&read_limited(path, max_bytes)?).map_err(in_file(path))
     }
 
     /// The variable with this name or alias.

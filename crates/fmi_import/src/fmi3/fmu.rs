@@ -49,13 +49,9 @@ impl Fmu3 {
             &folder.join("modelDescription.xml"),
             limits.max_model_description_bytes,
         )
-        .map_err(|e| match e {
-            Fmi2Error::MalformedXml { source, .. } => Fmi2Error::MalformedXml {
-                file: path.join("modelDescription.xml"),
-                source,
-            },
-            other => other,
-        })?;
+        .map_err(crate::description::in_file(
+            &path.join("modelDescription.xml"),
+        ))?;
         let (tuple, extension) = platform_tuple()?;
         let relative = format!(
             "binaries/{tuple}/{}.{extension}",
@@ -66,7 +62,7 @@ impl Fmu3 {
             return Err(Fmi2Error::MissingBinary { expected: relative });
         }
         let library = Library3::load(&binary, Some(unpacked.dir))?;
-        match library.version() {
+        match library.static_string(|f| f.get_version) {
             Some(v) if v.starts_with("3.") => {}
             found => {
                 return Err(Fmi2Error::BinaryMismatch {

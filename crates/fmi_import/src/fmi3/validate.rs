@@ -32,12 +32,12 @@ fn validate_co_simulation(cs: raw::CoSimulation) -> Result<CoSimulation3> {
         can_get_and_set_fmu_state: flag(
             &e,
             "canGetAndSetFMUState",
-            cs.can_get_and_set_fmu_state.as_deref(),
+            cs.can_get_and_set_fmu_state_3.as_deref(),
         )?,
         can_serialize_fmu_state: flag(
             &e,
             "canSerializeFMUState",
-            cs.can_serialize_fmu_state.as_deref(),
+            cs.can_serialize_fmu_state_3.as_deref(),
         )?,
         provides_directional_derivatives: flag(
             &e,
@@ -201,7 +201,7 @@ fn allowed_initial(causality: Causality, variability: Variability) -> &'static [
     }
 }
 
-fn variable_type(v: raw::Variable) -> (VariableType, raw::Attributes) {
+fn variable_type(v: raw::Variable) -> (VariableType, raw::Element) {
     use raw::Variable as R;
     use VariableType as T;
     match v {
