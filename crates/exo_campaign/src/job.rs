@@ -5,7 +5,7 @@ use std::ops::ControlFlow;
 use std::time::Instant;
 
 use exo_model::PaperConstants;
-use exo_sim::{merge_toml, run_closed_loop_until, Sample, Scenario};
+use exo_sim::{merge_toml, Sample, Scenario};
 use serde::{Deserialize, Serialize};
 
 use crate::campaign::{Campaign, ControllerSpec, RunDraw};
@@ -208,34 +208,26 @@ pub fn measure(
     let mut max_d_rate = 0.0_f64;
     let mut previous: Option<(f64, exo_model::JointVector)> = None;
     let hold = s.hold_s;
-    let stopped_at_s = run_closed_loop_until(
-        &setup.controller,
-        &mut setup.data,
-        &mut setup.plant,
-        &setup.reference,
-        &mut setup.passive,
-        &setup.settings,
-        |sample: &Sample, _| {
-            let t = sample.t_s;
-            bands[0].update(t, sample.e1.amax());
-            bands[1].update(t, sample.s.amax());
-            bands[2].update(t, (sample.d - sample.v_o).amax());
-            peak_tau = peak_tau.max(sample.tau.amax());
-            peak_qd = peak_qd.max(sample.qd.amax());
-            if let Some((t0, d0)) = previous {
-                max_d_rate = max_d_rate.max((sample.d - d0).amax() / (t - t0));
-            }
-            previous = Some((t, sample.d));
-            let done = bands[0].held_for(t, hold)
-                && bands[1].held_for(t, hold)
-                && (!judge_observer || bands[2].held_for(t, hold));
-            if done {
-                ControlFlow::Break(())
-            } else {
-                ControlFlow::Continue(())
-            }
-        },
-    )?;
+    let stopped_at_s = setup.run_until(|sample: &Sample, _| {
+        let t = sample.t_s;
+        bands[0].update(t, sample.e1.amax());
+        bands[1].update(t, sample.s.amax());
+        bands[2].update(t, (sample.d - sample.v_o).amax());
+        peak_tau = peak_tau.max(sample.tau.amax());
+        peak_qd = peak_qd.max(sample.qd.amax());
+        if let Some((t0, d0)) = previous {
+            max_d_rate = max_d_rate.max((sample.d - d0).amax() / (t - t0));
+        }
+        previous = Some((t, sample.d));
+        let done = bands[0].held_for(t, hold)
+            && bands[1].held_for(t, hold)
+            && (!judge_observer || bands[2].held_for(t, hold));
+        if done {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    })?;
     Ok(Measured {
         tracking_s: bands[0].entered_at_s,
         surface_s: bands[1].entered_at_s,

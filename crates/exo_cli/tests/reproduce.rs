@@ -268,13 +268,20 @@ fn simulate_runs_an_fmu_from_csv_to_csv() {
     let (input, output) = (dir.path().join("in.csv"), dir.path().join("out.csv"));
     // q[1] steps from 0 to 0.2 rad at t = 0.5 ms; the reference is the internal sin(t + iπ/5).
     std::fs::write(&input, "time,q[1]\n0,0\n0.0005,0.2\n").unwrap();
-    let o = exofmu(&[
-        "simulate",
-        fmu.to_str().unwrap(),
-        "--stop-time",
-        "0.001",
-        "--step",
-        "1.25e-4",
+    // 1 ms in steps of 0.125 ms, then the options of each run.
+    let simulate = |options: &[&str]| {
+        let mut args = vec![
+            "simulate",
+            fmu.to_str().unwrap(),
+            "--stop-time",
+            "0.001",
+            "--step",
+            "1.25e-4",
+        ];
+        args.extend_from_slice(options);
+        exofmu(&args)
+    };
+    let o = simulate(&[
         "--input",
         input.to_str().unwrap(),
         "--output",
@@ -305,16 +312,7 @@ fn simulate_runs_an_fmu_from_csv_to_csv() {
         );
         assert!(r[2].is_finite());
     }
-    let o = exofmu(&[
-        "simulate",
-        fmu.to_str().unwrap(),
-        "--stop-time",
-        "0.001",
-        "--step",
-        "1.25e-4",
-        "--start",
-        "m1=4",
-    ]);
+    let o = simulate(&["--start", "m1=4"]);
     assert_fails_naming(
         &o,
         "invalid gain `m1`",

@@ -37,14 +37,21 @@ fn bash(script: &Path, task: Option<usize>) -> std::process::Output {
 fn the_scripts_run_as_slurm_would_run_them_give_the_one_process_campaign() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("cluster");
-    let o = exofmu(&[
-        "sweep",
-        "slurm",
-        CAMPAIGN,
-        "--shards",
-        "3",
-        "--out",
-        out.to_str().unwrap(),
+    // `sweep slurm` in 3 shards into `out`, with the options given.
+    let sweep_slurm = |options: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            "slurm",
+            CAMPAIGN,
+            "--shards",
+            "3",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(options);
+        exofmu(&args)
+    };
+    let o = sweep_slurm(&[
         "--partition",
         "short",
         "--mem",
@@ -97,15 +104,7 @@ fn the_scripts_run_as_slurm_would_run_them_give_the_one_process_campaign() {
     );
 
     // Written again: refused unless --force.
-    let o = exofmu(&[
-        "sweep",
-        "slurm",
-        CAMPAIGN,
-        "--shards",
-        "3",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = sweep_slurm(&[]);
     assert!(!o.status.success());
     assert!(stderr(&o).contains("shards.sbatch exists: pass --force"));
 }
@@ -175,42 +174,36 @@ fn submit_hands_both_scripts_to_sbatch_with_the_dependency() {
 fn bad_options_are_refused_naming_the_option_the_value_and_the_rule() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().to_str().unwrap();
-    for (extra, expected) in [
+    // The shard counts out of range, then each option's own rule on a valid count (2).
+    let bad_shards = [
+        ("0", "--shards 0: must be 1 ..= the campaign's runs (6)"),
+        ("7", "--shards 7: must be 1 ..= the campaign's runs (6)"),
+    ]
+    .map(|(n, expected)| (vec!["--shards", n], expected));
+    let bad_options = [
+        ("--time", "1h", "--time `1h`: expected MM, MM:SS"),
         (
-            &["--shards", "0"][..],
-            "--shards 0: must be 1 ..= the campaign's runs (6)",
-        ),
-        (
-            &["--shards", "7"][..],
-            "--shards 7: must be 1 ..= the campaign's runs (6)",
-        ),
-        (
-            &["--shards", "2", "--time", "1h"][..],
-            "--time `1h`: expected MM, MM:SS",
-        ),
-        (
-            &["--shards", "2", "--merge-time", "0"][..],
+            "--merge-time",
+            "0",
             "--merge-time `0`: must be longer than zero",
         ),
+        ("--mem", "2GB", "--mem `2GB`: expected an integer > 0"),
+        ("--partition", "a b", "--partition `a b`: must be non-empty"),
         (
-            &["--shards", "2", "--mem", "2GB"][..],
-            "--mem `2GB`: expected an integer > 0",
-        ),
-        (
-            &["--shards", "2", "--partition", "a b"][..],
-            "--partition `a b`: must be non-empty",
-        ),
-        (
-            &["--shards", "2", "--cpus-per-task", "0"][..],
+            "--cpus-per-task",
+            "0",
             "--cpus-per-task 0: must be 1..=1024",
         ),
         (
-            &["--shards", "2", "--exofmu", "/no/such/exofmu"][..],
+            "--exofmu",
+            "/no/such/exofmu",
             "--exofmu /no/such/exofmu: no such file",
         ),
-    ] {
+    ]
+    .map(|(option, value, expected)| (vec!["--shards", "2", option, value], expected));
+    for (extra, expected) in bad_shards.into_iter().chain(bad_options) {
         let mut args = vec!["sweep", "slurm", CAMPAIGN, "--out", out];
-        args.extend_from_slice(extra);
+        args.extend_from_slice(&extra);
         let o = exofmu(&args);
         assert_eq!(o.status.code(), Some(2), "{extra:?}");
         assert!(stderr(&o).contains(expected), "{extra:?}: {}", stderr(&o));

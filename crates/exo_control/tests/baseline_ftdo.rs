@@ -221,34 +221,24 @@ fn advancing_before_evaluating_and_bad_periods_are_errors() {
 /// `[variant]` that changes the observer's discretization is refused by name, not ignored.
 #[test]
 fn the_fed_laws_come_from_the_law_and_observer_tables() {
+    // Section 4.1's `[controller]` and `[observer]` tables (the FTDO), under the fed law.
+    let path = format!(
+        "{}/../../models/scenarios/4.1-fixed-time-tracking.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let scenario: toml::Table = toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     let text = |variant: &str| {
-        format!(
-            r#"
+        let law = r#"
             [law]
             kind = "computed_torque_ftdo"
             kp = [100.0, 100.0, 100.0, 100.0, 100.0]
             kd = [20.0, 20.0, 20.0, 20.0, 20.0]
-            [controller]
-            m1 = 5
-            n1 = 3
-            m2 = 7
-            n2 = 5
-            m3 = 9
-            n3 = 5
-            a = 20.0
-            b = 20.0
-            eta = 0.01
-            k1 = 1.0
-            [observer]
-            kind = "fixed_time"
-            [observer.fixed_time]
-            lambda1 = 20.0
-            lambda2 = 30.0
-            p = 1.5
-            g = 20.0
-            {variant}
-            "#
-        )
+        "#;
+        let mut table: toml::Table = toml::from_str(&format!("{law}\n{variant}")).unwrap();
+        for key in ["controller", "observer"] {
+            table.insert(key.into(), scenario[key].clone());
+        }
+        toml::to_string(&table).unwrap()
     };
     let config: exo_control::ControllerConfig = toml::from_str(&text("")).unwrap();
     let law = config.build(paper_arm()).unwrap();

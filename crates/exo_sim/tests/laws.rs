@@ -7,6 +7,15 @@ mod common;
 use common::{paper_constants, scenario_41_with};
 use exo_model::ArmDynamics;
 
+/// No load on the plant: no disturbance torque and no human interaction.
+const UNLOADED: &str = "
+    [disturbance]
+    amplitude_nm = [0.0, 0.0, 0.0, 0.0, 0.0]
+    [interaction]
+    stiffness_nm_per_rad = 0.0
+    damping_nm_s_per_rad = 0.0
+";
+
 /// Computed torque on an exact model without load makes each joint error a critically damped
 /// second-order system: with Kp = ω², Kd = 2ω, e(t) = (e0 + (ė0 + ω e0) t) e^(−ωt).
 #[test]
@@ -19,11 +28,7 @@ fn computed_torque_on_the_exact_model_follows_the_closed_form_error_dynamics() {
         kind = "computed_torque"
         kp = [{k}, {k}, {k}, {k}, {k}]
         kd = [{d}, {d}, {d}, {d}, {d}]
-        [disturbance]
-        amplitude_nm = [0.0, 0.0, 0.0, 0.0, 0.0]
-        [interaction]
-        stiffness_nm_per_rad = 0.0
-        damping_nm_s_per_rad = 0.0
+        {UNLOADED}
         [simulation]
         control_period_s = 1e-4
         plant_substeps = 1
@@ -58,7 +63,7 @@ fn computed_torque_on_the_exact_model_follows_the_closed_form_error_dynamics() {
 /// nominal gravity is exact and nothing else acts (LaSalle: the equilibrium is q = x_d).
 #[test]
 fn pd_gravity_regulates_a_constant_reference_to_zero_error() {
-    let scenario = scenario_41_with(
+    let scenario = scenario_41_with(&format!(
         r#"
         duration_s = 6.0
         [law]
@@ -68,16 +73,12 @@ fn pd_gravity_regulates_a_constant_reference_to_zero_error() {
         [reference]
         amplitude_rad = 0.0
         offset_rad = 0.3
-        [disturbance]
-        amplitude_nm = [0.0, 0.0, 0.0, 0.0, 0.0]
-        [interaction]
-        stiffness_nm_per_rad = 0.0
-        damping_nm_s_per_rad = 0.0
+        {UNLOADED}
         [simulation]
         control_period_s = 1e-3
         plant_substeps = 2
-        "#,
-    )
+        "#
+    ))
     .unwrap();
     let constants = paper_constants();
     let mut setup = scenario.build(&constants, &constants).unwrap();
