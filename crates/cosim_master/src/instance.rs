@@ -273,12 +273,28 @@ struct Fmi2Instance {
     scratch: Vec<i32>,
 }
 
+/// The standard's name of the FMI 2.0 state a `Life2` variant holds, as a literal.
+macro_rules! state_name {
+    (Instantiated) => {
+        "Instantiated"
+    };
+    (Initializing) => {
+        "InitializationMode"
+    };
+    (Stepping) => {
+        "StepComplete"
+    };
+    (Terminated) => {
+        "Terminated"
+    };
+}
+
 fn wrong2(function: &'static str, life: &Life2, allowed: &'static str) -> Fmi2Error {
     let state = match life {
-        Life2::Instantiated(_) => "Instantiated",
-        Life2::Initializing(_) => "InitializationMode",
-        Life2::Stepping(_) => "StepComplete",
-        Life2::Terminated(_) => "Terminated",
+        Life2::Instantiated(_) => state_name!(Instantiated),
+        Life2::Initializing(_) => state_name!(Initializing),
+        Life2::Stepping(_) => state_name!(Stepping),
+        Life2::Terminated(_) => state_name!(Terminated),
         Life2::Gone => "freed after a failed transition",
     };
     Fmi2Error::WrongState {
@@ -288,13 +304,17 @@ fn wrong2(function: &'static str, life: &Life2, allowed: &'static str) -> Fmi2Er
     }
 }
 
-/// Runs `$body` with `$i` bound to the typed instance if the life is one of `$state`, else
-/// returns the wrong-state error of function `$f` (`$allowed` names the states).
+/// Runs `$body` with `$i` bound to the typed instance if the life is one of the states, else
+/// returns the wrong-state error of function `$f` (naming the states it allows).
 macro_rules! in_state {
-    ($self:ident, $f:literal, [$($state:ident),*], $allowed:literal, $i:ident => $body:expr) => {
+    ($self:ident, $f:literal, [$first:ident $(, $state:ident)*], $i:ident => $body:expr) => {
         match &mut $self.life {
+            Life2::$first($i) => $body,
             $(Life2::$state($i) => $body,)*
-            other => return Err(wrong2($f, other, $allowed)),
+            other => {
+                let allowed = concat!(state_name!($first) $(, ", ", state_name!($state))*);
+                return Err(wrong2($f, other, allowed));
+            }
         }
     };
 }
@@ -303,14 +323,14 @@ macro_rules! in_state {
 /// to; in any other state the life is kept and the wrong-state error of `$f` returned. A
 /// transition that fails (`?` inside `$next`) leaves `Gone`: the instance was consumed.
 macro_rules! transition {
-    ($self:ident, $f:literal, $from:ident, $allowed:literal, $i:pat => $next:expr) => {
+    ($self:ident, $f:literal, $from:ident, $i:pat => $next:expr) => {
         match std::mem::replace(&mut $self.life, Life2::Gone) {
             Life2::$from($i) => {
                 $self.life = $next;
                 Ok(())
             }
             other => {
-                let e = wrong2($f, &other, $allowed);
+                let e = wrong2($f, &other, state_name!($from));
                 $self.life = other;
                 Err(e)
             }
@@ -321,26 +341,14 @@ macro_rules! transition {
 /// `in_state!` for the setters (FMI 2.0: before and during initialization, and stepping).
 macro_rules! in_set_state {
     ($self:ident, $f:literal, $i:ident => $body:expr) => {
-        in_state!(
-            $self,
-            $f,
-            [Instantiated, Initializing, Stepping],
-            "Instantiated, InitializationMode, StepComplete",
-            $i => $body
-        )
+        in_state!($self, $f, [Instantiated, Initializing, Stepping], $i => $body)
     };
 }
 
 /// `in_state!` for the getters (FMI 2.0: from initialization until terminated).
 macro_rules! in_get_state {
     ($self:ident, $f:literal, $i:ident => $body:expr) => {
-        in_state!(
-            $self,
-            $f,
-            [Initializing, Stepping, Terminated],
-            "InitializationMode, StepComplete, Terminated",
-            $i => $body
-        )
+        in_state!($self, $f, [Initializing, Stepping, Terminated], $i => $body)
     };
 }
 
@@ -369,14 +377,14 @@ fn to_i32(function: &'static str, v: i64) -> Result<i32, Fmi2Error> {
 
 impl FmuInstance for Fmi2Instance {
     fn enter_initialization(&mut self, start_s: f64, stop_s: Option<f64>) -> Result<(), Fmi2Error> {
-        transition!(self, "fmi2EnterInitializationMode", Instantiated, "Instantiated", mut i => {
+        transition!(self, "fmi2EnterInitializationMode", Instantiated, mut i => {
             i.setup_experiment(None, start_s, stop_s)?;
             Life2::Initializing(i.enter_initialization_mode()?)
         })
     }
 
     fn exit_initialization(&mut self) -> Result<(), Fmi2Error> {
-        transition!(self, "fmi2ExitInitializationMode", Initializing, "InitializationMode", i => {
+        transition!(self, "fmi2ExitInitializationMode", Initializing, i => {
             Life2::Stepping(i.exit_initialization_mode()?)
         })
     }
@@ -411,7 +419,7 @@ impl FmuInstance for Fmi2Instance {
     }
 
     fn terminate(&mut self) -> Result<(), Fmi2Error> {
-        transition!(self, "fmi2Terminate", Stepping, "StepComplete", i => {
+        transition!(self, "fmi2Terminate", Stepping, i => {
             Life2::Terminated(i.terminate()?)
         })
     }

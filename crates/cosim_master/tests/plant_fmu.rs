@@ -67,18 +67,27 @@ fn assert_identical(native: &Recording, sampled: &Recording, cosim: &Recording) 
 
 /// The scenario's loop with the controller FMU and the plant FMU `plant`.
 fn with_fmus(sc: &Scenario, k: &PaperConstants, plant: &str) -> Recording {
-    let (controller_fmu, plant_fmu) = (fmu("exo_controller"), fmu(plant));
-    let mut controller = FmuController::for_scenario(&controller_fmu, sc, &k.name).unwrap();
+    let plant_fmu = fmu(plant);
     let mut plant = FmuPlant::for_scenario(&plant_fmu, sc, &k.name).unwrap();
+    with_controller_fmu(sc, k, &mut plant).unwrap()
+}
+
+/// The scenario's loop with the controller FMU on the plant FMU instance `plant`.
+fn with_controller_fmu(
+    sc: &Scenario,
+    k: &PaperConstants,
+    plant: &mut FmuPlant,
+) -> Result<Recording, exo_sim::SimError> {
+    let controller_fmu = fmu("exo_controller");
+    let mut controller = FmuController::for_scenario(&controller_fmu, sc, &k.name).unwrap();
     let setup = sc.build(k, k).unwrap();
     run_sampled_loop(
         &mut controller,
         setup.controller.nominal(),
-        &mut plant,
+        plant,
         &setup.reference,
         &setup.settings,
     )
-    .unwrap()
 }
 
 /// The scenario's loop with the native controller on `plant`, through `run_sampled_loop`.
@@ -138,21 +147,9 @@ fn a_plant_fmu_error_stops_the_run_with_its_message() {
     let err = match FmuPlant::for_scenario(&plant_fmu, &sc, &k.name) {
         // The message and its causes (each cause is a `source()`, not part of the message).
         Err(e) => error_chain(&e),
-        Ok(mut plant) => {
-            let setup = sc.build(&k, &k).unwrap();
-            let controller_fmu = fmu("exo_controller");
-            let mut controller =
-                FmuController::for_scenario(&controller_fmu, &sc, &k.name).unwrap();
-            run_sampled_loop(
-                &mut controller,
-                setup.controller.nominal(),
-                &mut plant,
-                &setup.reference,
-                &setup.settings,
-            )
+        Ok(mut plant) => with_controller_fmu(&sc, &k, &mut plant)
             .unwrap_err()
-            .to_string()
-        }
+            .to_string(),
     };
     assert!(err.contains("q[") && err.contains("0.15"), "{err}");
 }
