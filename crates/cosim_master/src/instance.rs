@@ -480,18 +480,18 @@ struct Scratch {
 /// step); larger integer arrays through a temporary vector.
 const STACK_ELEMENTS: usize = 16;
 
-/// The first `n` elements of `stack`, or of `heap` grown to `n` when `n` is larger.
-fn buffer<'a, T: Copy + Default>(
-    stack: &'a mut [T],
-    heap: &'a mut Vec<T>,
-    n: usize,
-) -> &'a mut [T] {
-    if n <= stack.len() {
+/// Runs `f` on a scratch buffer of `n` elements: on the stack up to [`STACK_ELEMENTS`], else on
+/// the heap.
+fn with_buffer<T: Copy + Default, R>(n: usize, f: impl FnOnce(&mut [T]) -> R) -> R {
+    let mut stack = [T::default(); STACK_ELEMENTS];
+    let mut heap = Vec::new();
+    let buf = if n <= stack.len() {
         &mut stack[..n]
     } else {
         heap.resize(n, T::default());
-        heap
-    }
+        &mut heap[..]
+    };
+    f(buf)
 }
 
 #[derive(Debug)]
@@ -622,15 +622,13 @@ impl FmuInstance for Fmi3Instance {
             macro_rules! get {
                 ($($name:literal => $ty:ty, $get:ident, $set:ident, $get_fn:literal, $set_fn:literal;)*) => {
                     match t {
-                        $($name => {
-                            let mut stack = [<$ty>::default(); STACK_ELEMENTS];
-                            let mut heap = Vec::new();
-                            let buf = buffer(&mut stack, &mut heap, slot.len());
+                        $($name => with_buffer(slot.len(), |buf: &mut [$ty]| {
                             self.instance.$get(&[vr], buf)?;
                             for (o, v) in slot.iter_mut().zip(buf.iter()) {
                                 *o = i64::try_from(*v).map_err(|_| range_error($get_fn))?;
                             }
-                        })*
+                            Ok::<(), Fmi2Error>(())
+                        })?,)*
                         _ => return Err(range_error("fmi3GetInt64")),
                     }
                 };
@@ -647,15 +645,12 @@ impl FmuInstance for Fmi3Instance {
             macro_rules! set {
                 ($($name:literal => $ty:ty, $get:ident, $set:ident, $get_fn:literal, $set_fn:literal;)*) => {
                     match t {
-                        $($name => {
-                            let mut stack = [<$ty>::default(); STACK_ELEMENTS];
-                            let mut heap = Vec::new();
-                            let buf = buffer(&mut stack, &mut heap, slot.len());
+                        $($name => with_buffer(slot.len(), |buf: &mut [$ty]| {
                             for (b, v) in buf.iter_mut().zip(slot) {
                                 *b = <$ty>::try_from(*v).map_err(|_| range_error($set_fn))?;
                             }
-                            self.instance.$set(&[vr], buf)?;
-                        })*
+                            self.instance.$set(&[vr], buf)
+                        })?,)*
                         _ => return Err(range_error("fmi3SetInt64")),
                     }
                 };

@@ -181,26 +181,26 @@ fn bad_options_are_refused_naming_the_option_the_value_and_the_rule() {
     ]
     .map(|(n, expected)| (vec!["--shards", n], expected));
     let bad_options = [
-        ("--time", "1h", "--time `1h`: expected MM, MM:SS"),
+        (["--time", "1h"], "--time `1h`: expected MM, MM:SS"),
         (
-            "--merge-time",
-            "0",
+            ["--merge-time", "0"],
             "--merge-time `0`: must be longer than zero",
         ),
-        ("--mem", "2GB", "--mem `2GB`: expected an integer > 0"),
-        ("--partition", "a b", "--partition `a b`: must be non-empty"),
+        (["--mem", "2GB"], "--mem `2GB`: expected an integer > 0"),
         (
-            "--cpus-per-task",
-            "0",
+            ["--partition", "a b"],
+            "--partition `a b`: must be non-empty",
+        ),
+        (
+            ["--cpus-per-task", "0"],
             "--cpus-per-task 0: must be 1..=1024",
         ),
         (
-            "--exofmu",
-            "/no/such/exofmu",
+            ["--exofmu", "/no/such/exofmu"],
             "--exofmu /no/such/exofmu: no such file",
         ),
     ]
-    .map(|(option, value, expected)| (vec!["--shards", "2", option, value], expected));
+    .map(|([option, value], expected)| (vec!["--shards", "2", option, value], expected));
     for (extra, expected) in bad_shards.into_iter().chain(bad_options) {
         let mut args = vec!["sweep", "slurm", CAMPAIGN, "--out", out];
         args.extend_from_slice(&extra);
