@@ -1,10 +1,12 @@
-//! What the two plant FMUs (`exo_plant_paper`, `exo_plant_rapier`) share: the variable table, the
-//! instance logic and its FMU states, generic over the plant.
+//! What the plant FMUs (`exo_plant_paper`, `exo_plant_rapier`: the paper's 5 joints;
+//! `exo_arm_plant`: any arm of 1 to 7) share: the variable table, the instance logic and its FMU
+//! states, generic over the plant and the joint count N (5 by default).
 //!
-//! - [`variables`]: the shared variables ([`variables::COMMON`]) and the [`variables::Slot`] type;
-//!   each FMU appends its integrator's Integer parameters with [`variables::groups`];
-//! - [`PlantKind`]: what an FMU crate provides (identifier, table, resources, how to build the
-//!   plant); [`PlantFmu`]`<K>` is the [`fmi_export::CoSimulationModel`] it exports;
+//! - [`variables`]: the shared variables ([`variables::COMMON`]; [`variables::ARM_COMMON`] with
+//!   the loads per joint) and the [`variables::Slot`] type; each FMU appends its integrator's
+//!   Integer parameters with [`variables::groups`] ([`variables::groups_on`]);
+//! - [`PlantKind`]`<N>`: what an FMU crate provides (identifier, table, resources, how to build
+//!   the plant); [`PlantFmu`]`<K, N>` is the [`fmi_export::CoSimulationModel`] it exports;
 //! - [`description`] and [`documentation`]: `modelDescription.xml` (GUID = hash of its content)
 //!   and `documentation/index.html` of an FMU;
 //! - `testing` (feature `testing`): the checks both FMUs' tests run on the built `.fmu`.
@@ -32,9 +34,22 @@ mod model;
 pub mod testing;
 pub mod variables;
 
-pub use model::{description, documentation, Parameters, PlantFmu, PlantKind, DEFAULT_STEP_S};
+pub use model::{
+    description, documentation, documentation_page, parameters_of, Parameters, PlantFmu, PlantKind,
+    DEFAULT_STEP_S,
+};
 
 /// Most integrator substeps (`rk4_substeps`, `num_solver_iterations`) per communication step: one
 /// `fmi2DoStep` stays bounded in time (without it, `rk4_substeps = 2147483647`, which the
 /// call-sequence fuzzer of `crates/fmi_stress` sets, would make one step run for hours).
 pub const MAX_SUBSTEPS: i32 = 1000;
+
+/// The rule of a substep count (`rk4_substeps`, `num_solver_iterations`): 1 to [`MAX_SUBSTEPS`].
+/// The cap keeps one fmi2DoStep bounded in time (2^31 RK4 steps would hang the host).
+pub fn check_substeps(value: i32) -> Result<(), String> {
+    if (1..=MAX_SUBSTEPS).contains(&value) {
+        Ok(())
+    } else {
+        Err(format!("must be >= 1 and <= {MAX_SUBSTEPS}, got {value}"))
+    }
+}

@@ -1,12 +1,13 @@
 //! [`PlantFmu`]: parameters, inputs, the plant, the host's grid; get/set, doStep and FMU states,
-//! generic over the plant ([`PlantKind`]).
+//! generic over the plant ([`PlantKind`]) and the joint count N (5, the paper's, by default).
 
 use std::fmt::Debug;
 
 use exo_control::{SinusoidParameters, SinusoidReference};
-use exo_model::{ArmState, JointVector, N_JOINTS};
+use exo_model::per_joint::PerJoint;
+use exo_model::{ArmStateN, JointVectorN};
 use exo_sim::{InteractionTorque, Plant, PlantLoad, SimError, SinusoidDisturbance};
-use fmi_export::description::{Grid, ModelDescription, Table, Type, Variable};
+use fmi_export::description::{Grid, ModelDescription, Role, Table, Type, Variable};
 use fmi_export::{
     CoSimulationModel, FmuError, InstantiationContext, ModelState, StateReader, StateWriter,
 };
@@ -16,8 +17,9 @@ use crate::variables::{self, Slot, UNITS};
 /// Default communication step (s): the control period of scenario 4.1.
 pub const DEFAULT_STEP_S: f64 = 1.25e-4;
 
-/// What makes one plant FMU: its identity, its variable table and how its plant is built.
-pub trait PlantKind: 'static {
+/// What makes one plant FMU of N joints: its identity, its variable table and how its plant is
+/// built.
+pub trait PlantKind<const N: usize = 5>: 'static {
     /// The `modelIdentifier`.
     const MODEL_IDENTIFIER: &'static str;
     /// The modelDescription's `description` attribute.
@@ -25,13 +27,19 @@ pub trait PlantKind: 'static {
     /// What the FMU reads at instantiation (the arm files of the Rapier FMU).
     type Resources: Clone + Debug;
     /// The plant (`Clone` is the FMU state).
-    type Engine: Plant + Clone + Debug;
+    type Engine: Plant<N> + Clone + Debug;
 
     /// The variables: [`variables::groups`] with this FMU's Integer parameters.
     fn table() -> &'static Table<Slot>;
 
     /// Reads the resources; an error names the file.
     fn load_resources(context: &InstantiationContext) -> Result<Self::Resources, FmuError>;
+
+    /// The parameters of a fresh (or reset) instance: by default the table's start values; an FMU
+    /// whose start values come with its resources returns those.
+    fn start_values(_resources: &Self::Resources) -> Parameters<N> {
+        Parameters::start_values(Self::table())
+    }
 
     /// Checks the FMU's Integer parameter `k` when the host sets it; the message names the rule.
     fn check_engine_parameter(k: u8, value: i32) -> Result<(), String>;
@@ -40,14 +48,15 @@ pub trait PlantKind: 'static {
     /// time, or a restored FMU state's time).
     fn build(
         resources: &Self::Resources,
-        parameters: &Parameters,
-        state: ArmState,
+        parameters: &Parameters<N>,
+        state: ArmStateN<N>,
         time_s: f64,
     ) -> Result<Self::Engine, FmuError>;
 }
 
-/// The modelDescription of a plant FMU.
-pub fn description<K: PlantKind>() -> ModelDescription<Slot> {
+/// The modelDescription of a plant FMU (with the table's start values; [`ModelDescription`]'s
+/// `*_with_starts` write an FMU's own, [`Parameters::value`]).
+pub fn description<K: PlantKind<N>, const N: usize>() -> ModelDescription<Slot> {
     ModelDescription {
         model_identifier: K::MODEL_IDENTIFIER,
         description: K::DESCRIPTION,
@@ -55,36 +64,45 @@ pub fn description<K: PlantKind>() -> ModelDescription<Slot> {
         units: &UNITS,
         default_experiment: [0.0, 10.0, DEFAULT_STEP_S],
         table: K::table(),
-        output_dependencies: output_dependencies::<K>,
-        initial_dependencies: initial_dependencies::<K>,
+        output_dependencies: output_dependencies::<K, N>,
+        initial_dependencies: initial_dependencies::<K, N>,
     }
 }
 
-fn initial_dependencies<K: PlantKind>(v: &Variable<Slot>) -> Vec<usize> {
+fn initial_dependencies<K: PlantKind<N>, const N: usize>(v: &Variable<Slot>) -> Vec<usize> {
     variables::initial_dependencies(K::table(), v)
 }
 
-fn output_dependencies<K: PlantKind>(v: &Variable<Slot>) -> Vec<usize> {
-    variables::output_dependencies(K::table(), v)
+fn output_dependencies<K: PlantKind<N>, const N: usize>(v: &Variable<Slot>) -> Vec<usize> {
+    variables::output_dependencies::<N>(K::table(), v)
 }
 
-/// Parameter values (all `fixed`), as set by the host.
+/// Parameter values (all `fixed`), as set by the host. The loads' parameters are kept per joint:
+/// a one-number variable of the table (the paper FMUs' `k_s`) sets every joint, a per-joint one
+/// (the arm FMU's `k_s[i]`) its joint, and [`Self::load`] gives `exo_sim` the one-number form
+/// whenever every joint has the same value (its scalar arithmetic and bits).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Parameters {
+pub struct Parameters<const N: usize = 5> {
     /// q(0) (rad).
-    pub q0: [f64; N_JOINTS],
+    pub q0: [f64; N],
     /// q̇(0) (rad/s).
-    pub qd0: [f64; N_JOINTS],
+    pub qd0: [f64; N],
     /// A_i of τ_d (N·m).
-    pub disturbance_amplitude: [f64; N_JOINTS],
-    /// ω of τ_d (rad/s).
-    pub disturbance_frequency: f64,
-    /// k_s (N·m/rad).
-    pub stiffness: f64,
-    /// k_d (N·m·s/rad).
-    pub damping: f64,
-    /// Human intent: amplitude, frequency, phase step, offset.
-    pub intent: [f64; 4],
+    pub disturbance_amplitude: [f64; N],
+    /// ω_i of τ_d (rad/s).
+    pub disturbance_frequency: [f64; N],
+    /// k_s per joint (N·m/rad).
+    pub stiffness: [f64; N],
+    /// k_d per joint (N·m·s/rad).
+    pub damping: [f64; N],
+    /// Human intent: amplitude A_i (rad).
+    pub intent_amplitude: [f64; N],
+    /// Human intent: ω (rad/s).
+    pub intent_frequency: f64,
+    /// Human intent: phase step φ (rad).
+    pub intent_phase_step: f64,
+    /// Human intent: offset o_i (rad).
+    pub intent_offset: [f64; N],
     /// Divergence bound on |q_i| (rad).
     pub max_abs_q: f64,
     /// Divergence bound on |q̇_i| (rad/s).
@@ -93,74 +111,138 @@ pub struct Parameters {
     pub engine: [i32; 2],
 }
 
-impl Parameters {
+/// One number when every joint has the same (bits), else one per joint.
+fn per_joint<const N: usize>(values: [f64; N]) -> PerJoint<N> {
+    match values.first() {
+        Some(&first) if values.iter().all(|v| v.to_bits() == first.to_bits()) => {
+            PerJoint::All(first)
+        }
+        _ => PerJoint::Each(values),
+    }
+}
+
+impl<const N: usize> Parameters<N> {
     /// τ_d and τ_h as [`exo_sim::Scenario::plant_load`] builds them.
-    pub fn load(&self) -> PlantLoad {
-        let [amplitude_rad, angular_frequency_rad_per_s, phase_step_rad, offset_rad] = self.intent;
+    pub fn load(&self) -> PlantLoad<N> {
+        let (amplitude, offset) = (
+            per_joint(self.intent_amplitude),
+            per_joint(self.intent_offset),
+        );
+        let mut human_intent = SinusoidReference::new(SinusoidParameters {
+            amplitude_rad: amplitude.get(0),
+            angular_frequency_rad_per_s: self.intent_frequency,
+            phase_step_rad: self.intent_phase_step,
+            offset_rad: offset.get(0),
+        });
+        if let PerJoint::Each(a) = amplitude {
+            human_intent = human_intent.with_amplitudes(a);
+        }
+        if let PerJoint::Each(o) = offset {
+            human_intent = human_intent.with_offsets(o);
+        }
         PlantLoad {
-            disturbance: SinusoidDisturbance::uniform(
-                self.disturbance_amplitude,
-                self.disturbance_frequency,
-            ),
-            interaction: InteractionTorque::uniform(self.stiffness, self.damping),
-            human_intent: SinusoidReference::new(SinusoidParameters {
-                amplitude_rad,
-                angular_frequency_rad_per_s,
-                phase_step_rad,
-                offset_rad,
-            }),
+            disturbance: SinusoidDisturbance {
+                amplitude_nm: self.disturbance_amplitude,
+                angular_frequency_rad_per_s: per_joint(self.disturbance_frequency),
+                phase_rad: None,
+            },
+            interaction: InteractionTorque {
+                stiffness_nm_per_rad: per_joint(self.stiffness),
+                damping_nm_s_per_rad: per_joint(self.damping),
+            },
+            human_intent,
         }
     }
 
     /// The initial state.
-    pub fn initial_state(&self) -> ArmState {
-        ArmState {
-            q: JointVector::from(self.q0),
-            qd: JointVector::from(self.qd0),
+    pub fn initial_state(&self) -> ArmStateN<N> {
+        ArmStateN {
+            q: JointVectorN::from(self.q0),
+            qd: JointVectorN::from(self.qd0),
         }
     }
 
-    fn slot_mut(&mut self, slot: Slot, joint: usize) -> Option<&mut f64> {
+    /// The storage of a Real parameter: N values, or one (`None` for the inputs, outputs and the
+    /// Integer parameters).
+    fn values_mut(&mut self, slot: Slot) -> Option<&mut [f64]> {
         Some(match slot {
-            Slot::Q0 => &mut self.q0[joint],
-            Slot::Qd0 => &mut self.qd0[joint],
-            Slot::DisturbanceAmplitude => &mut self.disturbance_amplitude[joint],
+            Slot::Q0 => &mut self.q0,
+            Slot::Qd0 => &mut self.qd0,
+            Slot::DisturbanceAmplitude => &mut self.disturbance_amplitude,
             Slot::DisturbanceFrequency => &mut self.disturbance_frequency,
             Slot::Stiffness => &mut self.stiffness,
             Slot::Damping => &mut self.damping,
-            Slot::Intent(k) => self.intent.get_mut(k as usize)?,
-            Slot::MaxAbsQ => &mut self.max_abs_q,
-            Slot::MaxAbsQd => &mut self.max_abs_qd,
-            Slot::Tau | Slot::TauD | Slot::Q | Slot::Qd | Slot::Qdd | Slot::Engine(_) => {
-                return None
-            }
+            Slot::Intent(0) => &mut self.intent_amplitude,
+            Slot::Intent(1) => std::slice::from_mut(&mut self.intent_frequency),
+            Slot::Intent(2) => std::slice::from_mut(&mut self.intent_phase_step),
+            Slot::Intent(3) => &mut self.intent_offset,
+            Slot::MaxAbsQ => std::slice::from_mut(&mut self.max_abs_q),
+            Slot::MaxAbsQd => std::slice::from_mut(&mut self.max_abs_qd),
+            Slot::Intent(_)
+            | Slot::Tau
+            | Slot::TauD
+            | Slot::Q
+            | Slot::Qd
+            | Slot::Qdd
+            | Slot::Engine(_) => return None,
         })
     }
 
-    fn write_f64s(&self, w: &mut StateWriter) {
-        w.f64s(&self.q0);
-        w.f64s(&self.qd0);
-        w.f64s(&self.disturbance_amplitude);
-        w.f64s(&[self.disturbance_frequency, self.stiffness, self.damping]);
-        w.f64s(&self.intent);
-        w.f64s(&[self.max_abs_q, self.max_abs_qd]);
+    /// The value of the parameter `v` (Real or Integer), `None` for another variable.
+    pub fn value(&self, v: &Variable<Slot>) -> Option<f64> {
+        if let Slot::Engine(k) = v.group.slot {
+            return self.engine.get(k as usize).map(|e| f64::from(*e));
+        }
+        // One accessor for get and set: a copy of the parameters is cheap.
+        self.clone().values_mut(v.group.slot)?.get(v.joint).copied()
+    }
+
+    /// Sets the parameter `v` (a one-number variable over per-joint storage sets every joint),
+    /// checking the rules every plant FMU shares (finite; the bounds > 0). An Integer is stored as
+    /// it comes: the FMU checks its own ([`PlantKind::check_engine_parameter`]).
+    pub fn set(&mut self, v: &Variable<Slot>, value: f64) -> Result<(), FmuError> {
+        if !value.is_finite() {
+            return Err(not_finite(v, value));
+        }
+        if matches!(v.group.slot, Slot::MaxAbsQ | Slot::MaxAbsQd) && value <= 0.0 {
+            return Err(FmuError::error(format!(
+                "`{}` must be > 0, got {value}",
+                v.name()
+            )));
+        }
+        self.store(v, value)
+    }
+
+    fn store(&mut self, v: &Variable<Slot>, value: f64) -> Result<(), FmuError> {
+        let cannot = || FmuError::error(format!("`{}` cannot be set", v.name()));
+        if let Slot::Engine(k) = v.group.slot {
+            *self.engine.get_mut(k as usize).ok_or_else(cannot)? = value as i32;
+            return Ok(());
+        }
+        let values = self.values_mut(v.group.slot).ok_or_else(cannot)?;
+        match values.get_mut(v.joint) {
+            Some(x) if v.group.per_joint => *x = value,
+            _ => values.fill(value),
+        }
+        Ok(())
+    }
+
+    /// Writes the Real parameters of `table` in value-reference order, then every engine
+    /// parameter: for the paper's 5-joint tables the layout the FMUs have always written.
+    fn write(&self, table: &Table<Slot>, w: &mut StateWriter) {
+        for v in reals_of(table) {
+            w.f64(self.value(&v).unwrap_or(0.0));
+        }
         for e in self.engine {
             w.i64(i64::from(e));
         }
     }
 
-    fn read(r: &mut StateReader<'_>) -> Result<Self, String> {
+    fn read(table: &Table<Slot>, r: &mut StateReader<'_>) -> Result<Self, String> {
         let mut p = Self::zeros();
-        r.f64s(&mut p.q0)?;
-        r.f64s(&mut p.qd0)?;
-        r.f64s(&mut p.disturbance_amplitude)?;
-        let mut scalars = [0.0; 3];
-        r.f64s(&mut scalars)?;
-        [p.disturbance_frequency, p.stiffness, p.damping] = scalars;
-        r.f64s(&mut p.intent)?;
-        let mut bounds = [0.0; 2];
-        r.f64s(&mut bounds)?;
-        [p.max_abs_q, p.max_abs_qd] = bounds;
+        for v in reals_of(table) {
+            p.store(&v, r.f64()?).map_err(|e| e.message)?;
+        }
         for e in &mut p.engine {
             let v = r.i64()?;
             *e = i32::try_from(v)
@@ -171,13 +253,16 @@ impl Parameters {
 
     fn zeros() -> Self {
         Self {
-            q0: [0.0; N_JOINTS],
-            qd0: [0.0; N_JOINTS],
-            disturbance_amplitude: [0.0; N_JOINTS],
-            disturbance_frequency: 0.0,
-            stiffness: 0.0,
-            damping: 0.0,
-            intent: [0.0; 4],
+            q0: [0.0; N],
+            qd0: [0.0; N],
+            disturbance_amplitude: [0.0; N],
+            disturbance_frequency: [0.0; N],
+            stiffness: [0.0; N],
+            damping: [0.0; N],
+            intent_amplitude: [0.0; N],
+            intent_frequency: 0.0,
+            intent_phase_step: 0.0,
+            intent_offset: [0.0; N],
             max_abs_q: 0.0,
             max_abs_qd: 0.0,
             engine: [0; 2],
@@ -187,39 +272,40 @@ impl Parameters {
     /// The start values of the table (the same numbers as the modelDescription's).
     pub fn start_values(table: &Table<Slot>) -> Self {
         let mut p = Self::zeros();
-        for v in table.all() {
+        for v in parameters_of(table) {
             if let Some(start) = v.start() {
-                match v.group.slot {
-                    Slot::Engine(k) => {
-                        if let Some(e) = p.engine.get_mut(k as usize) {
-                            *e = start as i32;
-                        }
-                    }
-                    slot => {
-                        if let Some(x) = p.slot_mut(slot, v.joint) {
-                            *x = start;
-                        }
-                    }
-                }
+                // Every parameter of a plant table has its storage: nothing to refuse.
+                let _stored = p.store(&v, start).is_ok();
             }
         }
         p
     }
 }
 
+fn reals_of(table: &Table<Slot>) -> impl Iterator<Item = Variable<Slot>> + '_ {
+    parameters_of(table).filter(|v| v.group.ty == Type::Real)
+}
+
+/// The parameters of `table`, in value-reference order.
+pub fn parameters_of(table: &Table<Slot>) -> impl Iterator<Item = Variable<Slot>> + '_ {
+    table
+        .all()
+        .filter(|v| matches!(v.group.role, Role::Parameter | Role::Tunable))
+}
+
 /// A plant FMU instance: parameters, inputs, the plant (built at the end of initialization) and
 /// the host's clock.
-pub struct PlantFmu<K: PlantKind> {
-    parameters: Parameters,
-    tau: JointVector,
-    tau_d: JointVector,
+pub struct PlantFmu<K: PlantKind<N>, const N: usize = 5> {
+    parameters: Parameters<N>,
+    tau: JointVectorN<N>,
+    tau_d: JointVectorN<N>,
     resources: K::Resources,
     plant: Option<K::Engine>,
     time_s: f64,
     grid: Grid,
 }
 
-impl<K: PlantKind> Clone for PlantFmu<K> {
+impl<K: PlantKind<N>, const N: usize> Clone for PlantFmu<K, N> {
     fn clone(&self) -> Self {
         Self {
             parameters: self.parameters.clone(),
@@ -233,7 +319,7 @@ impl<K: PlantKind> Clone for PlantFmu<K> {
     }
 }
 
-impl<K: PlantKind> Debug for PlantFmu<K> {
+impl<K: PlantKind<N>, const N: usize> Debug for PlantFmu<K, N> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct(K::MODEL_IDENTIFIER)
             .field("time_s", &self.time_s)
@@ -246,12 +332,15 @@ fn not_finite(v: &Variable<Slot>, value: f64) -> FmuError {
     FmuError::error(format!("`{}` must be finite, got {value}", v.name()))
 }
 
-impl<K: PlantKind> PlantFmu<K> {
-    fn fresh(resources: K::Resources) -> Self {
+impl<K: PlantKind<N>, const N: usize> PlantFmu<K, N> {
+    /// A fresh instance on `resources` (what [`CoSimulationModel::instantiate`] makes after
+    /// [`PlantKind::load_resources`]; an FMU that reads its resources itself calls it directly),
+    /// its parameters [`PlantKind::start_values`].
+    pub fn fresh(resources: K::Resources) -> Self {
         Self {
-            parameters: Parameters::start_values(K::table()),
-            tau: JointVector::zeros(),
-            tau_d: JointVector::zeros(),
+            parameters: K::start_values(&resources),
+            tau: JointVectorN::zeros(),
+            tau_d: JointVectorN::zeros(),
             resources,
             plant: None,
             time_s: 0.0,
@@ -264,7 +353,7 @@ impl<K: PlantKind> PlantFmu<K> {
         self.plant.as_ref()
     }
 
-    fn state(&self) -> ArmState {
+    fn state(&self) -> ArmStateN<N> {
         self.plant
             .as_ref()
             .map_or_else(|| self.parameters.initial_state(), Plant::state)
@@ -299,13 +388,9 @@ impl<K: PlantKind> PlantFmu<K> {
                 }
                 qdd
             }
-            Slot::Engine(k) => f64::from(self.parameters.engine[k as usize]),
-            // One accessor for get and set: a copy of the parameters is cheap.
-            slot => self
+            _ => self
                 .parameters
-                .clone()
-                .slot_mut(slot, j)
-                .map(|x| *x)
+                .value(&v)
                 .ok_or_else(|| FmuError::unknown_variable("Real", vr))?,
         })
     }
@@ -319,18 +404,8 @@ impl<K: PlantKind> PlantFmu<K> {
         match v.group.slot {
             Slot::Tau => self.tau[v.joint] = value,
             Slot::TauD => self.tau_d[v.joint] = value,
-            slot => {
-                if matches!(slot, Slot::MaxAbsQ | Slot::MaxAbsQd) && value <= 0.0 {
-                    return Err(FmuError::error(format!(
-                        "`{}` must be > 0, got {value}",
-                        v.name()
-                    )));
-                }
-                let x = self
-                    .parameters
-                    .slot_mut(slot, v.joint)
-                    .ok_or_else(|| FmuError::error(format!("`{}` cannot be set", v.name())))?;
-                *x = value;
+            _ => {
+                self.parameters.set(&v, value)?;
                 // A new parameter takes effect when the plant is built.
                 self.plant = None;
             }
@@ -366,7 +441,7 @@ impl<K: PlantKind> PlantFmu<K> {
     }
 
     /// [`SimError::Diverged`] if the state is non-finite or beyond `max_abs_q`, `max_abs_qd`.
-    fn check_bounds(&self, state: &ArmState, time_s: f64) -> Result<(), FmuError> {
+    fn check_bounds(&self, state: &ArmStateN<N>, time_s: f64) -> Result<(), FmuError> {
         let p = &self.parameters;
         for (quantity, v, limit) in [
             ("q", &state.q, p.max_abs_q),
@@ -389,9 +464,9 @@ impl<K: PlantKind> PlantFmu<K> {
     }
 }
 
-impl<K: PlantKind> fmi_export::Fmi3Model for PlantFmu<K> {
+impl<K: PlantKind<N>, const N: usize> fmi_export::Fmi3Model for PlantFmu<K, N> {
     fn instantiation_token() -> String {
-        description::<K>().instantiation_token()
+        description::<K, N>().instantiation_token()
     }
 
     fn array(vr: u32) -> Option<fmi_export::description::Array> {
@@ -399,11 +474,11 @@ impl<K: PlantKind> fmi_export::Fmi3Model for PlantFmu<K> {
     }
 }
 
-impl<K: PlantKind> CoSimulationModel for PlantFmu<K> {
+impl<K: PlantKind<N>, const N: usize> CoSimulationModel for PlantFmu<K, N> {
     const MODEL_IDENTIFIER: &'static str = K::MODEL_IDENTIFIER;
 
     fn guid() -> String {
-        description::<K>().guid()
+        description::<K, N>().guid()
     }
 
     fn instantiate(context: &InstantiationContext) -> Result<Self, FmuError> {
@@ -478,7 +553,7 @@ impl<K: PlantKind> CoSimulationModel for PlantFmu<K> {
     }
 
     fn serialize(&self, w: &mut StateWriter) {
-        self.parameters.write_f64s(w);
+        self.parameters.write(K::table(), w);
         w.f64s(self.tau.as_slice());
         w.f64s(self.tau_d.as_slice());
         w.bool(self.plant.is_some());
@@ -491,12 +566,12 @@ impl<K: PlantKind> CoSimulationModel for PlantFmu<K> {
     }
 
     fn deserialize(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
-        let vector = |r: &mut StateReader<'_>| -> Result<JointVector, String> {
-            let mut v = JointVector::zeros();
+        let vector = |r: &mut StateReader<'_>| -> Result<JointVectorN<N>, String> {
+            let mut v = JointVectorN::<N>::zeros();
             r.f64s(v.as_mut_slice())?;
             Ok(v)
         };
-        let parameters = Parameters::read(r)?;
+        let parameters = Parameters::read(K::table(), r)?;
         let (tau, tau_d) = (vector(r)?, vector(r)?);
         let built = r.bool()?;
         let (q, qd) = (vector(r)?, vector(r)?);
@@ -507,7 +582,7 @@ impl<K: PlantKind> CoSimulationModel for PlantFmu<K> {
             let plant = K::build(
                 &self.resources,
                 &parameters,
-                ArmState { q, qd },
+                ArmStateN { q, qd },
                 plant_time_s,
             )
             .map_err(|e| e.message)?;
@@ -531,8 +606,25 @@ impl<K: PlantKind> CoSimulationModel for PlantFmu<K> {
 /// The documentation page of a plant FMU: `about` (HTML paragraphs on the plant) and the
 /// variable table.
 pub fn documentation<K: PlantKind>(title: &str, about: &str) -> String {
-    let id = K::MODEL_IDENTIFIER;
-    let rows = description::<K>().variable_rows_html();
+    let rows = description::<K, 5>().variable_rows_html();
+    documentation_page(
+        K::MODEL_IDENTIFIER,
+        title,
+        about,
+        "With the default parameters the plant is the one of scenario 4.1.",
+        &rows,
+    )
+}
+
+/// The page of [`documentation`] for the FMU `id`: `about` and `defaults` (HTML) around the timing
+/// and errors every plant FMU shares, then the variable table's `rows`.
+pub fn documentation_page(
+    id: &str,
+    title: &str,
+    about: &str,
+    defaults: &str,
+    rows: &str,
+) -> String {
     let header = fmi_export::description::VARIABLE_TABLE_HEADER;
     format!(
         r#"<!DOCTYPE html>
@@ -547,7 +639,7 @@ plant integrates to t + h, adding its internal load (the disturbance A_i sin(w t
 interaction torque tau_h = k_s (q - x_d) + k_d (qd - xd_d), evaluated on the plant's own clock, which
 starts at the experiment's startTime). <code>q</code>, <code>qd</code> are states: they do not depend on the inputs at the same
 instant (no direct feedthrough, declared in ModelStructure). Any h &gt; 0 and any startTime are
-accepted. With the default parameters the plant is the one of scenario 4.1.</p>
+accepted. {defaults}</p>
 <h2>Errors</h2>
 <p>NaN or infinite inputs and parameters are refused when set (fmi2Error, with a message naming the
 variable). A step that ends beyond <code>max_abs_q</code> / <code>max_abs_qd</code>, or that the plant

@@ -33,7 +33,7 @@ pub fn open<K: PlantKind>() -> Fmu {
     let fmu = Fmu::from_file(&path).unwrap_or_else(|e| panic!("loading {}: {e}", path.display()));
     assert_eq!(
         fmu.description().guid,
-        crate::description::<K>().guid(),
+        crate::description::<K, N_JOINTS>().guid(),
         "{} is stale (another GUID than this source): {hint}",
         path.display()
     );
@@ -132,7 +132,7 @@ fn assert_same(what: &str, a: &[ArmState], b: &[ArmState]) {
 /// With the defaults, the parameters are scenario 4.1's plant load and initial state, bit for bit.
 pub fn defaults_are_scenario_4_1<K: PlantKind>() {
     let scenario = scenario_4_1();
-    let p = Parameters::start_values(K::table());
+    let p = Parameters::<N_JOINTS>::start_values(K::table());
     assert_eq!(p.load(), scenario.plant_load());
     let (ours, theirs) = (p.initial_state(), scenario.initial_arm_state());
     assert_eq!(bits(&[ours]), bits(&[theirs]), "{ours:?} vs {theirs:?}");

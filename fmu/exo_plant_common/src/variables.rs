@@ -1,7 +1,9 @@
-//! The variables both plant FMUs share, and the slot type of their tables.
+//! The variables the plant FMUs share, and the slot type of their tables.
 //!
-//! Value references 0..44 are the same in both FMUs; each FMU appends its integrator's Integer
-//! parameters ([`Slot::Engine`]) with [`groups`].
+//! Value references 0..44 are the same in the paper's two 5-joint FMUs ([`COMMON`]); each FMU
+//! appends its integrator's Integer parameters ([`Slot::Engine`]) with [`groups`]. The plant FMU
+//! of any arm uses [`ARM_COMMON`], the same groups with the loads' one-number parameters given per
+//! joint, for N joints.
 
 use exo_model::N_JOINTS;
 use fmi_export::description::{Group, Role, Table, Type, Variable};
@@ -56,7 +58,7 @@ fn zero(_: usize) -> f64 {
     0.0
 }
 
-/// q(0) of scenario 4.1 (rad).
+/// q(0) of scenario 4.1 (rad); joints beyond the fifth (an arm's) start at joint 5's.
 fn q0_start(joint: usize) -> f64 {
     [0.1, 0.2, 0.3, 0.4, 0.5][joint.clamp(1, N_JOINTS) - 1]
 }
@@ -104,14 +106,58 @@ pub const COMMON: [Group<Slot>; N_COMMON] = [
         "Divergence bound: a step ending with |qd_i| beyond it is an error (> 0)"),
 ];
 
+/// The groups of the plant FMU of any arm (`exo_arm_plant`): [`COMMON`] with the parameters that
+/// `exo_sim`'s load takes one per joint (ω and the gains k_s, k_d; the intent's amplitude and
+/// offset) as one variable per joint, `k_s[1]`..`k_s[N]`. The intent's ω and φ stay one number
+/// (x_d,i = o_i + A_i sin(ω t + i φ)).
+pub const ARM_COMMON: [Group<Slot>; N_COMMON] = {
+    let mut out = COMMON;
+    let mut i = 0;
+    while i < N_COMMON {
+        if matches!(
+            out[i].slot,
+            Slot::DisturbanceFrequency
+                | Slot::Stiffness
+                | Slot::Damping
+                | Slot::Intent(0)
+                | Slot::Intent(3)
+        ) {
+            out[i].per_joint = true;
+        }
+        i += 1;
+    }
+    out
+};
+
+/// `rk4_substeps`, the classical RK4 steps per communication step, as the Integer parameter
+/// `slot` of an FMU whose plant is an `exo_sim::AnalyticPlant`.
+pub const fn rk4_substeps(slot: Slot) -> Group<Slot> {
+    Group::parameter(
+        "rk4_substeps",
+        Type::Integer,
+        None,
+        start_fn!(1.0),
+        slot,
+        "Classical RK4 steps per communication step (1 to 1000)",
+    )
+}
+
 /// The shared groups followed by an FMU's own `engine` parameters (`T` = [`N_COMMON`] + `K`).
 pub const fn groups<const K: usize, const T: usize>(engine: [Group<Slot>; K]) -> [Group<Slot>; T] {
+    groups_on(COMMON, engine)
+}
+
+/// `common` ([`COMMON`] or [`ARM_COMMON`]) followed by `engine` (`T` = [`N_COMMON`] + `K`).
+pub const fn groups_on<const K: usize, const T: usize>(
+    common: [Group<Slot>; N_COMMON],
+    engine: [Group<Slot>; K],
+) -> [Group<Slot>; T] {
     assert!(N_COMMON + K == T, "T must be N_COMMON + K");
-    let mut out = [COMMON[0]; T];
+    let mut out = [common[0]; T];
     let mut i = 0;
     while i < T {
         out[i] = if i < N_COMMON {
-            COMMON[i]
+            common[i]
         } else {
             engine[i - N_COMMON]
         };
@@ -121,10 +167,11 @@ pub const fn groups<const K: usize, const T: usize>(engine: [Group<Slot>; K]) ->
 }
 
 /// ModelStructure/Outputs: q and q̇ are states, with no direct feedthrough, so a master needs no
-/// algebraic loop through the plant; q̈ depends on every `tau` and `tau_d` (M⁻¹ couples the joints).
-pub fn output_dependencies(table: &Table<Slot>, v: &Variable<Slot>) -> Vec<usize> {
+/// algebraic loop through the plant; q̈ depends on every `tau` and `tau_d` (M⁻¹ couples the joints)
+/// of the N joints.
+pub fn output_dependencies<const N: usize>(table: &Table<Slot>, v: &Variable<Slot>) -> Vec<usize> {
     match v.group.slot {
-        Slot::Qdd => (0..N_JOINTS)
+        Slot::Qdd => (0..N)
             .flat_map(|j| [Slot::Tau, Slot::TauD].map(|slot| table.index_of(&slot, j)))
             .flatten()
             .collect::<std::collections::BTreeSet<_>>()

@@ -10,7 +10,7 @@
 //! `target/fmu/exo_plant_paper.fmu`).
 
 use exo_model::{ArmState, ClosedFormArm, ModelVariant, PaperConstants, N_JOINTS};
-use exo_plant_common::variables::{groups, Slot, N_COMMON};
+use exo_plant_common::variables::{groups, rk4_substeps, Slot, N_COMMON};
 use exo_plant_common::{Parameters, PlantFmu, PlantKind};
 use exo_sim::AnalyticPlant;
 use fmi_export::description::{Group, Table, Type};
@@ -31,14 +31,7 @@ const GROUPS: [Group<Slot>; N_COMMON + 2] = groups([
         Slot::Engine(0),
         "Model constants: 1 paper (Tables A1/A2 + Im3), 2 Armstrong",
     ),
-    Group::parameter(
-        "rk4_substeps",
-        Type::Integer,
-        None,
-        start_fn!(1.0),
-        Slot::Engine(1),
-        "Classical RK4 steps per communication step (1 to 1000)",
-    ),
+    rk4_substeps(Slot::Engine(1)),
 ]);
 
 fmi_export::variable_table! {
@@ -69,19 +62,15 @@ impl PlantKind for PaperArm {
 
     fn check_engine_parameter(k: u8, value: i32) -> Result<(), String> {
         match (k, value) {
-            (0, 1 | 2) | (1, 1..=exo_plant_common::MAX_SUBSTEPS) => Ok(()),
+            (0, 1 | 2) => Ok(()),
             (0, _) => Err(format!("must be 1 (paper) or 2 (Armstrong), got {value}")),
-            // The cap keeps one fmi2DoStep bounded in time (2^31 RK4 steps would hang the host).
-            _ => Err(format!(
-                "must be >= 1 and <= {}, got {value}",
-                exo_plant_common::MAX_SUBSTEPS
-            )),
+            _ => exo_plant_common::check_substeps(value),
         }
     }
 
     fn build(
         _: &(),
-        parameters: &Parameters,
+        parameters: &Parameters<N_JOINTS>,
         state: ArmState,
         time_s: f64,
     ) -> Result<Self::Engine, FmuError> {
@@ -105,17 +94,17 @@ impl PlantKind for PaperArm {
 
 /// The FMI 3.0 `modelDescription.xml` (the joint vectors as arrays).
 pub fn model_description_fmi3() -> String {
-    exo_plant_common::description::<PaperArm>().xml3()
+    exo_plant_common::description::<PaperArm, N_JOINTS>().xml3()
 }
 
 /// `modelDescription.xml`.
 pub fn model_description() -> String {
-    exo_plant_common::description::<PaperArm>().xml()
+    exo_plant_common::description::<PaperArm, N_JOINTS>().xml()
 }
 
 /// The GUID the binary accepts.
 pub fn guid() -> String {
-    exo_plant_common::description::<PaperArm>().guid()
+    exo_plant_common::description::<PaperArm, N_JOINTS>().guid()
 }
 
 /// `documentation/index.html`.

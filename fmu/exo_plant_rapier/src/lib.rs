@@ -156,20 +156,12 @@ impl PlantKind for RapierKind {
     }
 
     fn check_engine_parameter(_: u8, value: i32) -> Result<(), String> {
-        // The cap keeps one fmi2DoStep bounded in time.
-        if (1..=exo_plant_common::MAX_SUBSTEPS).contains(&value) {
-            Ok(())
-        } else {
-            Err(format!(
-                "must be >= 1 and <= {}, got {value}",
-                exo_plant_common::MAX_SUBSTEPS
-            ))
-        }
+        exo_plant_common::check_substeps(value)
     }
 
     fn build(
         description: &Self::Resources,
-        parameters: &Parameters,
+        parameters: &Parameters<N_JOINTS>,
         state: ArmState,
         time_s: f64,
     ) -> Result<Self::Engine, FmuError> {
@@ -194,17 +186,17 @@ impl PlantKind for RapierKind {
 
 /// The FMI 3.0 `modelDescription.xml` (the joint vectors as arrays).
 pub fn model_description_fmi3() -> String {
-    exo_plant_common::description::<RapierKind>().xml3()
+    exo_plant_common::description::<RapierKind, N_JOINTS>().xml3()
 }
 
 /// `modelDescription.xml`.
 pub fn model_description() -> String {
-    exo_plant_common::description::<RapierKind>().xml()
+    exo_plant_common::description::<RapierKind, N_JOINTS>().xml()
 }
 
 /// The GUID the binary accepts.
 pub fn guid() -> String {
-    exo_plant_common::description::<RapierKind>().guid()
+    exo_plant_common::description::<RapierKind, N_JOINTS>().guid()
 }
 
 /// `documentation/index.html`.
