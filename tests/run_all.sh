@@ -58,6 +58,7 @@ bash fmu/exo_plant_paper/build.sh
 bash fmu/exo_plant_rapier/build.sh
 phase "arm controller FMU: target/fmu/exo_arm_controller-{planar-2link,panda}.fmu (cosim_master's arm_fmu test and test_arm_fmu.py load them)"
 bash fmu/exo_arm_controller/build.sh
+bash fmu/exo_arm_plant/build.sh
 phase "system files: target/system/ (OSP, SSD, .ssp + FMUs) for the libcosim tests"
 cargo run --release --locked -q -p cosim_master --example write_system -- target/system
 phase "Pinocchio goldens: target/golden/pinocchio-{puma560-5dof,panda,planar-2link}.json (pinned venv in target/py-venv)"

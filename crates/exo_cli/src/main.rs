@@ -16,6 +16,7 @@ mod errors;
 mod figures;
 mod files;
 mod fmu_arm;
+mod fmu_arm_plant;
 mod fmu_loop;
 mod load;
 mod models;
@@ -312,6 +313,10 @@ enum FmuCommand {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Pack the plant FMU for an arm (exo_arm_plant, the rigid-body plant with RK4): the arm file
+    /// and the URDF it names into resources/, the variables sized to its joints, the start values
+    /// from a scenario's plant (or the table's defaults; docs/own-arm.md).
+    ArmPlant(fmu_arm_plant::ArmPlantArgs),
 }
 
 #[derive(Subcommand)]
@@ -440,6 +445,7 @@ fn run_command(command: Command, budget: &exo_sim::Budget) -> Result<()> {
             println!("{}", out.display());
             Ok(())
         }
+        Command::Fmu(FmuCommand::ArmPlant(args)) => fmu_arm_plant::run(&args),
         Command::View { run, arm, out } => {
             let arm = ModelFile::parse(&arm).context("--arm")?;
             let page = view::write_page(&run, &arm, out.as_deref())?;

@@ -9,6 +9,9 @@
 //!   the plant); [`PlantFmu`]`<K, N>` is the [`fmi_export::CoSimulationModel`] it exports;
 //! - [`description`] and [`documentation`]: `modelDescription.xml` (GUID = hash of its content)
 //!   and `documentation/index.html` of an FMU;
+//! - [`arm`]: the plant of any arm of 1 to 7 joints (`exo_arm_plant`): its kind, variable
+//!   tables, modelDescription, manifest and packing, shared by the FMU and `exofmu fmu arm-plant`;
+//! - [`DynModel`]: a model chosen at instantiation behind one pointer (the arm plant FMU's N);
 //! - `testing` (feature `testing`): the checks both FMUs' tests run on the built `.fmu`.
 //!
 //! # Step
@@ -29,11 +32,14 @@
 //! parameters, inputs, q, q̇, the plant's clock, the FMU's time and grid, and deserializing rebuilds
 //! the plant there ([`PlantKind::build`]).
 
+pub mod arm;
+mod dyn_model;
 mod model;
 #[cfg(feature = "testing")]
 pub mod testing;
 pub mod variables;
 
+pub use dyn_model::DynModel;
 pub use model::{
     description, documentation, documentation_page, parameters_of, Parameters, PlantFmu, PlantKind,
     DEFAULT_STEP_S,
