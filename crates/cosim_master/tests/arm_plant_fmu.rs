@@ -339,8 +339,8 @@ fn master_like_native<const N: usize>(arm: &str) {
     // The plant keeps the scenario's load (its human intent is the sinusoid it was packed with).
     let plant = native_plant(&sc, m);
     let set_point = sc.reference.sample(0.0).q;
-    // x_d = o_i + 0 sin(..) = o_i exactly; ẋ_d, ẍ_d = ±0, which the controller's arithmetic
-    // cannot tell from the FMU inputs' +0 (they only ever meet non-zero terms).
+    // x_d = o_i + 0 sin(..) = o_i exactly; ẋ_d, ẍ_d are ±0 where the FMU inputs hold +0: the
+    // comparison below is what shows that the sign of these zeros changes no bit here.
     sc.reference = SinusoidReference::new(SinusoidParameters {
         amplitude_rad: 0.0,
         angular_frequency_rad_per_s: 1.0,
