@@ -330,6 +330,7 @@ raw measurements are in `docs/performance/bench.json`.
   | 10f43cd | `libm::sin` in the law's φ (the same on every host; glibc's depends on the processor) | 8,017 |
   | 5483e2e | the same loop after later changes (the library generic over N among them), measured again | 8,355 |
   | 14a1692 | the sliding law in SIMD lanes, AVX2 chosen at run time (`EXO_SIMD=baseline`: 7,940) | 7,455 |
+  | 4e0bb07 | merged with per-joint loads (issue 26: `[reference]`, `[disturbance]`, `[interaction]` one number or N; the load's form matched per evaluation) | 7,584 |
 
   Tried and dropped: the paper arm's sparse Cholesky factor for the controller's M̂ in place of
   nalgebra's dense one (no gain: +43 per period, the returned factor costs its copies).
