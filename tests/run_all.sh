@@ -56,7 +56,7 @@ bash fmu/exo_controller/build.sh
 phase "plant FMUs: build target/fmu/exo_plant_paper.fmu, exo_plant_rapier.fmu (their tests load them)"
 bash fmu/exo_plant_paper/build.sh
 bash fmu/exo_plant_rapier/build.sh
-phase "arm controller FMU: target/fmu/exo_arm_controller-{planar-2link,panda}.fmu (cosim_master's arm_fmu test and test_arm_fmu.py load them)"
+phase "arm controller FMU: target/fmu/exo_arm_controller-{planar-2link,panda}{,-fmi3}.fmu (cosim_master's arm_fmu test and test_arm_fmu.py load them)"
 bash fmu/exo_arm_controller/build.sh
 phase "system files: target/system/ (OSP, SSD, .ssp + FMUs) for the libcosim tests"
 cargo run --release --locked -q -p cosim_master --example write_system -- target/system

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Builds the arm controller's cdylib for this machine (Linux x86-64 or aarch64: the binary the
 # tests load), a copy without debug info, and packs the two example arms with their scenarios'
-# controllers through `exofmu fmu arm`:
-#   target/fmu/exo_arm_controller-planar-2link.fmu, target/fmu/exo_arm_controller-panda.fmu
-# Another arm: `exofmu fmu arm --arm ARM.toml [--scenario S.toml] --out ARM.fmu` (docs/own-arm.md).
+# controllers through `exofmu fmu arm`, each as FMI 2.0 and FMI 3.0 (one binary serves both):
+#   target/fmu/exo_arm_controller-planar-2link.fmu, target/fmu/exo_arm_controller-planar-2link-fmi3.fmu,
+#   target/fmu/exo_arm_controller-panda.fmu, target/fmu/exo_arm_controller-panda-fmi3.fmu
+# Another arm: `exofmu fmu arm --arm ARM.toml [--scenario S.toml] --out ARM.fmu` (also writes
+# ARM-fmi3.fmu; docs/own-arm.md).
 # Not in fmu/cross.sh; for another platform cross-build the cdylib (`cargo build --release
 # --target x86_64-pc-windows-gnu -p exo_arm_controller`, with the toolchains of
 # tests/platforms/setup.sh) and give it as `--binary win64=target/x86_64-pc-windows-gnu/release/exo_arm_controller.dll`.

@@ -1,26 +1,125 @@
 //! The arm controller FMU (`exofmu fmu arm`, built by `bash fmu/exo_arm_controller/build.sh`) in
 //! our master against `exofmu run --plant rigid`'s native loop, for the planar 2-link (N = 2) and
-//! the Panda (N = 7): the same scheme, so q, q̇, τ, v_o, s, s_o equal bit for bit. And the bad
-//! inputs at instantiation: a URDF joint with a missing parent link, an arm of another N than the
-//! modelDescription, a missing resources file: each is refused with the named error, no instance.
+//! the Panda (N = 7): the same scheme, so q, q̇, τ, v_o, s, s_o equal bit for bit; in FMI 2.0
+//! (`FmuController`) and in FMI 3.0 (the `-fmi3.fmu` archive through `fmi_import::fmi3`, its
+//! joint vectors as arrays of N, with the start values the archive was packed with). And the bad
+//! inputs at instantiation, in both versions: a URDF joint with a missing parent link, an arm of
+//! another N than the modelDescription, a missing resources file, a changed start value: each is
+//! refused with the named error, no instance.
 
 #![allow(clippy::unwrap_used)]
 
 use cosim_master::FmuController;
+use exo_control::ReferenceSample;
+use exo_model::{ArmStateN, JointVectorN};
 use exo_rigid::{ArmDescription, RigidBodyModel};
-use exo_sim::{run_sampled_loop, AnalyticPlant, Scenario};
+use exo_sim::{
+    run_sampled_loop, AnalyticPlant, ControllerOutput, SampledController, Scenario, SimError,
+    TorqueTerms,
+};
+use fmi_import::fmi3::{Fmu3, Instance3};
 
 fn root() -> String {
     format!("{}/../..", env!("CARGO_MANIFEST_DIR"))
 }
 
-fn arm_fmu(arm: &str) -> fmi_import::Fmu {
-    let path = format!("{}/target/fmu/exo_arm_controller-{arm}.fmu", root());
+/// `target/fmu/exo_arm_controller-{arm}{suffix}.fmu` (`-fmi3`: the FMI 3.0 archive).
+fn archive(arm: &str, suffix: &str) -> String {
+    let path = format!("{}/target/fmu/exo_arm_controller-{arm}{suffix}.fmu", root());
     assert!(
         std::path::Path::new(&path).is_file(),
         "{path} is missing: build it with `bash fmu/exo_arm_controller/build.sh` (the test command does)"
     );
-    fmi_import::Fmu::from_file(&path).unwrap()
+    path
+}
+
+fn arm_fmu(arm: &str) -> fmi_import::Fmu {
+    fmi_import::Fmu::from_file(archive(arm, "")).unwrap()
+}
+
+fn arm_fmu3(arm: &str) -> Fmu3 {
+    Fmu3::from_file(archive(arm, "-fmi3")).unwrap()
+}
+
+/// The FMI 3.0 arm controller as a [`SampledController`]: each period the five input arrays set
+/// in one `fmi3SetFloat64`, the six output arrays read in one `fmi3GetFloat64`, then
+/// `fmi3DoStep` (the order of `FmuController`). Its parameters are the archive's start values,
+/// which `exofmu fmu arm` took from the same scenario file.
+struct Fmu3Controller<const N: usize> {
+    instance: Instance3,
+    /// q, qd, q_ref, qd_ref, qdd_ref.
+    inputs: [u32; 5],
+    /// tau, v_o, s, s_o, e1, e2.
+    outputs: [u32; 6],
+}
+
+impl<const N: usize> Fmu3Controller<N> {
+    fn new(fmu: &Fmu3, duration_s: f64) -> Self {
+        let md = fmu.description();
+        let vr = |name: &str| {
+            let v = md.variable(name).unwrap();
+            assert_eq!(v.dimensions.len(), 1, "{name} is an array of one dimension");
+            v.value_reference
+        };
+        let inputs = ["q", "qd", "q_ref", "qd_ref", "qdd_ref"].map(vr);
+        let outputs = ["tau", "v_o", "s", "s_o", "e1", "e2"].map(vr);
+        let mut instance = fmu.instantiate("arm-controller-fmi3").unwrap();
+        instance
+            .enter_initialization_mode(None, 0.0, Some(duration_s))
+            .unwrap();
+        instance.exit_initialization_mode().unwrap();
+        Self {
+            instance,
+            inputs,
+            outputs,
+        }
+    }
+}
+
+fn external(time_s: f64, e: &fmi_import::Fmi2Error) -> SimError {
+    SimError::External {
+        time_s,
+        message: e.to_string(),
+    }
+}
+
+impl<const N: usize> SampledController<N> for Fmu3Controller<N> {
+    fn output(
+        &mut self,
+        t_s: f64,
+        measured: &ArmStateN<N>,
+        r: &ReferenceSample<N>,
+    ) -> Result<ControllerOutput<N>, SimError> {
+        let mut values = Vec::with_capacity(5 * N);
+        for v in [measured.q, measured.qd, r.q, r.qd, r.qdd] {
+            values.extend_from_slice(v.as_slice());
+        }
+        self.instance
+            .set_float64(&self.inputs, &values)
+            .map_err(|e| external(t_s, &e))?;
+        let mut out = vec![0.0; 6 * N];
+        self.instance
+            .get_float64(&self.outputs, &mut out)
+            .map_err(|e| external(t_s, &e))?;
+        let block = |k: usize| JointVectorN::<N>::from_column_slice(&out[k * N..(k + 1) * N]);
+        Ok(ControllerOutput {
+            tau: block(0),
+            v_o: block(1),
+            s: block(2),
+            s_o: block(3),
+            e1: block(4),
+            e2: block(5),
+            e2_rate_model: None,
+            tau_terms: TorqueTerms::default(),
+        })
+    }
+
+    fn advance(&mut self, t_s: f64, dt_s: f64) -> Result<(), SimError> {
+        self.instance
+            .do_step(t_s, dt_s)
+            .map(|_| ())
+            .map_err(|e| external(t_s, &e))
+    }
 }
 
 /// The example scenario of `arm`, shortened to `duration_s` (the FMU's start values come from the
@@ -47,16 +146,45 @@ fn rigid_setup<const N: usize>(
     sc.build_with_models(model, plant).unwrap()
 }
 
-fn compare<const N: usize>(arm: &str, duration_s: f64) {
+/// Which archive [`compare`] runs.
+#[derive(Clone, Copy, PartialEq)]
+enum Version {
+    Fmi2,
+    Fmi3,
+}
+
+/// Either version's controller for `run_sampled_loop`, which takes a sized one.
+struct Dyn<'a, const N: usize>(&'a mut dyn SampledController<N>);
+
+impl<const N: usize> SampledController<N> for Dyn<'_, N> {
+    fn output(
+        &mut self,
+        t_s: f64,
+        measured: &ArmStateN<N>,
+        r: &ReferenceSample<N>,
+    ) -> Result<ControllerOutput<N>, SimError> {
+        self.0.output(t_s, measured, r)
+    }
+
+    fn advance(&mut self, t_s: f64, dt_s: f64) -> Result<(), SimError> {
+        self.0.advance(t_s, dt_s)
+    }
+}
+
+fn compare<const N: usize>(arm: &str, duration_s: f64, version: Version) {
     let sc = scenario::<N>(arm, duration_s);
     let desc = ArmDescription::load(format!("{}/models/arms/{arm}.toml", root()).as_ref()).unwrap();
     let native = rigid_setup(&sc, &desc).run().unwrap();
-    let fmu = arm_fmu(arm);
-    let mut controller = FmuController::<N>::for_arm_scenario(&fmu, &sc).unwrap();
+    let mut controller: Box<dyn SampledController<N>> = match version {
+        Version::Fmi2 => {
+            Box::new(FmuController::<N>::for_arm_scenario(&arm_fmu(arm), &sc).unwrap())
+        }
+        Version::Fmi3 => Box::new(Fmu3Controller::<N>::new(&arm_fmu3(arm), sc.duration_s)),
+    };
     let mut setup = rigid_setup(&sc, &desc);
     let nominal = *setup.controller.nominal();
     let cosim = run_sampled_loop(
-        &mut controller,
+        &mut Dyn(&mut *controller),
         &nominal,
         &mut setup.plant,
         &setup.reference,
@@ -65,7 +193,9 @@ fn compare<const N: usize>(arm: &str, duration_s: f64) {
     .unwrap();
     assert_eq!(native.samples.len(), cosim.samples.len());
     assert!(native.samples.len() > 1000, "{}", native.samples.len());
-    write_replay(arm, &native, &setup.reference);
+    if version == Version::Fmi2 {
+        write_replay(arm, &native, &setup.reference);
+    }
     for (a, b) in native.samples.iter().zip(&cosim.samples) {
         assert_eq!(
             (a.q, a.qd, a.tau, a.v_o, a.s, a.s_o),
@@ -74,6 +204,10 @@ fn compare<const N: usize>(arm: &str, duration_s: f64) {
             a.t_s
         );
     }
+    // The run tracks: a loop whose controller never acted would equal a native run only by
+    // both doing nothing.
+    let last = native.samples.last().unwrap();
+    assert!(last.tau.iter().any(|t| *t != 0.0), "{arm}: τ = 0");
 }
 
 /// `target/arm-fmu-replay/ARM.csv`: each period's inputs and native τ, every value as Rust's
@@ -106,27 +240,74 @@ fn write_replay<const N: usize>(
 
 #[test]
 fn the_planar_2link_fmu_in_the_loop_equals_the_native_rigid_run_bit_for_bit() {
-    compare::<2>("planar-2link", 1.0);
+    compare::<2>("planar-2link", 1.0, Version::Fmi2);
 }
 
 #[test]
 fn the_panda_fmu_in_the_loop_equals_the_native_rigid_run_bit_for_bit() {
-    compare::<7>("panda", 1.0);
+    compare::<7>("panda", 1.0, Version::Fmi2);
 }
 
-/// Instantiates `arm`'s FMU after `tamper` has changed its unpacked `resources/`; the error.
-fn refused(arm: &str, tamper: impl FnOnce(&std::path::Path)) -> String {
-    let fmu = arm_fmu(arm);
-    tamper(&fmu.unpacked_folder().join("resources"));
-    match fmu.instantiate("tampered") {
-        Ok(_) => panic!("{arm}: the tampered FMU was instantiated"),
+#[test]
+fn the_planar_2link_fmi3_fmu_in_the_loop_equals_the_native_rigid_run_bit_for_bit() {
+    compare::<2>("planar-2link", 1.0, Version::Fmi3);
+}
+
+#[test]
+fn the_panda_fmi3_fmu_in_the_loop_equals_the_native_rigid_run_bit_for_bit() {
+    compare::<7>("panda", 1.0, Version::Fmi3);
+}
+
+#[test]
+fn the_fmi3_description_sizes_every_joint_vector_to_n() {
+    use fmi_import::fmi3::Dimension;
+    for (arm, n) in [("planar-2link", 2), ("panda", 7)] {
+        let fmu = arm_fmu3(arm);
+        let md = fmu.description();
+        for name in [
+            "q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "v_o", "s", "s_o", "e1", "e2", "w0",
+            "z0", "tau_max",
+        ] {
+            let v = md
+                .variable(name)
+                .unwrap_or_else(|| panic!("{arm}: no `{name}`"));
+            assert_eq!(v.dimensions, [Dimension::Fixed(n)], "{arm}: `{name}`");
+        }
+        // The parameter arrays carry one start value per joint (the scenario's).
+        assert_eq!(md.variable("w0").unwrap().start.len(), n as usize, "{arm}");
+        assert!(md.variable("q[1]").is_none() && md.variable("constant_set").is_none());
+    }
+}
+
+/// Instantiates `arm`'s FMU of `version` after `tamper` has changed its unpacked `resources/`;
+/// the error.
+fn refused_in(arm: &str, version: Version, tamper: impl FnOnce(&std::path::Path)) -> String {
+    let result = match version {
+        Version::Fmi2 => {
+            let fmu = arm_fmu(arm);
+            tamper(&fmu.unpacked_folder().join("resources"));
+            fmu.instantiate("tampered").map(drop)
+        }
+        Version::Fmi3 => {
+            let fmu = arm_fmu3(arm);
+            tamper(&fmu.unpacked_folder().join("resources"));
+            fmu.instantiate("tampered").map(drop)
+        }
+    };
+    match result {
+        Ok(()) => panic!("{arm}: the tampered FMU was instantiated"),
         Err(e) => e.to_string(),
     }
 }
 
+/// [`refused_in`] both versions: the two errors (the same rule, each version's message).
+fn refused(arm: &str, tamper: impl Fn(&std::path::Path)) -> [String; 2] {
+    [Version::Fmi2, Version::Fmi3].map(|v| refused_in(arm, v, &tamper))
+}
+
 #[test]
 fn a_urdf_joint_without_its_parent_link_is_refused_naming_the_joint() {
-    let err = refused("planar-2link", |res| {
+    let errors = refused("planar-2link", |res| {
         let urdf = res.join("planar-2link.urdf");
         let text = std::fs::read_to_string(&urdf).unwrap();
         let bad = text.replacen(
@@ -137,13 +318,15 @@ fn a_urdf_joint_without_its_parent_link_is_refused_naming_the_joint() {
         assert_ne!(bad, text, "the URDF has the parent this test removes");
         std::fs::write(&urdf, bad).unwrap();
     });
-    assert!(err.contains("no_such_link"), "{err}");
-    assert!(err.contains("resources/planar-2link.toml"), "{err}");
+    for err in errors {
+        assert!(err.contains("no_such_link"), "{err}");
+        assert!(err.contains("resources/planar-2link.toml"), "{err}");
+    }
 }
 
 #[test]
 fn an_arm_of_another_joint_count_than_the_model_description_is_refused() {
-    let err = refused("planar-2link", |res| {
+    let errors = refused("planar-2link", |res| {
         let arms = format!("{}/models/arms", root());
         for f in ["panda.toml", "panda.urdf"] {
             std::fs::copy(format!("{arms}/{f}"), res.join(f)).unwrap();
@@ -152,33 +335,41 @@ fn an_arm_of_another_joint_count_than_the_model_description_is_refused() {
         let text = std::fs::read_to_string(&manifest).unwrap();
         std::fs::write(&manifest, text.replace("planar-2link.toml", "panda.toml")).unwrap();
     });
-    assert!(
-        err.contains("has 7 movable joints, the modelDescription declares 2"),
-        "{err}"
-    );
+    for err in errors {
+        assert!(
+            err.contains("has 7 movable joints, the modelDescription declares 2"),
+            "{err}"
+        );
+    }
 }
 
 #[test]
 fn a_missing_resources_file_is_refused_naming_it() {
-    let err = refused("panda", |res| {
-        std::fs::remove_file(res.join("panda.toml")).unwrap();
-    });
-    assert!(err.contains("cannot read resources/panda.toml"), "{err}");
-    let err = refused("panda", |res| {
-        std::fs::remove_file(res.join("exo_arm_controller.toml")).unwrap();
-    });
-    assert!(
-        err.contains("cannot read resources/exo_arm_controller.toml"),
-        "{err}"
-    );
+    for file in ["panda.toml", "exo_arm_controller.toml"] {
+        let errors = refused("panda", |res| {
+            std::fs::remove_file(res.join(file)).unwrap();
+        });
+        for err in errors {
+            assert!(
+                err.contains(&format!("cannot read resources/{file}")),
+                "{err}"
+            );
+        }
+    }
 }
 
 #[test]
 fn a_changed_start_value_in_resources_is_a_guid_mismatch() {
-    let err = refused("planar-2link", |res| {
+    let [fmi2, fmi3] = refused("planar-2link", |res| {
         let manifest = res.join("exo_arm_controller.toml");
         let text = std::fs::read_to_string(&manifest).unwrap();
-        std::fs::write(&manifest, text.replace("\"g\" = 41.0", "\"g\" = 42.0")).unwrap();
+        let changed = text.replace("\"g\" = 41.0", "\"g\" = 42.0");
+        assert_ne!(
+            changed, text,
+            "the manifest has the start value this test changes"
+        );
+        std::fs::write(&manifest, changed).unwrap();
     });
-    assert!(err.contains("wrong GUID"), "{err}");
+    assert!(fmi2.contains("wrong GUID"), "{fmi2}");
+    assert!(fmi3.contains("wrong instantiationToken"), "{fmi3}");
 }

@@ -293,9 +293,10 @@ enum FmuCommand {
         #[arg(long, default_value = ".")]
         out: PathBuf,
     },
-    /// Pack the controller FMU for an arm (exo_arm_controller): the arm file and the URDF it names
-    /// into resources/, the variables sized to its joints, the parameters from a scenario (or the
-    /// documented defaults; docs/own-arm.md).
+    /// Pack the controller FMUs for an arm (exo_arm_controller), FMI 2.0 (--out X.fmu) and FMI 3.0
+    /// (X-fmi3.fmu beside it): the arm file and the URDF it names into resources/, the variables
+    /// sized to its joints (q[1]..q[N]; in FMI 3.0 arrays of N), the parameters from a scenario
+    /// (or the documented defaults; docs/own-arm.md).
     Arm {
         /// The arm file (`models/arms/*.toml` style; it names its URDF, which must lie beside it).
         #[arg(long)]
@@ -304,11 +305,14 @@ enum FmuCommand {
         /// the FMU's start values take, so that the FMU reproduces `exofmu run`.
         #[arg(long)]
         scenario: Option<String>,
-        /// PLATFORM=LIBRARY (an FMI 2.0 folder or a Rust target triple), repeatable; by default
-        /// the host's libexo_arm_controller beside this executable.
+        /// PLATFORM=LIBRARY, repeatable: a Rust target triple or an FMI 2.0 folder (linux64, win64,
+        /// aarch64-linux: both archives; darwin64, a universal binary: the FMI 2.0 one) or an FMI
+        /// 3.0 tuple (x86_64-darwin, ...: the FMI 3.0 one); by default the host's
+        /// libexo_arm_controller beside this executable (both archives).
         #[arg(long)]
         binary: Vec<String>,
-        /// The .fmu to write.
+        /// The FMI 2.0 .fmu to write; the FMI 3.0 archive goes beside it as X-fmi3.fmu (each
+        /// archive only if a binary has a platform of its version).
         #[arg(long)]
         out: PathBuf,
     },
@@ -436,8 +440,9 @@ fn run_command(command: Command, budget: &exo_sim::Budget) -> Result<()> {
                 .map(|s| ModelFile::parse(&s))
                 .transpose()
                 .context("--scenario")?;
-            fmu_arm::pack(&arm, scenario.as_ref(), &binary, &out)?;
-            println!("{}", out.display());
+            for path in fmu_arm::pack(&arm, scenario.as_ref(), &binary, &out)? {
+                println!("{}", path.display());
+            }
             Ok(())
         }
         Command::View { run, arm, out } => {

@@ -472,7 +472,7 @@ impl<S> ModelDescription<S> {
     /// The FMI 3.0 description: the same table with each group as one variable (the joint
     /// vectors as arrays with `<Dimension start="n"/>`), `time` as the independent variable at
     /// value reference 0, and the ModelStructure's dependencies as FMI 3.0 value references.
-    fn write3(&self, token: &str) -> String {
+    fn write3(&self, token: &str, starts: Starts<'_, S>) -> String {
         let id = self.model_identifier;
         let mut x = String::new();
         let w = &mut x;
@@ -513,14 +513,11 @@ impl<S> ModelDescription<S> {
                 .unit
                 .map(|u| format!(r#" unit="{}""#, escape(u)))
                 .unwrap_or_default();
-            let starts: Vec<String> = (a.first_vr..a.first_vr + a.len as u32)
-                .filter_map(|vr| self.table.variable(vr))
-                .filter_map(|e| e.start().map(|s| e.format(s)))
-                .collect();
-            let start = if starts.is_empty() {
+            let start = self.array_starts(&a, starts);
+            let start = if start.is_empty() {
                 String::new()
             } else {
-                format!(r#" start="{}""#, starts.join(" "))
+                format!(r#" start="{start}""#)
             };
             let head = format!(
                 r#"    <{tag} name="{}" valueReference="{}" causality="{causality}" variability="{variability}"{initial} description="{}"{unit}{start}"#,
@@ -603,14 +600,34 @@ impl<S> ModelDescription<S> {
         );
     }
 
+    /// The start values of the FMI 3.0 variable `a`'s elements as the XML writes them,
+    /// space-separated (empty for an output).
+    fn array_starts(&self, a: &Array, starts: Starts<'_, S>) -> String {
+        let values: Vec<String> = (a.first_vr..a.first_vr + a.len as u32)
+            .filter_map(|vr| self.table.variable(vr))
+            .filter_map(|e| starts(&e).map(|s| e.format(s)))
+            .collect();
+        values.join(" ")
+    }
+
     /// The FMI 3.0 `instantiationToken`: made like [`Self::guid`] from the FMI 3.0 description.
     pub fn instantiation_token(&self) -> String {
-        uuid_of(&self.write3(""))
+        self.instantiation_token_with_starts(&Variable::start)
     }
 
     /// The complete FMI 3.0 `modelDescription.xml`.
     pub fn xml3(&self) -> String {
-        self.write3(&self.instantiation_token())
+        self.xml3_with_starts(&Variable::start)
+    }
+
+    /// [`Self::instantiation_token`] of the description with the start values `starts`.
+    pub fn instantiation_token_with_starts(&self, starts: Starts<'_, S>) -> String {
+        uuid_of(&self.write3("", starts))
+    }
+
+    /// [`Self::xml3`] with the start values `starts`.
+    pub fn xml3_with_starts(&self, starts: Starts<'_, S>) -> String {
+        self.write3(&self.instantiation_token_with_starts(starts), starts)
     }
 
     /// The GUID: `{` + the first 16 bytes of SHA-256(description with an empty GUID), as a UUID, `}`.
@@ -644,12 +661,7 @@ impl<S> ModelDescription<S> {
         let mut rows = String::new();
         for v in self.table.all() {
             let g = v.group;
-            let role = match g.role {
-                Role::Input => "input",
-                Role::Output => "output",
-                Role::Parameter => "parameter (fixed)",
-                Role::Tunable => "parameter (tunable)",
-            };
+            let role = role_text(g.role);
             let start = starts(&v).map(|s| v.format(s)).unwrap_or_default();
             let _ = writeln!(
                 rows,
@@ -662,6 +674,46 @@ impl<S> ModelDescription<S> {
             );
         }
         rows
+    }
+
+    /// The rows of an FMI 3.0 archive's variable table: `time`, then one `<tr>` per FMI 3.0
+    /// variable (a joint vector is one array, its start values space-separated), with the FMI 3.0
+    /// value references.
+    pub fn variable_rows_html3_with_starts(&self, starts: Starts<'_, S>) -> String {
+        let mut rows = format!(
+            "<tr><td><code>time</code></td><td>{TIME_VR}</td><td>independent</td><td>s</td><td></td><td>Simulation time</td></tr>\n"
+        );
+        for a in self.table.arrays() {
+            let Some(v) = self.table.variable(a.first_vr) else {
+                continue;
+            };
+            let g = v.group;
+            let name = if a.per_joint {
+                format!("{}[{}]", a.name, a.len)
+            } else {
+                a.name.to_owned()
+            };
+            let _ = writeln!(
+                rows,
+                "<tr><td><code>{name}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                a.vr,
+                role_text(g.role),
+                escape(g.unit.unwrap_or("")),
+                self.array_starts(&a, starts),
+                escape(g.description)
+            );
+        }
+        rows
+    }
+}
+
+/// A role as the documentation's causality column writes it.
+fn role_text(role: Role) -> &'static str {
+    match role {
+        Role::Input => "input",
+        Role::Output => "output",
+        Role::Parameter => "parameter (fixed)",
+        Role::Tunable => "parameter (tunable)",
     }
 }
 

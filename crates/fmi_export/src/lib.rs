@@ -38,7 +38,7 @@ pub use error::FmuError;
 pub use fmi_ffi::fmi2 as ffi;
 pub use fmi_ffi::fmi3 as ffi3;
 pub use logger::{Logger, LOG_CATEGORIES};
-pub use model::{run_vr, CoSimulationModel, Fmi3Model, InstantiationContext};
+pub use model::{run_vr, CoSimulationModel, Fmi3Model, FmiVersion, InstantiationContext};
 pub use serial::{StateReader, StateWriter};
 pub use state::{mask, mask3, ModelState};
 pub use uri::resource_folder;

@@ -24,7 +24,17 @@ fn past_last_vr(first_vr: u32, k: usize) -> FmuError {
     ))
 }
 
-/// What `fmi2Instantiate` passes, already copied and checked.
+/// The FMI version a host instantiates through.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FmiVersion {
+    /// `fmi2Instantiate`: [`InstantiationContext::guid`] is the FMI 2.0 `guid`.
+    Fmi2,
+    /// `fmi3InstantiateCoSimulation`: [`InstantiationContext::guid`] is the FMI 3.0
+    /// `instantiationToken`.
+    Fmi3,
+}
+
+/// What `fmi2Instantiate` (or `fmi3InstantiateCoSimulation`) passes, already copied and checked.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InstantiationContext {
     /// The host's name for the instance.
@@ -32,9 +42,12 @@ pub struct InstantiationContext {
     /// The resources folder, when the URI named a local folder.
     pub resource_folder: Option<PathBuf>,
     /// The host's `fmuGUID` (`instantiationToken` in FMI 3.0): checked by the export layer
-    /// against [`CoSimulationModel::guid`], or by the model itself when
-    /// [`CoSimulationModel::GUID_FROM_RESOURCES`].
+    /// against [`CoSimulationModel::guid`] ([`Fmi3Model::instantiation_token`]), or by the model
+    /// itself when [`CoSimulationModel::GUID_FROM_RESOURCES`].
     pub guid: Option<String>,
+    /// Which version's function instantiates, so that a model checking the token itself knows
+    /// which description's token to expect.
+    pub fmi_version: FmiVersion,
 }
 
 /// A Co-Simulation model. The export layer (`export_fmi2!`) turns it into the 44 `fmi2*` functions:
@@ -47,9 +60,10 @@ pub trait CoSimulationModel: Sized + Clone + 'static {
     /// The instantiation token (`guid`) this binary accepts (and writes into its FMU states).
     fn guid() -> String;
 
-    /// Whether the GUID the binary accepts depends on the FMU's `resources/` (an FMU whose
-    /// modelDescription is written for the files it is packed with): the export layer then
-    /// leaves the check to [`Self::instantiate`] (`InstantiationContext::guid`).
+    /// Whether the GUID (and the FMI 3.0 instantiation token) the binary accepts depends on the
+    /// FMU's `resources/` (an FMU whose modelDescription is written for the files it is packed
+    /// with): the export layer then leaves the check to [`Self::instantiate`]
+    /// (`InstantiationContext::guid`, `InstantiationContext::fmi_version`).
     const GUID_FROM_RESOURCES: bool = false;
 
     /// A new instance with its start values.
@@ -84,17 +98,11 @@ pub trait CoSimulationModel: Sized + Clone + 'static {
         Ok(())
     }
 
-    /// Sets the Real variables `first_vr`, `first_vr + 1`, .. to `values` (see
-    /// [`Self::get_real_run`]); on an error the values before the refused one are set, as element
-    /// by element.
-    fn set_real_run(
-        &mut self,
-        state: ModelState,
-        first_vr: u32,
-        values: &[f64],
-    ) -> Result<(), FmuError> {
+    /// Sets the Real variables `vr`, `vr + 1`, .. to `values` (see [`Self::get_real_run`]); on
+    /// an error the values before the refused one are set, as element by element.
+    fn set_real_run(&mut self, state: ModelState, vr: u32, values: &[f64]) -> Result<(), FmuError> {
         for (k, value) in values.iter().enumerate() {
-            self.set_real(state, run_vr(first_vr, k)?, *value)?;
+            self.set_real(state, run_vr(vr, k)?, *value)?;
         }
         Ok(())
     }
@@ -132,10 +140,13 @@ pub trait CoSimulationModel: Sized + Clone + 'static {
 /// arrays). Values still go through the [`CoSimulationModel`] getters and setters element by
 /// element, so both versions run the same code on the same numbers.
 pub trait Fmi3Model: CoSimulationModel {
-    /// The `instantiationToken` of the FMI 3.0 modelDescription.
+    /// The `instantiationToken` of the FMI 3.0 modelDescription, which the export layer checks
+    /// at `fmi3InstantiateCoSimulation`; not consulted when
+    /// [`CoSimulationModel::GUID_FROM_RESOURCES`] (the model checks the host's token itself).
     fn instantiation_token() -> String;
 
     /// The FMI 3.0 variable with value reference `vr` (`time`, value reference 0, is handled by
-    /// the export layer).
-    fn array(vr: u32) -> Option<crate::description::Array>;
+    /// the export layer). A method of the instance: an FMU whose variables are sized at
+    /// instantiation (from its `resources/`) knows its layout only then.
+    fn array(&self, vr: u32) -> Option<crate::description::Array>;
 }

@@ -123,6 +123,30 @@ fn fmi3_of_fmi2_folder(folder: &str) -> Option<Platform> {
     PLATFORMS_FMI3.into_iter().find(|p| p.folder == tuple)
 }
 
+/// The FMI 2.0 and FMI 3.0 platforms a binary named by `name` goes to: a Rust target triple (both
+/// versions' folders of that target; a darwin triple's thin binary goes into darwin64 too), an
+/// FMI 2.0 folder (`linux64`, `win64`, `aarch64-linux`: both; `darwin64`, a universal binary: FMI
+/// 2.0 only) or an FMI 3.0 tuple (`x86_64-darwin`, ...: FMI 3.0 only); `(None, None)` for an
+/// unknown name.
+pub fn platforms_of(name: &str) -> (Option<Platform>, Option<Platform>) {
+    let by_target = (
+        Platform::of_target(name),
+        PLATFORMS_FMI3
+            .into_iter()
+            .find(|p| p.targets.contains(&name)),
+    );
+    match by_target {
+        (None, None) => (
+            Platform::of_folder(name),
+            PLATFORMS_FMI3
+                .into_iter()
+                .find(|p| p.folder == name)
+                .or_else(|| fmi3_of_fmi2_folder(name)),
+        ),
+        found => found,
+    }
+}
+
 /// The binaries of each version's archive.
 #[derive(Debug, Default, PartialEq)]
 struct Binaries {
@@ -172,22 +196,7 @@ fn parse_binaries(args: &[String]) -> Result<(String, Binaries), String> {
         let Some((name, library)) = pair.split_once('=') else {
             return Err(format!("argument `{pair}` is not PLATFORM=LIBRARY"));
         };
-        let by_target = (
-            Platform::of_target(name),
-            PLATFORMS_FMI3
-                .into_iter()
-                .find(|p| p.targets.contains(&name)),
-        );
-        let (fmi2, fmi3) = match by_target {
-            (None, None) => (
-                Platform::of_folder(name),
-                PLATFORMS_FMI3
-                    .into_iter()
-                    .find(|p| p.folder == name)
-                    .or_else(|| fmi3_of_fmi2_folder(name)),
-            ),
-            found => found,
-        };
+        let (fmi2, fmi3) = platforms_of(name);
         if fmi2.is_none() && fmi3.is_none() {
             return Err(format!(
                 "argument `{pair}`: unknown platform `{name}` (one of the folders {} or their Rust target triples)",

@@ -375,7 +375,7 @@ impl fmi_export::Fmi3Model for Fragile {
     fn instantiation_token() -> String {
         "{fragile-3}".into()
     }
-    fn array(vr: u32) -> Option<fmi_export::description::Array> {
+    fn array(&self, vr: u32) -> Option<fmi_export::description::Array> {
         (vr == 1).then_some(fmi_export::description::Array {
             vr,
             first_vr: 0,

@@ -1,5 +1,6 @@
-//! The arm controller's modelDescription for N joints, with the start values of its resources:
-//! the packaging command writes it, the binary recomputes its GUID at instantiation.
+//! The arm controller's modelDescriptions (FMI 2.0 and 3.0) for N joints, with the start values
+//! of its resources: the packaging command writes them, the binary recomputes the GUID (the
+//! instantiation token in FMI 3.0) at instantiation.
 
 use exo_controller_core::description::{dependencies_in, DEFAULT_STEP_S, UNITS};
 use exo_controller_core::variables::{arm_table_for, Slot, Variable};
@@ -36,4 +37,15 @@ pub fn guid<const N: usize>(p: &Parameters<N>) -> String {
 /// `modelDescription.xml` with the start values `p`.
 pub fn model_description<const N: usize>(p: &Parameters<N>) -> String {
     description::<N>().xml_with_starts(&|v| p.value(v))
+}
+
+/// The FMI 3.0 `instantiationToken` of the description with the start values `p`.
+pub fn instantiation_token<const N: usize>(p: &Parameters<N>) -> String {
+    description::<N>().instantiation_token_with_starts(&|v| p.value(v))
+}
+
+/// The FMI 3.0 `modelDescription.xml` with the start values `p` (the joint vectors as arrays
+/// with `<Dimension start="N"/>`).
+pub fn model_description_fmi3<const N: usize>(p: &Parameters<N>) -> String {
+    description::<N>().xml3_with_starts(&|v| p.value(v))
 }

@@ -1,30 +1,36 @@
-//! The FTDO + NTSMC fixed-time controller as an FMI 2.0 Co-Simulation FMU for any serial arm of
-//! 1 to 7 joints, given as a URDF and an arm file (`exo_rigid`), read from the FMU's `resources/`
-//! at `fmi2Instantiate`.
+//! The FTDO + NTSMC fixed-time controller as an FMI 2.0 and FMI 3.0 Co-Simulation FMU for any
+//! serial arm of 1 to 7 joints, given as a URDF and an arm file (`exo_rigid`), read from the
+//! FMU's `resources/` at `fmi2Instantiate` / `fmi3InstantiateCoSimulation`.
 //!
-//! One binary serves every arm: the packaging command (`exofmu fmu arm`, [`package`]) writes the
-//! modelDescription for the arm's joint count N (`q[1]`..`q[N]`, the paper FMU's names and
-//! groups without `constant_set` and `use_internal_reference`: `exo_controller_core::variables::ARM_GROUPS`)
+//! One binary serves every arm and both versions: the packaging command (`exofmu fmu arm`,
+//! [`package`]) writes the modelDescription for the arm's joint count N (FMI 2.0: `q[1]`..`q[N]`;
+//! FMI 3.0: `q` a Float64 array with `<Dimension start="N"/>`; the paper FMU's names and groups
+//! without `constant_set` and `use_internal_reference`: `exo_controller_core::variables::ARM_GROUPS`)
 //! and puts the arm file, its URDF and [`MANIFEST_FILE`] (N, the arm file's name and every
 //! parameter's start value) into `resources/`. At instantiation the binary reads them
 //! ([`resources`]), builds `RigidBodyModel<N>` and picks the variant of [`ArmControllerFmu`] for
 //! N; get/set, doStep and FMU states are `exo_controller_core::Controller<ArmNominal<N>, N>`, the paper
-//! FMU's code for N joints. A bad file, an arm with another N than the modelDescription, or a
-//! modelDescription that is not the one the resources give (its GUID) is an error through the
-//! FMI logger naming the file, link or joint and the rule, and `fmi2Instantiate` returns NULL.
+//! FMU's code for N joints, and the FMI 3.0 array layout is the N-joint table's
+//! ([`fmi_export::Fmi3Model::array`] of the instance). A bad file, an arm with another N than the
+//! modelDescription, or a modelDescription that is not the one the resources give (its GUID, or
+//! its instantiation token in FMI 3.0) is an error through the FMI logger naming the file, link
+//! or joint and the rule, and the instantiate function returns NULL.
 //!
 //! Build the binary with `bash fmu/exo_arm_controller/build.sh` (also packs the two example arms
-//! into `target/fmu/exo_arm_controller-{planar-2link,panda}.fmu`).
+//! into `target/fmu/exo_arm_controller-{planar-2link,panda}.fmu` and `...-fmi3.fmu`).
 
 pub mod description;
 pub mod package;
 pub mod resources;
 
+use exo_controller_core::variables::{arm_table_for, Slot};
 use exo_controller_core::{Controller, Nominal, Parameters};
 use exo_model::MAX_JOINTS;
 use exo_rigid::RigidBodyModel;
+use fmi_export::description::{Array, Table};
 use fmi_export::{
-    CoSimulationModel, FmuError, InstantiationContext, ModelState, StateReader, StateWriter,
+    CoSimulationModel, Fmi3Model, FmuError, InstantiationContext, ModelState, StateReader,
+    StateWriter,
 };
 
 /// The FMU's `modelIdentifier` and binary name.
@@ -40,8 +46,8 @@ pub struct ArmNominal<const N: usize>(pub RigidBodyModel<N>);
 impl<const N: usize> Nominal<N> for ArmNominal<N> {
     type Arm = RigidBodyModel<N>;
 
-    fn table() -> &'static fmi_export::description::Table<exo_controller_core::variables::Slot> {
-        exo_controller_core::variables::arm_table_for::<N>()
+    fn table() -> &'static Table<Slot> {
+        arm_table_for::<N>()
     }
 
     fn guid() -> String {
@@ -102,10 +108,20 @@ macro_rules! each {
     };
 }
 
+/// The variable table of an N-joint controller (the N of a variant in [`each!`]).
+fn table_of<const N: usize>(_: &ArmController<N>) -> &'static Table<Slot> {
+    arm_table_for::<N>()
+}
+
 impl ArmControllerFmu {
     /// The joint count.
     pub fn joints(&self) -> usize {
         each!(self, c => c.joints())
+    }
+
+    /// The variable table of the instance's joint count.
+    pub fn table(&self) -> &'static Table<Slot> {
+        each!(self, c => table_of(c))
     }
 }
 
@@ -149,13 +165,8 @@ impl CoSimulationModel for ArmControllerFmu {
         each!(self, c => c.get_real_run(first_vr, out))
     }
 
-    fn set_real_run(
-        &mut self,
-        state: ModelState,
-        first_vr: u32,
-        values: &[f64],
-    ) -> Result<(), FmuError> {
-        each!(self, c => c.set_real_run(state, first_vr, values))
+    fn set_real_run(&mut self, state: ModelState, vr: u32, values: &[f64]) -> Result<(), FmuError> {
+        each!(self, c => c.set_real_run(state, vr, values))
     }
 
     fn get_integer(&mut self, vr: u32) -> Result<i32, FmuError> {
@@ -203,8 +214,27 @@ impl CoSimulationModel for ArmControllerFmu {
     }
 }
 
+impl Fmi3Model for ArmControllerFmu {
+    /// The binary's token, as [`CoSimulationModel::guid`]: the export layer does not check it
+    /// (`GUID_FROM_RESOURCES`); the instance checks the host's token against the FMI 3.0
+    /// description its resources give ([`resources::instantiate`]).
+    fn instantiation_token() -> String {
+        Self::guid()
+    }
+
+    fn array(&self, vr: u32) -> Option<Array> {
+        self.table().array(vr)
+    }
+}
+
 /// The 44 `fmi2*` functions (public so that tests can drive the C ABI in-process).
 #[allow(unsafe_code, missing_docs)]
 pub mod exports {
     fmi_export::export_fmi2!(crate::ArmControllerFmu);
+}
+
+/// The 75 `fmi3*` functions.
+#[allow(unsafe_code, missing_docs)]
+pub mod exports3 {
+    fmi_export::export_fmi3!(crate::ArmControllerFmu);
 }

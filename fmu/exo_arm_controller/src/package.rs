@@ -1,6 +1,7 @@
-//! What the packaging command (`exofmu fmu arm`) puts into the archive besides the binary: the
-//! modelDescription for the arm's N, `documentation/index.html` naming the arm, and `resources/`
-//! (the manifest, the arm file, the URDF). No I/O: the caller reads the files and writes the zip.
+//! What the packaging command (`exofmu fmu arm`) puts into the archives besides the binary: for
+//! each of FMI 2.0 and FMI 3.0 the modelDescription for the arm's N and `documentation/index.html`
+//! naming the arm, and in both the same `resources/` (the manifest, the arm file, the URDF). No
+//! I/O: the caller reads the files and writes the zips.
 
 use exo_control::{ControllerConfig, LawKind, ObserverDiscretization};
 use exo_controller_core::description::DEFAULT_STEP_S;
@@ -10,8 +11,9 @@ use exo_model::MAX_JOINTS;
 use exo_rigid::{ArmDescription, ArmFile};
 use fmi_export::description::{escape, VARIABLE_TABLE_HEADER};
 use fmi_export::package::Entry;
+use fmi_export::FmiVersion;
 
-use crate::description::{description, model_description};
+use crate::description::{description, model_description, model_description_fmi3};
 use crate::resources::{is_plain_file_name, ArmFmuError, Manifest};
 use crate::{MANIFEST_FILE, MODEL_IDENTIFIER};
 
@@ -95,9 +97,18 @@ fn text_entry(path: String, text: &str) -> Entry {
     }
 }
 
-/// Every entry of the archive but the binary: the modelDescription, the documentation, and the
-/// manifest, arm file and URDF in `resources/`. The arm is checked as the FMU will read it.
-pub fn entries(files: &ArmFiles<'_>, source: &Source<'_>) -> Result<Vec<Entry>, ArmFmuError> {
+/// The entries of each version's archive but the binaries.
+pub struct Archives {
+    /// The FMI 2.0 archive's.
+    pub fmi2: Vec<Entry>,
+    /// The FMI 3.0 archive's (the same `resources/`).
+    pub fmi3: Vec<Entry>,
+}
+
+/// Every entry of the two archives but the binaries: each version's modelDescription and
+/// documentation, and the manifest, arm file and URDF in `resources/`. The arm is checked as the
+/// FMU will read it.
+pub fn entries(files: &ArmFiles<'_>, source: &Source<'_>) -> Result<Archives, ArmFmuError> {
     let arm_name = std::path::Path::new(files.arm_file_name)
         .file_name()
         .and_then(|f| f.to_str())
@@ -133,23 +144,38 @@ pub fn entries(files: &ArmFiles<'_>, source: &Source<'_>) -> Result<Vec<Entry>, 
             }
         };
     }
-    let (xml, manifest, html) = joints!(1 2 3 4 5 6 7);
-    Ok(vec![
-        text_entry("modelDescription.xml".into(), &xml),
-        text_entry("documentation/index.html".into(), &html),
-        text_entry(format!("resources/{MANIFEST_FILE}"), &manifest.to_toml()),
-        text_entry(format!("resources/{arm_name}"), files.arm_file_text),
-        text_entry(format!("resources/{}", options.urdf), files.urdf_text),
-    ])
+    let d = joints!(1 2 3 4 5 6 7);
+    let archive = |[xml, html]: &[String; 2]| {
+        vec![
+            text_entry("modelDescription.xml".into(), xml),
+            text_entry("documentation/index.html".into(), html),
+            text_entry(format!("resources/{MANIFEST_FILE}"), &d.manifest.to_toml()),
+            text_entry(format!("resources/{arm_name}"), files.arm_file_text),
+            text_entry(format!("resources/{}", options.urdf), files.urdf_text),
+        ]
+    };
+    Ok(Archives {
+        fmi2: archive(&d.fmi2),
+        fmi3: archive(&d.fmi3),
+    })
 }
 
-/// The modelDescription, manifest and documentation for N joints.
+/// What [`described`] writes for N joints.
+struct Described {
+    /// The FMI 2.0 modelDescription and documentation.
+    fmi2: [String; 2],
+    /// The FMI 3.0 modelDescription and documentation.
+    fmi3: [String; 2],
+    manifest: Manifest,
+}
+
+/// The modelDescriptions, manifest and documentation for N joints.
 fn described<const N: usize>(
     arm: &ArmDescription,
     arm_file: &str,
     urdf: &str,
     source: &Source<'_>,
-) -> Result<(String, Manifest, String), ArmFmuError> {
+) -> Result<Described, ArmFmuError> {
     let p = parameters::<N>(source)?;
     let table = arm_table_for::<N>();
     let start = table
@@ -166,48 +192,82 @@ fn described<const N: usize>(
         Source::Scenario { name, .. } => format!("the scenario <code>{}</code> (its <code>[controller]</code>, <code>[variant]</code>, <code>[observer]</code>, <code>[actuator]</code> tables and <code>initial_state.observer_w</code>, <code>observer_z</code>)", escape(name)),
         Source::Defaults => "the defaults: Table 1 of the paper for the gains (L = 3, g = 20: check them against the arm, docs/own-arm.md), w(0) = z(0) = 0, no torque limits".to_owned(),
     };
-    let rows = description::<N>().variable_rows_html_with_starts(&|v| p.value(v));
-    let html = documentation(arm, N, arm_file, urdf, &source_text, &rows);
-    Ok((model_description::<N>(&p), manifest, html))
+    let starts = |v: &_| p.value(v);
+    let d = description::<N>();
+    let page = |version, rows: &str| {
+        Page {
+            arm,
+            n: N,
+            arm_file,
+            urdf,
+            source: &source_text,
+            version,
+        }
+        .html(rows)
+    };
+    let rows2 = d.variable_rows_html_with_starts(&starts);
+    let rows3 = d.variable_rows_html3_with_starts(&starts);
+    Ok(Described {
+        fmi2: [model_description::<N>(&p), page(FmiVersion::Fmi2, &rows2)],
+        fmi3: [
+            model_description_fmi3::<N>(&p),
+            page(FmiVersion::Fmi3, &rows3),
+        ],
+        manifest,
+    })
 }
 
 /// `documentation/index.html`: the arm (robot name, N, joints, files), where the parameters come
-/// from, the timing and the variables.
-fn documentation(
-    arm: &ArmDescription,
+/// from, the timing and the variables, for the FMI version of the archive.
+struct Page<'a> {
+    arm: &'a ArmDescription,
     n: usize,
-    arm_file: &str,
-    urdf: &str,
-    source: &str,
-    rows: &str,
-) -> String {
-    let joints: Vec<String> = arm
-        .joint_names()
-        .enumerate()
-        .map(|(i, j)| {
-            format!(
-                "<li><code>q[{}]</code>: joint <code>{}</code></li>",
-                i + 1,
-                escape(j)
-            )
-        })
-        .collect();
-    let robot = escape(&arm.name);
-    let (arm_file, urdf) = (escape(arm_file), escape(urdf));
-    let joints = joints.join("\n");
-    format!(
-        r#"<!DOCTYPE html>
+    arm_file: &'a str,
+    urdf: &'a str,
+    source: &'a str,
+    version: FmiVersion,
+}
+
+impl Page<'_> {
+    /// The page: the arm, the parameters' source, the timing and the variables (`rows`).
+    fn html(&self, rows: &str) -> String {
+        let (arm, n, source) = (self.arm, self.n, self.source);
+        let (version, instantiate, do_step, layout) = match self.version {
+            FmiVersion::Fmi2 => ("FMI 2.0", "fmi2Instantiate", "fmi2DoStep", ""),
+            FmiVersion::Fmi3 => (
+                "FMI 3.0",
+                "fmi3InstantiateCoSimulation",
+                "fmi3DoStep",
+                " (each joint vector is one Float64 array of N elements, <code>&lt;Dimension start=\"N\"/&gt;</code>; <code>q[i]</code> is element i of <code>q</code>)",
+            ),
+        };
+        let joints: Vec<String> = arm
+            .joint_names()
+            .enumerate()
+            .map(|(i, j)| {
+                format!(
+                    "<li><code>q[{}]</code>: joint <code>{}</code></li>",
+                    i + 1,
+                    escape(j)
+                )
+            })
+            .collect();
+        let robot = escape(&arm.name);
+        let (arm_file, urdf) = (escape(self.arm_file), escape(self.urdf));
+        let joints = joints.join("\n");
+        format!(
+            r#"<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{MODEL_IDENTIFIER}: {robot}</title></head>
 <body>
 <h1>{MODEL_IDENTIFIER}: fixed-time controller for the arm <code>{robot}</code>, {n} joints</h1>
-<p>An FMI 2.0 Co-Simulation FMU of the controller of Zhang, Yang, Wang and Sun (Control Theory &amp;
+<p>An {version} Co-Simulation FMU of the controller of Zhang, Yang, Wang and Sun (Control Theory &amp;
 Applications 37(1), 2020): the fixed-time disturbance observer (FTDO, eqs 13-16) or the finite-time
 observer of section 4.2, feeding the non-singular terminal sliding-mode controller (eqs 19-21),
 tau = M(q) u, with the rigid-body model of the arm below as the nominal model.</p>
 <h2>The arm</h2>
 <p>URDF robot <code>{robot}</code> (<code>resources/{urdf}</code>) with the arm file
 <code>resources/{arm_file}</code> (gravity, armature, reversed joints), {n} movable joints (fixed
-joints merged), read at <code>fmi2Instantiate</code>:</p>
+joints merged), read at <code>{instantiate}</code>{layout}:</p>
 <ul>
 {joints}
 </ul>
@@ -215,11 +275,11 @@ joints merged), read at <code>fmi2Instantiate</code>:</p>
 <code>resources/{MANIFEST_FILE}</code> too, which the binary reads. An arm file or URDF that breaks
 a rule, an arm of another joint count than this modelDescription, or a modelDescription that is not
 the one these resources give is refused at instantiation with a message naming the file, link or
-joint and the rule (fmi2Instantiate returns NULL).</p>
+joint and the rule ({instantiate} returns NULL).</p>
 <h2>Timing</h2>
 <p>At each communication point the host sets the measured <code>q</code>, <code>qd</code> and the
 reference <code>q_ref</code>, <code>qd_ref</code>, <code>qdd_ref</code>, and reads <code>tau</code>
-(direct feedthrough). <code>fmi2DoStep(t, h)</code> advances the observer by one explicit Euler step
+(direct feedthrough). <code>{do_step}(t, h)</code> advances the observer by one explicit Euler step
 of <code>h</code>: the communication step is the control period. The default step is
 {DEFAULT_STEP_S} s.</p>
 <h2>Variables</h2>
@@ -227,5 +287,6 @@ of <code>h</code>: the communication step is the control period. The default ste
 {rows}</table>
 </body></html>
 "#
-    )
+        )
+    }
 }

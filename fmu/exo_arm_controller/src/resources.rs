@@ -1,6 +1,7 @@
-//! What the FMU reads from its `resources/` at `fmi2Instantiate`: the manifest ([`Manifest`]),
-//! the arm file and the URDF it names; the checks that they agree with each other and with the
-//! host's modelDescription (its GUID).
+//! What the FMU reads from its `resources/` at `fmi2Instantiate` (`fmi3InstantiateCoSimulation`):
+//! the manifest ([`Manifest`]), the arm file and the URDF it names; the checks that they agree
+//! with each other and with the host's modelDescription (its GUID, or FMI 3.0 instantiation
+//! token).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -9,7 +10,7 @@ use exo_controller_core::variables::{arm_table_for, Role};
 use exo_controller_core::Parameters;
 use exo_model::MAX_JOINTS;
 use exo_rigid::{ArmDescription, RigidBodyModel};
-use fmi_export::InstantiationContext;
+use fmi_export::{FmiVersion, InstantiationContext};
 
 use crate::{ArmController, ArmControllerFmu, ArmNominal, MANIFEST_FILE};
 
@@ -17,7 +18,7 @@ use crate::{ArmController, ArmControllerFmu, ArmNominal, MANIFEST_FILE};
 #[derive(Debug, thiserror::Error)]
 pub enum ArmFmuError {
     /// The host passed no local resources folder.
-    #[error("no resources folder (fmuResourceLocation is NULL or not a file: URI): this FMU reads its arm from resources/{MANIFEST_FILE}")]
+    #[error("no resources folder (FMI 2.0: fmuResourceLocation is NULL or not a file: URI; FMI 3.0: resourcePath is NULL or empty): this FMU reads its arm from resources/{MANIFEST_FILE}")]
     NoResources,
     /// A file of `resources/` could not be read.
     #[error("cannot read resources/{file}: {message}")]
@@ -51,9 +52,12 @@ pub enum ArmFmuError {
         /// What the manifest (and the modelDescription written with it) declares.
         declared: usize,
     },
-    /// The host's GUID is not the one of the description these resources give.
-    #[error("wrong GUID {host:?}: the arm and parameters in resources/ give the modelDescription {expected}; the modelDescription.xml and resources/ do not belong together (repack with `exofmu fmu arm`)")]
+    /// The host's GUID (FMI 3.0: instantiation token) is not the one of the description these
+    /// resources give.
+    #[error("wrong {attribute} {host:?}: the arm and parameters in resources/ give the modelDescription {expected}; the modelDescription.xml and resources/ do not belong together (repack with `exofmu fmu arm`)")]
     Guid {
+        /// `GUID` (FMI 2.0) or `instantiationToken` (FMI 3.0).
+        attribute: &'static str,
         /// The host's.
         host: String,
         /// The one the resources give.
@@ -197,9 +201,41 @@ fn read(folder: &Path, file: &str) -> Result<String, ArmFmuError> {
     })
 }
 
+/// The host's token and the version whose description it must be: the FMI 2.0 `fmuGUID` or the
+/// FMI 3.0 `instantiationToken`.
+#[derive(Debug, Clone, Copy)]
+pub struct HostToken<'a> {
+    /// What the host passed.
+    pub token: Option<&'a str>,
+    /// Through which version's instantiate function.
+    pub version: FmiVersion,
+}
+
+impl HostToken<'_> {
+    /// Refuses the host's token unless it is the one the N-joint description with the start
+    /// values `p` has in this version.
+    fn check<const N: usize>(&self, p: &Parameters<N>) -> Result<(), ArmFmuError> {
+        let (attribute, expected) = match self.version {
+            FmiVersion::Fmi2 => ("GUID", crate::description::guid::<N>(p)),
+            FmiVersion::Fmi3 => (
+                "instantiationToken",
+                crate::description::instantiation_token::<N>(p),
+            ),
+        };
+        if self.token == Some(expected.as_str()) {
+            return Ok(());
+        }
+        Err(ArmFmuError::Guid {
+            attribute,
+            host: self.token.unwrap_or_default().to_owned(),
+            expected,
+        })
+    }
+}
+
 /// Reads the manifest and the arm from `folder` (the FMU's `resources/`), checks them, and
-/// builds the instance; `host_guid` is the host's `fmuGUID`.
-pub fn load(folder: &Path, host_guid: Option<&str>) -> Result<ArmControllerFmu, ArmFmuError> {
+/// builds the instance; `host` is the host's token.
+pub fn load(folder: &Path, host: HostToken<'_>) -> Result<ArmControllerFmu, ArmFmuError> {
     let manifest = Manifest::from_toml_str(&read(folder, MANIFEST_FILE)?)?;
     let arm_path: PathBuf = folder.join(&manifest.arm_file);
     // A missing arm file is the manifest's `Read`, not exo_rigid's message with the full path.
@@ -219,7 +255,7 @@ pub fn load(folder: &Path, host_guid: Option<&str>) -> Result<ArmControllerFmu, 
     macro_rules! joints {
         ($($n:literal => $variant:ident),*) => {
             match manifest.joints {
-                $($n => ArmControllerFmu::$variant(build::<$n>(&arm, &manifest, host_guid)?),)*
+                $($n => ArmControllerFmu::$variant(build::<$n>(&arm, &manifest, host)?),)*
                 other => Err(ArmFmuError::Manifest(format!(
                     "`joints` must be from 1 to {MAX_JOINTS} (got {other})"
                 )))?,
@@ -232,28 +268,27 @@ pub fn load(folder: &Path, host_guid: Option<&str>) -> Result<ArmControllerFmu, 
 fn build<const N: usize>(
     arm: &ArmDescription,
     manifest: &Manifest,
-    host_guid: Option<&str>,
+    host: HostToken<'_>,
 ) -> Result<ArmController<N>, ArmFmuError> {
     let model = RigidBodyModel::<N>::new(arm).map_err(|source| ArmFmuError::Arm {
         file: manifest.arm_file.clone(),
         source,
     })?;
     let parameters = manifest.parameters::<N>()?;
-    let expected = crate::description::guid::<N>(&parameters);
-    if host_guid != Some(expected.as_str()) {
-        return Err(ArmFmuError::Guid {
-            host: host_guid.unwrap_or_default().to_owned(),
-            expected,
-        });
-    }
+    host.check(&parameters)?;
     ArmController::<N>::with_parameters(ArmNominal(model), parameters).map_err(parameter)
 }
 
-/// `fmi2Instantiate`'s part: the resources folder of the context, read and checked.
+/// `fmi2Instantiate`'s (and `fmi3InstantiateCoSimulation`'s) part: the resources folder of the
+/// context, read and checked against the host's token of that version.
 pub fn instantiate(context: &InstantiationContext) -> Result<ArmControllerFmu, ArmFmuError> {
     let folder = context
         .resource_folder
         .as_deref()
         .ok_or(ArmFmuError::NoResources)?;
-    load(folder, context.guid.as_deref())
+    let host = HostToken {
+        token: context.guid.as_deref(),
+        version: context.fmi_version,
+    };
+    load(folder, host)
 }

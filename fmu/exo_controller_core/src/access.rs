@@ -8,61 +8,14 @@
 use exo_control::ControllerData;
 use exo_model::JointVectorN;
 use fmi_export::description::Table;
-use fmi_export::{run_vr, FmuError, ModelState};
+use fmi_export::{run_vr, ModelState};
 
-use crate::model::{Controller, Inputs, Nominal, Parameters};
-use crate::variables::{BooleanField, IntegerField, RealField, Role, Slot, Type, Variable};
-
-/// A refused get or set, naming the variable and the rule.
-#[derive(Debug, Clone, thiserror::Error)]
-pub enum AccessError {
-    /// No variable of this type has the value reference.
-    #[error("unknown {kind:?} value reference {vr}")]
-    Unknown {
-        /// The type the host asked for.
-        kind: Type,
-        /// The host's value reference.
-        vr: u32,
-    },
-    /// A NaN or an infinity: refused when set, so a NaN never reaches the law and no output is
-    /// ever NaN.
-    #[error("non-finite {} = {value}: `{}` must be finite", .variable.name(), .variable.name())]
-    NonFinite {
-        /// The variable.
-        variable: Variable,
-        /// The refused value.
-        value: f64,
-    },
-    /// A variable computed by the FMU (an output) has no field the host may write.
-    #[error("`{}` cannot be set", .variable.name())]
-    ReadOnly {
-        /// The variable.
-        variable: Variable,
-    },
-    /// A tunable gain changed between steps that the controller's conditions refuse.
-    #[error("`{}` = {value} refused: {reason}", .variable.name())]
-    Refused {
-        /// The variable.
-        variable: Variable,
-        /// The refused value.
-        value: f64,
-        /// The broken condition, naming the parameter.
-        reason: String,
-    },
-    /// A rule of the export layer (an output or a fixed parameter set now) or a failed
-    /// evaluation of the outputs.
-    #[error(transparent)]
-    Model(#[from] FmuError),
-}
-
-impl From<AccessError> for FmuError {
-    fn from(e: AccessError) -> Self {
-        match e {
-            AccessError::Model(e) => e,
-            other => FmuError::error(other.to_string()),
-        }
-    }
-}
+use crate::error::AccessError;
+use crate::model::{Controller, Nominal};
+use crate::parameters::{
+    boolean_mut, elements, integer_mut, reals_mut, unknown, Inputs, Parameters,
+};
+use crate::variables::{RealField, Role, Slot, Type, Variable};
 
 /// The variable `vr` if its slot is of the type `kind`, with that slot's field.
 #[inline]
@@ -103,14 +56,6 @@ fn run_len<const N: usize>(v: Variable, remaining: usize) -> usize {
     group_len.saturating_sub(v.joint).min(remaining)
 }
 
-/// Elements `v.joint..v.joint + len` of a field (`Unknown` if the table and the field disagree,
-/// which the tests rule out).
-fn elements<T>(field: &mut [T], v: Variable, len: usize) -> Result<&mut [T], AccessError> {
-    field
-        .get_mut(v.joint..v.joint + len)
-        .ok_or_else(|| unknown(v))
-}
-
 /// How many values of `run` are finite before the first NaN or infinity.
 #[inline]
 fn finite_prefix(run: &[f64]) -> usize {
@@ -143,75 +88,6 @@ fn non_finite(variable: Variable, value: f64) -> AccessError {
     AccessError::NonFinite { variable, value }
 }
 
-#[cold]
-fn unknown(v: Variable) -> AccessError {
-    AccessError::Unknown {
-        kind: v.group.ty,
-        vr: v.vr,
-    }
-}
-
-/// The storage of a writable f64 field: an input or a parameter; outputs are `ReadOnly`.
-#[inline]
-fn reals_mut<'a, const N: usize>(
-    p: &'a mut Parameters<N>,
-    i: &'a mut Inputs<N>,
-    field: RealField,
-    v: Variable,
-) -> Result<&'a mut [f64], AccessError> {
-    match field_mut(p, i, field) {
-        Some(s) => Ok(s),
-        None => Err(read_only(v)),
-    }
-}
-
-#[cold]
-fn read_only(variable: Variable) -> AccessError {
-    AccessError::ReadOnly { variable }
-}
-
-/// [`reals_mut`]'s match, `None` for an output. Not inlined: inlined into a loop, LLVM hoists
-/// the address of every arm out of it and spills them (72 instructions per call before the
-/// first value was set); called, the match is one jump, and the slice comes back in registers.
-#[inline(never)]
-fn field_mut<'a, const N: usize>(
-    p: &'a mut Parameters<N>,
-    i: &'a mut Inputs<N>,
-    field: RealField,
-) -> Option<&'a mut [f64]> {
-    use std::slice::from_mut as one;
-    use RealField as R;
-    Some(match field {
-        R::Q => i.measured.q.as_mut_slice(),
-        R::Qd => i.measured.qd.as_mut_slice(),
-        R::QRef => i.reference.q.as_mut_slice(),
-        R::QdRef => i.reference.qd.as_mut_slice(),
-        R::QddRef => i.reference.qdd.as_mut_slice(),
-        R::A => one(&mut p.a),
-        R::B => one(&mut p.b),
-        R::Eta => one(&mut p.eta),
-        R::K1 => one(&mut p.k1),
-        R::Lambda1 => one(&mut p.lambda1),
-        R::Lambda2 => one(&mut p.lambda2),
-        R::P => one(&mut p.p),
-        R::G => one(&mut p.g),
-        R::Kf1 => one(&mut p.kf1),
-        R::Kf2 => one(&mut p.kf2),
-        R::Kf3 => one(&mut p.kf3),
-        R::Kf4 => one(&mut p.kf4),
-        R::DisturbanceRateBound => one(&mut p.disturbance_rate_bound),
-        R::W0 => &mut p.w0,
-        R::Z0 => &mut p.z0,
-        R::TauMax => &mut p.tau_max,
-        R::BoundaryLayerWidth => one(&mut p.boundary_layer_width),
-        R::SuperTwistingKSqrt => one(&mut p.super_twisting_k_sqrt),
-        R::SuperTwistingKInt => one(&mut p.super_twisting_k_int),
-        R::PhiEpsilon => one(&mut p.phi_epsilon),
-        R::ObserverBoundaryLayer => one(&mut p.observer_boundary_layer),
-        R::Tau | R::VO | R::S | R::SO | R::E1 | R::E2 => return None,
-    })
-}
-
 /// The storage of an output (the controller's data); `None` for inputs and parameters (not
 /// inlined, as [`field_mut`]).
 #[inline(never)]
@@ -225,107 +101,6 @@ fn output<const N: usize>(d: &ControllerData<N>, field: RealField) -> Option<&[f
         R::E1 => d.e1.as_slice(),
         R::E2 => d.e2.as_slice(),
         _ => return None,
-    })
-}
-
-fn integer_mut<const N: usize>(p: &mut Parameters<N>, field: IntegerField) -> &mut i32 {
-    use IntegerField as I;
-    match field {
-        I::ObserverKind => &mut p.observer_kind,
-        I::ConstantSet => &mut p.constant_set,
-        I::M1 => &mut p.m1,
-        I::N1 => &mut p.n1,
-        I::M2 => &mut p.m2,
-        I::N2 => &mut p.n2,
-        I::M3 => &mut p.m3,
-        I::N3 => &mut p.n3,
-        I::Switching => &mut p.switching,
-        I::PhiForm => &mut p.phi_form,
-    }
-}
-
-fn boolean_mut<const N: usize>(p: &mut Parameters<N>, field: BooleanField) -> &mut bool {
-    match field {
-        BooleanField::UseInternalReference => &mut p.use_internal_reference,
-        BooleanField::TorqueLimited => &mut p.torque_limited,
-    }
-}
-
-/// The parameters and inputs at the start values of `table` (the modelDescription's, so they
-/// agree).
-pub(crate) fn start_values<const N: usize>(
-    table: &'static Table<Slot>,
-) -> Result<(Parameters<N>, Inputs<N>), AccessError> {
-    let mut p = Parameters {
-        use_internal_reference: false,
-        observer_kind: 0,
-        constant_set: 0,
-        m1: 0,
-        n1: 0,
-        m2: 0,
-        n2: 0,
-        m3: 0,
-        n3: 0,
-        a: 0.0,
-        b: 0.0,
-        eta: 0.0,
-        k1: 0.0,
-        lambda1: 0.0,
-        lambda2: 0.0,
-        p: 0.0,
-        g: 0.0,
-        kf1: 0.0,
-        kf2: 0.0,
-        kf3: 0.0,
-        kf4: 0.0,
-        disturbance_rate_bound: 0.0,
-        w0: [0.0; N],
-        z0: [0.0; N],
-        torque_limited: false,
-        tau_max: [0.0; N],
-        switching: 0,
-        phi_form: 0,
-        boundary_layer_width: 0.0,
-        super_twisting_k_sqrt: 0.0,
-        super_twisting_k_int: 0.0,
-        phi_epsilon: 0.0,
-        observer_boundary_layer: 0.0,
-    };
-    let mut inputs = Inputs::default();
-    for v in table.all() {
-        let Some(start) = v.start() else { continue };
-        put(&mut p, &mut inputs, v, start)?;
-    }
-    Ok((p, inputs))
-}
-
-/// Writes `value` into the field of `v` (an input or a parameter), as the XML writes a start
-/// value: an f64, an Integer's an integer, a Boolean's 0 or 1.
-pub(crate) fn put<const N: usize>(
-    p: &mut Parameters<N>,
-    inputs: &mut Inputs<N>,
-    v: Variable,
-    value: f64,
-) -> Result<(), AccessError> {
-    match v.group.slot {
-        Slot::Real(f) => elements(reals_mut(p, inputs, f, v)?, v, 1)?[0] = value,
-        Slot::Integer(f) => *integer_mut(p, f) = value as i32,
-        Slot::Boolean(f) => *boolean_mut(p, f) = value != 0.0,
-    }
-    Ok(())
-}
-
-/// The value of the parameter or input `v` as the XML writes a start value (`None` for an
-/// output).
-pub(crate) fn value_of<const N: usize>(
-    p: &mut Parameters<N>,
-    inputs: &mut Inputs<N>,
-    v: Variable,
-) -> Option<f64> {
-    Some(match v.group.slot {
-        Slot::Real(f) => *reals_mut(p, inputs, f, v).ok()?.get(v.joint)?,
-        Slot::Integer(f) => f64::from(*integer_mut(p, f)),
-        Slot::Boolean(f) => f64::from(u8::from(*boolean_mut(p, f))),
     })
 }
 
@@ -515,6 +290,7 @@ impl<K: Nominal<N>, const N: usize> Controller<K, N> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::parameters::start_values;
     use crate::variables::{all, TABLE};
     use exo_model::N_JOINTS;
 

@@ -80,16 +80,6 @@ pub fn model_description_fmi3() -> String {
     DESCRIPTION.xml3()
 }
 
-impl fmi_export::Fmi3Model for crate::ControllerFmu {
-    fn instantiation_token() -> String {
-        DESCRIPTION.instantiation_token()
-    }
-
-    fn array(vr: u32) -> Option<fmi_export::description::Array> {
-        TABLE.array(vr)
-    }
-}
-
 /// `documentation/index.html`: what the FMU does, its variables and an example.
 pub fn documentation() -> String {
     let rows = DESCRIPTION.variable_rows_html();

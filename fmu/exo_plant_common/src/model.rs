@@ -394,7 +394,7 @@ impl<K: PlantKind> fmi_export::Fmi3Model for PlantFmu<K> {
         description::<K>().instantiation_token()
     }
 
-    fn array(vr: u32) -> Option<fmi_export::description::Array> {
+    fn array(&self, vr: u32) -> Option<fmi_export::description::Array> {
         K::table().array(vr)
     }
 }

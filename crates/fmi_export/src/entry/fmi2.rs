@@ -20,7 +20,7 @@ use fmi_ffi::fmi2::{
 use super::{copy_string, for_each_run, input, ok, output, with_instance, Instance};
 use crate::error::FmuError;
 use crate::logger::{Callback, Logger};
-use crate::model::{CoSimulationModel, InstantiationContext};
+use crate::model::{CoSimulationModel, FmiVersion, InstantiationContext};
 use crate::state::{mask, ModelState};
 use crate::uri::resource_folder;
 
@@ -92,6 +92,7 @@ pub unsafe fn instantiate<M: CoSimulationModel>(
             instance_name: name,
             resource_folder: location.as_deref().and_then(resource_folder),
             guid,
+            fmi_version: FmiVersion::Fmi2,
         };
         super::new_instance::<M>("fmi2Instantiate", logger, &context)
     }));

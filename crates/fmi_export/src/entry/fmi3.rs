@@ -24,7 +24,7 @@ use super::{copy_string, input, ok, output, with_instance};
 use crate::description::{Array, Type, TIME_VR};
 use crate::error::FmuError;
 use crate::logger::{Callback, Logger};
-use crate::model::{run_vr, Fmi3Model, InstantiationContext};
+use crate::model::{run_vr, Fmi3Model, FmiVersion, InstantiationContext};
 use crate::state::{mask3, ModelState};
 
 /// FMI 3.0's status for the shared layer's: the codes 0..4 are the same in both versions.
@@ -91,19 +91,23 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
             logger.error("fmi3InstantiateCoSimulation: eventModeUsed = true, but this FMU has no event mode (hasEventMode=\"false\")");
             return std::ptr::null_mut();
         }
-        let expected = M::instantiation_token();
-        if !M::GUID_FROM_RESOURCES && token.as_deref() != Some(expected.as_str()) {
-            logger.error(&format!(
-                "fmi3InstantiateCoSimulation: wrong instantiationToken {:?}, this binary is {expected}: the modelDescription.xml and the binary do not belong together",
-                token.unwrap_or_default()
-            ));
-            return std::ptr::null_mut();
+        // A model whose token comes from its resources checks it in `instantiate`.
+        if !M::GUID_FROM_RESOURCES {
+            let expected = M::instantiation_token();
+            if token.as_deref() != Some(expected.as_str()) {
+                logger.error(&format!(
+                    "fmi3InstantiateCoSimulation: wrong instantiationToken {:?}, this binary is {expected}: the modelDescription.xml and the binary do not belong together",
+                    token.unwrap_or_default()
+                ));
+                return std::ptr::null_mut();
+            }
         }
         // FMI 3.0 passes a native path (ending in a separator), not a URI.
         let context = InstantiationContext {
             instance_name: name,
             resource_folder: resources.filter(|r| !r.is_empty()).map(PathBuf::from),
             guid: token,
+            fmi_version: FmiVersion::Fmi3,
         };
         super::new_instance::<M>("fmi3InstantiateCoSimulation", logger, &context)
     }));
@@ -165,9 +169,11 @@ pub unsafe fn enter_initialization_mode<M: Fmi3Model>(
     })
 }
 
-/// The FMI 3.0 variable `vr` if it has type `ty`, else the error naming the value reference.
-fn typed<M: Fmi3Model>(vr: u32, ty: Type, type_name: &str) -> Result<Array, FmuError> {
-    M::array(vr)
+/// The FMI 3.0 variable `vr` of `model` if it has type `ty`, else the error naming the value
+/// reference.
+fn typed<M: Fmi3Model>(model: &M, vr: u32, ty: Type, type_name: &str) -> Result<Array, FmuError> {
+    model
+        .array(vr)
         .filter(|a| a.ty == ty)
         .ok_or_else(|| FmuError::unknown_variable(type_name, vr))
 }
@@ -180,6 +186,7 @@ fn count_mismatch(n_values: usize, elements: usize) -> FmuError {
 
 /// The element count of `vrs` (type-checked), to compare with `nValues` before touching values.
 fn elements<M: Fmi3Model>(
+    model: &M,
     vrs: &[u32],
     ty: Type,
     type_name: &str,
@@ -190,7 +197,7 @@ fn elements<M: Fmi3Model>(
         n += if vr == TIME_VR && time_allowed {
             1
         } else {
-            typed::<M>(vr, ty, type_name)?.len
+            typed(model, vr, ty, type_name)?.len
         };
     }
     Ok(n)
@@ -328,7 +335,7 @@ fn get_elements<M: Fmi3Model, T: GetElements + TimeValue + Copy>(
     type_name: &'static str,
 ) -> Result<fmi2Status, FmuError> {
     let time = T::from_time(model.time_s());
-    let n = elements::<M>(vrs, ty, type_name, time.is_some())?;
+    let n = elements(model, vrs, ty, type_name, time.is_some())?;
     if n != out.len() {
         return Err(count_mismatch(out.len(), n));
     }
@@ -339,7 +346,7 @@ fn get_elements<M: Fmi3Model, T: GetElements + TimeValue + Copy>(
             k += 1;
             continue;
         }
-        let a = typed::<M>(v, ty, type_name)?;
+        let a = typed(model, v, ty, type_name)?;
         T::get(model, a.first_vr, &mut out[k..k + a.len])?;
         k += a.len;
     }
@@ -361,13 +368,13 @@ fn set_elements<M: Fmi3Model, T: SetElements>(
             "value reference {TIME_VR} is the independent variable `time`; it cannot be set"
         )));
     }
-    let n = elements::<M>(vrs, ty, type_name, false)?;
+    let n = elements(model, vrs, ty, type_name, false)?;
     if n != values.len() {
         return Err(count_mismatch(values.len(), n));
     }
     let mut k = 0;
     for &v in vrs {
-        let a = typed::<M>(v, ty, type_name)?;
+        let a = typed(model, v, ty, type_name)?;
         T::set(model, state, a.first_vr, &values[k..k + a.len])?;
         k += a.len;
     }
