@@ -18,26 +18,20 @@ use crate::models::ModelFile;
 /// and the file name cargo gives the cdylib there.
 fn host_binary() -> Result<(&'static str, String)> {
     use std::env::consts::{ARCH, OS};
-    Ok(match (ARCH, OS) {
-        ("x86_64", "linux") => (
-            "x86_64-unknown-linux-gnu",
-            format!("lib{MODEL_IDENTIFIER}.so"),
-        ),
-        ("aarch64", "linux") => (
-            "aarch64-unknown-linux-gnu",
-            format!("lib{MODEL_IDENTIFIER}.so"),
-        ),
-        ("x86_64", "macos") => (
-            "x86_64-apple-darwin",
-            format!("lib{MODEL_IDENTIFIER}.dylib"),
-        ),
-        ("aarch64", "macos") => (
-            "aarch64-apple-darwin",
-            format!("lib{MODEL_IDENTIFIER}.dylib"),
-        ),
-        ("x86_64", "windows") => ("x86_64-pc-windows-msvc", format!("{MODEL_IDENTIFIER}.dll")),
+    let target = match (ARCH, OS) {
+        ("x86_64", "linux") => "x86_64-unknown-linux-gnu",
+        ("aarch64", "linux") => "aarch64-unknown-linux-gnu",
+        ("x86_64", "macos") => "x86_64-apple-darwin",
+        ("aarch64", "macos") => "aarch64-apple-darwin",
+        ("x86_64", "windows") => "x86_64-pc-windows-msvc",
         _ => bail!("no FMU platform for {ARCH}-{OS}: give --binary PLATFORM=LIBRARY"),
-    })
+    };
+    let file = match OS {
+        "macos" => format!("lib{MODEL_IDENTIFIER}.dylib"),
+        "windows" => format!("{MODEL_IDENTIFIER}.dll"),
+        _ => format!("lib{MODEL_IDENTIFIER}.so"),
+    };
+    Ok((target, file))
 }
 
 /// The binaries of each version's archive.

@@ -1,6 +1,7 @@
-//! `exofmu fmu arm`: the archive is deterministic and sized to the arm; the parameters come from
-//! the scenario or the documented defaults; a scenario written for another joint count is refused
-//! with the rule (exit status 2). The FMU's behaviour is `cosim_master`'s `arm_fmu` test.
+//! `exofmu fmu arm`: the archives (FMI 2.0 and 3.0) are deterministic and sized to the arm; the
+//! parameters come from the scenario or the documented defaults; a scenario written for another
+//! joint count is refused with the rule (exit status 2). The FMUs' behaviour is `cosim_master`'s
+//! `arm_fmu` test.
 
 #![allow(clippy::unwrap_used)]
 
@@ -77,6 +78,45 @@ fn the_archive_is_deterministic_and_sized_to_the_arm() {
         entry(&a, "resources/panda.toml"),
         std::fs::read_to_string(repo().join("models/arms/panda.toml")).unwrap()
     );
+    // The FMI 3.0 archive beside it: deterministic too, the joint vectors as arrays of 7, the
+    // same resources, the linux64 binary in FMI 3.0's x86_64-linux folder.
+    let (a3, b3) = (dir.path().join("a-fmi3.fmu"), dir.path().join("b-fmi3.fmu"));
+    assert_eq!(std::fs::read(&a3).unwrap(), std::fs::read(&b3).unwrap());
+    let xml3 = entry(&a3, "modelDescription.xml");
+    assert!(xml3.contains(r#"fmiVersion="3.0""#), "{xml3}");
+    assert!(
+        xml3.contains(r#"<Float64 name="q" "#) && !xml3.contains(r#"name="q[1]""#),
+        "{xml3}"
+    );
+    assert_eq!(xml3.matches(r#"<Dimension start="7"/>"#).count(), 14);
+    assert!(xml3.contains(&format!(r#"start="{g:?}""#)), "g = {g}");
+    let doc3 = entry(&a3, "documentation/index.html");
+    assert!(doc3.contains("<code>panda</code>, 7 joints"), "{doc3}");
+    assert!(doc3.contains("An FMI 3.0 Co-Simulation FMU"), "{doc3}");
+    for f in ["resources/panda.toml", "resources/exo_arm_controller.toml"] {
+        assert_eq!(entry(&a3, f), entry(&a, f), "{f}");
+    }
+    assert_eq!(
+        entry(&a3, "binaries/x86_64-linux/exo_arm_controller.so"),
+        "stand-in binary"
+    );
+}
+
+#[test]
+fn a_darwin64_binary_goes_into_the_fmi2_archive_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let fake = dir.path().join("fake.dylib");
+    std::fs::write(&fake, b"stand-in binary").unwrap();
+    let arm = repo().join("models/arms/planar-2link.toml");
+    let binary = format!("darwin64={}", fake.display());
+    let arm = arm.display().to_string();
+    let args = [
+        "fmu", "arm", "--arm", &arm, "--binary", &binary, "--out", "m.fmu",
+    ];
+    let o = exofmu_in(dir.path(), &args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(dir.path().join("m.fmu").is_file());
+    assert!(!dir.path().join("m-fmi3.fmu").exists());
 }
 
 #[test]
