@@ -689,13 +689,13 @@ impl<S> ModelDescription<S> {
             };
             let g = v.group;
             let name = if a.per_joint {
-                format!("{}[{}]", a.name, a.len)
+                format!("<code>{}</code> (array of {})", a.name, a.len)
             } else {
-                a.name.to_owned()
+                format!("<code>{}</code>", a.name)
             };
             let _ = writeln!(
                 rows,
-                "<tr><td><code>{name}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                "<tr><td>{name}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
                 a.vr,
                 role_text(g.role),
                 escape(g.unit.unwrap_or("")),

@@ -233,12 +233,12 @@ impl Page<'_> {
     fn html(&self, rows: &str) -> String {
         let (arm, n, source) = (self.arm, self.n, self.source);
         let (version, instantiate, do_step, layout) = match self.version {
-            FmiVersion::Fmi2 => ("FMI 2.0", "fmi2Instantiate", "fmi2DoStep", ""),
+            FmiVersion::Fmi2 => ("FMI 2.0", "fmi2Instantiate", "fmi2DoStep", String::new()),
             FmiVersion::Fmi3 => (
                 "FMI 3.0",
                 "fmi3InstantiateCoSimulation",
                 "fmi3DoStep",
-                " (each joint vector is one Float64 array of N elements, <code>&lt;Dimension start=\"N\"/&gt;</code>; <code>q[i]</code> is element i of <code>q</code>)",
+                format!(" (each joint vector is one Float64 array of {n} elements, <code>&lt;Dimension start=\"{n}\"/&gt;</code>; <code>q[i]</code> is element i of <code>q</code>)"),
             ),
         };
         let joints: Vec<String> = arm
