@@ -469,7 +469,7 @@ impl<K: PlantKind<N>, const N: usize> fmi_export::Fmi3Model for PlantFmu<K, N> {
         description::<K, N>().instantiation_token()
     }
 
-    fn array(vr: u32) -> Option<fmi_export::description::Array> {
+    fn array(&self, vr: u32) -> Option<fmi_export::description::Array> {
         K::table().array(vr)
     }
 }
