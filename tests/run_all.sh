@@ -56,7 +56,7 @@ bash fmu/exo_controller/build.sh
 phase "plant FMUs: build target/fmu/exo_plant_paper.fmu, exo_plant_rapier.fmu (their tests load them)"
 bash fmu/exo_plant_paper/build.sh
 bash fmu/exo_plant_rapier/build.sh
-phase "arm controller FMU: target/fmu/exo_arm_controller-{planar-2link,panda}{,-fmi3}.fmu (cosim_master's arm_fmu test and test_arm_fmu.py load them)"
+phase "arm FMUs: target/fmu/exo_arm_controller-{planar-2link,panda}{,-fmi3}.fmu, exo_arm_plant-{planar-2link,panda}.fmu (cosim_master's arm_fmu, arm_plant_fmu tests and the fmpy tests load them)"
 bash fmu/exo_arm_controller/build.sh
 bash fmu/exo_arm_plant/build.sh
 phase "system files: target/system/ (OSP, SSD, .ssp + FMUs) for the libcosim tests"
