@@ -296,7 +296,7 @@ enum FmuCommand {
     },
     /// Pack the controller FMUs for an arm (exo_arm_controller), FMI 2.0 (--out X.fmu) and FMI 3.0
     /// (X-fmi3.fmu beside it): the arm file and the URDF it names into resources/, the variables
-    /// sized to its joints (q[1]..q[N]; in FMI 3.0 arrays of N), the parameters from a scenario
+    /// sized to its joints (`q[1]..q[N]`; in FMI 3.0 arrays of N), the parameters from a scenario
     /// (or the documented defaults; docs/own-arm.md).
     Arm {
         /// The arm file (`models/arms/*.toml` style; it names its URDF, which must lie beside it).

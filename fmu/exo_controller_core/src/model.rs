@@ -47,7 +47,7 @@ pub trait Nominal<const N: usize>: Clone + std::fmt::Debug + Sized + 'static {
     type Arm: ArmDynamics<N> + Clone + std::fmt::Debug;
     /// The variable table (its per-joint groups have N elements).
     fn table() -> &'static Table<Slot>;
-    /// The GUID the binary accepts ([`CoSimulationModel::guid`]).
+    /// The GUID the binary accepts ([`fmi_export::CoSimulationModel::guid`]).
     fn guid() -> String;
     /// The instance's nominal-model source at `fmi2Instantiate`.
     fn instantiate(context: &InstantiationContext) -> Result<Self, FmuError>;
