@@ -51,16 +51,15 @@ phase "cargo clippy (warnings are errors)"
 cargo clippy --release --workspace --all-targets --locked -- -D warnings
 phase "cargo doc (warnings are errors)"
 RUSTDOCFLAGS="-D warnings" cargo doc --release --no-deps --workspace --locked --quiet
-phase "controller FMU: build target/fmu/exo_controller.fmu (the importer's tests load it)"
-bash fmu/exo_controller/build.sh
-phase "plant FMUs: build target/fmu/exo_plant_paper.fmu, exo_plant_rapier.fmu (their tests load them)"
-bash fmu/exo_plant_paper/build.sh
-bash fmu/exo_plant_rapier/build.sh
-phase "arm FMUs: target/fmu/exo_arm_controller-{planar-2link,panda}{,-fmi3}.fmu, exo_arm_plant-{planar-2link,panda}.fmu (cosim_master's arm_fmu, arm_plant_fmu tests and the fmpy tests load them)"
-bash fmu/exo_arm_controller/build.sh
-bash fmu/exo_arm_plant/build.sh
+# The FMUs, then every test target, each by one cargo call: cargo unifies the features of the
+# crates a call builds, so the FMU crates built one by one compiled most dependencies again
+# (fmu/build.sh). The test build has the dev-dependencies' features too, so it is a second one.
+phase "FMUs: target/fmu/ (the controller, the paper and Rapier plants, the arm controller and arm plant for the two example arms; FMI 2.0 and 3.0), one cargo build"
+bash fmu/build.sh exo_controller exo_plant_paper exo_plant_rapier exo_arm_controller exo_arm_plant
+phase "cargo test: build every test target (cargo test --no-run)"
+cargo test --release --workspace --locked --no-run
 phase "system files: target/system/ (OSP, SSD, .ssp + FMUs) for the libcosim tests"
-cargo run --release --locked -q -p cosim_master --example write_system -- target/system
+target/release/examples/write_system target/system
 phase "Pinocchio goldens: target/golden/pinocchio-{puma560-5dof,panda,planar-2link}.json (pinned venv in target/py-venv)"
 bash tests/python/setup_venv.sh
 target/py-venv/bin/python tests/python/pinocchio_golden.py --out target/golden/pinocchio-puma560-5dof.json
@@ -69,7 +68,7 @@ target/py-venv/bin/python tests/python/pinocchio_golden.py --golden planar-2link
 export EXO_PINOCCHIO_GOLDEN="$PWD/target/golden/pinocchio-puma560-5dof.json"
 export EXO_PINOCCHIO_GOLDEN_PANDA="$PWD/target/golden/pinocchio-panda.json"
 export EXO_PINOCCHIO_GOLDEN_PLANAR_2LINK="$PWD/target/golden/pinocchio-planar-2link.json"
-phase "cargo test"
+phase "cargo test: run"
 cargo test --release --workspace --locked
 # --- platforms (issue 18), part 1: the cross-builds, in the background ---------------------------
 # fmu/cross.sh is CPU-bound and the sections from here to the platforms block are mostly
