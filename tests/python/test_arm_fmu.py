@@ -129,7 +129,7 @@ def test_an_arm_of_another_n_is_refused_through_the_logger(tmp_path):
     slave = new_slave(md, unzipdir, "wrong-n")
     with pytest.raises(Exception):
         slave.instantiate(callbacks=log.callbacks)
-    assert "has 7 movable joints, the modelDescription declares 2" in log.text(), log.text()
+    assert "has 7 movable joints, but the modelDescription declares 2" in log.text(), log.text()
 
 
 class Log3:
@@ -212,5 +212,5 @@ def test_an_arm_of_another_n_is_refused_through_the_fmi3_logger(tmp_path):
     slave = new_slave3(md, unzipdir, "wrong-n-fmi3")
     with pytest.raises(Exception):
         slave.instantiate(logMessage=log.callback)
-    assert "has 7 movable joints, the modelDescription declares 2" in log.text(), log.text()
+    assert "has 7 movable joints, but the modelDescription declares 2" in log.text(), log.text()
     assert "fmi3InstantiateCoSimulation" in log.text(), log.text()

@@ -337,7 +337,7 @@ fn an_arm_of_another_joint_count_than_the_model_description_is_refused() {
     });
     for err in errors {
         assert!(
-            err.contains("has 7 movable joints, the modelDescription declares 2"),
+            err.contains("has 7 movable joints, but the modelDescription declares 2"),
             "{err}"
         );
     }
@@ -363,7 +363,7 @@ fn a_changed_start_value_in_resources_is_a_guid_mismatch() {
     let [fmi2, fmi3] = refused("planar-2link", |res| {
         let manifest = res.join("exo_arm_controller.toml");
         let text = std::fs::read_to_string(&manifest).unwrap();
-        let changed = text.replace("\"g\" = 41.0", "\"g\" = 42.0");
+        let changed = text.replace("g = 41.0", "g = 42.0");
         assert_ne!(
             changed, text,
             "the manifest has the start value this test changes"

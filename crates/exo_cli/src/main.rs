@@ -16,7 +16,6 @@ mod errors;
 mod figures;
 mod files;
 mod fmu_arm;
-mod fmu_arm_plant;
 mod fmu_loop;
 mod load;
 mod models;
@@ -298,29 +297,12 @@ enum FmuCommand {
     /// (X-fmi3.fmu beside it): the arm file and the URDF it names into resources/, the variables
     /// sized to its joints (`q[1]..q[N]`; in FMI 3.0 arrays of N), the parameters from a scenario
     /// (or the documented defaults; docs/own-arm.md).
-    Arm {
-        /// The arm file (`models/arms/*.toml` style; it names its URDF, which must lie beside it).
-        #[arg(long)]
-        arm: String,
-        /// A scenario whose controller (gains, observer, variant, torque limits, observer start)
-        /// the FMU's start values take, so that the FMU reproduces `exofmu run`.
-        #[arg(long)]
-        scenario: Option<String>,
-        /// PLATFORM=LIBRARY, repeatable: a Rust target triple or an FMI 2.0 folder (linux64, win64,
-        /// aarch64-linux: both archives; darwin64, a universal binary: the FMI 2.0 one) or an FMI
-        /// 3.0 tuple (x86_64-darwin, ...: the FMI 3.0 one); by default the host's
-        /// libexo_arm_controller beside this executable (both archives).
-        #[arg(long)]
-        binary: Vec<String>,
-        /// The FMI 2.0 .fmu to write; the FMI 3.0 archive goes beside it as X-fmi3.fmu (each
-        /// archive only if a binary has a platform of its version).
-        #[arg(long)]
-        out: PathBuf,
-    },
-    /// Pack the plant FMU for an arm (exo_arm_plant, the rigid-body plant with RK4): the arm file
-    /// and the URDF it names into resources/, the variables sized to its joints, the start values
-    /// from a scenario's plant (or the table's defaults; docs/own-arm.md).
-    ArmPlant(fmu_arm_plant::ArmPlantArgs),
+    Arm(fmu_arm::ArmFmuArgs),
+    /// Pack the plant FMUs for an arm (exo_arm_plant, the rigid-body plant with RK4), FMI 2.0
+    /// (--out X.fmu) and FMI 3.0 (X-fmi3.fmu beside it): the arm file and the URDF it names into
+    /// resources/, the variables sized to its joints, the start values from a scenario's plant
+    /// (or the table's defaults; docs/own-arm.md).
+    ArmPlant(fmu_arm::ArmFmuArgs),
 }
 
 #[derive(Subcommand)]
@@ -434,23 +416,8 @@ fn run_command(command: Command, budget: &exo_sim::Budget) -> Result<()> {
             println!("{}", fmu_loop::write_controller_fmu(&out)?.display());
             Ok(())
         }
-        Command::Fmu(FmuCommand::Arm {
-            arm,
-            scenario,
-            binary,
-            out,
-        }) => {
-            let arm = ModelFile::parse(&arm).context("--arm")?;
-            let scenario = scenario
-                .map(|s| ModelFile::parse(&s))
-                .transpose()
-                .context("--scenario")?;
-            for path in fmu_arm::pack(&arm, scenario.as_ref(), &binary, &out)? {
-                println!("{}", path.display());
-            }
-            Ok(())
-        }
-        Command::Fmu(FmuCommand::ArmPlant(args)) => fmu_arm_plant::run(&args),
+        Command::Fmu(FmuCommand::Arm(args)) => fmu_arm::run(fmu_arm::ArmFmu::Controller, &args),
+        Command::Fmu(FmuCommand::ArmPlant(args)) => fmu_arm::run(fmu_arm::ArmFmu::Plant, &args),
         Command::View { run, arm, out } => {
             let arm = ModelFile::parse(&arm).context("--arm")?;
             let page = view::write_page(&run, &arm, out.as_deref())?;

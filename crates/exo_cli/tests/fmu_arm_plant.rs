@@ -246,7 +246,10 @@ fn a_bad_binary_is_refused_naming_it() {
             "linux64=/no/such/libexo_arm_plant.so",
             "/no/such/libexo_arm_plant.so",
         ),
-        ("mars64=x.so", "unknown FMI 2.0 platform or target `mars64`"),
+        (
+            "mars64=x.so",
+            "unknown FMI 2.0 or 3.0 platform or target `mars64`",
+        ),
         ("linux64", "--binary `linux64` is not PLATFORM=LIBRARY"),
     ] {
         let args = [

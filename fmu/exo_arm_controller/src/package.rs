@@ -3,42 +3,18 @@
 //! naming the arm, and in both the same `resources/` (the manifest, the arm file, the URDF). No
 //! I/O: the caller reads the files and writes the zips.
 
+use exo_arm_common::package::{self, Archives, ArmFiles, Described, PackedArm, Source};
+use exo_arm_common::{for_joints, ArmFmuError, Manifest};
 use exo_control::{ControllerConfig, LawKind, ObserverDiscretization};
 use exo_controller_core::description::DEFAULT_STEP_S;
 use exo_controller_core::variables::{arm_table_for, Role};
 use exo_controller_core::Parameters;
-use exo_model::MAX_JOINTS;
-use exo_rigid::{ArmDescription, ArmFile};
+use exo_rigid::ArmDescription;
 use fmi_export::description::{escape, VARIABLE_TABLE_HEADER};
-use fmi_export::package::Entry;
 use fmi_export::FmiVersion;
 
 use crate::description::{description, model_description, model_description_fmi3};
-use crate::resources::{is_plain_file_name, ArmFmuError, Manifest};
-use crate::{MANIFEST_FILE, MODEL_IDENTIFIER};
-
-/// Where the controller's parameters come from.
-pub enum Source<'a> {
-    /// A scenario file (its name, for the documentation, and its merged table).
-    Scenario {
-        /// As the user wrote it.
-        name: &'a str,
-        /// The scenario, `base` resolved.
-        table: toml::Table,
-    },
-    /// The documented defaults: the table's start values (Table 1 of the paper), w(0) = z(0) = 0.
-    Defaults,
-}
-
-/// The arm's files as the user gave them.
-pub struct ArmFiles<'a> {
-    /// The arm file's name (its last path component goes into `resources/`).
-    pub arm_file_name: &'a str,
-    /// Its text.
-    pub arm_file_text: &'a str,
-    /// The URDF's text (the arm file names it; it goes beside the arm file in `resources/`).
-    pub urdf_text: &'a str,
-}
+use crate::{KIND, MANIFEST_FILE, MODEL_IDENTIFIER};
 
 /// The parameters of the N-joint FMU from `source`.
 fn parameters<const N: usize>(source: &Source<'_>) -> Result<Parameters<N>, ArmFmuError> {
@@ -89,93 +65,22 @@ fn check_controller<const N: usize>(
     Ok(())
 }
 
-fn text_entry(path: String, text: &str) -> Entry {
-    Entry {
-        path,
-        bytes: text.as_bytes().to_vec(),
-        mode: 0o644,
-    }
-}
-
-/// The entries of each version's archive but the binaries.
-pub struct Archives {
-    /// The FMI 2.0 archive's.
-    pub fmi2: Vec<Entry>,
-    /// The FMI 3.0 archive's (the same `resources/`).
-    pub fmi3: Vec<Entry>,
-}
-
 /// Every entry of the two archives but the binaries: each version's modelDescription and
-/// documentation, and the manifest, arm file and URDF in `resources/`. The arm is checked as the
-/// FMU will read it.
+/// documentation, and the manifest, arm file and URDF in `resources/`
+/// ([`exo_arm_common::package::entries`]). The arm is checked as the FMU will read it.
 pub fn entries(files: &ArmFiles<'_>, source: &Source<'_>) -> Result<Archives, ArmFmuError> {
-    let arm_name = std::path::Path::new(files.arm_file_name)
-        .file_name()
-        .and_then(|f| f.to_str())
-        .unwrap_or(files.arm_file_name)
-        .to_owned();
-    let arm_error = |source| ArmFmuError::Arm {
-        file: arm_name.clone(),
-        source,
-    };
-    let options =
-        ArmFile::from_toml_str(files.arm_file_text, files.arm_file_name).map_err(arm_error)?;
-    if !is_plain_file_name(&options.urdf)
-        || options.urdf == MANIFEST_FILE
-        || options.urdf == arm_name
-    {
-        return Err(ArmFmuError::Manifest(format!(
-            "the arm file {} names the URDF `{}`: for packing it must be a file name beside the arm file (not {MANIFEST_FILE} or the arm file itself)",
-            files.arm_file_name, options.urdf
-        )));
-    }
-    let arm = ArmDescription::from_urdf_str(files.urdf_text, &options.urdf, &options)
-        .map_err(arm_error)?;
-    macro_rules! joints {
-        ($($n:literal)*) => {
-            match arm.dof() {
-                $($n => described::<$n>(&arm, &arm_name, &options.urdf, source)?,)*
-                other => return Err(ArmFmuError::JointCount {
-                    file: arm_name.clone(),
-                    robot: arm.name.clone(),
-                    arm: other,
-                    declared: MAX_JOINTS,
-                }),
-            }
-        };
-    }
-    let d = joints!(1 2 3 4 5 6 7);
-    let archive = |[xml, html]: &[String; 2]| {
-        vec![
-            text_entry("modelDescription.xml".into(), xml),
-            text_entry("documentation/index.html".into(), html),
-            text_entry(format!("resources/{MANIFEST_FILE}"), &d.manifest.to_toml()),
-            text_entry(format!("resources/{arm_name}"), files.arm_file_text),
-            text_entry(format!("resources/{}", options.urdf), files.urdf_text),
-        ]
-    };
-    Ok(Archives {
-        fmi2: archive(&d.fmi2),
-        fmi3: archive(&d.fmi3),
+    package::entries(&KIND, files, |arm| {
+        for_joints!(arm.description.dof(), N => described::<N>(arm, source),
+            other => Err(arm.too_many_joints(&KIND, other)))
     })
-}
-
-/// What [`described`] writes for N joints.
-struct Described {
-    /// The FMI 2.0 modelDescription and documentation.
-    fmi2: [String; 2],
-    /// The FMI 3.0 modelDescription and documentation.
-    fmi3: [String; 2],
-    manifest: Manifest,
 }
 
 /// The modelDescriptions, manifest and documentation for N joints.
 fn described<const N: usize>(
-    arm: &ArmDescription,
-    arm_file: &str,
-    urdf: &str,
+    packed: &PackedArm,
     source: &Source<'_>,
 ) -> Result<Described, ArmFmuError> {
+    let (arm, arm_file, urdf) = (&packed.description, &packed.arm_file, &packed.urdf);
     let p = parameters::<N>(source)?;
     let table = arm_table_for::<N>();
     let start = table
@@ -200,6 +105,7 @@ fn described<const N: usize>(
             n: N,
             arm_file,
             urdf,
+            joints: &packed.joints_html(),
             source: &source_text,
             version,
         }
@@ -224,6 +130,8 @@ struct Page<'a> {
     n: usize,
     arm_file: &'a str,
     urdf: &'a str,
+    /// The joints as list items ([`PackedArm::joints_html`]).
+    joints: &'a str,
     source: &'a str,
     version: FmiVersion,
 }
@@ -241,20 +149,9 @@ impl Page<'_> {
                 format!(" (each joint vector is one Float64 array of {n} elements, <code>&lt;Dimension start=\"{n}\"/&gt;</code>; <code>q[i]</code> is element i of <code>q</code>)"),
             ),
         };
-        let joints: Vec<String> = arm
-            .joint_names()
-            .enumerate()
-            .map(|(i, j)| {
-                format!(
-                    "<li><code>q[{}]</code>: joint <code>{}</code></li>",
-                    i + 1,
-                    escape(j)
-                )
-            })
-            .collect();
         let robot = escape(&arm.name);
         let (arm_file, urdf) = (escape(self.arm_file), escape(self.urdf));
-        let joints = joints.join("\n");
+        let joints = self.joints;
         format!(
             r#"<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{MODEL_IDENTIFIER}: {robot}</title></head>

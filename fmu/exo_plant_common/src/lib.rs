@@ -10,8 +10,8 @@
 //! - [`description`] and [`documentation`]: `modelDescription.xml` (GUID = hash of its content)
 //!   and `documentation/index.html` of an FMU;
 //! - [`arm`]: the plant of any arm of 1 to 7 joints (`exo_arm_plant`): its kind, variable
-//!   tables, modelDescription, manifest and packing, shared by the FMU and `exofmu fmu arm-plant`;
-//! - [`DynModel`]: a model chosen at instantiation behind one pointer (the arm plant FMU's N);
+//!   tables, modelDescriptions, its models for `exo_arm_common::ArmFmu` and its packing, shared
+//!   by the FMU and `exofmu fmu arm-plant`;
 //! - `testing` (feature `testing`): the checks both FMUs' tests run on the built `.fmu`.
 //!
 //! # Step
@@ -33,13 +33,11 @@
 //! the plant there ([`PlantKind::build`]).
 
 pub mod arm;
-mod dyn_model;
 mod model;
 #[cfg(feature = "testing")]
 pub mod testing;
 pub mod variables;
 
-pub use dyn_model::DynModel;
 pub use model::{
     description, documentation, documentation_page, parameters_of, Parameters, PlantFmu, PlantKind,
     DEFAULT_STEP_S,

@@ -6,32 +6,44 @@
 //! - [`RigidArm`]`<N>`: the [`PlantKind`] of `AnalyticPlant<RigidBodyModel<N>, N>` (RK4,
 //!   `rk4_substeps`), [`table_for`] its variables ([`crate::variables::ARM_COMMON`]: the loads per
 //!   joint);
-//! - [`description`], [`guid`], [`model_description`]: the modelDescription for N with the start
-//!   values of the resources (the GUID the binary recomputes at instantiation);
-//! - [`manifest`]: `resources/exo_arm_plant.toml` and [`ArmPlantError`];
-//! - [`package`]: the archive's entries from an arm file, its URDF and a scenario.
+//! - [`description`], [`guid`], [`model_description`], [`model_description_fmi3`]: the modelDescriptions for N (FMI 2.0 and 3.0) with the start
+//!   values of the resources (the GUID or token the binary recomputes at instantiation);
+//! - [`ArmPlants`]: the models of `exo_arm_common::ArmFmu` (the FMU's instance, shared with the
+//!   arm controller FMU), built from `resources/` by [`resources::build`];
+//! - [`package`]: the archives' entries from an arm file, its URDF and a scenario.
+//!
+//! The manifest (`resources/exo_arm_plant.toml`), its errors and the reading and packing of the
+//! resources both arm FMUs share are `exo_arm_common`.
 
-pub mod manifest;
 pub mod package;
+pub mod resources;
 mod tables;
 
+use exo_arm_common::{ArmFmu, ArmFmuError, ArmFmuKind, ArmModels, HostToken, Resources};
 use exo_model::ArmStateN;
 use exo_rigid::RigidBodyModel;
 use exo_sim::AnalyticPlant;
-use fmi_export::description::{ModelDescription, Table, Variable};
+use fmi_export::description::{Array, ModelDescription, Table, Variable};
 use fmi_export::{FmuError, InstantiationContext};
 
 use crate::variables::Slot;
 use crate::{Parameters, PlantFmu, PlantKind};
 
-pub use manifest::{ArmPlantError, Manifest};
 pub use tables::table_for;
 
 /// The FMU's `modelIdentifier` and binary name.
 pub const MODEL_IDENTIFIER: &str = "exo_arm_plant";
 
-/// The manifest the packing command writes into `resources/` ([`Manifest`]).
+/// The manifest the packing command writes into `resources/` ([`exo_arm_common::Manifest`]).
 pub const MANIFEST_FILE: &str = "exo_arm_plant.toml";
+
+/// The names of the arm plant FMU in its files and messages.
+pub const KIND: ArmFmuKind = ArmFmuKind {
+    model_identifier: MODEL_IDENTIFIER,
+    manifest_file: MANIFEST_FILE,
+    command: "exofmu fmu arm-plant",
+    what: "plant",
+};
 
 /// What an instance for N joints is built from: the arm's model and the start values of the
 /// resources (what `fmi2Reset` returns to).
@@ -84,8 +96,32 @@ impl<const N: usize> PlantKind<N> for RigidArm<N> {
     }
 }
 
-/// The FMU's instance for N joints.
+/// The FMU's model for N joints.
 pub type ArmPlant<const N: usize> = PlantFmu<RigidArm<N>, N>;
+
+/// The arm plant's models: [`ArmPlant`]`<N>` for N = 1..7, built from the resources
+/// ([`resources::build`]).
+#[derive(Debug)]
+pub struct ArmPlants;
+
+impl ArmModels for ArmPlants {
+    const KIND: ArmFmuKind = KIND;
+    type Model<const N: usize> = ArmPlant<N>;
+
+    fn build<const N: usize>(
+        resources: &Resources,
+        host: HostToken<'_>,
+    ) -> Result<ArmPlant<N>, ArmFmuError> {
+        resources::build::<N>(resources, host)
+    }
+
+    fn array<const N: usize>(vr: u32) -> Option<Array> {
+        table_for::<N>().array(vr)
+    }
+}
+
+/// The arm plant FMU's instance: the plant for the arm's joint count, chosen at instantiation.
+pub type ArmPlantFmu = ArmFmu<ArmPlants>;
 
 /// The description of the N-joint plant (the start values come with it: [`guid`],
 /// [`model_description`]).
@@ -95,7 +131,7 @@ pub fn description<const N: usize>() -> ModelDescription<Slot> {
 
 /// The start value of `v` in the description of the parameters `p`: a parameter's from `p`,
 /// an input's from the table.
-fn start_in<const N: usize>(p: &Parameters<N>, v: &Variable<Slot>) -> Option<f64> {
+pub(crate) fn start_in<const N: usize>(p: &Parameters<N>, v: &Variable<Slot>) -> Option<f64> {
     p.value(v).or_else(|| v.start())
 }
 
@@ -108,4 +144,10 @@ pub fn guid<const N: usize>(p: &Parameters<N>) -> String {
 /// `modelDescription.xml` with the start values `p`.
 pub fn model_description<const N: usize>(p: &Parameters<N>) -> String {
     description::<N>().xml_with_starts(&|v| start_in(p, v))
+}
+
+/// The FMI 3.0 `modelDescription.xml` with the start values `p` (the joint vectors as arrays
+/// with `<Dimension start="N"/>`).
+pub fn model_description_fmi3<const N: usize>(p: &Parameters<N>) -> String {
+    description::<N>().xml3_with_starts(&|v| start_in(p, v))
 }
