@@ -19,63 +19,36 @@ under fmpy: the planar 2-link (N = 2) and the Panda (N = 7), each in FMI 2.0 (AR
 
 from __future__ import annotations
 
-import csv
-import shutil
-import zipfile
-from pathlib import Path
-
 import pytest
 from fmpy import extract, read_model_description
-from fmpy.fmi3 import FMU3Slave, fmi3LogMessageCallback
-from fmpy.validation import validate_fmu
 
-from fmu_support import LogCapture, new_slave, value_refs
-
-REPO_ROOT = Path(__file__).resolve().parents[2]
-ARMS = {"planar-2link": ("planar_2link", 2), "panda": ("panda", 7)}
-CONTROL_PERIOD_S = 1.25e-4
-
+from arm_support import (ARMS, WRONG_N, Log3, arm_archive, check_fmi2_variables, check_fmi3_arrays,
+                         documentation, names, new_slave3, replay_rows, valid_description,
+                         with_the_panda_in_the_2link_fmu)
+from fmu_support import CONTROL_PERIOD_S, LogCapture, new_slave, value_refs
 
 INPUTS = ["q", "qd", "q_ref", "qd_ref", "qdd_ref"]
 
 
-def arm_fmu(arm: str, suffix: str = "") -> Path:
+def arm_fmu(arm: str, suffix: str = ""):
     """target/fmu/exo_arm_controller-ARM.fmu (suffix "-fmi3": the FMI 3.0 archive)."""
-    path = REPO_ROOT / "target" / "fmu" / f"exo_arm_controller-{arm}{suffix}.fmu"
-    if not path.is_file():
-        pytest.fail(f"{path} is missing: run `bash fmu/exo_arm_controller/build.sh`")
-    return path
+    return arm_archive("exo_arm_controller", arm, suffix)
 
 
-def names(base: str, n: int) -> list[str]:
-    return [f"{base}[{i}]" for i in range(1, n + 1)]
+def controller_rows(arm: str) -> list[dict[str, float]]:
+    return replay_rows("arm-fmu-replay", arm, "arm_fmu")
 
 
 @pytest.mark.parametrize("arm", sorted(ARMS))
 def test_fmpy_validates_the_arm_fmu_and_its_variables_have_n_joints(arm):
     robot, n = ARMS[arm]
     path = arm_fmu(arm)
-    problems = validate_fmu(str(path))
-    assert problems == [], "fmpy.validation.validate_fmu found:\n" + "\n".join(problems)
-    md = read_model_description(str(path))
-    assert md.coSimulation.modelIdentifier == "exo_arm_controller"
-    have = {v.name for v in md.modelVariables}
-    for base in ["q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "v_o", "w0", "tau_max"]:
-        assert set(names(base, n)) <= have, base
-        assert f"{base}[{n + 1}]" not in have, base
+    md = valid_description(path, "exo_arm_controller")
+    have = check_fmi2_variables(md, INPUTS + ["tau", "v_o", "w0", "tau_max"], n)
     assert "constant_set" not in have and "use_internal_reference" not in have
-    with zipfile.ZipFile(path) as z:
-        doc = z.read("documentation/index.html").decode()
+    doc = documentation(path)
     assert f"<code>{robot}</code>, {n} joints" in doc
     assert doc.count("joint <code>") == n
-
-
-def replay_rows(arm: str) -> list[dict[str, float]]:
-    path = REPO_ROOT / "target" / "arm-fmu-replay" / f"{arm}.csv"
-    if not path.is_file():
-        pytest.fail(f"{path} is missing: run `cargo test --release -p cosim_master --test arm_fmu`")
-    with path.open() as f:
-        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
 
 
 @pytest.mark.parametrize("arm", sorted(ARMS))
@@ -83,12 +56,12 @@ def test_the_fmu_replays_the_native_torques_bit_for_bit(arm, tmp_path):
     _, n = ARMS[arm]
     path = arm_fmu(arm)
     md = read_model_description(str(path))
-    rows = replay_rows(arm)
+    rows = controller_rows(arm)
     assert len(rows) > 1000
     unzipdir = extract(str(path), unzipdir=str(tmp_path / "fmu"))
     log = LogCapture()
     slave = new_slave(md, unzipdir, f"replay-{arm}")
-    inputs = [f"{b}[{i}]" for b in ["q", "qd", "q_ref", "qd_ref", "qdd_ref"] for i in range(1, n + 1)]
+    inputs = [f"{b}[{i}]" for b in INPUTS for i in range(1, n + 1)]
     vr_in, vr_tau = value_refs(md, inputs), value_refs(md, names("tau", n))
     slave.instantiate(callbacks=log.callbacks)
     try:
@@ -109,68 +82,22 @@ def test_the_fmu_replays_the_native_torques_bit_for_bit(arm, tmp_path):
         slave.freeInstance()
 
 
-def with_the_panda_in_the_2link_fmu(tmp_path, suffix: str = ""):
-    """The 2-link archive (suffix "-fmi3": FMI 3.0) unpacked, its manifest pointing at the
-    Panda's arm file: its model description and folder."""
-    path = arm_fmu("planar-2link", suffix)
-    md = read_model_description(str(path))
-    unzipdir = Path(extract(str(path), unzipdir=str(tmp_path / "fmu")))
-    resources = unzipdir / "resources"
-    for f in ["panda.toml", "panda.urdf"]:
-        shutil.copy(REPO_ROOT / "models" / "arms" / f, resources / f)
-    manifest = resources / "exo_arm_controller.toml"
-    manifest.write_text(manifest.read_text().replace("planar-2link.toml", "panda.toml"))
-    return md, unzipdir
-
-
 def test_an_arm_of_another_n_is_refused_through_the_logger(tmp_path):
-    md, unzipdir = with_the_panda_in_the_2link_fmu(tmp_path)
+    md, unzipdir = with_the_panda_in_the_2link_fmu(arm_fmu("planar-2link"), "exo_arm_controller.toml", tmp_path)
     log = LogCapture()
     slave = new_slave(md, unzipdir, "wrong-n")
     with pytest.raises(Exception):
         slave.instantiate(callbacks=log.callbacks)
-    assert "has 7 movable joints, but the modelDescription declares 2" in log.text(), log.text()
-
-
-class Log3:
-    """An fmi3LogMessageCallback that records the FMU's messages (keep it alive with the
-    instance)."""
-
-    def __init__(self):
-        self.messages: list[str] = []
-
-        def log(_environment, status, category, message):
-            self.messages.append(f"[{status}] {category.decode()}: {message.decode()}")
-
-        self.callback = fmi3LogMessageCallback(log)
-
-    def text(self) -> str:
-        return "\n".join(self.messages)
-
-
-def new_slave3(md, unzipdir, name: str) -> FMU3Slave:
-    return FMU3Slave(guid=md.instantiationToken, unzipDirectory=str(unzipdir), instanceName=name,
-                     modelIdentifier=md.coSimulation.modelIdentifier)
+    assert WRONG_N in log.text(), log.text()
 
 
 @pytest.mark.parametrize("arm", sorted(ARMS))
 def test_fmpy_validates_the_fmi3_arm_fmu_and_its_arrays_have_n_elements(arm):
     robot, n = ARMS[arm]
     path = arm_fmu(arm, "-fmi3")
-    problems = validate_fmu(str(path))
-    assert problems == [], "fmpy.validation.validate_fmu found:\n" + "\n".join(problems)
-    md = read_model_description(str(path))
-    assert md.fmiVersion == "3.0"
-    assert md.coSimulation.modelIdentifier == "exo_arm_controller" and md.modelExchange is None
-    by_name = {v.name: v for v in md.modelVariables}
-    for base in INPUTS + ["tau", "v_o", "s", "s_o", "e1", "e2", "w0", "z0", "tau_max"]:
-        assert [int(d.start) for d in by_name[base].dimensions] == [n], base
-        assert by_name[base].type == "Float64", base
-    assert by_name["time"].causality == "independent"
-    assert "q[1]" not in by_name and "constant_set" not in by_name
-    assert md.outputs and md.initialUnknowns, "ModelStructure"
-    with zipfile.ZipFile(path) as z:
-        doc = z.read("documentation/index.html").decode()
+    md = valid_description(path, "exo_arm_controller")
+    check_fmi3_arrays(md, INPUTS + ["tau", "v_o", "s", "s_o", "e1", "e2", "w0", "z0", "tau_max"], n)
+    doc = documentation(path)
     assert f"<code>{robot}</code>, {n} joints" in doc
     assert "An FMI 3.0 Co-Simulation FMU" in doc
     assert doc.count("joint <code>") == n
@@ -181,7 +108,7 @@ def test_the_fmi3_fmu_replays_the_native_torques_bit_for_bit(arm, tmp_path):
     _, n = ARMS[arm]
     path = arm_fmu(arm, "-fmi3")
     md = read_model_description(str(path))
-    rows = replay_rows(arm)
+    rows = controller_rows(arm)
     assert len(rows) > 1000
     unzipdir = extract(str(path), unzipdir=str(tmp_path / "fmu"))
     by_name = {v.name: v.valueReference for v in md.modelVariables}
@@ -207,10 +134,10 @@ def test_the_fmi3_fmu_replays_the_native_torques_bit_for_bit(arm, tmp_path):
 
 
 def test_an_arm_of_another_n_is_refused_through_the_fmi3_logger(tmp_path):
-    md, unzipdir = with_the_panda_in_the_2link_fmu(tmp_path, "-fmi3")
+    md, unzipdir = with_the_panda_in_the_2link_fmu(arm_fmu("planar-2link", "-fmi3"), "exo_arm_controller.toml", tmp_path)
     log = Log3()
     slave = new_slave3(md, unzipdir, "wrong-n-fmi3")
     with pytest.raises(Exception):
         slave.instantiate(logMessage=log.callback)
-    assert "has 7 movable joints, but the modelDescription declares 2" in log.text(), log.text()
+    assert WRONG_N in log.text(), log.text()
     assert "fmi3InstantiateCoSimulation" in log.text(), log.text()

@@ -9,126 +9,24 @@
 
 #![allow(clippy::unwrap_used)]
 
+mod arm;
+
+use arm::{archive, root, scenario, Fmu3Controller, Version};
 use cosim_master::FmuController;
 use exo_control::ReferenceSample;
-use exo_model::{ArmStateN, JointVectorN};
+use exo_model::ArmStateN;
 use exo_rigid::{ArmDescription, RigidBodyModel};
 use exo_sim::{
     run_sampled_loop, AnalyticPlant, ControllerOutput, SampledController, Scenario, SimError,
-    TorqueTerms,
 };
-use fmi_import::fmi3::{Fmu3, Instance3};
-
-fn root() -> String {
-    format!("{}/../..", env!("CARGO_MANIFEST_DIR"))
-}
-
-/// `target/fmu/exo_arm_controller-{arm}{suffix}.fmu` (`-fmi3`: the FMI 3.0 archive).
-fn archive(arm: &str, suffix: &str) -> String {
-    let path = format!("{}/target/fmu/exo_arm_controller-{arm}{suffix}.fmu", root());
-    assert!(
-        std::path::Path::new(&path).is_file(),
-        "{path} is missing: build it with `bash fmu/exo_arm_controller/build.sh` (the test command does)"
-    );
-    path
-}
+use fmi_import::fmi3::Fmu3;
 
 fn arm_fmu(arm: &str) -> fmi_import::Fmu {
-    fmi_import::Fmu::from_file(archive(arm, "")).unwrap()
+    fmi_import::Fmu::from_file(archive("exo_arm_controller", arm, Version::Fmi2)).unwrap()
 }
 
 fn arm_fmu3(arm: &str) -> Fmu3 {
-    Fmu3::from_file(archive(arm, "-fmi3")).unwrap()
-}
-
-/// The FMI 3.0 arm controller as a [`SampledController`]: each period the five input arrays set
-/// in one `fmi3SetFloat64`, the six output arrays read in one `fmi3GetFloat64`, then
-/// `fmi3DoStep` (the order of `FmuController`). Its parameters are the archive's start values,
-/// which `exofmu fmu arm` took from the same scenario file.
-struct Fmu3Controller<const N: usize> {
-    instance: Instance3,
-    /// q, qd, q_ref, qd_ref, qdd_ref.
-    inputs: [u32; 5],
-    /// tau, v_o, s, s_o, e1, e2.
-    outputs: [u32; 6],
-}
-
-impl<const N: usize> Fmu3Controller<N> {
-    fn new(fmu: &Fmu3, duration_s: f64) -> Self {
-        let md = fmu.description();
-        let vr = |name: &str| {
-            let v = md.variable(name).unwrap();
-            assert_eq!(v.dimensions.len(), 1, "{name} is an array of one dimension");
-            v.value_reference
-        };
-        let inputs = ["q", "qd", "q_ref", "qd_ref", "qdd_ref"].map(vr);
-        let outputs = ["tau", "v_o", "s", "s_o", "e1", "e2"].map(vr);
-        let mut instance = fmu.instantiate("arm-controller-fmi3").unwrap();
-        instance
-            .enter_initialization_mode(None, 0.0, Some(duration_s))
-            .unwrap();
-        instance.exit_initialization_mode().unwrap();
-        Self {
-            instance,
-            inputs,
-            outputs,
-        }
-    }
-}
-
-fn external(time_s: f64, e: &fmi_import::Fmi2Error) -> SimError {
-    SimError::External {
-        time_s,
-        message: e.to_string(),
-    }
-}
-
-impl<const N: usize> SampledController<N> for Fmu3Controller<N> {
-    fn output(
-        &mut self,
-        t_s: f64,
-        measured: &ArmStateN<N>,
-        r: &ReferenceSample<N>,
-    ) -> Result<ControllerOutput<N>, SimError> {
-        let mut values = Vec::with_capacity(5 * N);
-        for v in [measured.q, measured.qd, r.q, r.qd, r.qdd] {
-            values.extend_from_slice(v.as_slice());
-        }
-        self.instance
-            .set_float64(&self.inputs, &values)
-            .map_err(|e| external(t_s, &e))?;
-        let mut out = vec![0.0; 6 * N];
-        self.instance
-            .get_float64(&self.outputs, &mut out)
-            .map_err(|e| external(t_s, &e))?;
-        let block = |k: usize| JointVectorN::<N>::from_column_slice(&out[k * N..(k + 1) * N]);
-        Ok(ControllerOutput {
-            tau: block(0),
-            v_o: block(1),
-            s: block(2),
-            s_o: block(3),
-            e1: block(4),
-            e2: block(5),
-            e2_rate_model: None,
-            tau_terms: TorqueTerms::default(),
-        })
-    }
-
-    fn advance(&mut self, t_s: f64, dt_s: f64) -> Result<(), SimError> {
-        self.instance
-            .do_step(t_s, dt_s)
-            .map(|_| ())
-            .map_err(|e| external(t_s, &e))
-    }
-}
-
-/// The example scenario of `arm`, shortened to `duration_s` (the FMU's start values come from the
-/// full file; the duration is not one of them).
-fn scenario<const N: usize>(arm: &str, duration_s: f64) -> Scenario<N> {
-    let path = format!("{}/models/scenarios/own-arm-{arm}.toml", root());
-    let mut table: toml::Table = toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    table.insert("duration_s".into(), toml::Value::Float(duration_s));
-    Scenario::<N>::parse_table(table).unwrap()
+    Fmu3::from_file(archive("exo_arm_controller", arm, Version::Fmi3)).unwrap()
 }
 
 /// The rigid-body plant `exofmu run --plant rigid` builds (crates/exo_cli/src/arm_run.rs).
@@ -144,13 +42,6 @@ fn rigid_setup<const N: usize>(
         sc.initial_arm_state(),
     );
     sc.build_with_models(model, plant).unwrap()
-}
-
-/// Which archive [`compare`] runs.
-#[derive(Clone, Copy, PartialEq)]
-enum Version {
-    Fmi2,
-    Fmi3,
 }
 
 /// Either version's controller for `run_sampled_loop`, which takes a sized one.
@@ -173,7 +64,9 @@ impl<const N: usize> SampledController<N> for Dyn<'_, N> {
 
 fn compare<const N: usize>(arm: &str, duration_s: f64, version: Version) {
     let sc = scenario::<N>(arm, duration_s);
-    let desc = ArmDescription::load(format!("{}/models/arms/{arm}.toml", root()).as_ref()).unwrap();
+    let desc =
+        ArmDescription::load(format!("{}/models/arms/{arm}.toml", root().display()).as_ref())
+            .unwrap();
     let native = rigid_setup(&sc, &desc).run().unwrap();
     let mut controller: Box<dyn SampledController<N>> = match version {
         Version::Fmi2 => {
@@ -233,7 +126,7 @@ fn write_replay<const N: usize>(
         }
         text += &(row.join(",") + "\n");
     }
-    let dir = format!("{}/target/arm-fmu-replay", root());
+    let dir = format!("{}/target/arm-fmu-replay", root().display());
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(format!("{dir}/{arm}.csv"), text).unwrap();
 }
@@ -279,30 +172,9 @@ fn the_fmi3_description_sizes_every_joint_vector_to_n() {
     }
 }
 
-/// Instantiates `arm`'s FMU of `version` after `tamper` has changed its unpacked `resources/`;
-/// the error.
-fn refused_in(arm: &str, version: Version, tamper: impl FnOnce(&std::path::Path)) -> String {
-    let result = match version {
-        Version::Fmi2 => {
-            let fmu = arm_fmu(arm);
-            tamper(&fmu.unpacked_folder().join("resources"));
-            fmu.instantiate("tampered").map(drop)
-        }
-        Version::Fmi3 => {
-            let fmu = arm_fmu3(arm);
-            tamper(&fmu.unpacked_folder().join("resources"));
-            fmu.instantiate("tampered").map(drop)
-        }
-    };
-    match result {
-        Ok(()) => panic!("{arm}: the tampered FMU was instantiated"),
-        Err(e) => e.to_string(),
-    }
-}
-
-/// [`refused_in`] both versions: the two errors (the same rule, each version's message).
+/// The arm controller FMU's refusals in both versions ([`arm::refused`]).
 fn refused(arm: &str, tamper: impl Fn(&std::path::Path)) -> [String; 2] {
-    [Version::Fmi2, Version::Fmi3].map(|v| refused_in(arm, v, &tamper))
+    arm::refused("exo_arm_controller", arm, tamper)
 }
 
 #[test]
@@ -327,7 +199,7 @@ fn a_urdf_joint_without_its_parent_link_is_refused_naming_the_joint() {
 #[test]
 fn an_arm_of_another_joint_count_than_the_model_description_is_refused() {
     let errors = refused("planar-2link", |res| {
-        let arms = format!("{}/models/arms", root());
+        let arms = format!("{}/models/arms", root().display());
         for f in ["panda.toml", "panda.urdf"] {
             std::fs::copy(format!("{arms}/{f}"), res.join(f)).unwrap();
         }

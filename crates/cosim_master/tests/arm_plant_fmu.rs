@@ -1,54 +1,46 @@
-//! The arm plant FMU (`exofmu fmu arm-plant`, built by `bash fmu/exo_arm_plant/build.sh`) for the
-//! planar 2-link (N = 2) and the Panda (N = 7), each packed with its example scenario's plant:
+//! The arm plant FMUs (`exofmu fmu arm-plant`, built by `bash fmu/exo_arm_plant/build.sh`: FMI
+//! 2.0 `ARM.fmu` and FMI 3.0 `ARM-fmi3.fmu`) for the planar 2-link (N = 2) and the Panda (N = 7),
+//! each packed with its example scenario's plant:
 //!
-//! - stepped through `fmi_import` with a given torque sequence (and a `tau_d` input), its q, q̇
-//!   and q̈ equal the native `AnalyticPlant<RigidBodyModel<N>, N>` of `exofmu run --plant rigid`
-//!   bit for bit;
+//! - stepped through `fmi_import` (FMI 2.0, and FMI 3.0 with its joint vectors as arrays of N)
+//!   with a given torque sequence (and a `tau_d` input), the q, q̇ and q̈ of both versions equal
+//!   the native `AnalyticPlant<RigidBodyModel<N>, N>` of `exofmu run --plant rigid` bit for bit;
 //! - with the arm controller FMU (`bash fmu/exo_arm_controller/build.sh`) in exo_sim's sampled
 //!   loop, the scenario's reference fed by the loop: q, q̇, τ, v_o, s, s_o equal the native rigid
-//!   run bit for bit (and `target/arm-plant-replay/ARM.csv` is written for
-//!   `tests/python/test_arm_plant_fmu.py`);
+//!   run bit for bit, FMI 2.0 controller with FMI 2.0 plant and FMI 3.0 with FMI 3.0 (and
+//!   `target/arm-plant-replay/ARM.csv` is written for `tests/python/test_arm_plant_fmu.py`);
 //! - the two FMUs alone in `cosim_master::master` (the ordered scheme): the arm controller FMU
 //!   has no reference of its own and a system of two FMUs has no reference source, so the
 //!   controller's `q_ref` inputs hold the set point x_d(0) (start values) and ẋ_d = ẍ_d = 0; the
 //!   native loop given the same constant reference equals the master's trace bit for bit;
-//! - bad resources are refused at instantiation naming the file, joint or rule.
+//! - bad resources are refused at instantiation naming the file, joint or rule, in both versions.
 
 #![allow(clippy::unwrap_used)]
 
-use std::path::{Path, PathBuf};
+mod arm;
 
+use std::path::Path;
+
+use arm::{archive, external, root, scenario, Fmu3Controller, Version};
 use cosim_master::system::{Component, Connection, Endpoint, StartValue, SystemSpec, Value};
 use cosim_master::{FmuController, ValueType};
 use exo_control::{SinusoidParameters, SinusoidReference};
 use exo_model::{ArmStateN, JointVectorN};
 use exo_rigid::{ArmDescription, RigidBodyModel};
 use exo_sim::{run_sampled_loop, AnalyticPlant, Plant, Recording, Scenario, SimError};
+use fmi_import::fmi3::{Fmu3, Instance3};
 use fmi_import::{Fmu, Instance, Stepping};
 
 const STEP_S: f64 = 1.25e-4;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
 /// `target/fmu/NAME-ARM.fmu`, e.g. `exo_arm_plant-panda.fmu`.
 fn fmu(name: &str, arm: &str) -> Fmu {
-    let path = root().join(format!("target/fmu/{name}-{arm}.fmu"));
-    assert!(
-        path.is_file(),
-        "{} is missing: build it with `bash fmu/{name}/build.sh` (the test command does)",
-        path.display()
-    );
-    Fmu::from_file(&path).unwrap()
+    Fmu::from_file(archive(name, arm, Version::Fmi2)).unwrap()
 }
 
-/// The example scenario of `arm`, shortened to `duration_s` (the duration is no start value).
-fn scenario<const N: usize>(arm: &str, duration_s: f64) -> Scenario<N> {
-    let path = root().join(format!("models/scenarios/own-arm-{arm}.toml"));
-    let mut table: toml::Table = toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    table.insert("duration_s".into(), toml::Value::Float(duration_s));
-    Scenario::<N>::parse_table(table).unwrap()
+/// `target/fmu/NAME-ARM-fmi3.fmu`.
+fn fmu3(name: &str, arm: &str) -> Fmu3 {
+    Fmu3::from_file(archive(name, arm, Version::Fmi3)).unwrap()
 }
 
 fn model<const N: usize>(arm: &str) -> RigidBodyModel<N> {
@@ -166,44 +158,133 @@ impl<const N: usize> Plant<N> for FmuArmPlant<N> {
     }
 }
 
+/// The FMI 3.0 arm plant FMU as an exo_sim plant: `tau`, `tau_d`, `q`, `qd`, `qdd` are Float64
+/// arrays of N, each set or read in one call.
+struct Fmu3ArmPlant<const N: usize> {
+    instance: Instance3,
+    /// tau, tau_d, q, qd, qdd.
+    vr: [u32; 5],
+    state: ArmStateN<N>,
+    time_s: f64,
+}
+
+impl<const N: usize> Fmu3ArmPlant<N> {
+    /// Instantiated with the packed start values, initialized at t = 0.
+    fn start(fmu: &Fmu3) -> Self {
+        let md = fmu.description();
+        let vr = |name: &str| {
+            let v = md.variable(name).unwrap();
+            assert_eq!(v.dimensions.len(), 1, "{name} is an array of one dimension");
+            v.value_reference
+        };
+        let mut instance = fmu.instantiate("arm-plant-fmi3").unwrap();
+        instance.enter_initialization_mode(None, 0.0, None).unwrap();
+        instance.exit_initialization_mode().unwrap();
+        let mut plant = Self {
+            instance,
+            vr: ["tau", "tau_d", "q", "qd", "qdd"].map(vr),
+            state: ArmStateN::default(),
+            time_s: 0.0,
+        };
+        plant.read_state();
+        plant
+    }
+
+    fn read_state(&mut self) {
+        let mut x = vec![0.0; 2 * N];
+        self.instance.get_float64(&self.vr[2..4], &mut x).unwrap();
+        self.state.q = JointVectorN::<N>::from_column_slice(&x[..N]);
+        self.state.qd = JointVectorN::<N>::from_column_slice(&x[N..]);
+    }
+
+    fn set_tau_d(&mut self, tau_d: &JointVectorN<N>) {
+        self.instance
+            .set_float64(&self.vr[1..2], tau_d.as_slice())
+            .unwrap();
+    }
+}
+
+impl<const N: usize> Plant<N> for Fmu3ArmPlant<N> {
+    fn time_s(&self) -> f64 {
+        self.time_s
+    }
+
+    fn state(&self) -> ArmStateN<N> {
+        self.state
+    }
+
+    fn step(&mut self, tau: &JointVectorN<N>, dt_s: f64) -> Result<(), SimError> {
+        let t = self.time_s;
+        self.instance
+            .set_float64(&self.vr[..1], tau.as_slice())
+            .map_err(|e| external(t, &e))?;
+        self.instance
+            .do_step(t, dt_s)
+            .map_err(|e| external(t, &e))?;
+        self.read_state();
+        self.time_s = t + dt_s;
+        Ok(())
+    }
+
+    fn acceleration(&mut self, tau: &JointVectorN<N>) -> Result<JointVectorN<N>, SimError> {
+        let t = self.time_s;
+        self.instance
+            .set_float64(&self.vr[..1], tau.as_slice())
+            .map_err(|e| external(t, &e))?;
+        let mut qdd = JointVectorN::<N>::zeros();
+        self.instance
+            .get_float64(&self.vr[4..], qdd.as_mut_slice())
+            .map_err(|e| external(t, &e))?;
+        Ok(qdd)
+    }
+}
+
 fn bits<const N: usize>(v: &JointVectorN<N>) -> Vec<u64> {
     v.iter().map(|x| x.to_bits()).collect()
 }
 
 /// `steps` steps of τ_k,i = amplitude sin(0.01 k + i) (with the constant input `tau_d`) on the
-/// FMU and on the native plant under τ − τ_d; q, q̇ after every step and q̈ before it equal bit
-/// for bit.
+/// FMI 2.0 and the FMI 3.0 FMU and on the native plant under τ − τ_d; q, q̇ after every step and
+/// q̈ before it equal bit for bit, the three of them.
 fn torques_like_native<const N: usize>(arm: &str, amplitude_nm: f64, tau_d: JointVectorN<N>) {
     let sc = scenario::<N>(arm, 1.0);
     let mut native = native_plant(&sc, model::<N>(arm));
-    let mut plant = FmuArmPlant::<N>::start(&fmu("exo_arm_plant", arm));
-    plant.set_tau_d(&tau_d);
-    assert_eq!(
-        bits(&plant.state().q),
-        bits(&native.state().q),
-        "{arm}: q(0)"
-    );
+    let mut fmi2 = FmuArmPlant::<N>::start(&fmu("exo_arm_plant", arm));
+    let mut fmi3 = Fmu3ArmPlant::<N>::start(&fmu3("exo_arm_plant", arm));
+    fmi2.set_tau_d(&tau_d);
+    fmi3.set_tau_d(&tau_d);
+    let plants: [(&str, &mut dyn Plant<N>); 2] = [("FMI 2.0", &mut fmi2), ("FMI 3.0", &mut fmi3)];
+    for (version, plant) in plants {
+        assert_eq!(
+            bits(&plant.state().q),
+            bits(&native.state().q),
+            "{arm} {version}: q(0)"
+        );
+    }
     let steps = 4000;
     for k in 0..steps {
         let tau =
             JointVectorN::<N>::from_fn(|i, _| amplitude_nm * (0.01 * k as f64 + i as f64).sin());
         let net = tau - tau_d;
-        let (a, b) = (
-            plant.acceleration(&tau).unwrap(),
-            native.acceleration(&net).unwrap(),
-        );
-        assert_eq!(bits(&a), bits(&b), "{arm}: qdd before step {k}");
-        plant.step(&tau, STEP_S).unwrap();
+        let b = native.acceleration(&net).unwrap();
         native.step(&net, STEP_S).unwrap();
-        let (x, y) = (plant.state(), native.state());
-        assert_eq!(
-            (bits(&x.q), bits(&x.qd)),
-            (bits(&y.q), bits(&y.qd)),
-            "{arm}: after step {k}: {x:?} vs {y:?}"
-        );
+        let y = native.state();
+        let plants: [(&str, &mut dyn Plant<N>); 2] =
+            [("FMI 2.0", &mut fmi2), ("FMI 3.0", &mut fmi3)];
+        for (version, plant) in plants {
+            let a = plant.acceleration(&tau).unwrap();
+            assert_eq!(bits(&a), bits(&b), "{arm} {version}: qdd before step {k}");
+            plant.step(&tau, STEP_S).unwrap();
+            let x = plant.state();
+            assert_eq!(
+                (bits(&x.q), bits(&x.qd)),
+                (bits(&y.q), bits(&y.qd)),
+                "{arm} {version}: after step {k}: {x:?} vs {y:?}"
+            );
+        }
     }
     // The run moved the arm (a test of a resting arm could not fail).
-    let moved = (plant.state().q - sc.initial_arm_state().q).norm();
+    let moved = (fmi3.state().q - sc.initial_arm_state().q).norm();
     assert!(moved > 1e-3, "{arm}: the arm moved by {moved} rad only");
 }
 
@@ -261,6 +342,30 @@ fn controller_and_plant_fmus_like_native<const N: usize>(arm: &str) {
     write_replay(arm, &native);
 }
 
+/// The FMI 3.0 controller and the FMI 3.0 plant in exo_sim's sampled loop equal the native rigid
+/// loop bit for bit.
+fn fmi3_controller_and_plant_fmus_like_native<const N: usize>(arm: &str) {
+    let sc = scenario::<N>(arm, 1.0);
+    let m = model::<N>(arm);
+    let native = sc
+        .build_with_models(m, native_plant(&sc, m))
+        .unwrap()
+        .run()
+        .unwrap();
+    let mut controller = Fmu3Controller::<N>::new(&fmu3("exo_arm_controller", arm), sc.duration_s);
+    let mut plant = Fmu3ArmPlant::<N>::start(&fmu3("exo_arm_plant", arm));
+    let setup = sc.build_with_models(m, native_plant(&sc, m)).unwrap();
+    let cosim = run_sampled_loop(
+        &mut controller,
+        setup.controller.nominal(),
+        &mut plant,
+        &setup.reference,
+        &setup.settings,
+    )
+    .unwrap();
+    assert_same_run(&format!("{arm} FMI 3.0"), &native, &cosim);
+}
+
 /// `target/arm-plant-replay/ARM.csv`: each period's τ and the state it was applied at (every value
 /// in Rust's shortest round-trip form), for `tests/python/test_arm_plant_fmu.py` to replay.
 fn write_replay<const N: usize>(arm: &str, run: &Recording<N>) {
@@ -289,6 +394,16 @@ fn the_planar_2link_controller_and_plant_fmus_equal_the_native_rigid_run_bit_for
 #[test]
 fn the_panda_controller_and_plant_fmus_equal_the_native_rigid_run_bit_for_bit() {
     controller_and_plant_fmus_like_native::<7>("panda");
+}
+
+#[test]
+fn the_planar_2link_fmi3_controller_and_plant_fmus_equal_the_native_rigid_run_bit_for_bit() {
+    fmi3_controller_and_plant_fmus_like_native::<2>("planar-2link");
+}
+
+#[test]
+fn the_panda_fmi3_controller_and_plant_fmus_equal_the_native_rigid_run_bit_for_bit() {
+    fmi3_controller_and_plant_fmus_like_native::<7>("panda");
 }
 
 /// Controller + plant FMUs of `arm` as a system: τ → plant, q, q̇ → controller, and the
@@ -387,14 +502,10 @@ fn the_panda_fmus_in_the_master_equal_the_native_loop_bit_for_bit() {
     master_like_native::<7>("panda");
 }
 
-/// Instantiates `arm`'s plant FMU after `tamper` has changed its unpacked `resources/`; the error.
-fn refused(arm: &str, tamper: impl FnOnce(&Path)) -> String {
-    let fmu = fmu("exo_arm_plant", arm);
-    tamper(&fmu.unpacked_folder().join("resources"));
-    match fmu.instantiate("tampered") {
-        Ok(_) => panic!("{arm}: the tampered FMU was instantiated"),
-        Err(e) => e.to_string(),
-    }
+/// Instantiates `arm`'s plant FMU of each version after `tamper` has changed its unpacked
+/// `resources/`; the two errors ([`arm::refused`]).
+fn refused(arm: &str, tamper: impl Fn(&Path)) -> [String; 2] {
+    arm::refused("exo_arm_plant", arm, tamper)
 }
 
 fn edit(path: &Path, from: &str, to: &str) {
@@ -406,20 +517,21 @@ fn edit(path: &Path, from: &str, to: &str) {
 
 #[test]
 fn a_urdf_joint_without_its_parent_link_is_refused_naming_the_link() {
-    let err = refused("planar-2link", |res| {
+    for err in refused("planar-2link", |res| {
         edit(
             &res.join("planar-2link.urdf"),
             r#"<parent link="link1"/>"#,
             r#"<parent link="no_such_link"/>"#,
         );
-    });
-    assert!(err.contains("no_such_link"), "{err}");
-    assert!(err.contains("resources/planar-2link.toml"), "{err}");
+    }) {
+        assert!(err.contains("no_such_link"), "{err}");
+        assert!(err.contains("resources/planar-2link.toml"), "{err}");
+    }
 }
 
 #[test]
 fn an_arm_of_another_joint_count_than_the_model_description_is_refused() {
-    let err = refused("planar-2link", |res| {
+    for err in refused("planar-2link", |res| {
         let arms = root().join("models/arms");
         for f in ["panda.toml", "panda.urdf"] {
             std::fs::copy(arms.join(f), res.join(f)).unwrap();
@@ -429,65 +541,72 @@ fn an_arm_of_another_joint_count_than_the_model_description_is_refused() {
             "planar-2link.toml",
             "panda.toml",
         );
-    });
-    assert!(
-        err.contains("has 7 movable joints, but the modelDescription declares 2"),
-        "{err}"
-    );
+    }) {
+        assert!(
+            err.contains("has 7 movable joints, but the modelDescription declares 2"),
+            "{err}"
+        );
+    }
 }
 
 #[test]
 fn a_missing_resources_file_is_refused_naming_it() {
-    let err = refused("panda", |res| {
+    for err in refused("panda", |res| {
         std::fs::remove_file(res.join("panda.urdf")).unwrap()
-    });
-    assert!(err.contains("panda.urdf"), "{err}");
-    let err = refused("panda", |res| {
+    }) {
+        assert!(err.contains("panda.urdf"), "{err}");
+    }
+    for err in refused("panda", |res| {
         std::fs::remove_file(res.join("exo_arm_plant.toml")).unwrap();
-    });
-    assert!(
-        err.contains("cannot read resources/exo_arm_plant.toml"),
-        "{err}"
-    );
+    }) {
+        assert!(
+            err.contains("cannot read resources/exo_arm_plant.toml"),
+            "{err}"
+        );
+    }
 }
 
 #[test]
 fn a_changed_start_value_in_resources_is_a_guid_mismatch() {
-    let err = refused("planar-2link", |res| {
+    let [fmi2, fmi3] = refused("planar-2link", |res| {
         edit(
             &res.join("exo_arm_plant.toml"),
             "\"k_s[2]\" = 0.0",
             "\"k_s[2]\" = 1.0",
         );
     });
-    assert!(err.contains("wrong GUID"), "{err}");
+    assert!(fmi2.contains("wrong GUID"), "{fmi2}");
+    assert!(fmi3.contains("wrong instantiationToken"), "{fmi3}");
 }
 
 #[test]
 fn a_start_value_against_the_rules_is_refused_naming_the_variable() {
-    let err = refused("planar-2link", |res| {
+    for err in refused("planar-2link", |res| {
         edit(
             &res.join("exo_arm_plant.toml"),
             "rk4_substeps = 1.0",
             "rk4_substeps = 0.0",
         );
-    });
-    assert!(err.contains("`rk4_substeps` must be >= 1"), "{err}");
-    let err = refused("planar-2link", |res| {
+    }) {
+        assert!(err.contains("`rk4_substeps` must be >= 1"), "{err}");
+    }
+    for err in refused("planar-2link", |res| {
         edit(
             &res.join("exo_arm_plant.toml"),
             "max_abs_q = ",
             "max_abs_q = -",
         );
-    });
-    assert!(err.contains("`max_abs_q` must be > 0"), "{err}");
-    let err = refused("planar-2link", |res| {
+    }) {
+        assert!(err.contains("`max_abs_q` must be > 0"), "{err}");
+    }
+    for err in refused("planar-2link", |res| {
         let manifest = res.join("exo_arm_plant.toml");
         let text = std::fs::read_to_string(&manifest).unwrap();
         std::fs::write(&manifest, text + "\"k_s[3]\" = 1.0\n").unwrap();
-    });
-    assert!(
-        err.contains("`start.\"k_s[3]\"` is not a parameter of the 2-joint plant"),
-        "{err}"
-    );
+    }) {
+        assert!(
+            err.contains("`start.\"k_s[3]\"` is not a parameter of the 2-joint plant"),
+            "{err}"
+        );
+    }
 }

@@ -1,4 +1,4 @@
-//! `exofmu fmu arm-plant`: the archive is deterministic and sized to the arm; the start values
+//! `exofmu fmu arm-plant`: the archives (FMI 2.0 and 3.0) are deterministic and sized to the arm; the start values
 //! come from the scenario's plant or the table's defaults; what the plant FMU cannot take (a
 //! scenario for another joint count, per-joint phases, a URDF outside the arm's folder) is refused
 //! naming the key or file (exit status 2), and no archive is written. The FMU's behaviour is
@@ -108,6 +108,32 @@ fn the_archive_is_deterministic_and_sized_to_the_arm() {
     }
     assert_eq!(
         entry(&a, "binaries/linux64/exo_arm_plant.so"),
+        "stand-in binary"
+    );
+    // The FMI 3.0 archive beside it, deterministic too: the joint vectors as arrays of 7, the same
+    // resources, the linux64 binary in FMI 3.0's x86_64-linux folder.
+    let (a3, b3) = (dir.path().join("a-fmi3.fmu"), dir.path().join("b-fmi3.fmu"));
+    assert_eq!(std::fs::read(&a3).unwrap(), std::fs::read(&b3).unwrap());
+    let xml3 = entry(&a3, "modelDescription.xml");
+    assert!(xml3.contains(r#"fmiVersion="3.0""#), "{xml3}");
+    assert!(
+        xml3.contains(r#"<Float64 name="q" "#) && !xml3.contains(r#"name="q[1]""#),
+        "{xml3}"
+    );
+    assert_eq!(
+        xml3.matches(r#"<Dimension start="7"/>"#).count(),
+        13,
+        "{xml3}"
+    );
+    let doc3 = entry(&a3, "documentation/index.html");
+    assert!(doc3.contains("An FMI 3.0 Co-Simulation FMU"), "{doc3}");
+    assert!(doc3.contains("fmi3InstantiateCoSimulation"), "{doc3}");
+    for file in ["exo_arm_plant.toml", "panda.toml", "panda.urdf"] {
+        let name = format!("resources/{file}");
+        assert_eq!(entry(&a3, &name), entry(&a, &name), "{name}");
+    }
+    assert_eq!(
+        entry(&a3, "binaries/x86_64-linux/exo_arm_plant.so"),
         "stand-in binary"
     );
 }

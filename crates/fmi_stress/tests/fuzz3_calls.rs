@@ -1,6 +1,6 @@
 //! The FMI 3.0 call-sequence fuzzer (`fmi_stress::fuzz3`) on the six Co-Simulation Reference
 //! FMUs of FMI 3.0 and our FMI 3.0 FMUs (the paper's controller, both plants, the arm controller
-//! of the two example arms): 2·10^4 seeded calls each, no disagreement with
+//! and the arm plant of the two example arms): 2·10^4 seeded calls each, no disagreement with
 //! the 3.0 state-machine model, and forbidden calls actually made (so the refusals were
 //! exercised).
 //!
@@ -41,14 +41,17 @@ fn check(fmu: &Path, step_s: f64, rules: Rules) {
 #[test]
 fn our_fmi3_fmus_follow_the_state_machine() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/fmu");
-    // The arm controller FMU's layout and token come from its resources at instantiation
-    // (`bash fmu/exo_arm_controller/build.sh` packs the example arms).
+    // The arm FMUs' layout and token come from their resources at instantiation
+    // (`bash fmu/exo_arm_controller/build.sh`, `bash fmu/exo_arm_plant/build.sh` pack the example
+    // arms).
     for model in [
         "exo_controller",
         "exo_plant_paper",
         "exo_plant_rapier",
         "exo_arm_controller-planar-2link",
         "exo_arm_controller-panda",
+        "exo_arm_plant-planar-2link",
+        "exo_arm_plant-panda",
     ] {
         let fmu = dir.join(format!("{model}-fmi3.fmu"));
         check(&fmu, 1.25e-4, Rules::Exofmu);
