@@ -28,20 +28,9 @@ pub fn description<const N: usize>() -> ModelDescription<Slot> {
     }
 }
 
-/// The GUID of the description with the start values `p`: what the binary accepts for these
-/// resources.
-pub fn guid<const N: usize>(p: &Parameters<N>) -> String {
-    description::<N>().guid_with_starts(&|v| p.value(v))
-}
-
 /// `modelDescription.xml` with the start values `p`.
 pub fn model_description<const N: usize>(p: &Parameters<N>) -> String {
     description::<N>().xml_with_starts(&|v| p.value(v))
-}
-
-/// The FMI 3.0 `instantiationToken` of the description with the start values `p`.
-pub fn instantiation_token<const N: usize>(p: &Parameters<N>) -> String {
-    description::<N>().instantiation_token_with_starts(&|v| p.value(v))
 }
 
 /// The FMI 3.0 `modelDescription.xml` with the start values `p` (the joint vectors as arrays

@@ -135,12 +135,6 @@ pub(crate) fn start_in<const N: usize>(p: &Parameters<N>, v: &Variable<Slot>) ->
     p.value(v).or_else(|| v.start())
 }
 
-/// The GUID of the description with the start values `p`: what the binary accepts for these
-/// resources.
-pub fn guid<const N: usize>(p: &Parameters<N>) -> String {
-    description::<N>().guid_with_starts(&|v| start_in(p, v))
-}
-
 /// `modelDescription.xml` with the start values `p`.
 pub fn model_description<const N: usize>(p: &Parameters<N>) -> String {
     description::<N>().xml_with_starts(&|v| start_in(p, v))
