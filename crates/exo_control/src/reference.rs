@@ -1,9 +1,9 @@
 //! Desired joint trajectories.
 
 use exo_model::per_joint::PerJoint;
-use exo_model::JointVectorN;
 #[cfg(test)]
 use exo_model::N_JOINTS;
+use exo_model::{ArmStateN, JointVectorN};
 use serde::Deserialize;
 
 /// The desired position, velocity and acceleration at one instant.
@@ -248,11 +248,36 @@ impl<const N: usize> SinusoidReference<N> {
     /// The reference and its first two derivatives at time `t` (s).
     #[inline]
     pub fn sample(&self, t: f64) -> ReferenceSample<N> {
+        let mut out = ReferenceSample::default();
+        self.for_each_joint(t, |i, s, c| {
+            self.write_state(&mut out.q, &mut out.qd, i, s, c);
+            out.qdd[i] = self.acceleration(i, s);
+        });
+        out
+    }
+
+    /// x_d (rad) and ẋ_d (rad/s) at time `t` (s) as a state, without ẍ_d: what the human's
+    /// intent of τ_h needs (eq 2), for five fewer products a sample. The same bits as
+    /// [`Self::sample`]'s `q` and `qd`.
+    #[inline]
+    pub fn sample_state(&self, t: f64) -> ArmStateN<N> {
+        let mut out = ArmStateN {
+            q: JointVectorN::zeros(),
+            qd: JointVectorN::zeros(),
+        };
+        self.for_each_joint(t, |i, s, c| {
+            self.write_state(&mut out.q, &mut out.qd, i, s, c);
+        });
+        out
+    }
+
+    /// `f(i, sin, cos)` of each joint's angle ω t + φ_i.
+    #[inline(always)]
+    fn for_each_joint(&self, t: f64, mut f: impl FnMut(usize, f64, f64)) {
         let w = self.angular_frequency_rad_per_s;
         // One sincos call (libm's, as in exo_model's Trig: cheaper than glibc's, the same on every
         // platform): each joint's angle ωt + φ_i follows by a rotation.
         let (s0, c0) = libm::sincos(w * t);
-        let mut out = ReferenceSample::default();
         match &self.phases {
             Phases::Step {
                 sin_cos: (sp, cp), ..
@@ -261,25 +286,37 @@ impl<const N: usize> SinusoidReference<N> {
                 let (mut s, mut c) = (s0, c0);
                 for i in 0..N {
                     (s, c) = (s * cp + c * sp, c * cp - s * sp);
-                    self.write_joint(&mut out, i, s, c);
+                    f(i, s, c);
                 }
             }
             Phases::Each { sin_cos, .. } => {
                 for (i, (sp, cp)) in sin_cos.iter().enumerate() {
-                    self.write_joint(&mut out, i, s0 * cp + c0 * sp, c0 * cp - s0 * sp);
+                    f(i, s0 * cp + c0 * sp, c0 * cp - s0 * sp);
                 }
             }
         }
-        out
     }
 
-    /// Joint i's x_d, ẋ_d, ẍ_d from sin and cos of its angle.
+    /// Joint i's x_d and ẋ_d from sin and cos of its angle.
     #[inline(always)]
-    fn write_joint(&self, out: &mut ReferenceSample<N>, i: usize, s: f64, c: f64) {
+    fn write_state(
+        &self,
+        q: &mut JointVectorN<N>,
+        qd: &mut JointVectorN<N>,
+        i: usize,
+        s: f64,
+        c: f64,
+    ) {
         let (a, w) = (self.amplitude_rad[i], self.angular_frequency_rad_per_s);
-        out.q[i] = self.offset_rad[i] + a * s;
-        out.qd[i] = a * w * c;
-        out.qdd[i] = -a * w * w * s;
+        q[i] = self.offset_rad[i] + a * s;
+        qd[i] = a * w * c;
+    }
+
+    /// Joint i's ẍ_d from the sine of its angle.
+    #[inline(always)]
+    fn acceleration(&self, i: usize, s: f64) -> f64 {
+        let (a, w) = (self.amplitude_rad[i], self.angular_frequency_rad_per_s);
+        -a * w * w * s
     }
 }
 
@@ -388,21 +425,27 @@ mod tests {
         toml::from_str(text).map_err(|e| e.to_string())
     }
 
+    /// A reference of the one-number form with random A, ω of either sign, φ, and an offset (0
+    /// unless `with_offset`).
+    fn random_parameters(rng: &mut Pcg64, with_offset: bool) -> SinusoidParameters {
+        SinusoidParameters {
+            amplitude_rad: rng.random_range(-2.0..2.0),
+            angular_frequency_rad_per_s: rng.random_range(-20.0..20.0),
+            phase_step_rad: rng.random_range(-7.0..7.0),
+            offset_rad: if with_offset {
+                rng.random_range(-1.0..1.0)
+            } else {
+                0.0
+            },
+        }
+    }
+
     #[test]
     fn a_table_without_per_joint_keys_gives_the_one_number_form_bit_for_bit() {
         // t = 0 with a negative ω makes ωt = -0.0: the sign of a zero survives as before.
         let mut rng = Pcg64::seed_from_u64(26);
         for k in 0..200 {
-            let p = SinusoidParameters {
-                amplitude_rad: rng.random_range(-2.0..2.0),
-                angular_frequency_rad_per_s: rng.random_range(-20.0..20.0),
-                phase_step_rad: rng.random_range(-7.0..7.0),
-                offset_rad: if k % 2 == 0 {
-                    0.0
-                } else {
-                    rng.random_range(-1.0..1.0)
-                },
-            };
+            let p = random_parameters(&mut rng, k % 2 == 1);
             let mut text = format!(
                 "amplitude_rad = {:?}\nangular_frequency_rad_per_s = {:?}\nphase_step_rad = {:?}\n",
                 p.amplitude_rad, p.angular_frequency_rad_per_s, p.phase_step_rad
@@ -422,6 +465,32 @@ mod tests {
                     sample_bits(&r2.sample(t)),
                     sample_bits(&uncached_sample::<2>(&p, t))
                 );
+            }
+        }
+    }
+
+    /// The state-only sample (the human intent's) is the full sample's x_d and ẋ_d bit for bit,
+    /// in the paper's form (pinned by the uncached oracle) and with per-joint parameters.
+    #[test]
+    fn the_state_sample_has_the_full_samples_position_and_velocity_bits() {
+        let mut rng = Pcg64::seed_from_u64(27);
+        for k in 0..200 {
+            let p = random_parameters(&mut rng, true);
+            let mut r = SinusoidReference::<5>::new(p);
+            if k % 2 == 1 {
+                r = r
+                    .with_amplitudes(std::array::from_fn(|_| rng.random_range(-2.0..2.0)))
+                    .with_phases(std::array::from_fn(|_| rng.random_range(-7.0..7.0)));
+            }
+            for t in [0.0, -0.0, rng.random_range(0.0..100.0)] {
+                let (state, full) = (r.sample_state(t), r.sample(t));
+                assert_eq!(bits(&state.q), bits(&full.q), "{k} at {t}");
+                assert_eq!(bits(&state.qd), bits(&full.qd), "{k} at {t}");
+                if k % 2 == 0 {
+                    let oracle = uncached_sample::<5>(&p, t);
+                    assert_eq!(bits(&state.q), bits(&oracle.q));
+                    assert_eq!(bits(&state.qd), bits(&oracle.qd));
+                }
             }
         }
     }

@@ -116,7 +116,7 @@ impl<const N: usize> PlantLoad<N> {
     /// τ_d + τ_h at time t and state (q, q̇) (N·m); it enters eq (1) on the left-hand side.
     #[inline]
     pub fn torque(&self, t_s: f64, q: &JointVectorN<N>, qd: &JointVectorN<N>) -> JointVectorN<N> {
-        let intent = self.human_intent.sample(t_s);
+        let intent = self.human_intent.sample_state(t_s);
         self.disturbance.torque(t_s) + self.interaction.torque(q, qd, &intent.q, &intent.qd)
     }
 }

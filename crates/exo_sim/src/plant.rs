@@ -1,6 +1,5 @@
 //! Plants: what the controller drives. The analytic plant integrates a closed-form model with RK4.
 
-use exo_control::ReferenceSample;
 use exo_model::{ArmDynamics, ArmStateN, ConfigurationAnchor, JointVectorN};
 
 use crate::load::PlantLoad;
@@ -34,7 +33,9 @@ pub trait Plant<const N: usize = 5> {
 /// state is the first RK4 stage of the next [`Plant::step`] under the same torque, its anchor is
 /// that of the step's first substep, and the time-dependent part of the load (τ_d(t) and the
 /// human's intent x_d(t), two `sin`/`sin_cos` calls) is evaluated once per distinct stage time:
-/// t + h/2 serves two stages, and the end of a step is the next step's start.
+/// t + h/2 serves two stages, and the end of a step is the next step's start. The caches are read
+/// where they are stored and the end load is written into its slot: moving them was three copies
+/// of a load and one of an anchor per period (`memcpy` calls, issue 23).
 #[derive(Debug, Clone)]
 pub struct AnalyticPlant<A, const N: usize = 5> {
     arm: A,
@@ -46,7 +47,8 @@ pub struct AnalyticPlant<A, const N: usize = 5> {
     first_stage: Option<(JointVectorN<N>, JointVectorN<N>)>,
     /// The anchor at the current state from the last [`Plant::acceleration`], if any.
     state_anchor: Option<ConfigurationAnchor<N>>,
-    /// The load at the time the last step ended (the current time, unless `set_state` moved it).
+    /// The load at the last time it was evaluated at the start or end of a (sub)step: at the
+    /// current time, unless `set_state` moved it (each use checks the time).
     end_load: Option<TimedLoad<N>>,
 }
 
@@ -56,8 +58,31 @@ struct TimedLoad<const N: usize> {
     time_s: f64,
     /// τ_d(t) (N·m).
     disturbance_nm: JointVectorN<N>,
-    /// The human's intended x_d(t) (rad) and ẋ_d(t) (rad/s).
-    intent: ReferenceSample<N>,
+    /// The human's intended x_d(t) (rad) and ẋ_d(t) (rad/s): τ_h needs no ẍ_d.
+    intent: ArmStateN<N>,
+}
+
+impl<const N: usize> TimedLoad<N> {
+    #[inline]
+    fn at(load: &PlantLoad<N>, t: f64) -> Self {
+        Self {
+            time_s: t,
+            disturbance_nm: load.disturbance.torque(t),
+            intent: load.human_intent.sample_state(t),
+        }
+    }
+
+    /// The load at `t`: the one in `slot` if it is that time's, else evaluated into the slot.
+    #[inline]
+    fn in_slot<'a>(slot: &'a mut Option<Self>, load: &PlantLoad<N>, t: f64) -> &'a Self {
+        if slot
+            .as_ref()
+            .is_some_and(|l| l.time_s.to_bits() != t.to_bits())
+        {
+            *slot = None;
+        }
+        slot.get_or_insert_with(|| Self::at(load, t))
+    }
 }
 
 /// Bit-for-bit equality (unlike `==`, it tells −0 from +0), the condition for reusing a result.
@@ -65,6 +90,29 @@ fn same_bits<const N: usize>(a: &JointVectorN<N>, b: &JointVectorN<N>) -> bool {
     a.iter()
         .zip(b.iter())
         .all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+/// q̈ of `arm` under `tau` and the load, near `anchor`: the same sums as [`PlantLoad::torque`],
+/// with its time-dependent part `timed` evaluated beforehand.
+#[inline]
+fn qdd<const N: usize, A: ArmDynamics<N>>(
+    arm: &A,
+    load: &PlantLoad<N>,
+    timed: &TimedLoad<N>,
+    anchor: &ConfigurationAnchor<N>,
+    q: &JointVectorN<N>,
+    qd: &JointVectorN<N>,
+    tau: &JointVectorN<N>,
+) -> Result<JointVectorN<N>, SimError> {
+    let interaction = load
+        .interaction
+        .torque(q, qd, &timed.intent.q, &timed.intent.qd);
+    let net = tau - (timed.disturbance_nm + interaction);
+    arm.joint_acceleration_near(anchor, q, qd, &net)
+        .map_err(|reason| SimError::Plant {
+            time_s: timed.time_s,
+            reason,
+        })
 }
 
 impl<const N: usize, A: ArmDynamics<N>> AnalyticPlant<A, N> {
@@ -96,46 +144,59 @@ impl<const N: usize, A: ArmDynamics<N>> AnalyticPlant<A, N> {
         &self.arm
     }
 
+    /// The RK4 substeps of [`Plant::step`], the caches read in place.
     #[inline]
-    fn timed_load(&self, t: f64) -> TimedLoad<N> {
-        TimedLoad {
-            time_s: t,
-            disturbance_nm: self.load.disturbance.torque(t),
-            intent: self.load.human_intent.sample(t),
+    fn integrate(&mut self, tau: &JointVectorN<N>, dt_s: f64) -> Result<(), SimError> {
+        let Self {
+            arm,
+            load,
+            substeps,
+            state,
+            time_s,
+            first_stage,
+            state_anchor,
+            end_load,
+        } = self;
+        let h = dt_s / f64::from(*substeps);
+        let (mut q, mut v) = (state.q, state.qd);
+        let t0 = *time_s;
+        let cached_a1 = match &*first_stage {
+            Some((cached_tau, a1)) if same_bits(cached_tau, tau) => Some(*a1),
+            _ => None,
+        };
+        for k in 0..*substeps {
+            let t = t0 + f64::from(k) * h;
+            let fresh_anchor;
+            // The anchor depends on q alone, so the cached one serves wherever q has its bits.
+            let anchor = match &*state_anchor {
+                Some(anchor) if same_bits(anchor.configuration(), &q) => anchor,
+                _ => {
+                    fresh_anchor = arm.anchor(&q);
+                    &fresh_anchor
+                }
+            };
+            // The cached stage was evaluated at t0 itself; t0 + 0·h has other bits only for t0 = −0.
+            let a1 = match cached_a1 {
+                Some(a1) if k == 0 && t.to_bits() == t0.to_bits() => a1,
+                _ => {
+                    let start_load = TimedLoad::in_slot(end_load, load, t);
+                    qdd(arm, load, start_load, anchor, &q, &v, tau)?
+                }
+            };
+            let mid_load = TimedLoad::at(load, t + h / 2.0);
+            let (q2, v2) = (q + v * (h / 2.0), v + a1 * (h / 2.0));
+            let a2 = qdd(arm, load, &mid_load, anchor, &q2, &v2, tau)?;
+            let (q3, v3) = (q + v2 * (h / 2.0), v + a2 * (h / 2.0));
+            let a3 = qdd(arm, load, &mid_load, anchor, &q3, &v3, tau)?;
+            let end = TimedLoad::in_slot(end_load, load, t + h);
+            let (q4, v4) = (q + v3 * h, v + a3 * h);
+            let a4 = qdd(arm, load, end, anchor, &q4, &v4, tau)?;
+            q += (v + (v2 + v3) * 2.0 + v4) * (h / 6.0);
+            v += (a1 + (a2 + a3) * 2.0 + a4) * (h / 6.0);
         }
-    }
-
-    /// The load at the current time, from the end of the last step when it is that time.
-    #[inline]
-    fn current_load(&self) -> TimedLoad<N> {
-        match self.end_load {
-            Some(load) if load.time_s.to_bits() == self.time_s.to_bits() => load,
-            _ => self.timed_load(self.time_s),
-        }
-    }
-
-    /// q̈ under `tau` and the load, near `anchor`: the same sums as [`PlantLoad::torque`], with its
-    /// time-dependent part evaluated beforehand.
-    #[inline]
-    fn qdd(
-        &self,
-        load: &TimedLoad<N>,
-        anchor: &ConfigurationAnchor<N>,
-        q: &JointVectorN<N>,
-        qd: &JointVectorN<N>,
-        tau: &JointVectorN<N>,
-    ) -> Result<JointVectorN<N>, SimError> {
-        let interaction = self
-            .load
-            .interaction
-            .torque(q, qd, &load.intent.q, &load.intent.qd);
-        let net = tau - (load.disturbance_nm + interaction);
-        self.arm
-            .joint_acceleration_near(anchor, q, qd, &net)
-            .map_err(|reason| SimError::Plant {
-                time_s: load.time_s,
-                reason,
-            })
+        *state = ArmStateN { q, qd: v };
+        *time_s = t0 + dt_s;
+        Ok(())
     }
 }
 
@@ -149,51 +210,18 @@ impl<const N: usize, A: ArmDynamics<N>> Plant<N> for AnalyticPlant<A, N> {
     }
 
     fn step(&mut self, tau: &JointVectorN<N>, dt_s: f64) -> Result<(), SimError> {
-        let h = dt_s / f64::from(self.substeps);
-        let (mut q, mut v) = (self.state.q, self.state.qd);
-        let t0 = self.time_s;
-        let mut start_load = self.current_load();
-        let mut cached_a1 = match self.first_stage.take() {
-            Some((cached_tau, a1)) if same_bits(&cached_tau, tau) => Some(a1),
-            _ => None,
-        };
-        let mut cached_anchor = self.state_anchor.take();
-        for k in 0..self.substeps {
-            let t = t0 + f64::from(k) * h;
-            if start_load.time_s.to_bits() != t.to_bits() {
-                start_load = self.timed_load(t);
-            }
-            let mid_load = self.timed_load(t + h / 2.0);
-            let end_load = self.timed_load(t + h);
-            let anchor = match cached_anchor.take() {
-                Some(anchor) if same_bits(anchor.configuration(), &q) => anchor,
-                _ => self.arm.anchor(&q),
-            };
-            // The cached stage was evaluated at t0 itself; t0 + 0·h has other bits only for t0 = −0.
-            let a1 = match cached_a1.take() {
-                Some(a1) if t.to_bits() == t0.to_bits() => a1,
-                _ => self.qdd(&start_load, &anchor, &q, &v, tau)?,
-            };
-            let (q2, v2) = (q + v * (h / 2.0), v + a1 * (h / 2.0));
-            let a2 = self.qdd(&mid_load, &anchor, &q2, &v2, tau)?;
-            let (q3, v3) = (q + v2 * (h / 2.0), v + a2 * (h / 2.0));
-            let a3 = self.qdd(&mid_load, &anchor, &q3, &v3, tau)?;
-            let (q4, v4) = (q + v3 * h, v + a3 * h);
-            let a4 = self.qdd(&end_load, &anchor, &q4, &v4, tau)?;
-            q += (v + (v2 + v3) * 2.0 + v4) * (h / 6.0);
-            v += (a1 + (a2 + a3) * 2.0 + a4) * (h / 6.0);
-            start_load = end_load;
-        }
-        self.state = ArmStateN { q, qd: v };
-        self.time_s = t0 + dt_s;
-        self.end_load = Some(start_load);
-        Ok(())
+        let result = self.integrate(tau, dt_s);
+        // Both caches were of the state the step started from.
+        self.first_stage = None;
+        self.state_anchor = None;
+        result
     }
 
     fn acceleration(&mut self, tau: &JointVectorN<N>) -> Result<JointVectorN<N>, SimError> {
         let (q, qd) = (self.state.q, self.state.qd);
         let anchor = self.arm.anchor(&q);
-        let qdd = self.qdd(&self.current_load(), &anchor, &q, &qd, tau)?;
+        let load = TimedLoad::in_slot(&mut self.end_load, &self.load, self.time_s);
+        let qdd = qdd(&self.arm, &self.load, load, &anchor, &q, &qd, tau)?;
         self.first_stage = Some((*tau, qdd));
         self.state_anchor = Some(anchor);
         Ok(qdd)
