@@ -33,6 +33,38 @@ pub(crate) fn run<K: LaneKernel>(kernel: K) -> K::Output {
     kernel.run::<NARROW_LANES>()
 }
 
+/// A computation without lanes that gains from the AVX2 copy all the same: VEX's three-operand
+/// form needs none of SSE2's register-to-register copies (`movapd`), and the scalar arithmetic is
+/// the same IEEE operations (no FMA), so the same bits. The plant's model evaluation
+/// (`exo_sim`'s RK4 stage) is one. `run` must be `#[inline(always)]` so that its body is compiled
+/// into each copy.
+pub trait Kernel {
+    /// The result.
+    type Output;
+    /// The computation.
+    fn run(self) -> Self::Output;
+}
+
+/// A [`Kernel`] as a [`LaneKernel`] that ignores the lane count, so that both take the one
+/// `unsafe` call of [`run`].
+struct WithoutLanes<K>(K);
+
+impl<K: Kernel> LaneKernel for WithoutLanes<K> {
+    type Output = K::Output;
+
+    #[inline(always)]
+    fn run<const L: usize>(self) -> K::Output {
+        self.0.run()
+    }
+}
+
+/// Runs `kernel` compiled for AVX2 where the processor has it (and `EXO_SIMD` is not `baseline`),
+/// for the baseline instruction set otherwise: the same bits either way.
+#[inline(always)]
+pub fn run_kernel<K: Kernel>(kernel: K) -> K::Output {
+    run(WithoutLanes(kernel))
+}
+
 /// Which copy `run` takes: "avx2" or "baseline" (for the tests and the benchmarks' notes).
 pub fn instruction_set() -> &'static str {
     #[cfg(target_arch = "x86_64")]

@@ -52,7 +52,7 @@ pub use config::{ActuatorConfig, ControllerConfig, LawConfig, LawKind};
 pub use control_law::ControlLaw;
 pub use controller::FixedTimeController;
 pub use data::ControllerData;
-pub use dispatch::instruction_set as lane_instruction_set;
+pub use dispatch::{instruction_set as lane_instruction_set, run_kernel, Kernel};
 pub use gains::{FtdoGains, FtoGains, NtsmcGains};
 pub use law::{BaselineController, BaselineGains, BaselineKind, JointController};
 pub use observer::{DisturbanceObserver, ObserverConfig, ObserverKind, ObserverState};

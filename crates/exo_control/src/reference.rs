@@ -258,8 +258,8 @@ impl<const N: usize> SinusoidReference<N> {
 
     /// x_d (rad) and ẋ_d (rad/s) at time `t` (s) as a state, without ẍ_d: what the human's
     /// intent of τ_h needs (eq 2), for five fewer products a sample. The same bits as
-    /// [`Self::sample`]'s `q` and `qd`.
-    #[inline]
+    /// [`Self::sample`]'s `q` and `qd`. Always inlined: the plant compiles it into its AVX2 copy.
+    #[inline(always)]
     pub fn sample_state(&self, t: f64) -> ArmStateN<N> {
         let mut out = ArmStateN {
             q: JointVectorN::zeros(),

@@ -44,7 +44,7 @@ impl<const N: usize> ConfigurationAnchor<N> {
 
 impl ConfigurationAnchor<5> {
     /// An anchor at `q` with the closed form's sines and cosines.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn with_trig(q: &JointVector) -> Self {
         Self {
             q: *q,
@@ -53,7 +53,7 @@ impl ConfigurationAnchor<5> {
     }
 
     /// The closed form's sines and cosines at `q`: rotated from the anchor's where it has them.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn trig_at(&self, q: &JointVector) -> Trig {
         match &self.trig {
             Some(trig) => trig.near(&self.q, q),

@@ -78,7 +78,7 @@ impl PaperArm {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn mass_entries(&self, t: &Trig) -> MassEntries {
         let (k, f) = (&self.inertia, &self.fixed);
         let m11 = k.i1
@@ -140,7 +140,7 @@ impl PaperArm {
     /// out, so the result is that of the dense one to the last bit (up to the sign of a zero; the
     /// test oracle is `dynamics::MassCholesky`). Joint 4 is decoupled
     /// (its pivot is fixed), and L51 = L52 = 0 because M15 = M25 = 0 (no fill-in).
-    #[inline]
+    #[inline(always)]
     fn solve_sparse(
         &self,
         m: &MassEntries,
@@ -179,7 +179,7 @@ impl PaperArm {
         Ok(JointVector::new(x0, x1, x2, x3, x4))
     }
 
-    #[inline]
+    #[inline(always)]
     fn partials(&self, t: &Trig) -> Partials {
         let k = &self.inertia;
         let sc23 = t.s23 * t.c23;
@@ -205,7 +205,7 @@ impl PaperArm {
         Partials { c1, c3, c4, c5, c7 }
     }
 
-    #[inline]
+    #[inline(always)]
     fn gravity_from_trig(&self, t: &Trig) -> JointVector {
         let g = &self.gravity;
         let g3 = g.g2 * t.s23 + g.g4 * t.c23 + g.g5 * t.s23;
@@ -213,8 +213,10 @@ impl PaperArm {
         JointVector::new(0.0, g2, g3, 0.0, g.g5 * t.s23)
     }
 
-    /// q̈ = M⁻¹ (τ_net − C q̇ − G) from the sines and cosines at `q`.
-    #[inline]
+    /// q̈ = M⁻¹ (τ_net − C q̇ − G) from the sines and cosines at `q`. Always inlined, as the
+    /// functions it calls: the plant's RK4 stage compiles it into its AVX2 copy (exo_sim's `qdd`),
+    /// which a call to the baseline copy would leave.
+    #[inline(always)]
     fn acceleration_from_trig(
         &self,
         t: &Trig,
@@ -228,7 +230,7 @@ impl PaperArm {
     }
 
     /// h = C q̇ from the partials, without forming C.
-    #[inline]
+    #[inline(always)]
     fn velocity_torque_from(p: &Partials, qd: &JointVector) -> JointVector {
         let (qd1, qd2, qd3) = (qd[0], qd[1], qd[2]);
         JointVector::new(
@@ -297,7 +299,7 @@ impl ArmDynamics for PaperArm {
     }
 
     /// The sines and cosines precomputed, for [`ArmDynamics::joint_acceleration_near`].
-    #[inline]
+    #[inline(always)]
     fn anchor(&self, q: &JointVector) -> ConfigurationAnchor {
         ConfigurationAnchor::with_trig(q)
     }
@@ -305,7 +307,7 @@ impl ArmDynamics for PaperArm {
     /// [`ArmDynamics::joint_acceleration`] with the sines and cosines rotated from the anchor's
     /// by the few-term series of a small angle instead of `sin_cos`, where a joint moved by at
     /// most 2⁻⁵ rad (tested against the plain path).
-    #[inline]
+    #[inline(always)]
     fn joint_acceleration_near(
         &self,
         anchor: &ConfigurationAnchor,

@@ -25,7 +25,7 @@ pub(crate) struct Trig {
 pub(crate) const MAX_ROTATION_RAD: f64 = 1.0 / 32.0;
 
 impl Trig {
-    #[inline]
+    #[inline(always)]
     pub fn new(q: &JointVector) -> Self {
         Self::from_sin_cos(libm::sincos(q[1]), libm::sincos(q[2]))
     }
@@ -34,7 +34,7 @@ impl Trig {
     /// joint moved by at most [`MAX_ROTATION_RAD`]: sin(q₀ + δ) = sin q₀ cos δ + cos q₀ sin δ.
     /// The same bits as [`Trig::new`] for a joint at the anchor's angle; within a few ulp
     /// otherwise.
-    #[inline]
+    #[inline(always)]
     pub fn near(&self, anchor: &JointVector, q: &JointVector) -> Self {
         Self::from_sin_cos(
             rotated((self.s2, self.c2), anchor[1], q[1]),
@@ -42,7 +42,7 @@ impl Trig {
         )
     }
 
-    #[inline]
+    #[inline(always)]
     fn from_sin_cos((s2, c2): (f64, f64), (s3, c3): (f64, f64)) -> Self {
         let s23 = s2 * c3 + c2 * s3;
         let c23 = c2 * c3 - s2 * s3;
@@ -60,7 +60,7 @@ impl Trig {
 }
 
 /// (sin x, cos x) from (sin x₀, cos x₀).
-#[inline]
+#[inline(always)]
 fn rotated((s0, c0): (f64, f64), x0: f64, x: f64) -> (f64, f64) {
     if x.to_bits() == x0.to_bits() {
         return (s0, c0);
@@ -83,7 +83,7 @@ fn rotated((s0, c0): (f64, f64), x0: f64, x: f64) -> (f64, f64) {
 /// (sin δ, cos δ − 1) for |δ| ≤ [`MAX_ROTATION_RAD`] by their Taylor series to δ⁷ and δ⁸. The
 /// first omitted terms, δ⁹/9! and δ¹⁰/10!, are at most (2⁻⁵)⁸/9! ≈ 2.5·10⁻¹⁸ of sin δ and
 /// 2 (2⁻⁵)⁸/10! ≈ 5·10⁻¹⁹ of cos δ − 1.
-#[inline]
+#[inline(always)]
 fn sin_and_cos_minus_one(delta: f64) -> (f64, f64) {
     let d2 = delta * delta;
     let sin = delta + delta * d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0 + d2 * (-1.0 / 5040.0)));

@@ -88,7 +88,7 @@ impl ArmDynamics for ClosedFormArm {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn anchor(&self, q: &JointVector) -> ConfigurationAnchor {
         match self {
             Self::Corrected(a) => a.anchor(q),
@@ -96,7 +96,8 @@ impl ArmDynamics for ClosedFormArm {
         }
     }
 
-    #[inline]
+    // Always: the plant's RK4 stage compiles this path into its AVX2 copy (exo_sim's `qdd`).
+    #[inline(always)]
     fn joint_acceleration_near(
         &self,
         anchor: &ConfigurationAnchor,

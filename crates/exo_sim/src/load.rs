@@ -33,7 +33,7 @@ impl<const N: usize> SinusoidDisturbance<N> {
     }
 
     /// τ_d(t) (N·m). `libm::sin` like the rest of the loop's trigonometry (exo_model's Trig).
-    #[inline]
+    #[inline(always)]
     pub fn torque(&self, t_s: f64) -> JointVectorN<N> {
         match (&self.angular_frequency_rad_per_s, &self.phase_rad) {
             // The paper's form: one sine for every joint (its bits and its cost).
@@ -73,8 +73,9 @@ impl<const N: usize> InteractionTorque<N> {
         zero(&self.stiffness_nm_per_rad) && zero(&self.damping_nm_s_per_rad)
     }
 
-    /// τ_h at a state, given the human's intended q_d and q̇_d.
-    #[inline]
+    /// τ_h at a state, given the human's intended q_d and q̇_d. Always inlined: the plant's RK4
+    /// stage compiles it into its AVX2 copy (`plant::qdd`).
+    #[inline(always)]
     pub fn torque(
         &self,
         q: &JointVectorN<N>,

@@ -48,8 +48,8 @@ pub struct AnalyticPlant<A, const N: usize = 5> {
     /// The anchor at the current state from the last [`Plant::acceleration`], if any.
     state_anchor: Option<ConfigurationAnchor<N>>,
     /// The load at the last time it was evaluated at the start or end of a (sub)step: at the
-    /// current time, unless `set_state` moved it (each use checks the time).
-    end_load: Option<TimedLoad<N>>,
+    /// current time, unless `set_state` moved it (each use checks the time; stale at first).
+    end_load: TimedLoad<N>,
 }
 
 /// The time-dependent half of the plant load at one instant (the rest depends on the state).
@@ -63,7 +63,9 @@ struct TimedLoad<const N: usize> {
 }
 
 impl<const N: usize> TimedLoad<N> {
-    #[inline]
+    // Always, as what it calls: compiled into each copy of `Integrate` (libm's sin and sincos
+    // stay calls).
+    #[inline(always)]
     fn at(load: &PlantLoad<N>, t: f64) -> Self {
         Self {
             time_s: t,
@@ -72,16 +74,31 @@ impl<const N: usize> TimedLoad<N> {
         }
     }
 
-    /// The load at `t`: the one in `slot` if it is that time's, else evaluated into the slot.
-    #[inline]
-    fn in_slot<'a>(slot: &'a mut Option<Self>, load: &PlantLoad<N>, t: f64) -> &'a Self {
-        if slot
-            .as_ref()
-            .is_some_and(|l| l.time_s.to_bits() != t.to_bits())
-        {
-            *slot = None;
+    /// A load of no time (`is_at` is false for every t): NaN, which no stage time is.
+    fn stale() -> Self {
+        Self {
+            time_s: f64::NAN,
+            disturbance_nm: JointVectorN::zeros(),
+            intent: ArmStateN {
+                q: JointVectorN::zeros(),
+                qd: JointVectorN::zeros(),
+            },
         }
-        slot.get_or_insert_with(|| Self::at(load, t))
+    }
+
+    /// Whether this is the load at `t`, to the bit (the sign of a zero time changes τ_d's).
+    #[inline(always)]
+    fn is_at(&self, t: f64) -> bool {
+        !t.is_nan() && self.time_s.to_bits() == t.to_bits()
+    }
+
+    /// The load at `t`: the one in `slot` if it is that time's, else evaluated into the slot.
+    #[inline(always)]
+    fn in_slot<'a>(slot: &'a mut Self, load: &PlantLoad<N>, t: f64) -> &'a Self {
+        if !slot.is_at(t) {
+            *slot = Self::at(load, t);
+        }
+        slot
     }
 }
 
@@ -93,8 +110,10 @@ fn same_bits<const N: usize>(a: &JointVectorN<N>, b: &JointVectorN<N>) -> bool {
 }
 
 /// q̈ of `arm` under `tau` and the load, near `anchor`: the same sums as [`PlantLoad::torque`],
-/// with its time-dependent part `timed` evaluated beforehand.
-#[inline]
+/// with its time-dependent part `timed` evaluated beforehand. Always inlined, as the model's path
+/// (`joint_acceleration_near` and what it calls): [`Plant::step`] compiles the four stages into
+/// each copy of [`Integrate`].
+#[inline(always)]
 fn qdd<const N: usize, A: ArmDynamics<N>>(
     arm: &A,
     load: &PlantLoad<N>,
@@ -115,6 +134,25 @@ fn qdd<const N: usize, A: ArmDynamics<N>>(
         })
 }
 
+/// The RK4 substeps of one [`Plant::step`], compiled twice and chosen at run time
+/// ([`exo_control::run_kernel`]): with AVX2 (no FMA: the same bits) the scalar chains of M, C q̇,
+/// G and the Cholesky pivots need none of SSE2's register-to-register copies. One dispatch per
+/// step rather than per stage: a stage's wrapper cost 34 instructions (callgrind).
+struct Integrate<'a, A, const N: usize> {
+    plant: &'a mut AnalyticPlant<A, N>,
+    tau: &'a JointVectorN<N>,
+    dt_s: f64,
+}
+
+impl<const N: usize, A: ArmDynamics<N>> exo_control::Kernel for Integrate<'_, A, N> {
+    type Output = Result<(), SimError>;
+
+    #[inline(always)]
+    fn run(self) -> Self::Output {
+        self.plant.integrate(self.tau, self.dt_s)
+    }
+}
+
 impl<const N: usize, A: ArmDynamics<N>> AnalyticPlant<A, N> {
     /// A plant at `initial` and t = 0. `substeps` ≥ 1 RK4 steps are taken per [`Plant::step`].
     pub fn new(arm: A, load: PlantLoad<N>, substeps: u32, initial: ArmStateN<N>) -> Self {
@@ -126,7 +164,7 @@ impl<const N: usize, A: ArmDynamics<N>> AnalyticPlant<A, N> {
             time_s: 0.0,
             first_stage: None,
             state_anchor: None,
-            end_load: None,
+            end_load: TimedLoad::stale(),
         }
     }
 
@@ -136,7 +174,7 @@ impl<const N: usize, A: ArmDynamics<N>> AnalyticPlant<A, N> {
         self.time_s = time_s;
         self.first_stage = None;
         self.state_anchor = None;
-        self.end_load = None;
+        self.end_load = TimedLoad::stale();
     }
 
     /// The model being integrated.
@@ -145,7 +183,7 @@ impl<const N: usize, A: ArmDynamics<N>> AnalyticPlant<A, N> {
     }
 
     /// The RK4 substeps of [`Plant::step`], the caches read in place.
-    #[inline]
+    #[inline(always)]
     fn integrate(&mut self, tau: &JointVectorN<N>, dt_s: f64) -> Result<(), SimError> {
         let Self {
             arm,
@@ -210,7 +248,11 @@ impl<const N: usize, A: ArmDynamics<N>> Plant<N> for AnalyticPlant<A, N> {
     }
 
     fn step(&mut self, tau: &JointVectorN<N>, dt_s: f64) -> Result<(), SimError> {
-        let result = self.integrate(tau, dt_s);
+        let result = exo_control::run_kernel(Integrate {
+            plant: &mut *self,
+            tau,
+            dt_s,
+        });
         // Both caches were of the state the step started from.
         self.first_stage = None;
         self.state_anchor = None;
@@ -359,6 +401,32 @@ mod tests {
         }
         assert!(p.state.qd.amax() > 1.0, "the arm moved: {:?}", p.state);
         assert!(worst < 1e-14, "{worst}");
+    }
+
+    /// The dispatched step (AVX2 where the processor has it) against the same substeps compiled
+    /// for the baseline, called without the dispatch: the same bits over 0.5 s of 4.1's plant.
+    #[test]
+    fn the_dispatched_step_is_the_baseline_step_bit_for_bit() {
+        let (mut dispatched, mut baseline) = (plant(1), plant(1));
+        for k in 0..4000 {
+            let tau = JointVector::new(5.0, -30.0, -3.0, 0.1, 0.2) * (1.0 + f64::from(k).sin());
+            if k % 2 == 0 {
+                dispatched.acceleration(&tau).unwrap();
+                baseline.acceleration(&tau).unwrap();
+            }
+            dispatched
+                .step(&tau, crate::PAPER_CONTROL_PERIOD_S)
+                .unwrap();
+            baseline
+                .integrate(&tau, crate::PAPER_CONTROL_PERIOD_S)
+                .unwrap();
+            (baseline.first_stage, baseline.state_anchor) = (None, None);
+            assert_same_bits(
+                &dispatched.state,
+                &baseline.state,
+                &format!("step {k} ({})", exo_control::lane_instruction_set()),
+            );
+        }
     }
 
     #[test]
