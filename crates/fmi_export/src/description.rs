@@ -208,18 +208,45 @@ pub const fn lookup<S, const N: usize>(groups: &[Group<S>], joints: usize) -> [(
     table
 }
 
-/// The variables of an FMU in value-reference order, with O(1) lookup.
+/// The value reference of each group's first variable, and the variable count after the last
+/// group (`G` = `groups.len()` + 1): group g holds `starts[g]..starts[g + 1]`.
+pub const fn starts<S, const G: usize>(groups: &[Group<S>], joints: usize) -> [u32; G] {
+    let mut starts = [0u32; G];
+    let mut g = 0;
+    while g < groups.len() {
+        let n = if groups[g].per_joint { joints } else { 1 };
+        starts[g + 1] = starts[g] + n as u32;
+        g += 1;
+    }
+    assert!(
+        g + 1 == G,
+        "starts size differs from the number of groups + 1"
+    );
+    starts
+}
+
+/// The variables of an FMU in value-reference order, with O(1) lookup both ways: a scalar's
+/// group and joint, and a group's (an FMI 3.0 variable's) value references.
 #[derive(Debug)]
 pub struct Table<S: 'static> {
     groups: &'static [Group<S>],
     lookup: &'static [(u16, u16)],
+    starts: &'static [u32],
 }
 
 impl<S> Table<S> {
-    /// A table over `groups`; `lookup` comes from [`lookup`] (use
+    /// A table over `groups`; `lookup` and `starts` come from [`lookup`] and [`starts`] (use
     /// [`variable_table!`](crate::variable_table)).
-    pub const fn new(groups: &'static [Group<S>], lookup: &'static [(u16, u16)]) -> Self {
-        Self { groups, lookup }
+    pub const fn new(
+        groups: &'static [Group<S>],
+        lookup: &'static [(u16, u16)],
+        starts: &'static [u32],
+    ) -> Self {
+        Self {
+            groups,
+            lookup,
+            starts,
+        }
     }
 
     /// Number of scalar variables.
@@ -286,18 +313,18 @@ pub struct Array {
 }
 
 impl<S> Table<S> {
-    /// The FMI 3.0 variable with value reference `vr` (not [`TIME_VR`]): group `vr - 1`. The
-    /// lookup is sorted by group, so its elements are found by bisection (no allocation, O(log n)).
+    /// The FMI 3.0 variable with value reference `vr` (not [`TIME_VR`]): group `vr - 1`, its
+    /// elements read from the group starts (O(1): an FMI 3.0 Get or Set looks every reference up
+    /// twice, to count the values first; two bisections each were ~100 instructions).
     #[inline]
     pub fn array(&self, vr: u32) -> Option<Array> {
         let g = usize::try_from(vr.checked_sub(1)?).ok()?;
         let group = self.groups.get(g)?;
-        let first = self.lookup.partition_point(|(gi, _)| usize::from(*gi) < g);
-        let end = self.lookup.partition_point(|(gi, _)| usize::from(*gi) <= g);
+        let (&first, &end) = (self.starts.get(g)?, self.starts.get(g + 1)?);
         Some(Array {
             vr,
-            first_vr: u32::try_from(first).ok()?,
-            len: end - first,
+            first_vr: first,
+            len: usize::try_from(end.checked_sub(first)?).ok()?,
             ty: group.ty,
             name: group.name,
             per_joint: group.per_joint,
@@ -335,7 +362,9 @@ macro_rules! variable_table {
             const TABLE_LEN: usize = $crate::description::count(TABLE_GROUPS, $joints);
             const TABLE_LOOKUP: [(u16, u16); TABLE_LEN] =
                 $crate::description::lookup(TABLE_GROUPS, $joints);
-            $crate::description::Table::new(TABLE_GROUPS, &TABLE_LOOKUP)
+            const TABLE_STARTS: [u32; TABLE_GROUPS.len() + 1] =
+                $crate::description::starts(TABLE_GROUPS, $joints);
+            $crate::description::Table::new(TABLE_GROUPS, &TABLE_LOOKUP, &TABLE_STARTS)
         };
     };
 }
@@ -780,4 +809,42 @@ pub fn check_golden(path: &str, generated: &str) {
         golden == generated,
         "{path} differs from the generated description; rerun with BLESS=1 and review the diff"
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    crate::variable_table! {
+        static MIXED: u8 = [
+            Group::parameter("a", Type::Real, None, crate::start_fn!(1.0), 0, "scalar"),
+            Group::joints("q", Role::Input, "rad", None, 1, "per joint"),
+            Group::joints("qd", Role::Input, "rad/s", None, 2, "per joint"),
+            Group::parameter("n", Type::Integer, None, crate::start_fn!(2.0), 3, "scalar"),
+            Group::joints("tau", Role::Output, "N.m", None, 4, "per joint"),
+        ], joints = 3;
+    }
+
+    /// Each FMI 3.0 variable from the group starts against its scalars found one by one: the
+    /// first value reference and the count of the group's lookup entries.
+    #[test]
+    fn arrays_are_the_groups_scalars() {
+        assert_eq!(MIXED.len(), 1 + 3 + 3 + 1 + 3);
+        for vr in 1..=5u32 {
+            let a = MIXED.array(vr).unwrap();
+            let scalars: Vec<Variable<u8>> = MIXED
+                .all()
+                .filter(|v| MIXED.array_of(v.vr) == Some(vr))
+                .collect();
+            assert_eq!(a.first_vr, scalars[0].vr, "{vr}");
+            assert_eq!(a.len, scalars.len(), "{vr}");
+            assert!(scalars
+                .iter()
+                .all(|v| v.group.name == a.name && v.group.ty == a.ty));
+            assert!(scalars.windows(2).all(|w| w[1].vr == w[0].vr + 1));
+        }
+        assert_eq!(MIXED.array(TIME_VR), None);
+        assert_eq!(MIXED.array(6), None);
+        assert_eq!(MIXED.arrays().count(), 5);
+    }
 }

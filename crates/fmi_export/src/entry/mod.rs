@@ -191,10 +191,17 @@ pub(crate) unsafe fn output<'a, T>(
 /// Splits `vrs` into runs of consecutive value references (`vrs[i] = first + i - start`) and
 /// calls `f(first, start..end)` on each, in order, up to the first error: a joint vector is one
 /// run, so the model looks its table up once per run instead of once per element.
+///
+/// The common call is one run (a host's joint vector, or q and q̇ side by side), which
+/// [`single_run`] recognises without the split's branch per element (~10 instructions an element
+/// in the controller FMU's `fmi2SetReal`, callgrind); the split is the same `f(first, 0..n)` then.
 pub(crate) fn for_each_run(
     vrs: &[u32],
     mut f: impl FnMut(u32, std::ops::Range<usize>) -> Result<(), FmuError>,
 ) -> Result<(), FmuError> {
+    if let Some(first) = single_run(vrs) {
+        return f(first, 0..vrs.len());
+    }
     let mut start = 0;
     while let Some(&first) = vrs.get(start) {
         let (mut end, mut last) = (start + 1, first);
@@ -208,6 +215,24 @@ pub(crate) fn for_each_run(
         start = end;
     }
     Ok(())
+}
+
+/// `Some(first)` if `vrs` is `first, first + 1, ..` (at least one reference, the last one at most
+/// `u32::MAX`: no wrap to 0). One pass without an early exit, which the compiler vectorizes.
+#[inline]
+fn single_run(vrs: &[u32]) -> Option<u32> {
+    let &first = vrs.first()?;
+    u32::try_from(vrs.len() - 1)
+        .ok()
+        .and_then(|k| first.checked_add(k))?;
+    // With the last reference in range, v − first = k (mod 2³²) means v = first + k.
+    let (consecutive, _) = vrs.iter().fold((true, 0u32), |(consecutive, k), &v| {
+        (
+            consecutive & (v.wrapping_sub(first) == k),
+            k.wrapping_add(1),
+        )
+    });
+    consecutive.then_some(first)
 }
 
 pub(crate) fn serialize_saved<M: CoSimulationModel>(saved: &SavedState<M>) -> Vec<u8> {
@@ -624,6 +649,42 @@ mod tests {
                 (0, 7..8)
             ]
         );
+    }
+
+    /// The one-run shortcut against the split element by element: the same runs for every list,
+    /// including the ones that almost are one run.
+    #[test]
+    fn a_single_run_is_recognised_as_the_split_would_find_it() {
+        let split = |vrs: &[u32]| {
+            let mut out = Vec::new();
+            let mut start = 0;
+            while start < vrs.len() {
+                let mut end = start + 1;
+                while end < vrs.len() && vrs[end - 1].checked_add(1) == Some(vrs[end]) {
+                    end += 1;
+                }
+                out.push((vrs[start], start..end));
+                start = end;
+            }
+            out
+        };
+        let max = u32::MAX;
+        for vrs in [
+            &[][..],
+            &[7],
+            &[0, 1, 2, 3, 4, 5, 6, 7, 8, 9],
+            &[3, 4, 6],
+            &[3, 4, 4],
+            &[5, 4],
+            &[max - 2, max - 1, max],
+            &[max - 1, max, 0],
+            &[max, 0],
+            &[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 0],
+        ] {
+            assert_eq!(runs(vrs), split(vrs), "{vrs:?}");
+            let one = split(vrs).len() == 1;
+            assert_eq!(single_run(vrs), one.then(|| vrs[0]), "{vrs:?}");
+        }
     }
 
     #[test]
