@@ -147,8 +147,11 @@ impl PaperArm {
         q: &JointVector,
         rhs: &JointVector,
     ) -> Result<JointVector, ModelError> {
+        // Finite and > 0, written as two float compares: LLVM turns `p > 0.0 && p.is_finite()`
+        // into a 22-instruction integer classification of the bits (440 of a 4.1 period's
+        // instructions, callgrind); `p <= f64::MAX` is false for +∞ and NaN alike.
         let pivot = |p: f64| {
-            if p > 0.0 && p.is_finite() {
+            if p > 0.0 && p <= f64::MAX {
                 Ok(p)
             } else {
                 Err(ModelError::MassMatrixNotPositiveDefinite {
@@ -417,6 +420,27 @@ mod tests {
             let plain = forward_dynamics(&arm, &q, &qd, &tau);
             assert_eq!(bits(&near.unwrap()), bits(&plain.unwrap()));
         }
+    }
+
+    /// The pivot test's two compares refuse +∞ and NaN pivots as `is_finite` did (a first pivot
+    /// M11 = +∞ from a constant, NaN from a NaN joint angle), and take the largest finite one.
+    #[test]
+    fn infinite_and_nan_pivots_are_refused() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../models/constants/paper.toml"
+        );
+        let good = PaperConstants::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let z = JointVector::zeros();
+        let mut k = good.clone();
+        k.inertia_kg_m2.i1 = f64::INFINITY;
+        assert!(forward_dynamics(&PaperArm::new(&k), &z, &z, &z).is_err());
+        let arm = PaperArm::new(&good);
+        let mut q = z;
+        q[1] = f64::NAN;
+        assert!(forward_dynamics(&arm, &q, &z, &z).is_err());
+        k.inertia_kg_m2.i1 = f64::MAX / 4.0;
+        assert!(forward_dynamics(&PaperArm::new(&k), &z, &z, &z).is_ok());
     }
 
     #[test]
