@@ -333,14 +333,17 @@ mod tests {
     use crate::dynamics::MassCholesky;
     use crate::{dense_forward_dynamics, forward_dynamics, ClosedFormArm, ModelVariant};
 
-    fn paper() -> PaperArm {
+    /// Table A1/A2 (models/constants/paper.toml).
+    fn constants() -> PaperConstants {
         let path = concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/../../models/constants/paper.toml"
         );
-        PaperArm::new(
-            &PaperConstants::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap(),
-        )
+        PaperConstants::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+    }
+
+    fn paper() -> PaperArm {
+        PaperArm::new(&constants())
     }
 
     /// The sparse solve skips only products by structural zeros, so it must give the dense
@@ -405,11 +408,7 @@ mod tests {
     /// Models without an anchored path (the printed one) ignore the anchor: plain bits anywhere.
     #[test]
     fn the_default_anchor_changes_nothing() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../models/constants/paper.toml"
-        );
-        let k = PaperConstants::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let k = constants();
         let arm = ClosedFormArm::new(ModelVariant::AsPrinted, &k);
         let mut rng = Pcg64::seed_from_u64(7);
         for _ in 0..1000 {
@@ -426,11 +425,7 @@ mod tests {
     /// M11 = +∞ from a constant, NaN from a NaN joint angle), and take the largest finite one.
     #[test]
     fn infinite_and_nan_pivots_are_refused() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../models/constants/paper.toml"
-        );
-        let good = PaperConstants::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let good = constants();
         let z = JointVector::zeros();
         let mut k = good.clone();
         k.inertia_kg_m2.i1 = f64::INFINITY;
@@ -445,11 +440,7 @@ mod tests {
 
     #[test]
     fn sparse_solve_refuses_what_the_dense_solve_refuses() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../models/constants/paper.toml"
-        );
-        let good = PaperConstants::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let good = constants();
         let z = JointVector::zeros();
         // One pivot of each kind made non-positive: M11 (first), M44 (the fixed one), M55 (last).
         for spoil in [
