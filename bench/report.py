@@ -331,6 +331,9 @@ raw measurements are in `docs/performance/bench.json`.
   | 5483e2e | the same loop after later changes (the library generic over N among them), measured again | 8,355 |
   | 14a1692 | the sliding law in SIMD lanes, AVX2 chosen at run time (`EXO_SIMD=baseline`: 7,940) | 7,455 |
   | 4e0bb07 | merged with per-joint loads (issue 26: `[reference]`, `[disturbance]`, `[interaction]` one number or N; the load's form matched per evaluation) | 7,584 |
+  | 2a929fa | the plant: the human's intent sampled without ẍ_d, its caches read where they are stored (no `memcpy` of the load, no anchor move) | 7,437 |
+  | 16b41bf | the plant's RK4 substeps in an AVX2 copy chosen at run time (`EXO_SIMD=baseline`: 7,650) | 6,577 |
+  | 37f5513 | the plant's Cholesky pivot test as two float compares (`EXO_SIMD=baseline`: 7,244) | 6,199 |
 
   Tried and dropped: the paper arm's sparse Cholesky factor for the controller's M̂ in place of
   nalgebra's dense one (no gain: +43 per period, the returned factor costs its copies).
@@ -348,6 +351,44 @@ raw measurements are in `docs/performance/bench.json`.
   (u64 → f64) cost 10 more, so it stays scalar. Tried and dropped: 8 lanes in the baseline
   (8,323 per period), two blocks of 4 (8,831). Still scalar: φ (`libm::sin`, per joint), the
   observer (the order of its norm's sum is part of its bits) and the plant.
+- The plant and the controller FMU's C ABI (issue 23, items 3 and 4; 2a929fa to 37f5513; same
+  bits: the identity check of all outputs is unchanged). The human's intent in τ_h is sampled
+  without ẍ_d (`SinusoidReference::sample_state`, the same bits as `sample`'s x_d and ẋ_d), and
+  the plant reads its caches (first stage, anchor, end load) where they are stored and writes the
+  end load into its slot: that removes three `memcpy` of a 168-byte load and the anchor's move per
+  period (7,584 → 7,437). The RK4 substeps of a step then run in an AVX2 copy chosen at run time
+  through exo_control's dispatch (`exo_control::run_kernel`, the same one `unsafe` call as the
+  law's; no FMA, so the same bits, tested against the baseline copy): VEX's three-operand form
+  needs none of SSE2's register copies in the stage's scalar chains. The stage path is
+  `#[inline(always)]` down to the closed form, or the AVX2 copy would call the baseline one; one
+  dispatch per step, not per stage, whose wrapper cost 34 instructions a stage (7,437 → 6,577;
+  the baseline copy 7,922 → 7,650). The sparse solve's pivot test `p > 0.0 && p.is_finite()` was
+  lowered by LLVM to a 22-instruction integer classification of the bits, 20 times a period;
+  `p > 0.0 && p <= f64::MAX` refuses the same values (+∞ and NaN fail the second compare) in two
+  compares (6,577 → 6,199; baseline 7,650 → 7,244). The RK4 stage's trigonometry was already
+  shared by M, C q̇ and G (one `Trig` per stage, rotated from the anchor's) and the solve already
+  skips the structural zeros. Tried and dropped: a branch-free divergence test in `check_state`
+  (97 instructions a period against 79: the five-joint fold is not vectorized).
+  The controller FMU's step through the C ABI (`bash fmu/exo_controller/benches/instructions.sh`):
+  3,678 → 3,647 instructions, 763 → 732 over the native step. fmi_export recognises one run of
+  consecutive value references in one vectorizable pass instead of its split's branch per element
+  (`fmi2SetReal` of 10: 156 → 119 instructions a call; `fmi2GetReal` of 5: 106 → 112), and FMI
+  3.0 finds an array's value references in O(1) from the group starts (two bisections before, and
+  a Get or Set looks each reference up twice). The criterion ABI step (`cargo bench -p
+  exo_controller --bench abi`, one session, builds alternated): 576 and 559 ns before, 556 and
+  569 ns after: no change that the machine's spread shows. The rest of the overhead is the
+  model's side of a Set and a Get (exo_controller_core's `write_reals` and `read_reals`: 295 + 121
+  instructions a step, with `field_mut` 21, `output` 12 and a `memcpy` 22) and the fixed cost of
+  three C calls (prologue, pointer and state checks, the status); what the export layer still
+  checks per call is the call's arguments and the instance's state (FMI's call sequence).
+  Where a 4.1 period's 6,199 instructions go (callgrind, by function): the controller 2,461 (the
+  law's AVX2 lanes 1,228, `evaluate` 609, the nominal model's terms 341 and nalgebra's Cholesky
+  132, the observer 146), the plant's RK4 step 2,241 (four stages, their loads, the RK4 sums),
+  libm 894 (7 `sincos`: the reference, the intent at t + h/2 and t + h, the anchor's q2 and q3,
+  the controller's q2 and q3; 7 `sin`: τ_d twice, φ five times) and the loop 603 (the
+  reference's rotation, the sensor, the controller's outputs, `check_state`). Without the plant
+  the rest is 3,958: the 4,000 target is not within reach of the plant's side, and the RK4 stages
+  (four per period, the bits' definition) cannot be dropped.
 - The last pass is about wall time, not instructions. A root's Newton steps depend on each other
   and the roots of s wait for those of e1 and e2, so the law is a latency chain; computed one joint
   at a time, the processor overlapped little of one joint's chain with the next's. The law now
