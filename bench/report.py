@@ -368,7 +368,10 @@ raw measurements are in `docs/performance/bench.json`.
   compares (6,577 → 6,199; baseline 7,650 → 7,244). The RK4 stage's trigonometry was already
   shared by M, C q̇ and G (one `Trig` per stage, rotated from the anchor's) and the solve already
   skips the structural zeros. Tried and dropped: a branch-free divergence test in `check_state`
-  (97 instructions a period against 79: the five-joint fold is not vectorized).
+  (97 instructions a period against 79: the five-joint fold is not vectorized). Wall time, one
+  session on the shared machine, builds alternated (`cargo bench -p exo_sim --bench core`):
+  `plant step` 604 ns before, 466 and 470 ns after; the 10-s 4.1 loop 99.7 ms before, 83.5 and
+  91.4 ms after (the `time_loop` release build: fastest of 15 runs 90.8 ms before, 80.0 ms after).
   The controller FMU's step through the C ABI (`bash fmu/exo_controller/benches/instructions.sh`):
   3,678 → 3,647 instructions, 763 → 732 over the native step. fmi_export recognises one run of
   consecutive value references in one vectorizable pass instead of its split's branch per element
