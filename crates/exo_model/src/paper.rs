@@ -78,7 +78,7 @@ impl PaperArm {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn mass_entries(&self, t: &Trig) -> MassEntries {
         let (k, f) = (&self.inertia, &self.fixed);
         let m11 = k.i1
@@ -140,15 +140,18 @@ impl PaperArm {
     /// out, so the result is that of the dense one to the last bit (up to the sign of a zero; the
     /// test oracle is `dynamics::MassCholesky`). Joint 4 is decoupled
     /// (its pivot is fixed), and L51 = L52 = 0 because M15 = M25 = 0 (no fill-in).
-    #[inline]
+    #[inline(always)]
     fn solve_sparse(
         &self,
         m: &MassEntries,
         q: &JointVector,
         rhs: &JointVector,
     ) -> Result<JointVector, ModelError> {
+        // Finite and > 0, written as two float compares: LLVM turns `p > 0.0 && p.is_finite()`
+        // into a 22-instruction integer classification of the bits (440 of a 4.1 period's
+        // instructions, callgrind); `p <= f64::MAX` is false for +∞ and NaN alike.
         let pivot = |p: f64| {
-            if p > 0.0 && p.is_finite() {
+            if p > 0.0 && p <= f64::MAX {
                 Ok(p)
             } else {
                 Err(ModelError::MassMatrixNotPositiveDefinite {
@@ -179,7 +182,7 @@ impl PaperArm {
         Ok(JointVector::new(x0, x1, x2, x3, x4))
     }
 
-    #[inline]
+    #[inline(always)]
     fn partials(&self, t: &Trig) -> Partials {
         let k = &self.inertia;
         let sc23 = t.s23 * t.c23;
@@ -205,7 +208,7 @@ impl PaperArm {
         Partials { c1, c3, c4, c5, c7 }
     }
 
-    #[inline]
+    #[inline(always)]
     fn gravity_from_trig(&self, t: &Trig) -> JointVector {
         let g = &self.gravity;
         let g3 = g.g2 * t.s23 + g.g4 * t.c23 + g.g5 * t.s23;
@@ -213,8 +216,10 @@ impl PaperArm {
         JointVector::new(0.0, g2, g3, 0.0, g.g5 * t.s23)
     }
 
-    /// q̈ = M⁻¹ (τ_net − C q̇ − G) from the sines and cosines at `q`.
-    #[inline]
+    /// q̈ = M⁻¹ (τ_net − C q̇ − G) from the sines and cosines at `q`. Always inlined, as the
+    /// functions it calls: the plant's RK4 stage compiles it into its AVX2 copy (exo_sim's `qdd`),
+    /// which a call to the baseline copy would leave.
+    #[inline(always)]
     fn acceleration_from_trig(
         &self,
         t: &Trig,
@@ -228,7 +233,7 @@ impl PaperArm {
     }
 
     /// h = C q̇ from the partials, without forming C.
-    #[inline]
+    #[inline(always)]
     fn velocity_torque_from(p: &Partials, qd: &JointVector) -> JointVector {
         let (qd1, qd2, qd3) = (qd[0], qd[1], qd[2]);
         JointVector::new(
@@ -297,7 +302,7 @@ impl ArmDynamics for PaperArm {
     }
 
     /// The sines and cosines precomputed, for [`ArmDynamics::joint_acceleration_near`].
-    #[inline]
+    #[inline(always)]
     fn anchor(&self, q: &JointVector) -> ConfigurationAnchor {
         ConfigurationAnchor::with_trig(q)
     }
@@ -305,7 +310,7 @@ impl ArmDynamics for PaperArm {
     /// [`ArmDynamics::joint_acceleration`] with the sines and cosines rotated from the anchor's
     /// by the few-term series of a small angle instead of `sin_cos`, where a joint moved by at
     /// most 2⁻⁵ rad (tested against the plain path).
-    #[inline]
+    #[inline(always)]
     fn joint_acceleration_near(
         &self,
         anchor: &ConfigurationAnchor,
@@ -328,14 +333,17 @@ mod tests {
     use crate::dynamics::MassCholesky;
     use crate::{dense_forward_dynamics, forward_dynamics, ClosedFormArm, ModelVariant};
 
-    fn paper() -> PaperArm {
+    /// Table A1/A2 (models/constants/paper.toml).
+    fn constants() -> PaperConstants {
         let path = concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/../../models/constants/paper.toml"
         );
-        PaperArm::new(
-            &PaperConstants::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap(),
-        )
+        PaperConstants::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+    }
+
+    fn paper() -> PaperArm {
+        PaperArm::new(&constants())
     }
 
     /// The sparse solve skips only products by structural zeros, so it must give the dense
@@ -400,11 +408,7 @@ mod tests {
     /// Models without an anchored path (the printed one) ignore the anchor: plain bits anywhere.
     #[test]
     fn the_default_anchor_changes_nothing() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../models/constants/paper.toml"
-        );
-        let k = PaperConstants::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let k = constants();
         let arm = ClosedFormArm::new(ModelVariant::AsPrinted, &k);
         let mut rng = Pcg64::seed_from_u64(7);
         for _ in 0..1000 {
@@ -417,13 +421,26 @@ mod tests {
         }
     }
 
+    /// The pivot test's two compares refuse +∞ and NaN pivots as `is_finite` did (a first pivot
+    /// M11 = +∞ from a constant, NaN from a NaN joint angle), and take the largest finite one.
+    #[test]
+    fn infinite_and_nan_pivots_are_refused() {
+        let good = constants();
+        let z = JointVector::zeros();
+        let mut k = good.clone();
+        k.inertia_kg_m2.i1 = f64::INFINITY;
+        assert!(forward_dynamics(&PaperArm::new(&k), &z, &z, &z).is_err());
+        let arm = PaperArm::new(&good);
+        let mut q = z;
+        q[1] = f64::NAN;
+        assert!(forward_dynamics(&arm, &q, &z, &z).is_err());
+        k.inertia_kg_m2.i1 = f64::MAX / 4.0;
+        assert!(forward_dynamics(&PaperArm::new(&k), &z, &z, &z).is_ok());
+    }
+
     #[test]
     fn sparse_solve_refuses_what_the_dense_solve_refuses() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../models/constants/paper.toml"
-        );
-        let good = PaperConstants::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let good = constants();
         let z = JointVector::zeros();
         // One pivot of each kind made non-positive: M11 (first), M44 (the fixed one), M55 (last).
         for spoil in [
