@@ -23,13 +23,13 @@ use std::path::Path;
 
 use arm::{archive, external, root, scenario, Fmu3Controller, Version};
 use cosim_master::system::{Component, Connection, Endpoint, StartValue, SystemSpec, Value};
-use cosim_master::{FmuController, ValueType};
+use cosim_master::{FmuController, FmuInstance, LoadedFmu, ValueType};
 use exo_control::{SinusoidParameters, SinusoidReference};
 use exo_model::{ArmStateN, JointVectorN};
 use exo_rigid::{ArmDescription, RigidBodyModel};
 use exo_sim::{run_sampled_loop, AnalyticPlant, Plant, Recording, Scenario, SimError};
-use fmi_import::fmi3::{Fmu3, Instance3};
-use fmi_import::{Fmu, Instance, Stepping};
+use fmi_import::fmi3::Fmu3;
+use fmi_import::{Fmu, InstanceOptions};
 
 const STEP_S: f64 = 1.25e-4;
 
@@ -61,39 +61,40 @@ fn native_plant<const N: usize>(
     )
 }
 
-/// The arm plant FMU as an exo_sim plant of N joints (`cosim_master::FmuPlant` is the paper's 5).
+/// The arm plant FMU of either version as an exo_sim plant of N joints, through the master's
+/// version-independent [`FmuInstance`] (`cosim_master::FmuPlant` is the paper's 5): FMI 2.0 sees
+/// `tau[1]` … `tau[N]` as N scalars, FMI 3.0 `tau` as one Float64 array of N.
 struct FmuArmPlant<const N: usize> {
-    instance: Instance<Stepping>,
-    tau: [u32; N],
-    tau_d: [u32; N],
-    q: [u32; N],
-    qd: [u32; N],
-    qdd: [u32; N],
+    instance: Box<dyn FmuInstance>,
+    /// The value references of tau, tau_d, q, qd, qdd: N scalars each (FMI 2.0) or one array of
+    /// N (FMI 3.0).
+    vr: [Vec<u32>; 5],
     state: ArmStateN<N>,
     time_s: f64,
 }
 
-fn vrs<const N: usize>(fmu: &Fmu, base: &str) -> [u32; N] {
-    std::array::from_fn(|i| fmu.vr_by_name(&format!("{base}[{}]", i + 1)).unwrap())
-}
-
 impl<const N: usize> FmuArmPlant<N> {
-    /// Instantiated with the packed start values, initialized at t = 0.
-    fn start(fmu: &Fmu) -> Self {
-        let mut p = fmu.instantiate("arm-plant").unwrap();
-        p.setup_experiment(None, 0.0, None).unwrap();
-        let instance = p
-            .enter_initialization_mode()
-            .unwrap()
-            .exit_initialization_mode()
+    /// `target/fmu/exo_arm_plant-ARM(-fmi3).fmu`, instantiated with the packed start values,
+    /// initialized at t = 0.
+    fn start(arm: &str, version: Version) -> Self {
+        let fmu = LoadedFmu::from_file(&archive("exo_arm_plant", arm, version)).unwrap();
+        let vr = |base: &str| match fmu.port(base) {
+            Some(array) => {
+                assert_eq!(array.elements, N, "{base} is an array of N");
+                vec![array.value_reference]
+            }
+            None => (1..=N)
+                .map(|i| fmu.port(&format!("{base}[{i}]")).unwrap().value_reference)
+                .collect(),
+        };
+        let mut instance = fmu
+            .instantiate("arm-plant", InstanceOptions::default())
             .unwrap();
+        instance.enter_initialization(0.0, None).unwrap();
+        instance.exit_initialization().unwrap();
         let mut plant = Self {
             instance,
-            tau: vrs(fmu, "tau"),
-            tau_d: vrs(fmu, "tau_d"),
-            q: vrs(fmu, "q"),
-            qd: vrs(fmu, "qd"),
-            qdd: vrs(fmu, "qdd"),
+            vr: ["tau", "tau_d", "q", "qd", "qdd"].map(vr),
             state: ArmStateN::default(),
             time_s: 0.0,
         };
@@ -103,23 +104,18 @@ impl<const N: usize> FmuArmPlant<N> {
 
     fn read_state(&mut self) {
         let s = &mut self.state;
-        self.instance.get_real(&self.q, s.q.as_mut_slice()).unwrap();
         self.instance
-            .get_real(&self.qd, s.qd.as_mut_slice())
+            .get_real(&self.vr[2], s.q.as_mut_slice())
+            .unwrap();
+        self.instance
+            .get_real(&self.vr[3], s.qd.as_mut_slice())
             .unwrap();
     }
 
     fn set_tau_d(&mut self, tau_d: &JointVectorN<N>) {
         self.instance
-            .set_real(&self.tau_d, tau_d.as_slice())
+            .set_real(&self.vr[1], tau_d.as_slice())
             .unwrap();
-    }
-}
-
-fn fmu_error(time_s: f64, e: &fmi_import::Fmi2Error) -> SimError {
-    SimError::PlantEngine {
-        time_s,
-        message: e.to_string(),
     }
 }
 
@@ -135,88 +131,7 @@ impl<const N: usize> Plant<N> for FmuArmPlant<N> {
     fn step(&mut self, tau: &JointVectorN<N>, dt_s: f64) -> Result<(), SimError> {
         let t = self.time_s;
         self.instance
-            .set_real(&self.tau, tau.as_slice())
-            .map_err(|e| fmu_error(t, &e))?;
-        self.instance
-            .do_step(t, dt_s)
-            .map_err(|e| fmu_error(t, &e))?;
-        self.read_state();
-        self.time_s = t + dt_s;
-        Ok(())
-    }
-
-    fn acceleration(&mut self, tau: &JointVectorN<N>) -> Result<JointVectorN<N>, SimError> {
-        let t = self.time_s;
-        self.instance
-            .set_real(&self.tau, tau.as_slice())
-            .map_err(|e| fmu_error(t, &e))?;
-        let mut qdd = JointVectorN::<N>::zeros();
-        self.instance
-            .get_real(&self.qdd, qdd.as_mut_slice())
-            .map_err(|e| fmu_error(t, &e))?;
-        Ok(qdd)
-    }
-}
-
-/// The FMI 3.0 arm plant FMU as an exo_sim plant: `tau`, `tau_d`, `q`, `qd`, `qdd` are Float64
-/// arrays of N, each set or read in one call.
-struct Fmu3ArmPlant<const N: usize> {
-    instance: Instance3,
-    /// tau, tau_d, q, qd, qdd.
-    vr: [u32; 5],
-    state: ArmStateN<N>,
-    time_s: f64,
-}
-
-impl<const N: usize> Fmu3ArmPlant<N> {
-    /// Instantiated with the packed start values, initialized at t = 0.
-    fn start(fmu: &Fmu3) -> Self {
-        let md = fmu.description();
-        let vr = |name: &str| {
-            let v = md.variable(name).unwrap();
-            assert_eq!(v.dimensions.len(), 1, "{name} is an array of one dimension");
-            v.value_reference
-        };
-        let mut instance = fmu.instantiate("arm-plant-fmi3").unwrap();
-        instance.enter_initialization_mode(None, 0.0, None).unwrap();
-        instance.exit_initialization_mode().unwrap();
-        let mut plant = Self {
-            instance,
-            vr: ["tau", "tau_d", "q", "qd", "qdd"].map(vr),
-            state: ArmStateN::default(),
-            time_s: 0.0,
-        };
-        plant.read_state();
-        plant
-    }
-
-    fn read_state(&mut self) {
-        let mut x = vec![0.0; 2 * N];
-        self.instance.get_float64(&self.vr[2..4], &mut x).unwrap();
-        self.state.q = JointVectorN::<N>::from_column_slice(&x[..N]);
-        self.state.qd = JointVectorN::<N>::from_column_slice(&x[N..]);
-    }
-
-    fn set_tau_d(&mut self, tau_d: &JointVectorN<N>) {
-        self.instance
-            .set_float64(&self.vr[1..2], tau_d.as_slice())
-            .unwrap();
-    }
-}
-
-impl<const N: usize> Plant<N> for Fmu3ArmPlant<N> {
-    fn time_s(&self) -> f64 {
-        self.time_s
-    }
-
-    fn state(&self) -> ArmStateN<N> {
-        self.state
-    }
-
-    fn step(&mut self, tau: &JointVectorN<N>, dt_s: f64) -> Result<(), SimError> {
-        let t = self.time_s;
-        self.instance
-            .set_float64(&self.vr[..1], tau.as_slice())
+            .set_real(&self.vr[0], tau.as_slice())
             .map_err(|e| external(t, &e))?;
         self.instance
             .do_step(t, dt_s)
@@ -229,11 +144,11 @@ impl<const N: usize> Plant<N> for Fmu3ArmPlant<N> {
     fn acceleration(&mut self, tau: &JointVectorN<N>) -> Result<JointVectorN<N>, SimError> {
         let t = self.time_s;
         self.instance
-            .set_float64(&self.vr[..1], tau.as_slice())
+            .set_real(&self.vr[0], tau.as_slice())
             .map_err(|e| external(t, &e))?;
         let mut qdd = JointVectorN::<N>::zeros();
         self.instance
-            .get_float64(&self.vr[4..], qdd.as_mut_slice())
+            .get_real(&self.vr[4], qdd.as_mut_slice())
             .map_err(|e| external(t, &e))?;
         Ok(qdd)
     }
@@ -249,8 +164,8 @@ fn bits<const N: usize>(v: &JointVectorN<N>) -> Vec<u64> {
 fn torques_like_native<const N: usize>(arm: &str, amplitude_nm: f64, tau_d: JointVectorN<N>) {
     let sc = scenario::<N>(arm, 1.0);
     let mut native = native_plant(&sc, model::<N>(arm));
-    let mut fmi2 = FmuArmPlant::<N>::start(&fmu("exo_arm_plant", arm));
-    let mut fmi3 = Fmu3ArmPlant::<N>::start(&fmu3("exo_arm_plant", arm));
+    let mut fmi2 = FmuArmPlant::<N>::start(arm, Version::Fmi2);
+    let mut fmi3 = FmuArmPlant::<N>::start(arm, Version::Fmi3);
     fmi2.set_tau_d(&tau_d);
     fmi3.set_tau_d(&tau_d);
     let plants: [(&str, &mut dyn Plant<N>); 2] = [("FMI 2.0", &mut fmi2), ("FMI 3.0", &mut fmi3)];
@@ -328,7 +243,7 @@ fn controller_and_plant_fmus_like_native<const N: usize>(arm: &str) {
         .unwrap();
     let controller_fmu = fmu("exo_arm_controller", arm);
     let mut controller = FmuController::<N>::for_arm_scenario(&controller_fmu, &sc).unwrap();
-    let mut plant = FmuArmPlant::<N>::start(&fmu("exo_arm_plant", arm));
+    let mut plant = FmuArmPlant::<N>::start(arm, Version::Fmi2);
     let setup = sc.build_with_models(m, native_plant(&sc, m)).unwrap();
     let cosim = run_sampled_loop(
         &mut controller,
@@ -353,7 +268,7 @@ fn fmi3_controller_and_plant_fmus_like_native<const N: usize>(arm: &str) {
         .run()
         .unwrap();
     let mut controller = Fmu3Controller::<N>::new(&fmu3("exo_arm_controller", arm), sc.duration_s);
-    let mut plant = Fmu3ArmPlant::<N>::start(&fmu3("exo_arm_plant", arm));
+    let mut plant = FmuArmPlant::<N>::start(arm, Version::Fmi3);
     let setup = sc.build_with_models(m, native_plant(&sc, m)).unwrap();
     let cosim = run_sampled_loop(
         &mut controller,
