@@ -7,47 +7,17 @@
 
 mod common;
 
-use common::{exofmu_in, repo, stderr};
+use common::{
+    arm_file, assert_other_joint_count_refused, exofmu_in, pack_arm, repo, stderr,
+    zip_entry as entry,
+};
 
-use std::io::Read;
 use std::path::Path;
 
-/// Packs `arm` (with `scenario`, if any) into `dir/out.fmu`, a stand-in file as the binary (the
-/// packer copies its bytes); the exit status and stderr.
+/// Packs the example `arm` (with the example scenario `scenario`, if any) into `dir/out`.
 fn pack(dir: &Path, arm: &str, scenario: Option<&str>, out: &str) -> (Option<i32>, String) {
-    let fake = dir.join("fake.so");
-    std::fs::write(&fake, b"stand-in binary").unwrap();
-    let arm = repo().join(format!("models/arms/{arm}.toml"));
-    let binary = format!("linux64={}", fake.display());
-    let mut args = vec![
-        "fmu".to_owned(),
-        "arm".into(),
-        "--arm".into(),
-        arm.display().to_string(),
-        "--binary".into(),
-        binary,
-        "--out".into(),
-        out.into(),
-    ];
-    if let Some(s) = scenario {
-        args.extend([
-            "--scenario".into(),
-            repo()
-                .join(format!("models/scenarios/{s}.toml"))
-                .display()
-                .to_string(),
-        ]);
-    }
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let o = exofmu_in(dir, &args);
-    (o.status.code(), stderr(&o))
-}
-
-fn entry(path: &Path, name: &str) -> String {
-    let mut z = zip::ZipArchive::new(std::fs::File::open(path).unwrap()).unwrap();
-    let mut text = String::new();
-    z.by_name(name).unwrap().read_to_string(&mut text).unwrap();
-    text
+    let scenario = scenario.map(|s| repo().join(format!("models/scenarios/{s}.toml")));
+    pack_arm(dir, "arm", &arm_file(arm), scenario.as_deref(), out)
 }
 
 #[test]
@@ -133,12 +103,5 @@ fn without_a_scenario_the_defaults_start_the_observer_at_zero() {
 
 #[test]
 fn a_scenario_for_another_joint_count_is_refused_with_the_rule() {
-    let dir = tempfile::tempdir().unwrap();
-    let (code, err) = pack(dir.path(), "panda", Some("own-arm-planar-2link"), "x.fmu");
-    assert_eq!(code, Some(2), "{err}");
-    assert!(
-        err.contains("the arm has 7 joints: every per-joint list needs 7 entries"),
-        "{err}"
-    );
-    assert!(!dir.path().join("x.fmu").exists());
+    assert_other_joint_count_refused("arm");
 }

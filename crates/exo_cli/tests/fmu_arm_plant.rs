@@ -8,50 +8,15 @@
 
 mod common;
 
-use common::{exofmu_in, repo, stderr};
+use common::{
+    arm_file as example, assert_other_joint_count_refused, exofmu_in, own_arm_scenario as own_arm,
+    pack_arm, repo, stderr, zip_entry as entry,
+};
 
-use std::io::Read;
 use std::path::Path;
 
-/// Packs the arm file `arm` (with `scenario`, if any) into `dir/out`, a stand-in file as the
-/// binary (the packer copies its bytes); the exit status and stderr.
 fn pack(dir: &Path, arm: &Path, scenario: Option<&Path>, out: &str) -> (Option<i32>, String) {
-    let fake = dir.join("fake.so");
-    std::fs::write(&fake, b"stand-in binary").unwrap();
-    let mut args = vec![
-        "fmu".to_owned(),
-        "arm-plant".into(),
-        "--arm".into(),
-        arm.display().to_string(),
-        "--binary".into(),
-        format!("linux64={}", fake.display()),
-        "--out".into(),
-        out.into(),
-    ];
-    if let Some(s) = scenario {
-        args.extend(["--scenario".into(), s.display().to_string()]);
-    }
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let o = exofmu_in(dir, &args);
-    (o.status.code(), stderr(&o))
-}
-
-fn example(arm: &str) -> std::path::PathBuf {
-    repo().join(format!("models/arms/{arm}.toml"))
-}
-
-fn own_arm(arm: &str) -> std::path::PathBuf {
-    repo().join(format!("models/scenarios/own-arm-{arm}.toml"))
-}
-
-fn entry(path: &Path, name: &str) -> String {
-    let mut z = zip::ZipArchive::new(std::fs::File::open(path).unwrap()).unwrap();
-    let mut text = String::new();
-    z.by_name(name)
-        .unwrap_or_else(|e| panic!("{name}: {e}"))
-        .read_to_string(&mut text)
-        .unwrap();
-    text
+    pack_arm(dir, "arm-plant", arm, scenario, out)
 }
 
 #[test]
@@ -153,19 +118,7 @@ fn without_a_scenario_the_table_defaults_are_the_start_values() {
 
 #[test]
 fn a_scenario_for_another_joint_count_is_refused_with_the_rule() {
-    let dir = tempfile::tempdir().unwrap();
-    let (code, err) = pack(
-        dir.path(),
-        &example("panda"),
-        Some(&own_arm("planar-2link")),
-        "x.fmu",
-    );
-    assert_eq!(code, Some(2), "{err}");
-    assert!(
-        err.contains("the arm has 7 joints: every per-joint list needs 7 entries"),
-        "{err}"
-    );
-    assert!(!dir.path().join("x.fmu").exists());
+    assert_other_joint_count_refused("arm-plant");
 }
 
 /// A copy of the 2-link scenario with `[reference]` (or another table) edited by `edit`.
