@@ -14,7 +14,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi3 import FMU3Slave, fmi3LogMessageCallback
 from fmpy.validation import validate_fmu
 
-from fmu_support import REPO_ROOT
+from fmu_support import REPO_ROOT, LogCapture, new_slave
 
 # The example arms: URDF robot name and joint count.
 ARMS = {"planar-2link": ("planar_2link", 2), "panda": ("panda", 7)}
@@ -114,3 +114,22 @@ def new_slave3(md, unzipdir, name: str) -> FMU3Slave:
 
 # The message both FMUs log for an arm of another N than the modelDescription.
 WRONG_N = "has 7 movable joints, but the modelDescription declares 2"
+
+
+def assert_another_n_is_refused(path: Path, manifest: str, tmp_path):
+    """The 2-link archive `path` (FMI 2.0, or 3.0 if its name ends in `-fmi3.fmu`) with the
+    Panda's arm in its manifest `resources/MANIFEST`: instantiation fails, the FMU's logger naming
+    the rule (and, in FMI 3.0, the function that refused)."""
+    md, unzipdir = with_the_panda_in_the_2link_fmu(path, manifest, tmp_path)
+    if path.name.endswith("-fmi3.fmu"):
+        log = Log3()
+        slave = new_slave3(md, unzipdir, "wrong-n-fmi3")
+        with pytest.raises(Exception):
+            slave.instantiate(logMessage=log.callback)
+        assert "fmi3InstantiateCoSimulation" in log.text(), log.text()
+    else:
+        log = LogCapture()
+        slave = new_slave(md, unzipdir, "wrong-n")
+        with pytest.raises(Exception):
+            slave.instantiate(callbacks=log.callbacks)
+    assert WRONG_N in log.text(), log.text()

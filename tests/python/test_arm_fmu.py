@@ -22,9 +22,8 @@ from __future__ import annotations
 import pytest
 from fmpy import extract, read_model_description
 
-from arm_support import (ARMS, WRONG_N, Log3, arm_archive, check_fmi2_variables, check_fmi3_arrays,
-                         documentation, names, new_slave3, replay_rows, valid_description,
-                         with_the_panda_in_the_2link_fmu)
+from arm_support import (ARMS, Log3, arm_archive, assert_another_n_is_refused, check_fmi2_variables,
+                         check_fmi3_arrays, documentation, names, new_slave3, replay_rows, valid_description)
 from fmu_support import CONTROL_PERIOD_S, LogCapture, new_slave, value_refs
 
 INPUTS = ["q", "qd", "q_ref", "qd_ref", "qdd_ref"]
@@ -83,12 +82,7 @@ def test_the_fmu_replays_the_native_torques_bit_for_bit(arm, tmp_path):
 
 
 def test_an_arm_of_another_n_is_refused_through_the_logger(tmp_path):
-    md, unzipdir = with_the_panda_in_the_2link_fmu(arm_fmu("planar-2link"), "exo_arm_controller.toml", tmp_path)
-    log = LogCapture()
-    slave = new_slave(md, unzipdir, "wrong-n")
-    with pytest.raises(Exception):
-        slave.instantiate(callbacks=log.callbacks)
-    assert WRONG_N in log.text(), log.text()
+    assert_another_n_is_refused(arm_fmu("planar-2link"), "exo_arm_controller.toml", tmp_path)
 
 
 @pytest.mark.parametrize("arm", sorted(ARMS))
@@ -134,10 +128,4 @@ def test_the_fmi3_fmu_replays_the_native_torques_bit_for_bit(arm, tmp_path):
 
 
 def test_an_arm_of_another_n_is_refused_through_the_fmi3_logger(tmp_path):
-    md, unzipdir = with_the_panda_in_the_2link_fmu(arm_fmu("planar-2link", "-fmi3"), "exo_arm_controller.toml", tmp_path)
-    log = Log3()
-    slave = new_slave3(md, unzipdir, "wrong-n-fmi3")
-    with pytest.raises(Exception):
-        slave.instantiate(logMessage=log.callback)
-    assert WRONG_N in log.text(), log.text()
-    assert "fmi3InstantiateCoSimulation" in log.text(), log.text()
+    assert_another_n_is_refused(arm_fmu("planar-2link", "-fmi3"), "exo_arm_controller.toml", tmp_path)

@@ -21,9 +21,8 @@ from __future__ import annotations
 import pytest
 from fmpy import extract, read_model_description
 
-from arm_support import (ARMS, WRONG_N, Log3, arm_archive, check_fmi2_variables, check_fmi3_arrays,
-                         documentation, names, new_slave3, replay_rows, valid_description,
-                         with_the_panda_in_the_2link_fmu)
+from arm_support import (ARMS, Log3, arm_archive, assert_another_n_is_refused, check_fmi2_variables,
+                         check_fmi3_arrays, documentation, names, new_slave3, replay_rows, valid_description)
 from fmu_support import CONTROL_PERIOD_S, LogCapture, new_slave, value_refs
 
 JOINT_VECTORS = ["tau", "tau_d", "q", "qd", "qdd", "q0", "k_s", "k_d", "intent_offset"]
@@ -136,21 +135,8 @@ def test_both_versions_replay_the_native_states_bit_for_bit(arm, tmp_path):
 
 
 def test_an_arm_of_another_n_is_refused_through_the_logger(tmp_path):
-    md, unzipdir = with_the_panda_in_the_2link_fmu(plant_fmu("planar-2link"), "exo_arm_plant.toml",
-                                                   tmp_path)
-    log = LogCapture()
-    slave = new_slave(md, unzipdir, "wrong-n")
-    with pytest.raises(Exception):
-        slave.instantiate(callbacks=log.callbacks)
-    assert WRONG_N in log.text(), log.text()
+    assert_another_n_is_refused(plant_fmu("planar-2link"), "exo_arm_plant.toml", tmp_path)
 
 
 def test_an_arm_of_another_n_is_refused_through_the_fmi3_logger(tmp_path):
-    md, unzipdir = with_the_panda_in_the_2link_fmu(plant_fmu("planar-2link", "-fmi3"),
-                                                   "exo_arm_plant.toml", tmp_path)
-    log = Log3()
-    slave = new_slave3(md, unzipdir, "wrong-n-fmi3")
-    with pytest.raises(Exception):
-        slave.instantiate(logMessage=log.callback)
-    assert WRONG_N in log.text(), log.text()
-    assert "fmi3InstantiateCoSimulation" in log.text(), log.text()
+    assert_another_n_is_refused(plant_fmu("planar-2link", "-fmi3"), "exo_arm_plant.toml", tmp_path)
