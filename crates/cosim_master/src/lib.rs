@@ -7,7 +7,8 @@
 //! [`FmuController`] adapts an FMU instance to [`exo_sim::SampledController`]: at each communication
 //! point the master sets the measured q, q̇ and the reference (x_d, ẋ_d, ẍ_d), reads the direct
 //! feedthrough outputs (τ, v_o, s, s_o, e1, e2), holds τ on the plant for one step, then calls
-//! `fmi2DoStep(t, T)`. This is the native loop's order, so the same scheme gives the same numbers.
+//! `fmi2DoStep(t, T)` (`fmi3DoStep` for an FMI 3.0 arm controller). This is the native loop's
+//! order, so the same scheme gives the same numbers.
 //!
 //! Initialization follows fmi.md §b: instantiate, set parameters (Instantiated), setup experiment,
 //! enter and exit initialization mode. An `fmi2Discard` or `fmi2Error` stops the run with the FMU's
@@ -16,6 +17,7 @@
 use exo_control::{ControllerConfig, ReferenceSample};
 use exo_model::{ArmStateN, JointVectorN, N_JOINTS};
 use exo_sim::{ControllerOutput, SampledController, Scenario, SimError, TorqueTerms};
+use fmi_import::fmi3::{Fmu3, Instance3};
 use fmi_import::{Fmu, Instance, Instantiated, Stepping};
 
 mod error;
@@ -42,15 +44,66 @@ fn joints<const N: usize>(fmu: &Fmu, base: &str) -> Result<[u32; N], CosimError>
 }
 
 /// The controller FMU as a [`SampledController`] of N joints: the paper's `exo_controller`
-/// (N = 5, [`Self::for_scenario`]) or an arm's `exo_arm_controller` ([`Self::for_arm_scenario`]).
+/// (N = 5, [`Self::for_scenario`]) or an arm's `exo_arm_controller` ([`Self::for_arm_scenario`]),
+/// both FMI 2.0, or an arm's FMI 3.0 archive ([`Self::for_fmi3_arm_archive`]).
 pub struct FmuController<const N: usize = N_JOINTS> {
-    instance: Instance<Stepping>,
-    /// q, qd, q_ref, qd_ref, qdd_ref value references, in that order (5 N, contiguous).
-    inputs: [[u32; N]; 5],
-    /// tau, v_o, s, s_o, e1, e2 value references, in that order (6 N, contiguous).
-    outputs: [[u32; N]; 6],
+    io: ControllerIo<N>,
+    /// q, qd, q_ref, qd_ref, qdd_ref, in that order (fixed arrays: no allocation per period).
     input_values: [[f64; N]; 5],
+    /// tau, v_o, s, s_o, e1, e2, in that order.
     output_values: [[f64; N]; 6],
+}
+
+/// The instance and value references of either FMI version: the one thing that differs between
+/// them in the loop (FMI 2.0 names each joint's scalar, FMI 3.0 each Float64 array of N).
+enum ControllerIo<const N: usize> {
+    Fmi2 {
+        instance: Instance<Stepping>,
+        /// q, qd, q_ref, qd_ref, qdd_ref value references, in that order (5 N, contiguous).
+        inputs: [[u32; N]; 5],
+        /// tau, v_o, s, s_o, e1, e2 value references, in that order (6 N, contiguous).
+        outputs: [[u32; N]; 6],
+    },
+    Fmi3 {
+        instance: Instance3,
+        /// The arrays q, qd, q_ref, qd_ref, qdd_ref.
+        inputs: [u32; 5],
+        /// The arrays tau, v_o, s, s_o, e1, e2.
+        outputs: [u32; 6],
+    },
+}
+
+impl<const N: usize> ControllerIo<N> {
+    /// Sets all inputs in one `fmiXSet…` call.
+    fn set_inputs(&mut self, values: &[f64]) -> Result<(), fmi_import::Fmi2Error> {
+        match self {
+            Self::Fmi2 {
+                instance, inputs, ..
+            } => instance.set_real(inputs.as_flattened(), values).map(|_| ()),
+            Self::Fmi3 {
+                instance, inputs, ..
+            } => instance.set_float64(inputs, values).map(|_| ()),
+        }
+    }
+
+    /// Reads all outputs in one `fmiXGet…` call.
+    fn get_outputs(&mut self, out: &mut [f64]) -> Result<(), fmi_import::Fmi2Error> {
+        match self {
+            Self::Fmi2 {
+                instance, outputs, ..
+            } => instance.get_real(outputs.as_flattened(), out).map(|_| ()),
+            Self::Fmi3 {
+                instance, outputs, ..
+            } => instance.get_float64(outputs, out).map(|_| ()),
+        }
+    }
+
+    fn do_step(&mut self, t_s: f64, dt_s: f64) -> Result<(), fmi_import::Fmi2Error> {
+        match self {
+            Self::Fmi2 { instance, .. } => instance.do_step(t_s, dt_s).map(|_| ()),
+            Self::Fmi3 { instance, .. } => instance.do_step(t_s, dt_s).map(|_| ()),
+        }
+    }
 }
 
 impl FmuController {
@@ -155,13 +208,56 @@ impl<const N: usize> FmuController<N> {
         {
             *vrs = joints(fmu, base)?;
         }
-        Ok(Self {
+        Ok(Self::with_io(ControllerIo::Fmi2 {
             instance,
             inputs,
             outputs,
+        }))
+    }
+
+    /// Instantiates an arm's FMI 3.0 controller archive (`exofmu fmu arm`'s `-fmi3.fmu`) with
+    /// the start values it was packed with (the parameters of the scenario given to the packer)
+    /// and initializes it at t = 0 with stop time `duration_s`.
+    pub fn for_fmi3_arm_archive(fmu: &Fmu3, duration_s: f64) -> Result<Self, CosimError> {
+        let md = fmu.description();
+        // Each name is one Float64 array of N; its extent is the FMU's to check (nValues).
+        let vr = |name: &str| {
+            md.variable(name).map(|v| v.value_reference).ok_or_else(|| {
+                fmi_import::Fmi2Error::UnknownVariable {
+                    name: name.to_owned(),
+                }
+            })
+        };
+        let mut inputs = [0; 5];
+        for (r, name) in inputs
+            .iter_mut()
+            .zip(["q", "qd", "q_ref", "qd_ref", "qdd_ref"])
+        {
+            *r = vr(name)?;
+        }
+        let mut outputs = [0; 6];
+        for (r, name) in outputs
+            .iter_mut()
+            .zip(["tau", "v_o", "s", "s_o", "e1", "e2"])
+        {
+            *r = vr(name)?;
+        }
+        let mut instance = fmu.instantiate("arm-controller-fmi3")?;
+        instance.enter_initialization_mode(None, 0.0, Some(duration_s))?;
+        instance.exit_initialization_mode()?;
+        Ok(Self::with_io(ControllerIo::Fmi3 {
+            instance,
+            inputs,
+            outputs,
+        }))
+    }
+
+    fn with_io(io: ControllerIo<N>) -> Self {
+        Self {
+            io,
             input_values: [[0.0; N]; 5],
             output_values: [[0.0; N]; 6],
-        })
+        }
     }
 }
 
@@ -270,14 +366,11 @@ impl<const N: usize> SampledController<N> for FmuController<N> {
         {
             dst.copy_from_slice(v.as_slice());
         }
-        self.instance
-            .set_real(self.inputs.as_flattened(), self.input_values.as_flattened())
+        self.io
+            .set_inputs(self.input_values.as_flattened())
             .map_err(|e| external(t_s, &e))?;
-        self.instance
-            .get_real(
-                self.outputs.as_flattened(),
-                self.output_values.as_flattened_mut(),
-            )
+        self.io
+            .get_outputs(self.output_values.as_flattened_mut())
             .map_err(|e| external(t_s, &e))?;
         let block = |k: usize| JointVectorN::<N>::from(self.output_values[k]);
         Ok(ControllerOutput {
@@ -294,9 +387,6 @@ impl<const N: usize> SampledController<N> for FmuController<N> {
     }
 
     fn advance(&mut self, t_s: f64, dt_s: f64) -> Result<(), SimError> {
-        self.instance
-            .do_step(t_s, dt_s)
-            .map(|_| ())
-            .map_err(|e| external(t_s, &e))
+        self.io.do_step(t_s, dt_s).map_err(|e| external(t_s, &e))
     }
 }

@@ -1,8 +1,9 @@
 //! The arm controller FMU (`exofmu fmu arm`, built by `bash fmu/exo_arm_controller/build.sh`) in
 //! our master against `exofmu run --plant rigid`'s native loop, for the planar 2-link (N = 2) and
 //! the Panda (N = 7): the same scheme, so q, q̇, τ, v_o, s, s_o equal bit for bit; in FMI 2.0
-//! (`FmuController`) and in FMI 3.0 (the `-fmi3.fmu` archive through `fmi_import::fmi3`, its
-//! joint vectors as arrays of N, with the start values the archive was packed with). And the bad
+//! (`FmuController::for_arm_scenario`) and in FMI 3.0 (`FmuController::for_fmi3_arm_archive`: the
+//! `-fmi3.fmu` archive, its joint vectors as arrays of N, with the start values the archive was
+//! packed with). And the bad
 //! inputs at instantiation, in both versions: a URDF joint with a missing parent link, an arm of
 //! another N than the modelDescription, a missing resources file, a changed start value: each is
 //! refused with the named error, no instance.
@@ -11,23 +12,9 @@
 
 mod arm;
 
-use arm::{archive, root, scenario, Fmu3Controller, Version};
-use cosim_master::FmuController;
-use exo_control::ReferenceSample;
-use exo_model::ArmStateN;
+use arm::{archive, controller, root, scenario, Version};
 use exo_rigid::{ArmDescription, RigidBodyModel};
-use exo_sim::{
-    run_sampled_loop, AnalyticPlant, ControllerOutput, SampledController, Scenario, SimError,
-};
-use fmi_import::fmi3::Fmu3;
-
-fn arm_fmu(arm: &str) -> fmi_import::Fmu {
-    fmi_import::Fmu::from_file(archive("exo_arm_controller", arm, Version::Fmi2)).unwrap()
-}
-
-fn arm_fmu3(arm: &str) -> Fmu3 {
-    Fmu3::from_file(archive("exo_arm_controller", arm, Version::Fmi3)).unwrap()
-}
+use exo_sim::{run_sampled_loop, AnalyticPlant, Scenario};
 
 /// The rigid-body plant `exofmu run --plant rigid` builds (crates/exo_cli/src/arm_run.rs).
 fn rigid_setup<const N: usize>(
@@ -44,40 +31,17 @@ fn rigid_setup<const N: usize>(
     sc.build_with_models(model, plant).unwrap()
 }
 
-/// Either version's controller for `run_sampled_loop`, which takes a sized one.
-struct Dyn<'a, const N: usize>(&'a mut dyn SampledController<N>);
-
-impl<const N: usize> SampledController<N> for Dyn<'_, N> {
-    fn output(
-        &mut self,
-        t_s: f64,
-        measured: &ArmStateN<N>,
-        r: &ReferenceSample<N>,
-    ) -> Result<ControllerOutput<N>, SimError> {
-        self.0.output(t_s, measured, r)
-    }
-
-    fn advance(&mut self, t_s: f64, dt_s: f64) -> Result<(), SimError> {
-        self.0.advance(t_s, dt_s)
-    }
-}
-
 fn compare<const N: usize>(arm: &str, duration_s: f64, version: Version) {
     let sc = scenario::<N>(arm, duration_s);
     let desc =
         ArmDescription::load(format!("{}/models/arms/{arm}.toml", root().display()).as_ref())
             .unwrap();
     let native = rigid_setup(&sc, &desc).run().unwrap();
-    let mut controller: Box<dyn SampledController<N>> = match version {
-        Version::Fmi2 => {
-            Box::new(FmuController::<N>::for_arm_scenario(&arm_fmu(arm), &sc).unwrap())
-        }
-        Version::Fmi3 => Box::new(Fmu3Controller::<N>::new(&arm_fmu3(arm), sc.duration_s)),
-    };
+    let mut controller = controller::<N>(arm, &sc, version);
     let mut setup = rigid_setup(&sc, &desc);
     let nominal = *setup.controller.nominal();
     let cosim = run_sampled_loop(
-        &mut Dyn(&mut *controller),
+        &mut controller,
         &nominal,
         &mut setup.plant,
         &setup.reference,
@@ -155,7 +119,9 @@ fn the_panda_fmi3_fmu_in_the_loop_equals_the_native_rigid_run_bit_for_bit() {
 fn the_fmi3_description_sizes_every_joint_vector_to_n() {
     use fmi_import::fmi3::Dimension;
     for (arm, n) in [("planar-2link", 2), ("panda", 7)] {
-        let fmu = arm_fmu3(arm);
+        let fmu =
+            fmi_import::fmi3::Fmu3::from_file(archive("exo_arm_controller", arm, Version::Fmi3))
+                .unwrap();
         let md = fmu.description();
         for name in [
             "q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "v_o", "s", "s_o", "e1", "e2", "w0",

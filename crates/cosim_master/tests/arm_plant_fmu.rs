@@ -21,27 +21,16 @@ mod arm;
 
 use std::path::Path;
 
-use arm::{archive, external, root, scenario, Fmu3Controller, Version};
+use arm::{archive, controller, root, scenario, Version};
 use cosim_master::system::{Component, Connection, Endpoint, StartValue, SystemSpec, Value};
-use cosim_master::{FmuController, FmuInstance, LoadedFmu, ValueType};
+use cosim_master::{FmuInstance, LoadedFmu, ValueType};
 use exo_control::{SinusoidParameters, SinusoidReference};
 use exo_model::{ArmStateN, JointVectorN};
 use exo_rigid::{ArmDescription, RigidBodyModel};
 use exo_sim::{run_sampled_loop, AnalyticPlant, Plant, Recording, Scenario, SimError};
-use fmi_import::fmi3::Fmu3;
-use fmi_import::{Fmu, InstanceOptions};
+use fmi_import::InstanceOptions;
 
 const STEP_S: f64 = 1.25e-4;
-
-/// `target/fmu/NAME-ARM.fmu`, e.g. `exo_arm_plant-panda.fmu`.
-fn fmu(name: &str, arm: &str) -> Fmu {
-    Fmu::from_file(archive(name, arm, Version::Fmi2)).unwrap()
-}
-
-/// `target/fmu/NAME-ARM-fmi3.fmu`.
-fn fmu3(name: &str, arm: &str) -> Fmu3 {
-    Fmu3::from_file(archive(name, arm, Version::Fmi3)).unwrap()
-}
 
 fn model<const N: usize>(arm: &str) -> RigidBodyModel<N> {
     let desc = ArmDescription::load(&root().join(format!("models/arms/{arm}.toml"))).unwrap();
@@ -116,6 +105,14 @@ impl<const N: usize> FmuArmPlant<N> {
         self.instance
             .set_real(&self.vr[1], tau_d.as_slice())
             .unwrap();
+    }
+}
+
+/// An error of an FMU plant as the loop's error at `time_s`.
+pub fn external(time_s: f64, e: &fmi_import::Fmi2Error) -> SimError {
+    SimError::External {
+        time_s,
+        message: e.to_string(),
     }
 }
 
@@ -233,33 +230,9 @@ fn assert_same_run<const N: usize>(what: &str, a: &Recording<N>, b: &Recording<N
     }
 }
 
-fn controller_and_plant_fmus_like_native<const N: usize>(arm: &str) {
-    let sc = scenario::<N>(arm, 1.0);
-    let m = model::<N>(arm);
-    let native = sc
-        .build_with_models(m, native_plant(&sc, m))
-        .unwrap()
-        .run()
-        .unwrap();
-    let controller_fmu = fmu("exo_arm_controller", arm);
-    let mut controller = FmuController::<N>::for_arm_scenario(&controller_fmu, &sc).unwrap();
-    let mut plant = FmuArmPlant::<N>::start(arm, Version::Fmi2);
-    let setup = sc.build_with_models(m, native_plant(&sc, m)).unwrap();
-    let cosim = run_sampled_loop(
-        &mut controller,
-        setup.controller.nominal(),
-        &mut plant,
-        &setup.reference,
-        &setup.settings,
-    )
-    .unwrap();
-    assert_same_run(arm, &native, &cosim);
-    write_replay(arm, &native);
-}
-
-/// The FMI 3.0 controller and the FMI 3.0 plant in exo_sim's sampled loop equal the native rigid
+/// The controller and the plant FMU of `version` in exo_sim's sampled loop equal the native rigid
 /// loop bit for bit.
-fn fmi3_controller_and_plant_fmus_like_native<const N: usize>(arm: &str) {
+fn controller_and_plant_fmus_like_native<const N: usize>(arm: &str, version: Version) {
     let sc = scenario::<N>(arm, 1.0);
     let m = model::<N>(arm);
     let native = sc
@@ -267,8 +240,8 @@ fn fmi3_controller_and_plant_fmus_like_native<const N: usize>(arm: &str) {
         .unwrap()
         .run()
         .unwrap();
-    let mut controller = Fmu3Controller::<N>::new(&fmu3("exo_arm_controller", arm), sc.duration_s);
-    let mut plant = FmuArmPlant::<N>::start(arm, Version::Fmi3);
+    let mut controller = controller::<N>(arm, &sc, version);
+    let mut plant = FmuArmPlant::<N>::start(arm, version);
     let setup = sc.build_with_models(m, native_plant(&sc, m)).unwrap();
     let cosim = run_sampled_loop(
         &mut controller,
@@ -278,7 +251,10 @@ fn fmi3_controller_and_plant_fmus_like_native<const N: usize>(arm: &str) {
         &setup.settings,
     )
     .unwrap();
-    assert_same_run(&format!("{arm} FMI 3.0"), &native, &cosim);
+    assert_same_run(&format!("{arm} {version:?}"), &native, &cosim);
+    if version == Version::Fmi2 {
+        write_replay(arm, &native);
+    }
 }
 
 /// `target/arm-plant-replay/ARM.csv`: each period's τ and the state it was applied at (every value
@@ -303,22 +279,22 @@ fn write_replay<const N: usize>(arm: &str, run: &Recording<N>) {
 
 #[test]
 fn the_planar_2link_controller_and_plant_fmus_equal_the_native_rigid_run_bit_for_bit() {
-    controller_and_plant_fmus_like_native::<2>("planar-2link");
+    controller_and_plant_fmus_like_native::<2>("planar-2link", Version::Fmi2);
 }
 
 #[test]
 fn the_panda_controller_and_plant_fmus_equal_the_native_rigid_run_bit_for_bit() {
-    controller_and_plant_fmus_like_native::<7>("panda");
+    controller_and_plant_fmus_like_native::<7>("panda", Version::Fmi2);
 }
 
 #[test]
 fn the_planar_2link_fmi3_controller_and_plant_fmus_equal_the_native_rigid_run_bit_for_bit() {
-    fmi3_controller_and_plant_fmus_like_native::<2>("planar-2link");
+    controller_and_plant_fmus_like_native::<2>("planar-2link", Version::Fmi3);
 }
 
 #[test]
 fn the_panda_fmi3_controller_and_plant_fmus_equal_the_native_rigid_run_bit_for_bit() {
-    fmi3_controller_and_plant_fmus_like_native::<7>("panda");
+    controller_and_plant_fmus_like_native::<7>("panda", Version::Fmi3);
 }
 
 /// Controller + plant FMUs of `arm` as a system: τ → plant, q, q̇ → controller, and the

@@ -1,12 +1,11 @@
 //! What the arm FMUs' tests (`arm_fmu.rs`, `arm_plant_fmu.rs`) share: the repository's folders,
-//! the example scenarios, and the FMI 3.0 arm controller as a [`SampledController`].
+//! the example scenarios, the arm controller FMU of either version in the loop.
 
 use std::path::{Path, PathBuf};
 
-use exo_control::ReferenceSample;
-use exo_model::{ArmStateN, JointVectorN};
-use exo_sim::{ControllerOutput, SampledController, Scenario, SimError, TorqueTerms};
-use fmi_import::fmi3::{Fmu3, Instance3};
+use cosim_master::FmuController;
+use exo_sim::Scenario;
+use fmi_import::fmi3::Fmu3;
 
 /// The repository's root.
 pub fn root() -> PathBuf {
@@ -73,85 +72,22 @@ pub fn refused(name: &str, arm: &str, tamper: impl Fn(&Path)) -> [String; 2] {
     [Version::Fmi2, Version::Fmi3].map(|v| refused_in(name, arm, v, &tamper))
 }
 
-/// An error of an FMU in the loop as the loop's error at `time_s`.
-pub fn external(time_s: f64, e: &fmi_import::Fmi2Error) -> SimError {
-    SimError::External {
-        time_s,
-        message: e.to_string(),
-    }
-}
-
-/// The FMI 3.0 arm controller as a [`SampledController`]: each period the five input arrays set
-/// in one `fmi3SetFloat64`, the six output arrays read in one `fmi3GetFloat64`, then
-/// `fmi3DoStep` (the order of `FmuController`). Its parameters are the archive's start values,
-/// which `exofmu fmu arm` took from the same scenario file.
-pub struct Fmu3Controller<const N: usize> {
-    instance: Instance3,
-    /// q, qd, q_ref, qd_ref, qdd_ref.
-    inputs: [u32; 5],
-    /// tau, v_o, s, s_o, e1, e2.
-    outputs: [u32; 6],
-}
-
-impl<const N: usize> Fmu3Controller<N> {
-    /// Instantiated with the archive's start values and initialized at t = 0 (stop `duration_s`).
-    pub fn new(fmu: &Fmu3, duration_s: f64) -> Self {
-        let md = fmu.description();
-        let vr = |name: &str| {
-            let v = md.variable(name).unwrap();
-            assert_eq!(v.dimensions.len(), 1, "{name} is an array of one dimension");
-            v.value_reference
-        };
-        let inputs = ["q", "qd", "q_ref", "qd_ref", "qdd_ref"].map(vr);
-        let outputs = ["tau", "v_o", "s", "s_o", "e1", "e2"].map(vr);
-        let mut instance = fmu.instantiate("arm-controller-fmi3").unwrap();
-        instance
-            .enter_initialization_mode(None, 0.0, Some(duration_s))
-            .unwrap();
-        instance.exit_initialization_mode().unwrap();
-        Self {
-            instance,
-            inputs,
-            outputs,
+/// The arm controller FMU `exo_arm_controller-ARM` of `version` in the loop: FMI 2.0 with the
+/// scenario's controller as parameters, FMI 3.0 with the start values `exofmu fmu arm` took from
+/// the same scenario file.
+pub fn controller<const N: usize>(
+    arm: &str,
+    sc: &Scenario<N>,
+    version: Version,
+) -> FmuController<N> {
+    let path = archive("exo_arm_controller", arm, version);
+    match version {
+        Version::Fmi2 => {
+            FmuController::for_arm_scenario(&fmi_import::Fmu::from_file(path).unwrap(), sc)
+        }
+        Version::Fmi3 => {
+            FmuController::for_fmi3_arm_archive(&Fmu3::from_file(path).unwrap(), sc.duration_s)
         }
     }
-}
-
-impl<const N: usize> SampledController<N> for Fmu3Controller<N> {
-    fn output(
-        &mut self,
-        t_s: f64,
-        measured: &ArmStateN<N>,
-        r: &ReferenceSample<N>,
-    ) -> Result<ControllerOutput<N>, SimError> {
-        let mut values = Vec::with_capacity(5 * N);
-        for v in [measured.q, measured.qd, r.q, r.qd, r.qdd] {
-            values.extend_from_slice(v.as_slice());
-        }
-        self.instance
-            .set_float64(&self.inputs, &values)
-            .map_err(|e| external(t_s, &e))?;
-        let mut out = vec![0.0; 6 * N];
-        self.instance
-            .get_float64(&self.outputs, &mut out)
-            .map_err(|e| external(t_s, &e))?;
-        let block = |k: usize| JointVectorN::<N>::from_column_slice(&out[k * N..(k + 1) * N]);
-        Ok(ControllerOutput {
-            tau: block(0),
-            v_o: block(1),
-            s: block(2),
-            s_o: block(3),
-            e1: block(4),
-            e2: block(5),
-            e2_rate_model: None,
-            tau_terms: TorqueTerms::default(),
-        })
-    }
-
-    fn advance(&mut self, t_s: f64, dt_s: f64) -> Result<(), SimError> {
-        self.instance
-            .do_step(t_s, dt_s)
-            .map(|_| ())
-            .map_err(|e| external(t_s, &e))
-    }
+    .unwrap()
 }
