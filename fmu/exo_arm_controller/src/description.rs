@@ -13,8 +13,8 @@ fn dependencies<const N: usize>(v: &Variable) -> Vec<usize> {
     dependencies_in(arm_table_for::<N>(), N, v)
 }
 
-/// The description of the N-joint controller (the start values come with it: [`guid`],
-/// [`model_description`]).
+/// The description of the N-joint controller (the start values come with it:
+/// [`model_description`], [`model_description_fmi3`]).
 pub fn description<const N: usize>() -> ModelDescription<Slot> {
     ModelDescription {
         model_identifier: MODEL_IDENTIFIER,

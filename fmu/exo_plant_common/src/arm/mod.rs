@@ -6,7 +6,7 @@
 //! - [`RigidArm`]`<N>`: the [`PlantKind`] of `AnalyticPlant<RigidBodyModel<N>, N>` (RK4,
 //!   `rk4_substeps`), [`table_for`] its variables ([`crate::variables::ARM_COMMON`]: the loads per
 //!   joint);
-//! - [`description`], [`guid`], [`model_description`], [`model_description_fmi3`]: the modelDescriptions for N (FMI 2.0 and 3.0) with the start
+//! - [`description`], [`model_description`], [`model_description_fmi3`]: the modelDescriptions for N (FMI 2.0 and 3.0) with the start
 //!   values of the resources (the GUID or token the binary recomputes at instantiation);
 //! - [`ArmPlants`]: the models of `exo_arm_common::ArmFmu` (the FMU's instance, shared with the
 //!   arm controller FMU), built from `resources/` by [`resources::build`];
@@ -123,8 +123,8 @@ impl ArmModels for ArmPlants {
 /// The arm plant FMU's instance: the plant for the arm's joint count, chosen at instantiation.
 pub type ArmPlantFmu = ArmFmu<ArmPlants>;
 
-/// The description of the N-joint plant (the start values come with it: [`guid`],
-/// [`model_description`]).
+/// The description of the N-joint plant (the start values come with it:
+/// [`model_description`], [`model_description_fmi3`]).
 pub fn description<const N: usize>() -> ModelDescription<Slot> {
     crate::description::<RigidArm<N>, N>()
 }
