@@ -11,10 +11,11 @@
 #![allow(clippy::unwrap_used)]
 
 mod arm;
+mod common;
 
 use arm::{archive, controller, root, scenario, Version};
 use exo_rigid::{ArmDescription, RigidBodyModel};
-use exo_sim::{run_sampled_loop, AnalyticPlant, Scenario};
+use exo_sim::{AnalyticPlant, Scenario};
 
 /// The rigid-body plant `exofmu run --plant rigid` builds (crates/exo_cli/src/arm_run.rs).
 fn rigid_setup<const N: usize>(
@@ -39,28 +40,12 @@ fn compare<const N: usize>(arm: &str, duration_s: f64, version: Version) {
     let native = rigid_setup(&sc, &desc).run().unwrap();
     let mut controller = controller::<N>(arm, &sc, version);
     let mut setup = rigid_setup(&sc, &desc);
-    let nominal = *setup.controller.nominal();
-    let cosim = run_sampled_loop(
-        &mut controller,
-        &nominal,
-        &mut setup.plant,
-        &setup.reference,
-        &setup.settings,
-    )
-    .unwrap();
-    assert_eq!(native.samples.len(), cosim.samples.len());
+    let cosim = common::run_with(&mut controller, &mut setup);
     assert!(native.samples.len() > 1000, "{}", native.samples.len());
     if version == Version::Fmi2 {
         write_replay(arm, &native, &setup.reference);
     }
-    for (a, b) in native.samples.iter().zip(&cosim.samples) {
-        assert_eq!(
-            (a.q, a.qd, a.tau, a.v_o, a.s, a.s_o),
-            (b.q, b.qd, b.tau, b.v_o, b.s, b.s_o),
-            "{arm}: t = {}",
-            a.t_s
-        );
-    }
+    common::assert_same_run(&format!("{arm} {version:?}"), &native, &cosim);
     // The run tracks: a loop whose controller never acted would equal a native run only by
     // both doing nothing.
     let last = native.samples.last().unwrap();

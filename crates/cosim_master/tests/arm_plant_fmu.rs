@@ -18,6 +18,7 @@
 #![allow(clippy::unwrap_used)]
 
 mod arm;
+mod common;
 
 use std::path::Path;
 
@@ -27,7 +28,7 @@ use cosim_master::{FmuInstance, LoadedFmu, ValueType};
 use exo_control::{SinusoidParameters, SinusoidReference};
 use exo_model::{ArmStateN, JointVectorN};
 use exo_rigid::{ArmDescription, RigidBodyModel};
-use exo_sim::{run_sampled_loop, AnalyticPlant, Plant, Recording, Scenario, SimError};
+use exo_sim::{AnalyticPlant, Plant, Recording, Scenario, SimError};
 use fmi_import::InstanceOptions;
 
 const STEP_S: f64 = 1.25e-4;
@@ -216,20 +217,6 @@ fn the_panda_plant_fmu_steps_as_the_native_rigid_plant_bit_for_bit() {
     );
 }
 
-/// The samples of `a` and `b` agree in q, q̇, τ, v_o, s, s_o bit for bit.
-fn assert_same_run<const N: usize>(what: &str, a: &Recording<N>, b: &Recording<N>) {
-    assert_eq!(a.samples.len(), b.samples.len(), "{what}");
-    assert!(a.samples.len() > 1000, "{what}: {}", a.samples.len());
-    for (x, y) in a.samples.iter().zip(&b.samples) {
-        assert_eq!(
-            (x.q, x.qd, x.tau, x.v_o, x.s, x.s_o),
-            (y.q, y.qd, y.tau, y.v_o, y.s, y.s_o),
-            "{what}: t = {}",
-            x.t_s
-        );
-    }
-}
-
 /// The controller and the plant FMU of `version` in exo_sim's sampled loop equal the native rigid
 /// loop bit for bit.
 fn controller_and_plant_fmus_like_native<const N: usize>(arm: &str, version: Version) {
@@ -241,17 +228,12 @@ fn controller_and_plant_fmus_like_native<const N: usize>(arm: &str, version: Ver
         .run()
         .unwrap();
     let mut controller = controller::<N>(arm, &sc, version);
-    let mut plant = FmuArmPlant::<N>::start(arm, version);
-    let setup = sc.build_with_models(m, native_plant(&sc, m)).unwrap();
-    let cosim = run_sampled_loop(
-        &mut controller,
-        setup.controller.nominal(),
-        &mut plant,
-        &setup.reference,
-        &setup.settings,
-    )
-    .unwrap();
-    assert_same_run(&format!("{arm} {version:?}"), &native, &cosim);
+    let mut setup = sc
+        .build_with_models(m, FmuArmPlant::<N>::start(arm, version))
+        .unwrap();
+    let cosim = common::run_with(&mut controller, &mut setup);
+    assert!(cosim.samples.len() > 1000, "{arm}: {}", cosim.samples.len());
+    common::assert_same_run(&format!("{arm} {version:?}"), &native, &cosim);
     if version == Version::Fmi2 {
         write_replay(arm, &native);
     }

@@ -3,6 +3,8 @@
 
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
 use cosim_master::FmuController;
 use exo_model::PaperConstants;
 use exo_sim::{run_sampled_loop, Plant, Scenario};
@@ -41,24 +43,8 @@ fn compare(overrides: &str) {
     let fmu = controller_fmu();
     let mut controller = FmuController::for_scenario(&fmu, &sc, &k.name).unwrap();
     let mut setup = sc.build(&k, &k).unwrap();
-    let nominal = *setup.controller.nominal();
-    let cosim = run_sampled_loop(
-        &mut controller,
-        &nominal,
-        &mut setup.plant,
-        &setup.reference,
-        &setup.settings,
-    )
-    .unwrap();
-    assert_eq!(native.samples.len(), cosim.samples.len());
-    for (a, b) in native.samples.iter().zip(&cosim.samples) {
-        assert_eq!(
-            (a.q, a.qd, a.tau, a.v_o, a.s, a.s_o),
-            (b.q, b.qd, b.tau, b.v_o, b.s, b.s_o),
-            "t = {}",
-            a.t_s
-        );
-    }
+    let cosim = common::run_with(&mut controller, &mut setup);
+    common::assert_same_run(&sc.id, &native, &cosim);
 }
 
 #[test]
