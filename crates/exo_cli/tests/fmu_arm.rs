@@ -8,8 +8,8 @@
 mod common;
 
 use common::{
-    arm_file, assert_other_joint_count_refused, exofmu_in, pack_arm, repo, stderr,
-    zip_entry as entry,
+    arm_file, assert_fmi3_archive_beside, assert_other_joint_count_refused, exofmu_in, pack_arm,
+    pack_without_scenario, repo, stderr, zip_entry as entry,
 };
 
 use std::path::Path;
@@ -48,28 +48,15 @@ fn the_archive_is_deterministic_and_sized_to_the_arm() {
         entry(&a, "resources/panda.toml"),
         std::fs::read_to_string(repo().join("models/arms/panda.toml")).unwrap()
     );
-    // The FMI 3.0 archive beside it: deterministic too, the joint vectors as arrays of 7, the
-    // same resources, the linux64 binary in FMI 3.0's x86_64-linux folder.
-    let (a3, b3) = (dir.path().join("a-fmi3.fmu"), dir.path().join("b-fmi3.fmu"));
-    assert_eq!(std::fs::read(&a3).unwrap(), std::fs::read(&b3).unwrap());
-    let xml3 = entry(&a3, "modelDescription.xml");
-    assert!(xml3.contains(r#"fmiVersion="3.0""#), "{xml3}");
-    assert!(
-        xml3.contains(r#"<Float64 name="q" "#) && !xml3.contains(r#"name="q[1]""#),
-        "{xml3}"
+    // The FMI 3.0 archive beside it.
+    let (xml3, doc3) = assert_fmi3_archive_beside(
+        dir.path(),
+        "exo_arm_controller",
+        14,
+        &["panda.toml", "exo_arm_controller.toml"],
     );
-    assert_eq!(xml3.matches(r#"<Dimension start="7"/>"#).count(), 14);
     assert!(xml3.contains(&format!(r#"start="{g:?}""#)), "g = {g}");
-    let doc3 = entry(&a3, "documentation/index.html");
     assert!(doc3.contains("<code>panda</code>, 7 joints"), "{doc3}");
-    assert!(doc3.contains("An FMI 3.0 Co-Simulation FMU"), "{doc3}");
-    for f in ["resources/panda.toml", "resources/exo_arm_controller.toml"] {
-        assert_eq!(entry(&a3, f), entry(&a, f), "{f}");
-    }
-    assert_eq!(
-        entry(&a3, "binaries/x86_64-linux/exo_arm_controller.so"),
-        "stand-in binary"
-    );
 }
 
 #[test]
@@ -92,13 +79,9 @@ fn a_darwin64_binary_goes_into_the_fmi2_archive_only() {
 #[test]
 fn without_a_scenario_the_defaults_start_the_observer_at_zero() {
     let dir = tempfile::tempdir().unwrap();
-    let (code, err) = pack(dir.path(), "planar-2link", None, "d.fmu");
-    assert_eq!(code, Some(0), "{err}");
-    let path = dir.path().join("d.fmu");
-    let manifest = entry(&path, "resources/exo_arm_controller.toml");
-    assert!(manifest.contains("joints = 2\n"), "{manifest}");
+    let (manifest, doc) = pack_without_scenario(dir.path(), "arm", "exo_arm_controller.toml");
     assert!(manifest.contains("\"w0[1]\" = 0.0\n"), "{manifest}");
-    assert!(entry(&path, "documentation/index.html").contains("the defaults"));
+    assert!(doc.contains("the defaults"));
 }
 
 #[test]

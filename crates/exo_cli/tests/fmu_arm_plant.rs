@@ -9,8 +9,8 @@
 mod common;
 
 use common::{
-    arm_file as example, assert_other_joint_count_refused, exofmu_in, own_arm_scenario as own_arm,
-    pack_arm, repo, stderr, zip_entry as entry,
+    arm_file as example, assert_fmi3_archive_beside, assert_other_joint_count_refused, exofmu_in,
+    own_arm_scenario as own_arm, pack_arm, pack_without_scenario, repo, stderr, zip_entry as entry,
 };
 
 use std::path::Path;
@@ -75,45 +75,23 @@ fn the_archive_is_deterministic_and_sized_to_the_arm() {
         entry(&a, "binaries/linux64/exo_arm_plant.so"),
         "stand-in binary"
     );
-    // The FMI 3.0 archive beside it, deterministic too: the joint vectors as arrays of 7, the same
-    // resources, the linux64 binary in FMI 3.0's x86_64-linux folder.
-    let (a3, b3) = (dir.path().join("a-fmi3.fmu"), dir.path().join("b-fmi3.fmu"));
-    assert_eq!(std::fs::read(&a3).unwrap(), std::fs::read(&b3).unwrap());
-    let xml3 = entry(&a3, "modelDescription.xml");
-    assert!(xml3.contains(r#"fmiVersion="3.0""#), "{xml3}");
-    assert!(
-        xml3.contains(r#"<Float64 name="q" "#) && !xml3.contains(r#"name="q[1]""#),
-        "{xml3}"
-    );
-    assert_eq!(
-        xml3.matches(r#"<Dimension start="7"/>"#).count(),
+    // The FMI 3.0 archive beside it.
+    let (_, doc3) = assert_fmi3_archive_beside(
+        dir.path(),
+        "exo_arm_plant",
         13,
-        "{xml3}"
+        &["exo_arm_plant.toml", "panda.toml", "panda.urdf"],
     );
-    let doc3 = entry(&a3, "documentation/index.html");
-    assert!(doc3.contains("An FMI 3.0 Co-Simulation FMU"), "{doc3}");
     assert!(doc3.contains("fmi3InstantiateCoSimulation"), "{doc3}");
-    for file in ["exo_arm_plant.toml", "panda.toml", "panda.urdf"] {
-        let name = format!("resources/{file}");
-        assert_eq!(entry(&a3, &name), entry(&a, &name), "{name}");
-    }
-    assert_eq!(
-        entry(&a3, "binaries/x86_64-linux/exo_arm_plant.so"),
-        "stand-in binary"
-    );
 }
 
 #[test]
 fn without_a_scenario_the_table_defaults_are_the_start_values() {
     let dir = tempfile::tempdir().unwrap();
-    let (code, err) = pack(dir.path(), &example("planar-2link"), None, "d.fmu");
-    assert_eq!(code, Some(0), "{err}");
-    let path = dir.path().join("d.fmu");
-    let manifest = entry(&path, "resources/exo_arm_plant.toml");
-    assert!(manifest.contains("joints = 2\n"), "{manifest}");
+    let (manifest, doc) = pack_without_scenario(dir.path(), "arm-plant", "exo_arm_plant.toml");
     // Scenario 4.1's interaction stiffness, per joint.
     assert!(manifest.contains("\"k_s[2]\" = 50.0\n"), "{manifest}");
-    assert!(entry(&path, "documentation/index.html").contains("the variable table's defaults"));
+    assert!(doc.contains("the variable table's defaults"));
 }
 
 #[test]

@@ -107,3 +107,55 @@ pub fn assert_other_joint_count_refused(subcommand: &str) {
     );
     assert!(!dir.path().join("x.fmu").exists());
 }
+
+/// The FMI 3.0 archives `dir/a-fmi3.fmu` and `dir/b-fmi3.fmu` that `exofmu fmu arm` or
+/// `arm-plant` wrote beside the Panda's FMI 2.0 `dir/a.fmu`: equal (deterministic), the joint
+/// vectors as arrays of 7 (`arrays_of_7` Dimension elements), the FMI 2.0 archive's `resources`
+/// files, the linux64 binary `MODEL.so` in FMI 3.0's x86_64-linux folder. Its modelDescription and
+/// documentation, for the caller's own checks.
+pub fn assert_fmi3_archive_beside(
+    dir: &Path,
+    model_identifier: &str,
+    arrays_of_7: usize,
+    resources: &[&str],
+) -> (String, String) {
+    let (a, a3, b3) = (
+        dir.join("a.fmu"),
+        dir.join("a-fmi3.fmu"),
+        dir.join("b-fmi3.fmu"),
+    );
+    assert_eq!(std::fs::read(&a3).unwrap(), std::fs::read(&b3).unwrap());
+    let xml3 = zip_entry(&a3, "modelDescription.xml");
+    assert!(xml3.contains(r#"fmiVersion="3.0""#), "{xml3}");
+    assert!(
+        xml3.contains(r#"<Float64 name="q" "#) && !xml3.contains(r#"name="q[1]""#),
+        "{xml3}"
+    );
+    assert_eq!(
+        xml3.matches(r#"<Dimension start="7"/>"#).count(),
+        arrays_of_7,
+        "{xml3}"
+    );
+    let doc3 = zip_entry(&a3, "documentation/index.html");
+    assert!(doc3.contains("An FMI 3.0 Co-Simulation FMU"), "{doc3}");
+    for file in resources {
+        let name = format!("resources/{file}");
+        assert_eq!(zip_entry(&a3, &name), zip_entry(&a, &name), "{name}");
+    }
+    assert_eq!(
+        zip_entry(&a3, &format!("binaries/x86_64-linux/{model_identifier}.so")),
+        "stand-in binary"
+    );
+    (xml3, doc3)
+}
+
+/// `exofmu fmu SUBCOMMAND` of the 2-link without a scenario into `dir/d.fmu`: packed, for 2
+/// joints; its `resources/MANIFEST` and documentation.
+pub fn pack_without_scenario(dir: &Path, subcommand: &str, manifest: &str) -> (String, String) {
+    let (code, err) = pack_arm(dir, subcommand, &arm_file("planar-2link"), None, "d.fmu");
+    assert_eq!(code, Some(0), "{err}");
+    let path = dir.join("d.fmu");
+    let manifest = zip_entry(&path, &format!("resources/{manifest}"));
+    assert!(manifest.contains("joints = 2\n"), "{manifest}");
+    (manifest, zip_entry(&path, "documentation/index.html"))
+}
