@@ -7,47 +7,17 @@
 
 mod common;
 
-use common::{exofmu_in, repo, stderr};
+use common::{
+    arm_file, assert_fmi3_archive_beside, assert_other_joint_count_refused, exofmu_in, pack_arm,
+    pack_without_scenario, repo, stderr, zip_entry as entry,
+};
 
-use std::io::Read;
 use std::path::Path;
 
-/// Packs `arm` (with `scenario`, if any) into `dir/out.fmu`, a stand-in file as the binary (the
-/// packer copies its bytes); the exit status and stderr.
+/// Packs the example `arm` (with the example scenario `scenario`, if any) into `dir/out`.
 fn pack(dir: &Path, arm: &str, scenario: Option<&str>, out: &str) -> (Option<i32>, String) {
-    let fake = dir.join("fake.so");
-    std::fs::write(&fake, b"stand-in binary").unwrap();
-    let arm = repo().join(format!("models/arms/{arm}.toml"));
-    let binary = format!("linux64={}", fake.display());
-    let mut args = vec![
-        "fmu".to_owned(),
-        "arm".into(),
-        "--arm".into(),
-        arm.display().to_string(),
-        "--binary".into(),
-        binary,
-        "--out".into(),
-        out.into(),
-    ];
-    if let Some(s) = scenario {
-        args.extend([
-            "--scenario".into(),
-            repo()
-                .join(format!("models/scenarios/{s}.toml"))
-                .display()
-                .to_string(),
-        ]);
-    }
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let o = exofmu_in(dir, &args);
-    (o.status.code(), stderr(&o))
-}
-
-fn entry(path: &Path, name: &str) -> String {
-    let mut z = zip::ZipArchive::new(std::fs::File::open(path).unwrap()).unwrap();
-    let mut text = String::new();
-    z.by_name(name).unwrap().read_to_string(&mut text).unwrap();
-    text
+    let scenario = scenario.map(|s| repo().join(format!("models/scenarios/{s}.toml")));
+    pack_arm(dir, "arm", &arm_file(arm), scenario.as_deref(), out)
 }
 
 #[test]
@@ -78,28 +48,15 @@ fn the_archive_is_deterministic_and_sized_to_the_arm() {
         entry(&a, "resources/panda.toml"),
         std::fs::read_to_string(repo().join("models/arms/panda.toml")).unwrap()
     );
-    // The FMI 3.0 archive beside it: deterministic too, the joint vectors as arrays of 7, the
-    // same resources, the linux64 binary in FMI 3.0's x86_64-linux folder.
-    let (a3, b3) = (dir.path().join("a-fmi3.fmu"), dir.path().join("b-fmi3.fmu"));
-    assert_eq!(std::fs::read(&a3).unwrap(), std::fs::read(&b3).unwrap());
-    let xml3 = entry(&a3, "modelDescription.xml");
-    assert!(xml3.contains(r#"fmiVersion="3.0""#), "{xml3}");
-    assert!(
-        xml3.contains(r#"<Float64 name="q" "#) && !xml3.contains(r#"name="q[1]""#),
-        "{xml3}"
+    // The FMI 3.0 archive beside it.
+    let (xml3, doc3) = assert_fmi3_archive_beside(
+        dir.path(),
+        "exo_arm_controller",
+        14,
+        &["panda.toml", "exo_arm_controller.toml"],
     );
-    assert_eq!(xml3.matches(r#"<Dimension start="7"/>"#).count(), 14);
     assert!(xml3.contains(&format!(r#"start="{g:?}""#)), "g = {g}");
-    let doc3 = entry(&a3, "documentation/index.html");
     assert!(doc3.contains("<code>panda</code>, 7 joints"), "{doc3}");
-    assert!(doc3.contains("An FMI 3.0 Co-Simulation FMU"), "{doc3}");
-    for f in ["resources/panda.toml", "resources/exo_arm_controller.toml"] {
-        assert_eq!(entry(&a3, f), entry(&a, f), "{f}");
-    }
-    assert_eq!(
-        entry(&a3, "binaries/x86_64-linux/exo_arm_controller.so"),
-        "stand-in binary"
-    );
 }
 
 #[test]
@@ -122,23 +79,12 @@ fn a_darwin64_binary_goes_into_the_fmi2_archive_only() {
 #[test]
 fn without_a_scenario_the_defaults_start_the_observer_at_zero() {
     let dir = tempfile::tempdir().unwrap();
-    let (code, err) = pack(dir.path(), "planar-2link", None, "d.fmu");
-    assert_eq!(code, Some(0), "{err}");
-    let path = dir.path().join("d.fmu");
-    let manifest = entry(&path, "resources/exo_arm_controller.toml");
-    assert!(manifest.contains("joints = 2\n"), "{manifest}");
+    let (manifest, doc) = pack_without_scenario(dir.path(), "arm", "exo_arm_controller.toml");
     assert!(manifest.contains("\"w0[1]\" = 0.0\n"), "{manifest}");
-    assert!(entry(&path, "documentation/index.html").contains("the defaults"));
+    assert!(doc.contains("the defaults"));
 }
 
 #[test]
 fn a_scenario_for_another_joint_count_is_refused_with_the_rule() {
-    let dir = tempfile::tempdir().unwrap();
-    let (code, err) = pack(dir.path(), "panda", Some("own-arm-planar-2link"), "x.fmu");
-    assert_eq!(code, Some(2), "{err}");
-    assert!(
-        err.contains("the arm has 7 joints: every per-joint list needs 7 entries"),
-        "{err}"
-    );
-    assert!(!dir.path().join("x.fmu").exists());
+    assert_other_joint_count_refused("arm");
 }
