@@ -220,13 +220,25 @@ impl<const N: usize> FmuController<N> {
     /// and initializes it at t = 0 with stop time `duration_s`.
     pub fn for_fmi3_arm_archive(fmu: &Fmu3, duration_s: f64) -> Result<Self, CosimError> {
         let md = fmu.description();
-        // Each name is one Float64 array of N; its extent is the FMU's to check (nValues).
-        let vr = |name: &str| {
-            md.variable(name).map(|v| v.value_reference).ok_or_else(|| {
-                fmi_import::Fmi2Error::UnknownVariable {
+        // Each name is one Float64 array of N elements (at the structural parameters' start
+        // values): another extent would shift every block of the one get/set call.
+        let vr = |name: &str| -> Result<u32, CosimError> {
+            let v = md
+                .variable(name)
+                .ok_or_else(|| fmi_import::Fmi2Error::UnknownVariable {
                     name: name.to_owned(),
-                }
-            })
+                })?;
+            match md.start_element_count(v) {
+                Some(n) if n == N as u64 => Ok(v.value_reference),
+                n => Err(CosimError::UnsupportedVariable {
+                    component: md.model_name.clone(),
+                    variable: name.to_owned(),
+                    reason: format!(
+                        "has {} elements; a controller of {N} joints needs an array of {N}",
+                        n.map_or("an unknown number of".to_owned(), |n| n.to_string())
+                    ),
+                }),
+            }
         };
         let mut inputs = [0; 5];
         for (r, name) in inputs

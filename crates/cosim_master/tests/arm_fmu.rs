@@ -123,6 +123,22 @@ fn the_fmi3_description_sizes_every_joint_vector_to_n() {
     }
 }
 
+#[test]
+fn an_fmi3_archive_of_another_joint_count_is_refused_naming_the_array() {
+    let fmu =
+        fmi_import::fmi3::Fmu3::from_file(archive("exo_arm_controller", "panda", Version::Fmi3))
+            .unwrap();
+    let error = cosim_master::FmuController::<2>::for_fmi3_arm_archive(&fmu, 1.0)
+        .err()
+        .expect("a 7-joint archive driven as 2 joints")
+        .to_string();
+    assert!(
+        error.contains("variable `q`")
+            && error.contains("has 7 elements; a controller of 2 joints"),
+        "{error}"
+    );
+}
+
 /// The arm controller FMU's refusals in both versions ([`arm::refused`]).
 fn refused(arm: &str, tamper: impl Fn(&std::path::Path)) -> [String; 2] {
     arm::refused("exo_arm_controller", arm, tamper)
