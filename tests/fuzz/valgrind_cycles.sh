@@ -18,7 +18,10 @@ shift || true
 names=("$@")
 [ ${#names[@]} -gt 0 ] || names=(exo_controller exo_plant_paper exo_plant_rapier
     exo_controller-fmi3 exo_plant_paper-fmi3 exo_plant_rapier-fmi3)
-cargo build --release --locked -q -p fmi_stress --bin lifecycle-cycles
+# One build with the feature set of `cargo test --workspace` (the examples bring in the
+# dev-dependencies' features): after the test command's test build it compiles nothing, where a
+# `-p` selection would compile most dependencies again with its own feature set.
+cargo build --release --locked -q --workspace --bins --examples
 mkdir -p target/fuzz
 . tests/fuzz/valgrind_common.sh
 status=0

@@ -13,7 +13,10 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 calls="${1:-20000}"
 seed="${2:-77}"
-cargo build --release --locked -q -p fmi_stress --bin fuzz-calls --bin fuzz3-calls
+# One build with the feature set of `cargo test --workspace` (the examples bring in the
+# dev-dependencies' features): after the test command's test build it compiles nothing, where a
+# `-p` selection would compile most dependencies again with its own feature set.
+cargo build --release --locked -q --workspace --bins --examples
 mkdir -p target/fuzz
 . tests/fuzz/valgrind_common.sh
 status=0

@@ -5,8 +5,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
-cargo build --release --locked -q -p cosim_master --example run_fmu
-cargo build --release --locked -q -p exo_cli
+# One build with the feature set of `cargo test --workspace` (the examples bring in the
+# dev-dependencies' features): after the test command's test build it compiles nothing, where a
+# `-p` selection would compile most dependencies again with its own feature set.
+cargo build --release --locked -q --workspace --bins --examples
 bash tests/python/setup_venv.sh
 export PYTHONDONTWRITEBYTECODE=1
 exec target/py-venv/bin/python -m pytest -q -s -p no:cacheprovider tests/reference "$@"
