@@ -214,6 +214,25 @@ impl<const N: usize, A: ArmDynamics<N>, E: Exponents> LaneKernel for LawKernel<'
     }
 }
 
+/// [`FixedTimeController::evaluate`] as a [`crate::Kernel`]: the nominal model, its Cholesky
+/// factor and the observer's output in the AVX2 copy too (VEX's three-operand form; the same bits).
+struct EvaluateKernel<'a, A, const N: usize> {
+    controller: &'a FixedTimeController<A, N>,
+    data: &'a mut ControllerData<N>,
+    measured: &'a ArmStateN<N>,
+    reference: &'a ReferenceSample<N>,
+}
+
+impl<const N: usize, A: ArmDynamics<N>> crate::Kernel for EvaluateKernel<'_, A, N> {
+    type Output = Result<JointVectorN<N>, ControlError>;
+
+    #[inline(always)]
+    fn run(self) -> Self::Output {
+        self.controller
+            .evaluate_here(self.data, self.measured, self.reference)
+    }
+}
+
 impl<const N: usize, A: ArmDynamics<N>> FixedTimeController<A, N> {
     /// A controller for the nominal model `nominal`; the gains are validated.
     pub fn new(
@@ -441,6 +460,22 @@ impl<const N: usize, A: ArmDynamics<N>> FixedTimeController<A, N> {
     /// reference, without advancing the observer. Calling it again with other inputs replaces the
     /// outputs (an FMU host may set its inputs several times before stepping).
     pub fn evaluate(
+        &self,
+        data: &mut ControllerData<N>,
+        measured: &ArmStateN<N>,
+        reference: &ReferenceSample<N>,
+    ) -> Result<JointVectorN<N>, ControlError> {
+        crate::run_kernel(EvaluateKernel {
+            controller: self,
+            data,
+            measured,
+            reference,
+        })
+    }
+
+    /// The body of [`Self::evaluate`], compiled into each copy of [`EvaluateKernel`].
+    #[inline(always)]
+    fn evaluate_here(
         &self,
         data: &mut ControllerData<N>,
         measured: &ArmStateN<N>,

@@ -261,11 +261,24 @@ impl<const N: usize> SinusoidReference<N> {
     /// [`Self::sample`]'s `q` and `qd`. Always inlined: the plant compiles it into its AVX2 copy.
     #[inline(always)]
     pub fn sample_state(&self, t: f64) -> ArmStateN<N> {
+        self.sample_state_from(libm::sincos(self.angle_rad(t)))
+    }
+
+    /// ω t (rad): the angle whose sine and cosine [`Self::sample_state_from`] takes.
+    #[inline(always)]
+    pub fn angle_rad(&self, t: f64) -> f64 {
+        self.angular_frequency_rad_per_s * t
+    }
+
+    /// [`Self::sample_state`] from `libm::sincos` of [`Self::angle_rad`], computed by the caller
+    /// (the plant computes several in one lane call, `exo_model::lane_trig`, with the same bits).
+    #[inline(always)]
+    pub fn sample_state_from(&self, sin_cos_rad: (f64, f64)) -> ArmStateN<N> {
         let mut out = ArmStateN {
             q: JointVectorN::zeros(),
             qd: JointVectorN::zeros(),
         };
-        self.for_each_joint(t, |i, s, c| {
+        self.for_each_joint_from(sin_cos_rad, |i, s, c| {
             self.write_state(&mut out.q, &mut out.qd, i, s, c);
         });
         out
@@ -273,11 +286,15 @@ impl<const N: usize> SinusoidReference<N> {
 
     /// `f(i, sin, cos)` of each joint's angle ω t + φ_i.
     #[inline(always)]
-    fn for_each_joint(&self, t: f64, mut f: impl FnMut(usize, f64, f64)) {
-        let w = self.angular_frequency_rad_per_s;
+    fn for_each_joint(&self, t: f64, f: impl FnMut(usize, f64, f64)) {
         // One sincos call (libm's, as in exo_model's Trig: cheaper than glibc's, the same on every
         // platform): each joint's angle ωt + φ_i follows by a rotation.
-        let (s0, c0) = libm::sincos(w * t);
+        self.for_each_joint_from(libm::sincos(self.angle_rad(t)), f);
+    }
+
+    /// [`Self::for_each_joint`] from (sin ωt, cos ωt).
+    #[inline(always)]
+    fn for_each_joint_from(&self, (s0, c0): (f64, f64), mut f: impl FnMut(usize, f64, f64)) {
         match &self.phases {
             Phases::Step {
                 sin_cos: (sp, cp), ..

@@ -22,6 +22,7 @@
 
 mod constants;
 mod dynamics;
+pub mod lane_trig;
 mod paper;
 pub mod per_joint;
 mod printed;

@@ -278,7 +278,8 @@ impl ArmDynamics for PaperArm {
         Self::velocity_torque_from(&self.partials(&Trig::new(q)), qd)
     }
 
-    #[inline]
+    // Always: the controller's `evaluate` compiles it into its AVX2 copy.
+    #[inline(always)]
     fn terms(&self, q: &JointVector, qd: &JointVector) -> DynamicsTerms {
         let t = Trig::new(q);
         DynamicsTerms {

@@ -67,7 +67,8 @@ impl ArmDynamics for ClosedFormArm {
         }
     }
 
-    #[inline]
+    // Always: the controller's `evaluate` compiles it into its AVX2 copy.
+    #[inline(always)]
     fn terms(&self, q: &JointVector, qd: &JointVector) -> DynamicsTerms {
         match self {
             Self::Corrected(a) => a.terms(q, qd),

@@ -37,13 +37,29 @@ impl<const N: usize> SinusoidDisturbance<N> {
     pub fn torque(&self, t_s: f64) -> JointVectorN<N> {
         match (&self.angular_frequency_rad_per_s, &self.phase_rad) {
             // The paper's form: one sine for every joint (its bits and its cost).
-            (PerJoint::All(w), None) => JointVectorN::from(self.amplitude_nm) * libm::sin(w * t_s),
+            (PerJoint::All(w), None) => self.torque_from_sin(libm::sin(w * t_s)),
             (w, phase) => JointVectorN::from_fn(|i, _| {
                 let angle = w.get(i) * t_s;
                 let angle = phase.map_or(angle, |p| angle + p[i]);
                 self.amplitude_nm[i] * libm::sin(angle)
             }),
         }
+    }
+
+    /// ω t (rad) in the paper's form (one ω, no phases), whose sine gives τ_d(t) through
+    /// [`Self::torque_from_sin`]; none in the other forms.
+    #[inline(always)]
+    pub fn uniform_angle_rad(&self, t_s: f64) -> Option<f64> {
+        match (&self.angular_frequency_rad_per_s, &self.phase_rad) {
+            (PerJoint::All(w), None) => Some(w * t_s),
+            _ => None,
+        }
+    }
+
+    /// τ_d in the paper's form from `libm::sin` of [`Self::uniform_angle_rad`].
+    #[inline(always)]
+    pub fn torque_from_sin(&self, sin: f64) -> JointVectorN<N> {
+        JointVectorN::from(self.amplitude_nm) * sin
     }
 }
 

@@ -74,6 +74,32 @@ impl<const N: usize> TimedLoad<N> {
         }
     }
 
+    /// The loads at `t_a` and `t_b`, their four sinusoids (the intent's and τ_d's at each time)
+    /// in one lane call where τ_d has the paper's form: `exo_model::lane_trig`, with libm's bits
+    /// (its sincos's sine is libm's `sin`, tested there).
+    #[inline(always)]
+    fn pair(load: &PlantLoad<N>, t_a: f64, t_b: f64) -> [Self; 2] {
+        let intent = &load.human_intent;
+        let disturbance = &load.disturbance;
+        match (
+            disturbance.uniform_angle_rad(t_a),
+            disturbance.uniform_angle_rad(t_b),
+        ) {
+            (Some(d_a), Some(d_b)) => {
+                let angles = [intent.angle_rad(t_a), intent.angle_rad(t_b), d_a, d_b];
+                let (sin, cos) = exo_model::lane_trig::sin_cos(&angles);
+                // Written out: `array::map` would stay a call, outside the AVX2 copy.
+                let at = |time_s, i: usize| Self {
+                    time_s,
+                    disturbance_nm: disturbance.torque_from_sin(sin[2 + i]),
+                    intent: intent.sample_state_from((sin[i], cos[i])),
+                };
+                [at(t_a, 0), at(t_b, 1)]
+            }
+            _ => [Self::at(load, t_a), Self::at(load, t_b)],
+        }
+    }
+
     /// A load of no time (`is_at` is false for every t): NaN, which no stage time is.
     fn stale() -> Self {
         Self {
@@ -221,14 +247,20 @@ impl<const N: usize, A: ArmDynamics<N>> AnalyticPlant<A, N> {
                     qdd(arm, load, start_load, anchor, &q, &v, tau)?
                 }
             };
-            let mid_load = TimedLoad::at(load, t + h / 2.0);
+            let (t_mid, t_end) = (t + h / 2.0, t + h);
+            let mid_load = if end_load.is_at(t_end) {
+                TimedLoad::at(load, t_mid)
+            } else {
+                let [mid, end] = TimedLoad::pair(load, t_mid, t_end);
+                *end_load = end;
+                mid
+            };
             let (q2, v2) = (q + v * (h / 2.0), v + a1 * (h / 2.0));
             let a2 = qdd(arm, load, &mid_load, anchor, &q2, &v2, tau)?;
             let (q3, v3) = (q + v2 * (h / 2.0), v + a2 * (h / 2.0));
             let a3 = qdd(arm, load, &mid_load, anchor, &q3, &v3, tau)?;
-            let end = TimedLoad::in_slot(end_load, load, t + h);
             let (q4, v4) = (q + v3 * h, v + a3 * h);
-            let a4 = qdd(arm, load, end, anchor, &q4, &v4, tau)?;
+            let a4 = qdd(arm, load, end_load, anchor, &q4, &v4, tau)?;
             q += (v + (v2 + v3) * 2.0 + v4) * (h / 6.0);
             v += (a1 + (a2 + a3) * 2.0 + a4) * (h / 6.0);
         }
