@@ -88,15 +88,29 @@ impl<const N: usize> TimedLoad<N> {
             (Some(d_a), Some(d_b)) => {
                 let angles = [intent.angle_rad(t_a), intent.angle_rad(t_b), d_a, d_b];
                 let (sin, cos) = exo_model::lane_trig::sin_cos(&angles);
-                // Written out: `array::map` would stay a call, outside the AVX2 copy.
-                let at = |time_s, i: usize| Self {
-                    time_s,
-                    disturbance_nm: disturbance.torque_from_sin(sin[2 + i]),
-                    intent: intent.sample_state_from((sin[i], cos[i])),
-                };
-                [at(t_a, 0), at(t_b, 1)]
+                [
+                    Self::from_trig(load, t_a, sin[2], (sin[0], cos[0])),
+                    Self::from_trig(load, t_b, sin[3], (sin[1], cos[1])),
+                ]
             }
             _ => [Self::at(load, t_a), Self::at(load, t_b)],
+        }
+    }
+
+    /// The load at `time_s` from τ_d's sine and the intent's (sin, cos), both of their angles at
+    /// that time. A function rather than a closure or `array::map`, which stayed calls outside
+    /// the AVX2 copy.
+    #[inline(always)]
+    fn from_trig(
+        load: &PlantLoad<N>,
+        time_s: f64,
+        disturbance_sin: f64,
+        intent_sin_cos: (f64, f64),
+    ) -> Self {
+        Self {
+            time_s,
+            disturbance_nm: load.disturbance.torque_from_sin(disturbance_sin),
+            intent: load.human_intent.sample_state_from(intent_sin_cos),
         }
     }
 
