@@ -1,5 +1,6 @@
 """Reads the measurements bench/run.sh left in a results folder, checks the equivalences, prints
-the table of medians and ratios and writes docs/performance.md, and the raw measurements to
+the table of medians and ratios against issue 23's targets and its figures at filing
+(docs/performance/baseline.json) and writes docs/performance.md, and the raw measurements to
 docs/performance/bench.json.
 
     python bench/report.py RESULTS_DIR --reproduce-csv CSV --system-csv CSV --started EPOCH_S
@@ -9,6 +10,7 @@ Exit status 1 if an equivalence check fails (the document is written all the sam
 
 import argparse
 import datetime
+import importlib.metadata
 import json
 import pathlib
 import platform
@@ -24,12 +26,18 @@ from callgrind import callgrind
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 DOC = ROOT / "docs/performance.md"
 RAW = ROOT / "docs/performance/bench.json"
+# Issue 23's figures at filing, each with its source: the "before" column.
+BASELINE = ROOT / "docs/performance/baseline.json"
 
-# Targets of the issue.
+# Targets of issue 23.
+INSTRUCTIONS_PER_PERIOD = 4000
+LOOP_MS = 40.0
+REAL_TIME_FACTOR = 250.0
 CONTROLLER_STEP_US = 0.3
 ABI_STEP_US = 0.5
-REAL_TIME_FACTOR = 1000.0
-NUMPY_RATIO = 300.0
+NUMPY_RATIO = 500.0
+CAMPAIGN_S = 30.0
+# An earlier issue's (the one that asked for this harness), kept on the Rapier rows.
 RAPIER_OVER_MUJOCO = 2.0
 NUMPY_TOL_RAD = 1e-6
 MUJOCO_M_TOL = 1e-9
@@ -94,6 +102,7 @@ def main():
     p.add_argument("--load-before", default="?")
     args = p.parse_args()
     r = args.results
+    before = {k: f["value"] for k, f in json.loads(BASELINE.read_text())["figures"].items()}
 
     # --- 2. closed loop: native vs numpy -------------------------------------------------------
     native_runs = [load_json(f) for f in sorted(r.glob("native_*.json"))]
@@ -107,11 +116,13 @@ def main():
     native_med = median(native_s)
     # The numpy loop is timed over numpy_duration_s; scaled per control period if shorter.
     numpy_med = median(numpy_s) * steps / numpy_steps
-    rtf = duration_s / native_med
     # One ratio per round (a numpy run and the native runs right after it): on a shared machine
     # their spread shows how much of the median ratio is the machine.
     round_ratios = [median(n["loop_s"]) * steps / numpy_steps / median(c["loop_s"])
                     for n, c in zip(numpy_runs, native_runs)]
+    # The target's ratio: the median round, less at the mercy of one slow minute than the
+    # ratio of the two medians (taken from runs minutes apart).
+    numpy_ratio = median(round_ratios)
 
     trajectory = np.load(r / "numpy_trajectory.npy")
     ours = np.loadtxt(args.reproduce_csv, delimiter=",", skiprows=1, usecols=(0, 1, 2, 3, 4, 5),
@@ -137,7 +148,6 @@ def main():
     controller_us = pick(core, "controller + observer step", "core bench") / 1e3
     abi_us = pick(abi, "FMU control step via C ABI", "abi bench") / 1e3
     native_bench_s = pick(core, "no recording/T = 1.25e-4", "core bench") / 1e9
-    rtf_bench = duration_s / native_bench_s
     mj_ok = mj["M_rel_err_max"] <= MUJOCO_M_TOL
 
     # --- 4. FMU host vs native -----------------------------------------------------------------
@@ -151,9 +161,9 @@ def main():
     dq_fmpy = float(np.abs(q_fmpy - q_native).max())
     with open(args.system_csv) as f:
         header = f.readline().strip().split(",")
-        last = None
+        last, system_rows = None, 0
         for line in f:
-            last = line
+            last, system_rows = line, system_rows + 1
     row = dict(zip(header, (float(x) for x in last.strip().split(","))))
     q_system = np.array([row[f"plant.q[{i}]"] for i in range(1, 6)])
     dq_system = float(np.abs(q_system - q_native).max())
@@ -162,47 +172,74 @@ def main():
     # --- 5. Monte Carlo ------------------------------------------------------------------------
     mc2 = load_json(r / "mc_threads_2.json")
     mc1 = load_json(r / "mc_threads_1.json")
+    camp = load_json(r / "campaign.json")
+    counts = callgrind(r)
 
-    # --- the table -----------------------------------------------------------------------------
+    # --- the table: (measurement, before, now, ratio, target, verdict) ---------------------------
+    def loop(seconds):
+        return f"{seconds * 1e3:.1f} ms", f"{duration_s / seconds:.0f}× real time"
+
+    def loop_ok(seconds):
+        return seconds * 1e3 <= LOOP_MS and duration_s / seconds >= REAL_TIME_FACTOR
+
+    loop_target = f"≤ {LOOP_MS:g} ms, ≥ {REAL_TIME_FACTOR:g}× real time"
+    rapier_target = f"≤ {RAPIER_OVER_MUJOCO:g}× MuJoCo (earlier issue)"
+    if counts is None:
+        count_cells = ("not run (no valgrind)", "", f"≤ {INSTRUCTIONS_PER_PERIOD:,}", "")
+    else:
+        count_cells = (f"{counts[1]:,.0f}", "", f"≤ {INSTRUCTIONS_PER_PERIOD:,}",
+                       verdict(counts[1] <= INSTRUCTIONS_PER_PERIOD))
     rows = [
-        ("controller + observer step, native (criterion)", f"{controller_us:.3f} µs", "",
-         f"≤ {CONTROLLER_STEP_US} µs", verdict(controller_us <= CONTROLLER_STEP_US)),
+        ("4.1 loop, instructions per control period (callgrind, `bash bench/instructions.sh`)",
+         f"{before['instructions_per_period']:,.0f}", *count_cells),
+        ("controller + observer step, native (criterion)", f"{before['controller_step']:.3f} µs",
+         f"{controller_us:.3f} µs", "", f"≤ {CONTROLLER_STEP_US} µs",
+         verdict(controller_us <= CONTROLLER_STEP_US)),
         ("controller step through the C ABI: set 10, get 5, fmi2DoStep (criterion)",
-         f"{abi_us:.3f} µs", f"{abi_us / controller_us:.2f}× native step",
-         f"≤ {ABI_STEP_US} µs", verdict(abi_us <= ABI_STEP_US)),
+         f"{before['abi_step']:.3f} µs", f"{abi_us:.3f} µs",
+         f"{abi_us / controller_us:.2f}× native step", f"≤ {ABI_STEP_US} µs",
+         verdict(abi_us <= ABI_STEP_US)),
         (f"4.1 closed loop, {duration_s:g} s, {steps} periods, native (paper plant)",
-         f"{native_med * 1e3:.1f} ms", f"{rtf:.0f}× real time",
-         f"≥ {REAL_TIME_FACTOR:.0f}× real time", verdict(rtf >= REAL_TIME_FACTOR)),
+         ", ".join(loop(before["native_loop_median"] / 1e3)), *loop(native_med), loop_target,
+         verdict(loop_ok(native_med))),
         ("the same, criterion (`core` bench, bench profile: thin LTO, 1 codegen unit)",
-         f"{native_bench_s * 1e3:.1f} ms", f"{rtf_bench:.0f}× real time",
-         f"≥ {REAL_TIME_FACTOR:.0f}× real time", verdict(rtf_bench >= REAL_TIME_FACTOR)),
+         ", ".join(loop(before["criterion_loop"] / 1e3)), *loop(native_bench_s), loop_target,
+         verdict(loop_ok(native_bench_s))),
         (f"4.1 closed loop, numpy ({numpy_duration_s:g} s timed"
          + (", scaled to 10 s" if numpy_steps != steps else "") + ")",
-         f"{numpy_med:.2f} s", f"{numpy_med / native_med:.0f}× native",
-         f"native ≥ {NUMPY_RATIO:.0f}× faster", verdict(numpy_med / native_med >= NUMPY_RATIO)),
-        ("plant step 1 ms: MuJoCo 4 Euler, mj_step(nstep) C loop", f"{mj_step_us:.2f} µs", "1×",
-         "", ""),
+         f"{median(before['numpy_round_ratios']):.0f}× native ("
+         f"{before['numpy_loop_median'] / (before['native_loop_median'] / 1e3):.0f}× by the medians)",
+         f"{numpy_med:.2f} s",
+         f"{numpy_ratio:.0f}× native ({numpy_med / native_med:.0f}× by the medians)",
+         f"native ≥ {NUMPY_RATIO:.0f}× faster, median of the rounds",
+         verdict(numpy_ratio >= NUMPY_RATIO)),
+        (f"campaign throughput-10k: {camp['runs']:,} runs of 10 s at 1 kHz, {camp['threads']} "
+         "threads (`bash bench/campaign.sh`, one run)", f"{before['campaign_wall']:g} s",
+         f"{camp['wall_s']:.1f} s", f"{camp['runs_per_s']:.0f} runs/s", f"< {CAMPAIGN_S:g} s",
+         verdict(camp["wall_s"] < CAMPAIGN_S)),
+        ("plant step 1 ms: MuJoCo 4 Euler, mj_step(nstep) C loop", "", f"{mj_step_us:.2f} µs",
+         "1×", "", ""),
     ]
     if rollout_us is not None:
-        rows.append(("plant step 1 ms: MuJoCo 4 Euler, mujoco.rollout", f"{rollout_us:.2f} µs",
+        rows.append(("plant step 1 ms: MuJoCo 4 Euler, mujoco.rollout", "", f"{rollout_us:.2f} µs",
                      f"{rollout_us / mj_step_us:.2f}× mj_step", "", ""))
     rows += [
-        ("plant step 1 ms: Rapier f64, 1 solver iteration", f"{rapier1_us:.2f} µs",
-         f"{rapier1_us / mj_step_us:.2f}× MuJoCo", f"≤ {RAPIER_OVER_MUJOCO:g}× MuJoCo",
+        ("plant step 1 ms: Rapier f64, 1 solver iteration", "", f"{rapier1_us:.2f} µs",
+         f"{rapier1_us / mj_step_us:.2f}× MuJoCo", rapier_target,
          verdict(rapier1_us <= RAPIER_OVER_MUJOCO * mj_step_us)),
-        ("plant step 1 ms: Rapier f64, 4 iterations (reproduce's default)", f"{rapier4_us:.2f} µs",
-         f"{rapier4_us / mj_step_us:.2f}× MuJoCo", f"≤ {RAPIER_OVER_MUJOCO:g}× MuJoCo",
+        ("plant step 1 ms: Rapier f64, 4 iterations (reproduce's default)", "",
+         f"{rapier4_us:.2f} µs", f"{rapier4_us / mj_step_us:.2f}× MuJoCo", rapier_target,
          verdict(rapier4_us <= RAPIER_OVER_MUJOCO * mj_step_us)),
-        ("plant step 1 ms: rigid-body model, 1 RK4 step", f"{rigid_rk4_us:.2f} µs",
+        ("plant step 1 ms: rigid-body model, 1 RK4 step", "", f"{rigid_rk4_us:.2f} µs",
          f"{rigid_rk4_us / mj_step_us:.2f}× MuJoCo", "", ""),
-        ("plant step: paper closed form, 1 RK4 step with τ_d, τ_h", f"{paper_rk4_us:.3f} µs",
+        ("plant step: paper closed form, 1 RK4 step with τ_d, τ_h", "", f"{paper_rk4_us:.3f} µs",
          f"{paper_rk4_us / mj_step_us:.2f}× MuJoCo", "", ""),
-        ("4.1, 10 s: controller FMU + paper plant FMU in fmpy (Python loop)",
+        ("4.1, 10 s: controller FMU + paper plant FMU in fmpy (Python loop)", "",
          f"{fmpy_med:.2f} s", f"{fmpy_med / native_med:.1f}× native", "", ""),
-        ("4.1, 10 s: `exofmu system run closed_loop.ssp` (process wall, incl. 80001-row CSV)",
-         f"{system_med:.2f} s", f"{system_med / native_med:.1f}× native", "", ""),
-        ("4.1, 10 s: native loop (as above)", f"{native_med:.3f} s", "1×", "", ""),
-        (f"Monte Carlo, {mc2['duration_s']:g}-s runs of 4.1, perturbed q(0), 2 threads",
+        (f"4.1, 10 s: `exofmu system run closed_loop.ssp` (process wall, incl. {system_rows}-row "
+         "CSV)", "", f"{system_med:.2f} s", f"{system_med / native_med:.1f}× native", "", ""),
+        ("4.1, 10 s: native loop (as above)", "", f"{native_med:.3f} s", "1×", "", ""),
+        (f"Monte Carlo, {mc2['duration_s']:g}-s runs of 4.1, perturbed q(0), 2 threads", "",
          f"{mc2['runs_per_s']:.1f} runs/s",
          f"{mc2['runs_per_s'] / mc1['runs_per_s']:.2f}× 1 thread ({mc1['runs_per_s']:.1f} runs/s)",
          "", ""),
@@ -219,7 +256,6 @@ def main():
          f"max |Δq| = {dq_system:.2e} rad", verdict(dq_system <= FMPY_TOL_RAD)),
     ]
     mc_failed = mc1["failed"] + mc2["failed"]
-    counts = callgrind(r)
 
     def table(header, body):
         lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
@@ -227,7 +263,8 @@ def main():
                   for row in body]
         return "\n".join(lines)
 
-    perf_table = table(["measurement", "median", "ratio", "target", "verdict"], rows)
+    columns = ["measurement", "before (at filing)", "now (median)", "ratio", "target", "verdict"]
+    perf_table = table(columns, rows)
     check_table = table(["equivalence check", "measured", "verdict"], checks)
     if counts is None:
         count_section = "valgrind was not installed: no instruction counts."
@@ -252,13 +289,29 @@ def main():
     today = datetime.date.today().isoformat()
     commit = subprocess.run(["git", "describe", "--always", "--dirty", "--abbrev=12"], cwd=ROOT,
                             capture_output=True, text=True, check=False).stdout.strip() or "unknown"
+    fmpy_version = importlib.metadata.version("fmpy")
+    # What the real-time target leaves per period, against the plant's RK4 step alone.
+    period_s = f"{duration_s / steps:.2e} s".replace("e-0", "e-")
+    budget_ns = min(LOOP_MS / 1e3, duration_s / REAL_TIME_FACTOR) / steps * 1e9
+    plant_ns = paper_rk4_us * 1e3
+    budget_text = (
+        f"The real-time target (≤ {LOOP_MS:g} ms for the {duration_s:g} s, ≥ {REAL_TIME_FACTOR:g}×\n"
+        f"  real time) leaves {budget_ns:.0f} ns per period at T = {period_s}; one RK4 step of the\n"
+        f"  closed-form plant alone (four forward-dynamics solves) measures {plant_ns:.0f} ns in the\n"
+        "  `plant step` row above, "
+        + ("more than that, so the target cannot be met with RK4 at the\n  default step, however "
+           "the controller is tuned." if plant_ns >= budget_ns else
+           f"{100 * plant_ns / budget_ns:.0f} % of it: the controller and the loop have the\n"
+           f"  other {budget_ns - plant_ns:.0f} ns."))
     spread = lambda xs, scale=1.0, unit="": f"{min(xs) * scale:.3g}–{max(xs) * scale:.3g}{unit}"  # noqa: E731
     doc = f"""# Performance
 
 Written by `bash bench/run.sh` (the harness in `bench/`; not part of `bash tests/run_all.sh`).
-Numbers are medians; ratios are the first column's median over the reference's. These are
-measurements of one day on one machine (below), not results the test command reproduces; the
-raw measurements are in `docs/performance/bench.json`.
+The "now" figures are medians (the instruction count and the campaign's wall time are one run
+each); ratios are that median over the reference's. The targets are issue 23's (the Rapier rows':
+an earlier issue's); "before" is issue 23's figure at filing, from `docs/performance/baseline.json`,
+which names each one's source. These are measurements of one day on one machine (below), not
+results the test command reproduces; the raw measurements are in `docs/performance/bench.json`.
 
 - Machine: {m['model']}, {m['cpus']} CPUs ({m['sockets']} socket(s) × {m['cores_per_socket']}
   core(s) × {m['threads_per_core']} thread(s)); load average before the run: {args.load_before}.
@@ -266,7 +319,7 @@ raw measurements are in `docs/performance/bench.json`.
   (including the builds it needed).
 - Rust: `rustc` release profile for the loop timings (`time_loop` example, `exofmu`), bench profile
   (thin LTO, 1 codegen unit) for the criterion figures. Python {platform.python_version()},
-  numpy {np.__version__}, MuJoCo {mj['mujoco_version']}, fmpy 0.3.32 (pins: `bench/requirements.txt`).
+  numpy {np.__version__}, MuJoCo {mj['mujoco_version']}, fmpy {fmpy_version} (pins: `bench/requirements.txt`).
 
 {perf_table}
 
@@ -285,10 +338,11 @@ raw measurements are in `docs/performance/bench.json`.
   ({spread(native_s, 1e3, ' ms')}). numpy: `bench/numpy_loop.py`, the same model, FTDO, NTSMC
   and RK4 plant written with per-joint numpy arrays in a per-period Python loop (it stores q each
   period into a preallocated array): {len(numpy_s)} runs of {numpy_duration_s:g} s
-  ({spread(numpy_s, 1, ' s')}), alternating with the native runs (3 native runs per numpy run).
+  ({spread(numpy_s, 1, ' s')}), alternating with the native runs ({len(native_runs[0]['loop_s'])} native runs per numpy run).
   The ratio round by round (one numpy run over the median of the native runs after it):
-  {', '.join(f'{x:.0f}×' for x in round_ratios)}. The spread is the machine's: on a shared VM the
-  same binary's time moves by tens of percent from one minute to the next.
+  {', '.join(f'{x:.0f}×' for x in round_ratios)}; their median, {numpy_ratio:.0f}×, is the one the
+  target is checked on. The spread is the machine's: on a shared VM the same binary's time moves
+  by tens of percent from one minute to the next.
   The numpy trajectory equals `exofmu reproduce`'s to the last bits only because the reference
   is computed as `reference.rs` does (sin/cos of ωt, then a rotation per joint): the observer
   starts on s_o = 0, where v_o ∝ s_o/‖s_o‖^½ turns a 1e-16 difference in ẋ_d into 1e-8, and a
@@ -314,10 +368,14 @@ raw measurements are in `docs/performance/bench.json`.
   q(0) + U(±0.05 rad) per joint (splitmix64, seed 1), over 2 threads (`std::thread::scope`), and the
   same runs on 1 thread; the wall time includes building each run's setup. Failed runs:
   {mc_failed}.
+- **Campaign.** `bash bench/campaign.sh`:
+  `exofmu sweep run models/campaigns/throughput-10k.toml --threads {camp['threads']}` ({camp['runs']:,} runs of 4.1
+  over 10 s each at the 1 kHz control rate, no early stop), timed as a whole process, so its
+  figure includes loading the campaign and writing `runs.csv` and the summary.
 
 ## Notes
 
-- The targets are the issue's. Instructions per control period (the callgrind method above,
+- The targets are issue 23's. Instructions per control period (the callgrind method above,
   release build), pass by pass:
 
   | commit | change | instructions per period |
@@ -414,10 +472,7 @@ raw measurements are in `docs/performance/bench.json`.
   also a latency chain), four forward-dynamics evaluations in the RK4 plant and one model
   evaluation in the controller (~2,000 in exo_model, ~900 in libm for 2 + 2 `sincos` of q and
   the reference and the load's `sin`), and five 5-pivot Cholesky factorisations (a `sqrt` and a
-  division per pivot, in a dependency chain). The 1000× real-time target means 125 ns per period
-  at T = 1.25e-4 s; one RK4 step of the closed-form plant alone (four forward-dynamics solves)
-  measures more than that in the `plant step` row above, so the target cannot be met with RK4 at
-  the default step, however the controller is tuned.
+  division per pivot, in a dependency chain). {budget_text}
 - The Rapier step: `docs/performance-rapier.md` profiles it (`bash bench/rapier_profile.sh`). The
   dense LU is 2.3 <!-- from: table("docs/performance-rapier.md", "dense LU of both", 2) -->–3.1
   <!-- from: table("docs/performance-rapier.md", "dense LU of both", 4) --> % of a step; Rapier's
@@ -425,7 +480,7 @@ raw measurements are in `docs/performance/bench.json`.
   <!-- from: table("docs/performance-rapier.md", "mass matrix M and", 4) --> %) and its forward
   kinematics (18.0 <!-- from: table("docs/performance-rapier.md", "forward kinematics after each", 2) + table("docs/performance-rapier.md", "forward kinematics at step start", 2) -->
   % at 1 iteration) dominate, and our wrapper is 2.6 <!-- from: table("docs/performance-rapier.md", "exo_rapier wrapper", 2) --> %.
-  The 2× MuJoCo target is not reachable from this side of Rapier's API.
+  The earlier issue's 2× MuJoCo target is not reachable from this side of Rapier's API.
 - Per control period the native loop costs {native_med / steps * 1e9:.0f} ns (release) or
   {native_bench_s / steps * 1e9:.0f} ns (bench profile): one controller step, one RK4 plant step
   and the plant acceleration for the recorded d, which the plant reuses as the first RK4 stage:
@@ -457,8 +512,9 @@ raw measurements are in `docs/performance/bench.json`.
         "callgrind": None if counts is None else {
             "periods": counts[0], "per_period": counts[1],
             "by_source": {label: n for label, n in counts[2]}},
-        "table": [dict(zip(["measurement", "median", "ratio", "target", "verdict"], row))
-                  for row in rows],
+        "campaign": camp,
+        "baseline": str(BASELINE.relative_to(ROOT)),
+        "table": [dict(zip(columns, row)) for row in rows],
     }
     RAW.parent.mkdir(exist_ok=True)
     RAW.write_text(json.dumps(raw, indent=1) + "\n")
