@@ -5,10 +5,12 @@
 # criterion benches), sets up the pinned venv target/bench-venv (bench/requirements.txt), runs every
 # measurement, prints the table of medians and ratios and writes docs/performance.md. It is kept out
 # of the test command (tests/run_all.sh). Intermediate results go to target/bench/.
-# With everything built it takes about 4 minutes on 2 cores (3 numpy runs of 10 s are 40 s of it;
-# the callgrind runs of 1 s and 2 s of 4.1, if valgrind is installed, about 6 s);
-# from a clean clone add the release, FMU and bench builds (the bench profile alone, thin LTO, took
-# 4.5 minutes here) and the venv install (about 15 s).
+# With everything built it took about 4 minutes on 2 cores (3 numpy runs of 10 s are 40 s of it;
+# the callgrind runs of 1 s and 2 s of 4.1, if valgrind is installed, a few seconds) before
+# bash bench/campaign.sh was added: 60-85 s more (10,000 runs of 10 s; issue 23's target is 30 s).
+# On the 2 cores shared with other jobs, under nice -n 19, the measurements took 12 minutes (the
+# criterion benches 8.5 of them). From a clean clone add the release, FMU and bench builds (the
+# bench profile alone, thin LTO, took 4.5-7 minutes here) and the venv install (about 20 s).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -78,6 +80,9 @@ done
 log "Monte Carlo: 1-s runs of 4.1 with perturbed q(0), 2 threads and 1"
 "$time_loop" mc --runs 400 --threads 2 --duration 1 --seed 1 >"$results/mc_threads_2.json"
 "$time_loop" mc --runs 400 --threads 1 --duration 1 --seed 1 >"$results/mc_threads_1.json"
+
+log "campaign: 10,000 runs of 10 s at 1 kHz on 2 threads (bash bench/campaign.sh)"
+bash bench/campaign.sh "$results/campaign" >"$results/campaign.txt"
 
 log "report"
 "$py" bench/report.py "$results" --reproduce-csv "$out/reproduce/4.1/timeseries.csv" \
