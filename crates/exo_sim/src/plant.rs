@@ -306,6 +306,30 @@ impl<const N: usize, A: ArmDynamics<N>> Plant<N> for AnalyticPlant<A, N> {
     }
 
     fn acceleration(&mut self, tau: &JointVectorN<N>) -> Result<JointVectorN<N>, SimError> {
+        exo_control::run_kernel(Accelerate { plant: self, tau })
+    }
+}
+
+/// [`Plant::acceleration`] as a [`exo_control::Kernel`], compiled into the AVX2 copy as the
+/// step's stages are (the same bits).
+struct Accelerate<'a, A, const N: usize> {
+    plant: &'a mut AnalyticPlant<A, N>,
+    tau: &'a JointVectorN<N>,
+}
+
+impl<const N: usize, A: ArmDynamics<N>> exo_control::Kernel for Accelerate<'_, A, N> {
+    type Output = Result<JointVectorN<N>, SimError>;
+
+    #[inline(always)]
+    fn run(self) -> Self::Output {
+        self.plant.acceleration_here(self.tau)
+    }
+}
+
+impl<const N: usize, A: ArmDynamics<N>> AnalyticPlant<A, N> {
+    /// The body of [`Plant::acceleration`].
+    #[inline(always)]
+    fn acceleration_here(&mut self, tau: &JointVectorN<N>) -> Result<JointVectorN<N>, SimError> {
         let (q, qd) = (self.state.q, self.state.qd);
         let anchor = self.arm.anchor(&q);
         let load = TimedLoad::in_slot(&mut self.end_load, &self.load, self.time_s);
