@@ -173,6 +173,7 @@ def main():
     mc2 = load_json(r / "mc_threads_2.json")
     mc1 = load_json(r / "mc_threads_1.json")
     camp = load_json(r / "campaign.json")
+    clock = load_json(r / "clock.json") if (r / "clock.json").exists() else None
     counts = callgrind(r)
 
     # --- the table: (measurement, before, now, ratio, target, verdict) ---------------------------
@@ -303,6 +304,23 @@ def main():
            "the controller is tuned." if plant_ns >= budget_ns else
            f"{100 * plant_ns / budget_ns:.0f} % of it: the controller and the loop have the\n"
            f"  other {budget_ns - plant_ns:.0f} ns."))
+    # The machine's throughput on this loop: cycles and instructions per period, and what the
+    # targets would need at the instructions per cycle measured here.
+    if clock is None or counts is None:
+        throughput_text = "(No clock rate or no instruction count in this run: no cycles per period.)"
+    else:
+        hz = clock["clock_ghz"] * 1e9
+        cycles = native_med / steps * hz
+        ipc = counts[1] / cycles
+        budget_cycles = budget_ns * 1e-9 * hz
+        throughput_text = (
+            f"At the measured clock rate ({clock['clock_ghz']:.2f} GHz: a chain of dependent adds, "
+            f"`bench/clock.c`),\n  the native loop's {native_med / steps * 1e9:.0f} ns per period "
+            f"are {cycles:,.0f} cycles for {counts[1]:,.0f} instructions: {ipc:.2f}\n"
+            f"  instructions per cycle. At that rate the {budget_ns:.0f}-ns budget of the real-time "
+            f"target is {budget_cycles:,.0f} cycles,\n  room for {budget_cycles * ipc:,.0f} "
+            f"instructions per period, and {INSTRUCTIONS_PER_PERIOD:,} instructions would take "
+            f"{INSTRUCTIONS_PER_PERIOD / ipc / hz * steps * 1e3:.0f} ms\n  for the {duration_s:g} s.")
     spread = lambda xs, scale=1.0, unit="": f"{min(xs) * scale:.3g}–{max(xs) * scale:.3g}{unit}"  # noqa: E731
     doc = f"""# Performance
 
@@ -392,6 +410,9 @@ results the test command reproduces; the raw measurements are in `docs/performan
   | 2a929fa | the plant: the human's intent sampled without ẍ_d, its caches read where they are stored (no `memcpy` of the load, no anchor move) | 7,437 |
   | 16b41bf | the plant's RK4 substeps in an AVX2 copy chosen at run time (`EXO_SIMD=baseline`: 7,650) | 6,577 |
   | 37f5513 | the plant's Cholesky pivot test as two float compares (`EXO_SIMD=baseline`: 7,244) | 6,199 |
+  | bc96c2d | the controller's `evaluate` in the AVX2 copy (nominal model, Cholesky, observer output); the plant's two load times in one 4-lane `sincos` with libm's bits (`exo_model::lane_trig`) | 5,913 |
+  | ede1837 | the paired loads built by an inlined function (a closure had stayed a call outside the AVX2 copy) | 5,777 |
+  | 7a2635c | `Plant::acceleration` (the recorded d, reused as the next step's first stage) in the AVX2 copy (`EXO_SIMD=baseline`: 7,214) | 5,769 |
 
   Tried and dropped: the paper arm's sparse Cholesky factor for the controller's M̂ in place of
   nalgebra's dense one (no gain: +43 per period, the returned factor costs its copies).
@@ -450,6 +471,25 @@ results the test command reproduces; the raw measurements are in `docs/performan
   reference's rotation, the sensor, the controller's outputs, `check_state`). Without the plant
   the rest is 3,958: the 4,000 target is not within reach of the plant's side, and the RK4 stages
   (four per period, the bits' definition) cannot be dropped.
+- The pass of bc96c2d to 7a2635c (issue 23; same bits: the identity check of all outputs is
+  unchanged). The controller's `evaluate` runs in the AVX2 copy as the plant's stages do (a
+  `Kernel` of `exo_control::dispatch`, its model terms `#[inline(always)]`; 6,199 → 6,023). libm's
+  `sincos` and `sin` have a lane form with their bits (`exo_model/src/lane_trig.rs`): every lane
+  takes libm's multiple of π/2 (0, the rounding of x·2/π; the lanes where libm's thresholds pick
+  another, or where it reduces a second time, take libm itself), one formula for its three
+  reduction branches, both forms of its sine polynomial and the quadrant's swap by masks, tested
+  bit for bit against libm at every branch edge and at 60,000 random arguments. It pays from four
+  lanes: the plant's loads at t + h/2 and t + h (the intent's `sincos`, τ_d's `sin`, each at both
+  times) are one 4-lane call (6,023 → 5,777 with their constructor inlined). Tried and dropped:
+  the model's q2, q3 as one 2-lane call (6,443 against 6,199: every lane runs all of libm's paths),
+  φ in lanes (5,777 → 5,850, baseline 7,222 → 7,629, the loop 79.4 → 80.6 ms: φ's sine is cheap
+  at its small arguments and runs on the joints inside η only), one pivot test after the plant's
+  sparse factor instead of one per pivot (5,777 → 5,785). Where a 4.1 period's 5,769
+  instructions go now (callgrind, inclusive): the controller's `evaluate` 2,494 (the law's lanes
+  1,382 with φ 267), the plant's step 2,505, the rest of the loop 770 (the reference
+  sample with its `sincos`, the observer's advance, `check_state` 79, the sensor, the outputs). The controller and the
+  loop alone are 3,264, so 4,000 would leave 736 for an RK4 step whose four stages (the bits'
+  definition) measure about 330 each in their closed form and solve.
 - The last pass is about wall time, not instructions. A root's Newton steps depend on each other
   and the roots of s wait for those of e1 and e2, so the law is a latency chain; computed one joint
   at a time, the processor overlapped little of one joint's chain with the next's. The law now
@@ -473,6 +513,7 @@ results the test command reproduces; the raw measurements are in `docs/performan
   evaluation in the controller (~2,000 in exo_model, ~900 in libm for 2 + 2 `sincos` of q and
   the reference and the load's `sin`), and five 5-pivot Cholesky factorisations (a `sqrt` and a
   division per pivot, in a dependency chain). {budget_text}
+  {throughput_text}
 - The Rapier step: `docs/performance-rapier.md` profiles it (`bash bench/rapier_profile.sh`). The
   dense LU is 2.3 <!-- from: table("docs/performance-rapier.md", "dense LU of both", 2) -->–3.1
   <!-- from: table("docs/performance-rapier.md", "dense LU of both", 4) --> % of a step; Rapier's
@@ -509,6 +550,7 @@ results the test command reproduces; the raw measurements are in `docs/performan
         "system_run_s": system_s,
         "fmu_max_dq_rad": {"fmpy": dq_fmpy, "system": dq_system},
         "monte_carlo": {"threads_1": mc1, "threads_2": mc2},
+        "clock": clock,
         "callgrind": None if counts is None else {
             "periods": counts[0], "per_period": counts[1],
             "by_source": {label: n for label, n in counts[2]}},

@@ -84,6 +84,14 @@ log "Monte Carlo: 1-s runs of 4.1 with perturbed q(0), 2 threads and 1"
 log "campaign: 10,000 runs of 10 s at 1 kHz on 2 threads (bash bench/campaign.sh)"
 bash bench/campaign.sh "$results/campaign" >"$results/campaign.txt"
 
+log "clock rate: a chain of dependent adds (bench/clock.c; for the cycles and IPC of the report)"
+if command -v cc >/dev/null; then
+    cc -O2 -o "$out/clock" bench/clock.c
+    "$out/clock" >"$results/clock.json"
+else
+    log "no C compiler: no clock rate"
+fi
+
 log "report"
 "$py" bench/report.py "$results" --reproduce-csv "$out/reproduce/4.1/timeseries.csv" \
     --system-csv "$out/system_run.csv" --started "$started" --load-before "$load_before"
