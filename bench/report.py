@@ -147,6 +147,9 @@ def main():
     paper_rk4_us = pick(core, "plant step (1 RK4 step", "core bench") / 1e3
     controller_us = pick(core, "controller + observer step", "core bench") / 1e3
     abi_us = pick(abi, "FMU control step via C ABI", "abi bench") / 1e3
+    # The abi bench's own native twin: the same work (the internal reference's sample, evaluate,
+    # advance) without the C calls, unlike the core bench's controller step (no reference sample).
+    abi_native_us = pick(abi, "the same step natively", "abi bench") / 1e3
     native_bench_s = pick(core, "no recording/T = 1.25e-4", "core bench") / 1e9
     mj_ok = mj["M_rel_err_max"] <= MUJOCO_M_TOL
 
@@ -198,7 +201,8 @@ def main():
          verdict(controller_us <= CONTROLLER_STEP_US)),
         ("controller step through the C ABI: set 10, get 5, fmi2DoStep (criterion)",
          f"{before['abi_step']:.3f} µs", f"{abi_us:.3f} µs",
-         f"{abi_us / controller_us:.2f}× native step", f"≤ {ABI_STEP_US} µs",
+         f"{abi_us / abi_native_us:.2f}× the same step natively ({abi_native_us:.3f} µs)",
+         f"≤ {ABI_STEP_US} µs",
          verdict(abi_us <= ABI_STEP_US)),
         (f"4.1 closed loop, {duration_s:g} s, {steps} periods, native (paper plant)",
          ", ".join(loop(before["native_loop_median"] / 1e3)), *loop(native_med), loop_target,
