@@ -300,6 +300,16 @@ mod tests {
                 edges.push(x + x * 2f64.powi(-e));
             }
         }
+        // A first round that cancelled exactly 17 bits, where libm's second round changes the
+        // result's last bit (3 of 1.4 million such arguments near k·π/2 in a search).
+        edges.extend(
+            [
+                0x40e0_5fd4_abcb_ba31,
+                0x40e0_a33f_c7d0_609c,
+                0x40e1_27fc_00f4_834e,
+            ]
+            .map(f64::from_bits),
+        );
         let with_negatives: Vec<f64> = edges.iter().flat_map(|&x| [x, -x]).collect();
         check(&with_negatives);
     }
