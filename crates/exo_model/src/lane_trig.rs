@@ -1,5 +1,5 @@
-//! `libm::sincos` and `libm::sin` of several arguments at once, with libm's bits: the loop's
-//! trigonometry (the model's two joint angles, the loads' sinusoids, the law's φ) as lane code.
+//! `libm::sincos` of several arguments at once, with libm's bits: the plant's load sinusoids as
+//! lane code (its sine is also `libm::sin`'s, tested below).
 //!
 //! libm (FreeBSD's msun) branches on the argument's size: |x| ≤ π/4 takes the polynomials
 //! directly; up to 9π/4 the reduction subtracts a small multiple of π/2 picked by thresholds; up
@@ -52,9 +52,8 @@ const SMALL_MULTIPLE_HIGH: [u32; 4] = [0x4002d97c, 0x400f6a7a, 0x4015fdbc, 0x401
 const MEDIUM_HIGH: u32 = 0x413921fb;
 /// ∞ and NaN.
 const NON_FINITE_HIGH: u32 = 0x7ff00000;
-/// sincos returns (x, 1) below this (|x| < 2⁻²⁷·√2), sin returns x below [`SIN_TINY_HIGH`].
+/// sincos returns (x, 1) below this (|x| < 2⁻²⁷·√2).
 const SINCOS_TINY_HIGH: u32 = 0x3e46a09e;
-const SIN_TINY_HIGH: u32 = 0x3e500000;
 
 /// The high word of |x|, on which libm branches.
 #[inline(always)]
@@ -161,29 +160,7 @@ pub fn sin_cos<const L: usize>(x: &[f64; L]) -> ([f64; L], [f64; L]) {
     (sin, cos)
 }
 
-/// `libm::sin` of every lane, with its bits (sincos's sine but for its tiny case).
-// x − x as libm writes it: NaN for ∞, a NaN argument's own NaN.
-#[allow(clippy::eq_op)]
-#[inline(always)]
-pub fn sin<const L: usize>(x: &[f64; L]) -> [f64; L] {
-    let (mut sin, _, any_beyond) = sin_cos_reduced(x);
-    for i in 0..L {
-        let ix = high_word(x[i]);
-        if ix < SIN_TINY_HIGH {
-            sin[i] = x[i];
-        }
-        if ix >= NON_FINITE_HIGH {
-            sin[i] = x[i] - x[i];
-        }
-    }
-    if any_beyond {
-        let mut cos = [0.0; L];
-        sin_cos_beyond(x, &mut sin, &mut cos);
-    }
-    sin
-}
-
-/// libm for the lanes it reduces further (above [`SIN_TINY_HIGH`], where sin and sincos agree).
+/// libm for the lanes it reduces further.
 #[cold]
 #[inline(never)]
 fn sin_cos_beyond<const L: usize>(x: &[f64; L], sin: &mut [f64; L], cos: &mut [f64; L]) {
@@ -212,7 +189,6 @@ mod tests {
         for start in 0..values.len() {
             let x4: [f64; 4] = std::array::from_fn(|i| values[(start + 5 * i) % values.len()]);
             let (s4, c4) = sin_cos(&x4);
-            let only_sin = sin(&x4);
             for i in 0..4 {
                 let (s, c) = libm::sincos(x4[i]);
                 assert!(
@@ -222,7 +198,6 @@ mod tests {
                     s4[i],
                     c4[i]
                 );
-                assert!(same(only_sin[i], libm::sin(x4[i])), "sin({:e})", x4[i]);
                 // sincos's sine is sin's (below 2⁻²⁶ its polynomial rounds to x, sin's answer).
                 assert!(
                     same(s, libm::sin(x4[i])),
@@ -260,7 +235,7 @@ mod tests {
         ];
         let highs = [
             SINCOS_TINY_HIGH,
-            SIN_TINY_HIGH,
+            0x3e500000, // libm's sin returns x below it
             PIO4_HIGH,
             SMALL_MULTIPLE_HIGH[0],
             SMALL_MULTIPLE_HIGH[1],
